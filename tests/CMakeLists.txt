@@ -4,6 +4,12 @@ include(GoogleTest)
 # plumb tool, temporary directories, CSV read-back) and browser_check
 # (headless Chromium). Every test executable links it.
 add_library(plumb_test_support STATIC cli_runner.cpp browser_check.cpp)
+# The tests' own code is compiled with -Og, after the build type's -O3: it is
+# assertions and set-up, not the code under test (the library and the tool,
+# which keep the build type's flags), and optimizing it took two thirds of the
+# suite's build CPU time (test_formats.cpp: 22.4 s at -O3, 9.7 s at -Og).
+set(plumb_test_optimization $<$<CXX_COMPILER_ID:GNU,Clang>:-Og>)
+target_compile_options(plumb_test_support PRIVATE ${plumb_test_optimization})
 target_link_libraries(plumb_test_support PUBLIC plumb::plumb PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(plumb_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(plumb_test_support PRIVATE PLUMB_EXE="$<TARGET_FILE:plumb_cli>")
@@ -24,6 +30,7 @@ function(plumb_test_executable name)
     endif()
   endforeach()
   add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${plumb_test_optimization})
   target_link_libraries(${name} PRIVATE plumb_test_support plumb::plumb GTest::gtest_main Eigen3::Eigen
                                         Boost::headers fmt::fmt nlohmann_json::nlohmann_json)
 endfunction()
