@@ -14,6 +14,7 @@ add_library(plumb
   hermite.cpp
   json_reader.cpp
   limits.cpp
+  linear_surface.cpp
   model_run.cpp
   node_grid.cpp
   noise.cpp

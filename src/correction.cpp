@@ -7,6 +7,7 @@
 #include <variant>
 
 #include "plumb/error.hpp"
+#include "plumb/linear_surface.hpp"
 #include "plumb/spline_surface.hpp"
 #include "plumb/triangulation.hpp"
 
@@ -15,11 +16,22 @@ namespace plumb {
 InterpolationMethod parse_method(std::string_view text) {
   if (text == "spline") return InterpolationMethod::spline;
   if (text == "triangulation") return InterpolationMethod::triangulation;
+  if (text == "linear") return InterpolationMethod::linear;
   throw ParameterError("method",
-                       fmt::format("the interpolation method must be spline or triangulation, got '{}'", text));
+                       fmt::format("the interpolation method must be spline, triangulation or linear, got '{}'", text));
 }
 
-const char* method_name(InterpolationMethod m) { return m == InterpolationMethod::spline ? "spline" : "triangulation"; }
+const char* method_name(InterpolationMethod m) {
+  switch (m) {
+    case InterpolationMethod::spline:
+      return "spline";
+    case InterpolationMethod::triangulation:
+      return "triangulation";
+    case InterpolationMethod::linear:
+      return "linear";
+  }
+  return "?";
+}
 
 Extrapolation parse_extrapolation(std::string_view text) {
   if (text == "hold") return Extrapolation::hold;
@@ -68,7 +80,7 @@ NodeGrid table_grid(const CalibrationTable& table) {
 }
 
 struct Corrector::Impl {
-  std::variant<SplineSurface, Triangulation> interpolator;
+  std::variant<SplineSurface, Triangulation, LinearSurface> interpolator;
 };
 
 Corrector::Corrector(const CalibrationTable& table, const CorrectorOptions& options, const std::string& file)
@@ -81,8 +93,10 @@ Corrector::Corrector(const CalibrationTable& table, const CorrectorOptions& opti
     const NodeGrid grid = table_grid(table_);
     if (options_.method == InterpolationMethod::spline)
       impl_ = std::make_unique<Impl>(Impl{SplineSurface(grid, SplineOptions{options_.below, SlopeLimit::hyman})});
-    else
+    else if (options_.method == InterpolationMethod::triangulation)
       impl_ = std::make_unique<Impl>(Impl{Triangulation(grid, TriangulationOptions{options_.below})});
+    else
+      impl_ = std::make_unique<Impl>(Impl{LinearSurface(grid, LinearOptions{options_.below})});
   } catch (const DataError& e) {
     throw DataError(file, 0, "table cannot be interpolated: " + e.message());
   }

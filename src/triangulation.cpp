@@ -90,12 +90,7 @@ Triangulation::Triangulation(const NodeGrid& grid, TriangulationOptions options)
   }
 }
 
-RowPoint Triangulation::row_at(std::size_t i, double phi) const noexcept {
-  const RowPiece c = rows_.piece(i, phi);
-  const double* u = rows_.u(i).data();
-  const double* v = rows_.v(i).data();
-  return {u[c.k0] + c.t * (u[c.k1] - u[c.k0]), v[c.k0] + c.t * (v[c.k1] - v[c.k0])};
-}
+RowPoint Triangulation::row_at(std::size_t i, double phi) const noexcept { return rows_.polyline(i, phi); }
 
 // Inline: evaluate, below, is its one caller.
 inline double Triangulation::in_strip(std::size_t lo, double u, double phi) const noexcept {

@@ -337,7 +337,7 @@ TEST(CorrectionParameters, UnknownMethodOrRuleIsAParameterErrorNamingTheField) {
     FAIL() << "no throw";
   } catch (const ParameterError& e) {
     EXPECT_EQ(e.parameter(), "method");
-    EXPECT_EQ(std::string(e.what()), "the interpolation method must be spline or triangulation, got 'cubic'");
+    EXPECT_EQ(std::string(e.what()), "the interpolation method must be spline, triangulation or linear, got 'cubic'");
   }
   try {
     (void)parse_extrapolation("quadratic");
@@ -370,7 +370,9 @@ TEST(CorrectionParameters, CommandLineNamesTheFlagOfEachParameter) {
   const std::string in = "gx,gy,gz\n0.01,0.02,1\n";
   const auto m = test::run_plumb({"correct", table, "-", "--method", "cubic"}, in);
   EXPECT_EQ(m.exit_code, 2);
-  EXPECT_EQ(m.err, "plumb: usage: --method: the interpolation method must be spline or triangulation, got 'cubic'\n");
+  EXPECT_EQ(m.err,
+            "plumb: usage: --method: the interpolation method must be spline, triangulation or linear, got "
+            "'cubic'\n");
   const auto e = test::run_plumb({"evaluate", table, "-", "--extrapolate", "quadratic"}, in);
   EXPECT_EQ(e.exit_code, 2);
   EXPECT_EQ(e.err.rfind("plumb: usage: --extrapolate: ", 0), 0u) << e.err;

@@ -1,4 +1,4 @@
-// plumb correct TABLE.json IN.csv [--method spline|triangulation] [--average N]
+// plumb correct TABLE.json IN.csv [--method spline|triangulation|linear] [--average N]
 //   [--axes MAP] [--extrapolate RULE] [--max-inc DEG] -o OUT
 // Corrects toolface by the table and recomputes azimuth from it
 // (Corrector::correct_reading; docs/method.md, "6. Correction").
@@ -75,7 +75,7 @@ void add_correct(CLI::App& app) {
   cmd->add_option("table", o->table, "table JSON from plumb calibrate")->required();
   cmd->add_option("input", o->input, "samples CSV (gx,gy,gz; bx,by,bz for azimuth); - for stdin")->required();
   cmd->add_option("-o,--output", o->output, "output CSV; - for stdout")->capture_default_str();
-  cmd->add_option("--method", o->method, "interpolation: spline (Hyman-limited Akima) or triangulation")
+  cmd->add_option("--method", o->method, "interpolation: spline (Hyman-limited Akima), triangulation or linear")
       ->capture_default_str();
   cmd->add_option("--average", o->average, "average N consecutive rows into one frame (never across a station)")
       ->check(whole_number())

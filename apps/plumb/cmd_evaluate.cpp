@@ -82,7 +82,7 @@ void add_evaluate(CLI::App& app) {
   cmd->add_option("table", o->table, "table JSON")->required();
   cmd->add_option("check", o->input, "check CSV: station,gx..bz,set_inc,set_tf,set_azi[,tilt]; - for stdin")
       ->required();
-  cmd->add_option("--method", o->method, "spline or triangulation")->capture_default_str();
+  cmd->add_option("--method", o->method, "spline, triangulation or linear")->capture_default_str();
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row: inverse_sine, linear_log, hold")
       ->capture_default_str();
   cmd->add_option("--axes", o->axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");

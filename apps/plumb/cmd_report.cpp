@@ -27,7 +27,7 @@ void add_report(CLI::App& app) {
   cmd->add_option("--stand", o->files.stand_path, "the stand CSV the table was built from")->required();
   cmd->add_option("--check", o->files.check_path, "check CSV with set_inc,set_tf,set_azi")->required();
   cmd->add_option("--model", o->files.model_path, "plumb model --json output; default: run the model here");
-  cmd->add_option("--method", o->method, "interpolation for the figures: spline or triangulation")
+  cmd->add_option("--method", o->method, "interpolation for the figures: spline, triangulation or linear")
       ->capture_default_str();
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row")->capture_default_str();
   cmd->add_option("--seed", o->report.seed, "Monte Carlo seed (without --model)")->capture_default_str();

@@ -29,9 +29,12 @@
 
 namespace plumb {
 
-enum class InterpolationMethod { spline, triangulation };
+/// spline: Hyman-limited makima (plumb/spline_surface.hpp); triangulation:
+/// planes of a fixed triangulation (plumb/triangulation.hpp); linear: linear
+/// along each row and across rows (plumb/linear_surface.hpp).
+enum class InterpolationMethod { spline, triangulation, linear };
 
-/// "spline" or "triangulation"; ParameterError("method") otherwise.
+/// "spline", "triangulation" or "linear"; ParameterError("method") otherwise.
 InterpolationMethod parse_method(std::string_view text);
 const char* method_name(InterpolationMethod m);
 /// "hold", "linear_log" or "inverse_sine"; ParameterError("below") otherwise

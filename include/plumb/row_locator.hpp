@@ -85,6 +85,16 @@ class RowLocator {
     return {k, k + 1, h, (phi_rad - p[k]) / h};
   }
 
+  /// Row i's polyline at phi_rad in [0, 2 pi): u and v linear in phi on
+  /// piece(i, phi_rad). The row curve of the triangulation and of the linear
+  /// surface. No heap.
+  RowPoint polyline(std::size_t i, double phi_rad) const noexcept {
+    const RowPiece c = piece(i, phi_rad);
+    const double* u = u_.data() + i * cols_;
+    const double* v = v_.data() + i * cols_;
+    return {u[c.k0] + c.t * (u[c.k1] - u[c.k0]), v[c.k0] + c.t * (v[c.k1] - v[c.k0])};
+  }
+
   /// Validates a query for `who` (named in the message): throws
   /// std::domain_error for a theta_rad that is not finite and > 0 (a vertical
   /// reading has no toolface) or a non-finite phi_rad.
