@@ -21,6 +21,7 @@ add_library(plumb
   noise_model.cpp
   process.cpp
   random.cpp
+  residual_model.cpp
   report_gnuplot.cpp
   report_html.cpp
   report_svg.cpp

@@ -172,6 +172,31 @@ json limits_to_json(const MethodLimits& l) {
          {"sigma_xyz", l.sigma_xyz}};
   return j;
 }
+
+json model_to_json(const ResidualModel& m) {
+  json rows = json::array();
+  for (const auto& r : m.rows)
+    rows.push_back({{"tilt", r.tilt},
+                    {"inc_deg", r.inc_deg},
+                    {"fit_rms_deg", r.fit_rms_deg},
+                    {"sigma_deg", r.sigma_deg},
+                    {"residual_rms_deg", r.residual_rms_deg},
+                    {"loo_rms_deg", r.loo_rms_deg},
+                    {"gate", r.gate}});
+  json cov = json::array();
+  for (const auto& row : m.covariance) cov.push_back(row);
+  return json{{"d0", m.d0},
+              {"mu_rad", m.mu},
+              {"covariance", cov},
+              {"weighting", m.weighting},
+              {"nodes", m.nodes},
+              {"dof", m.dof},
+              {"iterations", m.iterations},
+              {"sigma_scale", m.sigma_scale},
+              {"condition", m.condition},
+              {"condition_b_mu", m.condition_b_mu},
+              {"rows", rows}};
+}
 }  // namespace
 
 std::string table_to_json(const CalibrationTable& t) {
@@ -200,6 +225,7 @@ std::string table_to_json(const CalibrationTable& t) {
          {"units", {{"angles", "deg"}, {"dphi", "deg, wrap(phi_ref - phi) in (-180, 180]"}}},
          {"rows", rows}};
   if (t.limits) j["limits"] = limits_to_json(*t.limits);
+  if (t.model) j["model"] = model_to_json(*t.model);
   return j.dump(2) + "\n";
 }
 
@@ -222,6 +248,69 @@ MethodLimits limits_from_json(const detail::JsonField& f) {
   l.inc_min_note = f["inc_min_note"].text();
   l.sigma_xyz = f["sigma_xyz"].numbers();
   return l;
+}
+
+std::array<double, 2> pair_of(const detail::JsonField& f) {
+  f.array_size(2, 2);
+  return {f[std::size_t{0}].number(), f[1].number()};
+}
+
+// The model's keys (plumb/residual_model.hpp); every one is required.
+ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable& t) {
+  ResidualModel m;
+  m.d0 = pair_of(f["d0"]);
+  m.mu = pair_of(f["mu_rad"]);
+  const auto cov = f["covariance"];
+  cov.array_size(4, 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto row = cov[k];
+    row.array_size(4, 4);
+    for (std::size_t l = 0; l < 4; ++l) m.covariance[k][l] = row[l].number();
+  }
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (!(m.covariance[k][k] >= 0)) cov[k][k].fail(fmt::format("a variance must be >= 0, got {}", m.covariance[k][k]));
+    for (std::size_t l = 0; l < k; ++l)
+      if (m.covariance[k][l] != m.covariance[l][k])
+        cov[k][l].fail(fmt::format("the covariance must be symmetric: {} here, {} at [{}][{}]", m.covariance[k][l],
+                                   m.covariance[l][k], l, k));
+  }
+  const auto weighting = f["weighting"];
+  m.weighting = weighting.text();
+  try {
+    parse_weighting(m.weighting);
+  } catch (const ParameterError& e) {
+    weighting.fail(e.what());
+  }
+  m.nodes = f["nodes"].count();
+  m.dof = f["dof"].count();
+  if (m.dof < 1) f["dof"].fail("the fit must have at least 1 degree of freedom, got 0");
+  m.iterations = f["iterations"].count();
+  m.sigma_scale = f["sigma_scale"].number();
+  if (!(m.sigma_scale >= 0)) f["sigma_scale"].fail(fmt::format("must be >= 0, got {}", m.sigma_scale));
+  m.condition = f["condition"].number();
+  if (!(m.condition >= 1)) f["condition"].fail(fmt::format("a condition number is >= 1, got {}", m.condition));
+  m.condition_b_mu = f["condition_b_mu"].number();
+  if (!(m.condition_b_mu >= 1))
+    f["condition_b_mu"].fail(fmt::format("a condition number is >= 1, got {}", m.condition_b_mu));
+  const auto rows = f["rows"];
+  const std::size_t n = rows.array_size(t.rows.size(), t.rows.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto r = rows[i];
+    ResidualModelRow row;
+    row.tilt = r["tilt"].integer();
+    if (row.tilt != t.rows[i].tilt)
+      r["tilt"].fail(fmt::format("the model's row {} is tilt {}, the table's row {} is tilt {}", i, row.tilt, i,
+                                 t.rows[i].tilt));
+    row.inc_deg = r["inc_deg"].number();
+    row.fit_rms_deg = r["fit_rms_deg"].number();
+    row.sigma_deg = r["sigma_deg"].number();
+    row.residual_rms_deg = r["residual_rms_deg"].number();
+    row.loo_rms_deg = r["loo_rms_deg"].number();
+    row.gate = r["gate"].number();
+    if (!(row.gate >= 0 && row.gate <= 1)) r["gate"].fail(fmt::format("{} is outside [0, 1]", row.gate));
+    m.rows.push_back(row);
+  }
+  return m;
 }
 
 }  // namespace
@@ -276,6 +365,7 @@ CalibrationTable table_from_json(const std::string& text, const std::string& fil
   }
   if (t.rows.back().tilt != t.reference_tilt) made["reference_tilt"].fail("the last row must be the reference tilt");
   if (const auto limits = root.find("limits")) t.limits = limits_from_json(*limits);
+  if (const auto model = root.find("model")) t.model = model_from_json(*model, t);
   return t;
 }
 

@@ -23,6 +23,7 @@
 #include "plumb/angles.hpp"
 #include "plumb/axes.hpp"
 #include "plumb/paper.hpp"
+#include "plumb/residual_model.hpp"
 
 namespace plumb {
 
@@ -79,6 +80,9 @@ struct CalibrationTable {
   std::string created_by;      ///< "plumb VERSION"
   std::vector<TableRow> rows;  ///< ascending inclination; the last is the reference row
   std::optional<MethodLimits> limits;
+  /// The physical model of the toolface error fitted to the rows
+  /// (plumb/residual_model.hpp), once `calibrate` has fitted it.
+  std::optional<ResidualModel> model;
 
   const TableRow& reference_row() const { return rows.back(); }
   bool operator==(const CalibrationTable&) const = default;
@@ -119,12 +123,14 @@ std::vector<StandPosition> stand_positions(const std::vector<StandRow>& rows, co
 
 /// The table's file, schema plumb.calibration_table, version 1 (docs/formats.md):
 /// JSON with 2-space indentation, keys in alphabetical order, numbers that
-/// read back exactly; `limits` only when the table has them.
+/// read back exactly; `limits` and `model` only when the table has them.
 std::string table_to_json(const CalibrationTable& table);
 /// Writes table_to_json(table) to `path` whole or not at all ("-" = standard output).
 void write_table_file(const std::string& path, const CalibrationTable& table);
 /// Parses and validates a table. Every key is required except `units`,
-/// `limits` and `limits.inc_upper_deg`; numbers must be finite, integers JSON
+/// `limits`, `limits.inc_upper_deg` and `model` (whose own keys are all
+/// required when it is there: one entry per row in `model.rows`, a symmetric
+/// 4 x 4 covariance with a diagonal >= 0, gates in [0, 1]); numbers must be finite, integers JSON
 /// integers (counts >= 0), rows at least two in increasing inclination, each
 /// of at least three nodes with inc in (0, 180), tf in [0, 360), dphi in
 /// (-180, 180], the last row the reference tilt. A DataError names `file` and

@@ -1,0 +1,407 @@
+// The physical residual-error model of the toolface near vertical, its fit
+// to a calibration table and the table's residual after it
+// (include/plumb/residual_model.hpp, docs/model.md).
+#include "plumb/residual_model.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "plumb/calibration_table.hpp"
+#include "plumb/error.hpp"
+#include "plumb/spline_surface.hpp"
+
+namespace plumb {
+
+namespace {
+
+// (X, Y) = lambda (x, y) - delta(u_z) for a unit reading g: the transverse
+// part of the true gravity vector u in the model, whose toolface is
+// atan2(X, Y). The reading's length lambda (lost when the reading was
+// normalized) follows from |u| = 1, u = lambda g - (delta, 0), and
+// u_z = lambda z; three fixed-point passes reach rounding (each gains a
+// factor ~|mu|).
+std::array<double, 2> transverse_true(double d0x, double d0y, double mux, double muy, const Vec3<double>& g) {
+  double lambda = 1.0, dx = 0, dy = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    const double zm = lambda * g.z - 1.0;
+    dx = d0x + mux * zm;
+    dy = d0y + muy * zm;
+    const double gd = g.x * dx + g.y * dy;
+    lambda = gd + std::sqrt(gd * gd + 1.0 - dx * dx - dy * dy);
+  }
+  return {lambda * g.x - dx, lambda * g.y - dy};
+}
+
+}  // namespace
+
+ModelWeighting parse_weighting(const std::string& text) {
+  if (text == "sine_squared") return ModelWeighting::sine_squared;
+  if (text == "per_row") return ModelWeighting::per_row;
+  if (text == "two_term") return ModelWeighting::two_term;
+  throw ParameterError("weighting",
+                       fmt::format("the model's weighting must be sine_squared, per_row or two_term, got '{}'", text));
+}
+
+const char* weighting_name(ModelWeighting w) {
+  switch (w) {
+    case ModelWeighting::sine_squared:
+      return "sine_squared";
+    case ModelWeighting::per_row:
+      return "per_row";
+    case ModelWeighting::two_term:
+      return "two_term";
+  }
+  return "?";
+}
+
+Vec3<double> node_reading(double inc_rad, double tf_rad) {
+  const double s = std::sin(inc_rad);
+  return {s * std::sin(tf_rad), s * std::cos(tf_rad), std::cos(inc_rad)};
+}
+
+std::array<double, 2> ResidualModel::offset(double z) const {
+  return {d0[0] + mu[0] * (z - 1.0), d0[1] + mu[1] * (z - 1.0)};
+}
+
+std::array<double, 2> ResidualModel::bias() const { return {d0[0] - mu[0], d0[1] - mu[1]}; }
+
+double ResidualModel::sd(std::size_t k) const { return std::sqrt(std::max(0.0, covariance.at(k).at(k))); }
+
+double ResidualModel::correlation(std::size_t k, std::size_t l) const {
+  const double s = sd(k) * sd(l);
+  return s > 0 ? covariance.at(k).at(l) / s : 0.0;
+}
+
+std::array<double, 2> ResidualModel::bias_sd() const {
+  // var(d0_k - mu_k) = C[k][k] + C[k+2][k+2] - 2 C[k][k+2]
+  std::array<double, 2> out{};
+  for (std::size_t k = 0; k < 2; ++k)
+    out[k] = std::sqrt(std::max(0.0, covariance[k][k] + covariance[k + 2][k + 2] - 2.0 * covariance[k][k + 2]));
+  return out;
+}
+
+std::optional<double> ResidualModel::true_toolface_rad(const Vec3<double>& g) const {
+  const auto [X, Y] = transverse_true(d0[0], d0[1], mu[0], mu[1], g);
+  if (X == 0.0 && Y == 0.0) return std::nullopt;
+  return wrap_2pi(std::atan2(X, Y));
+}
+
+std::optional<double> ResidualModel::toolface_error_rad(const Vec3<double>& g) const {
+  const auto t = true_toolface_rad(g);
+  if (!t || (g.x == 0.0 && g.y == 0.0)) return std::nullopt;
+  return wrap_pi(std::atan2(g.x, g.y) - *t);
+}
+
+std::optional<double> ResidualModel::toolface_sd_rad(const Vec3<double>& g) const {
+  const auto [X, Y] = transverse_true(d0[0], d0[1], mu[0], mu[1], g);
+  const double rho2 = X * X + Y * Y;
+  if (!(rho2 > 0.0)) return std::nullopt;
+  // d phi_model / d(d0_x, d0_y, mu_x, mu_y), phi_model = atan2(X, Y), to
+  // first order (lambda held: its share is ~|delta| of the whole).
+  const double zm = g.z - 1.0;
+  const double grad[4] = {-Y / rho2, X / rho2, -Y * zm / rho2, X * zm / rho2};
+  double var = 0;
+  for (std::size_t k = 0; k < 4; ++k)
+    for (std::size_t l = 0; l < 4; ++l) var += grad[k] * covariance[k][l] * grad[l];
+  return std::sqrt(std::max(0.0, var));
+}
+
+double ResidualModel::max_error_rad(double inc_rad) const {
+  double m = 0;
+  for (int k = 0; k < 360; ++k)
+    if (const auto e = toolface_error_rad(node_reading(inc_rad, deg_to_rad(double(k))))) m = std::max(m, std::abs(*e));
+  return m;
+}
+
+double ResidualModel::max_sd_rad(double inc_rad) const {
+  double m = 0;
+  for (int k = 0; k < 360; ++k)
+    if (const auto s = toolface_sd_rad(node_reading(inc_rad, deg_to_rad(double(k))))) m = std::max(m, *s);
+  return m;
+}
+
+namespace {
+
+// The nodes of a table in fit order: row by row, roll by roll.
+struct FitNode {
+  std::size_t row, roll;
+  double x, y, z, sin_inc, phi;
+};
+
+// Residuals f and Jacobian of wrap(atan2(X, Y) - psi_j), (X, Y) = transverse_true(),
+// for the parameters (d0_x, d0_y, mu_x, mu_y, psi_0..psi_J-1). With `b_mu` the
+// columns 0-1 are those of b in delta = b + mu z and 2-3 those of mu there
+// (at the same solution p, given as d0, mu). The Jacobian holds lambda fixed (first order, as
+// toolface_sd_rad): Gauss-Newton still converges to the exact residuals' zero.
+void residuals(const std::vector<FitNode>& nodes, const Eigen::VectorXd& p, bool b_mu, Eigen::VectorXd& f,
+               Eigen::MatrixXd& jac) {
+  const std::size_t n = nodes.size();
+  f.resize(static_cast<Eigen::Index>(n));
+  jac.setZero(static_cast<Eigen::Index>(n), p.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const FitNode& q = nodes[k];
+    const auto i = static_cast<Eigen::Index>(k);
+    const double zm = q.z - 1.0;
+    const auto [X, Y] = transverse_true(p[0], p[1], p[2], p[3], {q.x, q.y, q.z});
+    const double rho2 = X * X + Y * Y;
+    f[i] = wrap_pi(std::atan2(X, Y) - p[4 + static_cast<Eigen::Index>(q.roll)]);
+    const double zt = b_mu ? q.z : zm;
+    jac(i, 0) = -Y / rho2;
+    jac(i, 1) = X / rho2;
+    jac(i, 2) = -Y * zt / rho2;
+    jac(i, 3) = X * zt / rho2;
+    jac(i, 4 + static_cast<Eigen::Index>(q.roll)) = -1.0;
+  }
+}
+
+// Condition number (largest / smallest eigenvalue) of the normal matrix with
+// its columns scaled to a unit diagonal.
+double scaled_condition(const Eigen::MatrixXd& a) {
+  const Eigen::VectorXd d = a.diagonal().cwiseSqrt().cwiseInverse();
+  const Eigen::MatrixXd s = d.asDiagonal() * a * d.asDiagonal();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(s, Eigen::EigenvaluesOnly);
+  const double lo = es.eigenvalues().minCoeff(), hi = es.eigenvalues().maxCoeff();
+  return lo > 0 ? hi / lo : std::numeric_limits<double>::infinity();
+}
+
+constexpr double rad2deg = 180.0 / std::numbers::pi;
+
+}  // namespace
+
+std::optional<ResidualModel> fit_residual_model(const CalibrationTable& table, const ModelFitOptions& options,
+                                                std::string* why_not) {
+  auto refuse = [&](const std::string& why) -> std::optional<ResidualModel> {
+    if (why_not) *why_not = why;
+    return std::nullopt;
+  };
+  if (table.rows.size() < 2) return refuse("the table has fewer than two rows");
+  const auto& ref = table.reference_row();
+  const std::size_t n_rolls = ref.nodes.size();
+  std::vector<FitNode> nodes;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const auto& row = table.rows[i];
+    if (row.nodes.size() != n_rolls)
+      return refuse(fmt::format("row {} has {} roll positions, the reference row {}", i, row.nodes.size(), n_rolls));
+    for (std::size_t j = 0; j < n_rolls; ++j) {
+      const auto& nd = row.nodes[j];
+      if (nd.roll != ref.nodes[j].roll)
+        return refuse(
+            fmt::format("row {} node {} is roll {}, the reference row's is roll {}", i, j, nd.roll, ref.nodes[j].roll));
+      const double inc = deg_to_rad(nd.inc_deg), tf = deg_to_rad(nd.tf_deg);
+      const Vec3<double> g = node_reading(inc, tf);
+      nodes.push_back({i, j, g.x, g.y, g.z, std::sin(inc), tf});
+    }
+  }
+  const std::size_t n = nodes.size(), n_par = 4 + n_rolls;
+  if (n <= n_par)
+    return refuse(fmt::format("{} nodes do not determine {} unknowns (4 offsets and one toolface per roll)", n, n_par));
+
+  Eigen::VectorXd p = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n_par));
+  for (std::size_t j = 0; j < n_rolls; ++j) p[4 + static_cast<Eigen::Index>(j)] = deg_to_rad(ref.nodes[j].tf_deg);
+  // Relative variances of the nodes' toolfaces; start: transverse noise only.
+  Eigen::VectorXd var(static_cast<Eigen::Index>(n));
+  for (std::size_t k = 0; k < n; ++k) var[static_cast<Eigen::Index>(k)] = 1.0 / (nodes[k].sin_inc * nodes[k].sin_inc);
+
+  Eigen::VectorXd f;
+  Eigen::MatrixXd jac, a;
+  std::size_t steps = 0;
+  const std::size_t passes = options.weighting == ModelWeighting::sine_squared ? 1 : 1 + options.weight_passes;
+  for (std::size_t pass = 0; pass < passes; ++pass) {
+    bool converged = false;
+    for (std::size_t it = 0; it < options.max_iterations; ++it) {
+      residuals(nodes, p, false, f, jac);
+      const Eigen::VectorXd w = var.cwiseInverse();
+      a = jac.transpose() * w.asDiagonal() * jac;
+      const Eigen::VectorXd rhs = -(jac.transpose() * w.cwiseProduct(f));
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
+      if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-15))
+        return refuse("the normal matrix is singular: the rows do not separate the offset from the toolfaces");
+      const Eigen::VectorXd dp = ldlt.solve(rhs);
+      p += dp;
+      ++steps;
+      // Converged when no parameter moves by more than 1e-13 (normalized
+      // units or rad): far below any parameter's sd (>= 1e-7 for frame noise
+      // of 1e-5), above the rounding of a toolface (~1e-15 rad).
+      const double step = dp.cwiseAbs().maxCoeff();
+      if (!std::isfinite(step)) return refuse("the fit diverged");
+      if (step < 1e-13) {
+        converged = true;
+        break;
+      }
+    }
+    if (!converged) return refuse(fmt::format("the fit did not converge in {} steps", options.max_iterations));
+    residuals(nodes, p, false, f, jac);
+    if (pass + 1 == passes) break;
+    // Feasible GLS: re-estimate the variances from the residuals, each
+    // squared residual divided by 1 - its leverage (so that its expectation
+    // is the node's variance).
+    const Eigen::VectorXd w = var.cwiseInverse();
+    a = jac.transpose() * w.asDiagonal() * jac;
+    const Eigen::MatrixXd ainv = a.inverse();
+    Eigen::VectorXd q(static_cast<Eigen::Index>(n)), keep(static_cast<Eigen::Index>(n));
+    for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
+      const double h = w[k] * jac.row(k).dot(ainv * jac.row(k).transpose());
+      keep[k] = std::max(1e-3, 1.0 - h);
+      q[k] = f[k] * f[k] / keep[k];
+    }
+    if (options.weighting == ModelWeighting::per_row) {
+      for (std::size_t i = 0; i < table.rows.size(); ++i) {
+        double s = 0, d = 0;
+        for (std::size_t k = 0; k < n; ++k)
+          if (nodes[k].row == i)
+            s += f[static_cast<Eigen::Index>(k)] * f[static_cast<Eigen::Index>(k)],
+                d += keep[static_cast<Eigen::Index>(k)];
+        const double v = std::max(s / d, 1e-24);
+        for (std::size_t k = 0; k < n; ++k)
+          if (nodes[k].row == i) var[static_cast<Eigen::Index>(k)] = v;
+      }
+    } else {
+      // q ~ A + C / sin^2, weighted by the current variance squared (the sd
+      // of a squared normal residual is sqrt(2) times its variance); A, C >= 0.
+      Eigen::MatrixXd m(static_cast<Eigen::Index>(n), 2);
+      Eigen::VectorXd wq(static_cast<Eigen::Index>(n));
+      for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
+        const double s = nodes[static_cast<std::size_t>(k)].sin_inc;
+        m(k, 0) = 1.0 / var[k];
+        m(k, 1) = 1.0 / (s * s * var[k]);
+        wq[k] = q[k] / var[k];
+      }
+      Eigen::Vector2d ac = m.colPivHouseholderQr().solve(wq);
+      if (ac[0] < 0 || ac[1] < 0) {  // one term only: the better of the two
+        const double c_only = m.col(1).dot(wq) / m.col(1).squaredNorm();
+        const double a_only = m.col(0).dot(wq) / m.col(0).squaredNorm();
+        const double rc = (wq - c_only * m.col(1)).squaredNorm(), ra = (wq - a_only * m.col(0)).squaredNorm();
+        ac = rc <= ra ? Eigen::Vector2d(0.0, std::max(c_only, 0.0)) : Eigen::Vector2d(std::max(a_only, 0.0), 0.0);
+      }
+      for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
+        const double s = nodes[static_cast<std::size_t>(k)].sin_inc;
+        var[k] = std::max(ac[0] + ac[1] / (s * s), 1e-24);
+      }
+    }
+  }
+
+  const Eigen::VectorXd w = var.cwiseInverse();
+  a = jac.transpose() * w.asDiagonal() * jac;
+  const std::size_t dof = n - n_par;
+  const double s2 = w.dot(f.cwiseProduct(f)) / static_cast<double>(dof);
+  Eigen::MatrixXd cov = s2 * a.inverse();
+  cov = 0.5 * (cov + cov.transpose()).eval();  // exactly symmetric, as the table's reader requires
+
+  ResidualModel m;
+  m.d0 = {p[0], p[1]};
+  m.mu = {p[2], p[3]};
+  for (Eigen::Index k = 0; k < 4; ++k)
+    for (Eigen::Index l = 0; l < 4; ++l) m.covariance[k][l] = cov(k, l);
+  m.weighting = weighting_name(options.weighting);
+  m.nodes = n;
+  m.dof = dof;
+  m.iterations = steps;
+  m.sigma_scale = std::sqrt(s2);
+  m.condition = scaled_condition(a);
+  {
+    Eigen::VectorXd fb;
+    Eigen::MatrixXd jb;
+    residuals(nodes, p, true, fb, jb);  // the same solution, columns of (b, mu)
+    m.condition_b_mu = scaled_condition(jb.transpose() * w.asDiagonal() * jb);
+  }
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    ResidualModelRow r;
+    r.tilt = table.rows[i].tilt;
+    r.inc_deg = table.rows[i].inc_deg;
+    double sf = 0, sv = 0;
+    for (std::size_t k = 0; k < n; ++k)
+      if (nodes[k].row == i) {
+        sf += f[static_cast<Eigen::Index>(k)] * f[static_cast<Eigen::Index>(k)];
+        sv += s2 * var[static_cast<Eigen::Index>(k)];
+      }
+    r.fit_rms_deg = rad2deg * std::sqrt(sf / static_cast<double>(n_rolls));
+    r.sigma_deg = rad2deg * std::sqrt(sv / static_cast<double>(n_rolls));
+    m.rows.push_back(r);
+  }
+
+  // The residual after the model and its gate: leave each roll out in turn,
+  // predict its residual in every non-reference row from the others (the
+  // spline surface over the residual grid), and keep a row's residual only
+  // when the prediction beats predicting 0.
+  const auto res = table_residuals(table, m);
+  std::vector<double> sse_loo(table.rows.size(), 0.0), sse_zero(table.rows.size(), 0.0);
+  bool loo_ok = n_rolls > 3;
+  if (loo_ok) {
+    try {
+      for (std::size_t j = 0; j < n_rolls; ++j) {
+        std::vector<std::vector<GridNode>> rows;
+        for (std::size_t i = 0; i < table.rows.size(); ++i) {
+          std::vector<GridNode> row;
+          for (std::size_t l = 0; l < n_rolls; ++l)
+            if (l != j) {
+              const auto& nd = table.rows[i].nodes[l];
+              row.push_back({deg_to_rad(nd.inc_deg), deg_to_rad(nd.tf_deg), res[i][l]});
+            }
+          rows.push_back(std::move(row));
+        }
+        const SplineSurface s(NodeGrid(std::move(rows)), SplineOptions{Extrapolation::hold, SlopeLimit::hyman});
+        for (std::size_t i = 0; i + 1 < table.rows.size(); ++i) {
+          const auto& nd = table.rows[i].nodes[j];
+          const double e = s.evaluate(deg_to_rad(nd.inc_deg), deg_to_rad(nd.tf_deg)).value - res[i][j];
+          sse_loo[i] += e * e;
+        }
+      }
+    } catch (const DataError&) {
+      loo_ok = false;  // a table that cannot be interpolated: no residual is added
+    }
+  }
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    for (double v : res[i]) sse_zero[i] += v * v;
+    ResidualModelRow& r = m.rows[i];
+    r.residual_rms_deg = std::sqrt(sse_zero[i] / static_cast<double>(n_rolls));
+    r.loo_rms_deg = loo_ok ? std::sqrt(sse_loo[i] / static_cast<double>(n_rolls)) : r.residual_rms_deg;
+    r.gate = (loo_ok && i + 1 < table.rows.size() && sse_loo[i] < sse_zero[i]) ? 1.0 : 0.0;
+  }
+  return m;
+}
+
+std::vector<std::vector<double>> table_residuals(const CalibrationTable& table, const ResidualModel& model) {
+  const auto& ref = table.reference_row();
+  auto e_deg = [&](const TableNode& nd) -> std::optional<double> {
+    const auto e = model.toolface_error_rad(node_reading(deg_to_rad(nd.inc_deg), deg_to_rad(nd.tf_deg)));
+    if (!e) return std::nullopt;
+    return rad2deg * *e;
+  };
+  std::vector<std::vector<double>> out;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    std::vector<double> row;
+    for (std::size_t j = 0; j < table.rows[i].nodes.size(); ++j) {
+      const auto& nd = table.rows[i].nodes[j];
+      if (i + 1 == table.rows.size()) {
+        row.push_back(0.0);
+        continue;
+      }
+      const auto er = j < ref.nodes.size() ? e_deg(ref.nodes[j]) : std::nullopt;
+      const auto ei = e_deg(nd);
+      row.push_back(er && ei ? wrap_180(nd.dphi_deg - (*er - *ei)) : nd.dphi_deg);
+    }
+    out.push_back(std::move(row));
+  }
+  return out;
+}
+
+NodeGrid residual_grid(const CalibrationTable& table, const ResidualModel& model) {
+  const auto res = table_residuals(table, model);
+  std::vector<std::vector<GridNode>> rows;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const double k = i < model.rows.size() ? model.rows[i].gate : 0.0;
+    std::vector<GridNode> row;
+    for (std::size_t j = 0; j < table.rows[i].nodes.size(); ++j) {
+      const auto& nd = table.rows[i].nodes[j];
+      row.push_back({deg_to_rad(nd.inc_deg), deg_to_rad(nd.tf_deg), k * res[i][j]});
+    }
+    rows.push_back(std::move(row));
+  }
+  return NodeGrid(std::move(rows));
+}
+
+}  // namespace plumb
