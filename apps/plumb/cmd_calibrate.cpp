@@ -45,6 +45,7 @@ void run_calibrate(const CalibrateOptions& o) {
   t.sensor_id = o.sensor_id;
   CalibrationTable table = build_table(positions, t, o.input);
   table.source_sha256 = sha256_hex(bytes);
+  table.model = fit_residual_model(table);  // the residual-error model (docs/model.md); empty when undetermined
   if (!o.sigma.empty())
     table.limits =
         noise_limits(table, parse_triple("--sigma", o.sigma), parse_triple("--mu", o.mu), *o.inc_accuracy_deg);
