@@ -8,6 +8,7 @@
 
 #include "plumb/error.hpp"
 #include "plumb/linear_surface.hpp"
+#include "plumb/residual_model.hpp"
 #include "plumb/spline_surface.hpp"
 #include "plumb/triangulation.hpp"
 
@@ -17,8 +18,9 @@ InterpolationMethod parse_method(std::string_view text) {
   if (text == "spline") return InterpolationMethod::spline;
   if (text == "triangulation") return InterpolationMethod::triangulation;
   if (text == "linear") return InterpolationMethod::linear;
-  throw ParameterError("method",
-                       fmt::format("the interpolation method must be spline, triangulation or linear, got '{}'", text));
+  if (text == "model") return InterpolationMethod::model;
+  throw ParameterError(
+      "method", fmt::format("the interpolation method must be spline, triangulation, linear or model, got '{}'", text));
 }
 
 const char* method_name(InterpolationMethod m) {
@@ -29,6 +31,8 @@ const char* method_name(InterpolationMethod m) {
       return "triangulation";
     case InterpolationMethod::linear:
       return "linear";
+    case InterpolationMethod::model:
+      return "model";
   }
   return "?";
 }
@@ -79,8 +83,33 @@ NodeGrid table_grid(const CalibrationTable& table) {
   return NodeGrid(std::move(rows));
 }
 
+namespace {
+
+// Method model: the model's absolute correction wrap(phi_model - phi) plus
+// the gated residual k_i r_ij, interpolated by the spline surface (held below
+// the lowest row: the model itself extrapolates there). The reading is
+// rebuilt from (theta, phi), which determine the unit reading exactly.
+class ModelSurface {
+ public:
+  ModelSurface(const CalibrationTable& table, const ResidualModel& model)
+      : model_(model), residual_(residual_grid(table, model), SplineOptions{Extrapolation::hold, SlopeLimit::hyman}) {}
+
+  Interpolated evaluate(double inc_rad, double tf_rad) const {
+    const Interpolated r = residual_.evaluate(inc_rad, tf_rad);
+    const auto e = model_.toolface_error_rad(node_reading(inc_rad, tf_rad));
+    return {(e ? -rad_to_deg(*e) : 0.0) + r.value, r.region};
+  }
+  const ResidualModel& model() const noexcept { return model_; }
+
+ private:
+  ResidualModel model_;
+  SplineSurface residual_;
+};
+
+}  // namespace
+
 struct Corrector::Impl {
-  std::variant<SplineSurface, Triangulation, LinearSurface> interpolator;
+  std::variant<SplineSurface, Triangulation, LinearSurface, ModelSurface> interpolator;
 };
 
 Corrector::Corrector(const CalibrationTable& table, const CorrectorOptions& options, const std::string& file)
@@ -95,8 +124,16 @@ Corrector::Corrector(const CalibrationTable& table, const CorrectorOptions& opti
       impl_ = std::make_unique<Impl>(Impl{SplineSurface(grid, SplineOptions{options_.below, SlopeLimit::hyman})});
     else if (options_.method == InterpolationMethod::triangulation)
       impl_ = std::make_unique<Impl>(Impl{Triangulation(grid, TriangulationOptions{options_.below})});
-    else
+    else if (options_.method == InterpolationMethod::linear)
       impl_ = std::make_unique<Impl>(Impl{LinearSurface(grid, LinearOptions{options_.below})});
+    else {
+      if (!table_.model) {
+        std::string why;
+        table_.model = fit_residual_model(table_, {}, &why);
+        if (!table_.model) throw DataError(file, 0, "the table has no model and cannot determine one: " + why);
+      }
+      impl_ = std::make_unique<Impl>(Impl{ModelSurface(table_, *table_.model)});
+    }
   } catch (const DataError& e) {
     throw DataError(file, 0, "table cannot be interpolated: " + e.message());
   }
@@ -107,6 +144,19 @@ Corrector::Corrector(Corrector&&) noexcept = default;
 
 Interpolated Corrector::dphi_deg(double inc_rad, double tf_rad) const {
   return std::visit([&](const auto& i) { return i.evaluate(inc_rad, tf_rad); }, impl_->interpolator);
+}
+
+const ResidualModel* Corrector::residual_model() const noexcept {
+  const auto* m = std::get_if<ModelSurface>(&impl_->interpolator);
+  return m ? &m->model() : nullptr;
+}
+
+std::optional<double> Corrector::correction_sd_deg(double inc_rad, double tf_rad) const {
+  const ResidualModel* m = residual_model();
+  if (!m) return std::nullopt;
+  const auto sd = m->toolface_sd_rad(node_reading(inc_rad, tf_rad));
+  if (!sd) return std::nullopt;
+  return rad_to_deg(*sd);
 }
 
 std::optional<CorrectedReading> Corrector::correct_reading(const Vec3<double>& G,
@@ -133,8 +183,13 @@ std::optional<CorrectedReading> Corrector::correct_reading(const Vec3<double>& G
         r.dphi_deg = d.value;
         r.flags |= unsigned(CorrectionFlag::extrapolated);
         break;
-      case Region::above:  // above the reference row dphi = 0 by construction
-        r.flags |= unsigned(CorrectionFlag::passed_through);
+      case Region::above:                                     // above the reference row dphi = 0 by construction
+        if (options_.method == InterpolationMethod::model) {  // the model's absolute correction does not vanish
+          r.dphi_deg = d.value;
+          r.flags |= unsigned(CorrectionFlag::corrected);
+        } else {
+          r.flags |= unsigned(CorrectionFlag::passed_through);
+        }
         break;
     }
   }

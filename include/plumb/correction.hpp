@@ -31,10 +31,13 @@ namespace plumb {
 
 /// spline: Hyman-limited makima (plumb/spline_surface.hpp); triangulation:
 /// planes of a fixed triangulation (plumb/triangulation.hpp); linear: linear
-/// along each row and across rows (plumb/linear_surface.hpp).
-enum class InterpolationMethod { spline, triangulation, linear };
+/// along each row and across rows (plumb/linear_surface.hpp); model: the
+/// absolute correction of the physical residual-error model
+/// (plumb/residual_model.hpp, docs/model.md) plus the table's gated residual
+/// after it, interpolated by the spline surface.
+enum class InterpolationMethod { spline, triangulation, linear, model };
 
-/// "spline", "triangulation" or "linear"; ParameterError("method") otherwise.
+/// "spline", "triangulation", "linear" or "model"; ParameterError("method") otherwise.
 InterpolationMethod parse_method(std::string_view text);
 const char* method_name(InterpolationMethod m);
 /// "hold", "linear_log" or "inverse_sine"; ParameterError("below") otherwise
@@ -78,7 +81,17 @@ struct CorrectedReading {
 
 /// The table with its interpolator, ready to correct frames. Building it
 /// validates the options (ParameterError("max_inc_deg")) and the table as an
-/// interpolation grid (DataError naming `file`).
+/// interpolation grid (DataError naming `file`). With method model the
+/// table's stored model is used, or fitted now when the table has none
+/// (DataError naming `file` when the table cannot determine it); table()
+/// then holds it.
+///
+/// Method model, by region: inside the table phi_corr = phi_model + k r
+/// (flag corrected); below the lowest row the model extrapolates itself and
+/// the lowest row's gated residual is held (flag extrapolated); above the
+/// reference row the model still corrects (its absolute correction does not
+/// vanish there) and the residual is 0 (flag corrected). --max-inc passes
+/// through as for every method.
 class Corrector {
  public:
   Corrector(const CalibrationTable& table, const CorrectorOptions& options, const std::string& file);
@@ -101,6 +114,13 @@ class Corrector {
   /// finite: such a reading has no direction (callers that read files refuse
   /// it earlier, with its line).
   std::optional<CorrectedReading> correct_reading(const Vec3<double>& G, const std::optional<Vec3<double>>& B) const;
+  /// With method model: the standard uncertainty (deg) of the corrected
+  /// toolface at a computed (theta, phi) from the model's parameter
+  /// covariance (ResidualModel::toolface_sd_rad); empty for other methods or
+  /// where the model has no toolface.
+  std::optional<double> correction_sd_deg(double inc_rad, double tf_rad) const;
+  /// The model used by method model (nullptr for the other methods).
+  const ResidualModel* residual_model() const noexcept;
   const CalibrationTable& table() const noexcept { return table_; }
   const CorrectorOptions& options() const noexcept { return options_; }
 
