@@ -1,4 +1,4 @@
-// plumb correct TABLE.json IN.csv [--method spline|triangulation|linear] [--average N]
+// plumb correct TABLE.json IN.csv [--method spline|triangulation|linear|model] [--average N]
 //   [--axes MAP] [--extrapolate RULE] [--max-inc DEG] -o OUT
 // Corrects toolface by the table and recomputes azimuth from it
 // (Corrector::correct_reading; docs/method.md, "6. Correction").
@@ -37,6 +37,11 @@ void run_correct(const CorrectOptions& o) {
   const auto& table = corrector.table();
   os << fmt::format("# plumb correct: table {} (sensor '{}', source sha256 {}), method {}, below the lowest row {}\n",
                     o.table, table.sensor_id, table.source_sha256, o.method, o.extrapolate);
+  if (const ResidualModel* m = corrector.residual_model())
+    os << fmt::format(
+        "# model (docs/model.md): d0 = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}), mu = ({:.4e}, {:.4e}) "
+        "+- ({:.1e}, {:.1e}) rad\n",
+        m->d0[0], m->d0[1], m->sd(0), m->sd(1), m->mu[0], m->mu[1], m->sd(2), m->sd(3));
   if (table.limits) {
     os << fmt::format("# dead zone below {:.4f} deg (eq. 7); correction meaningful from {} (eq. 9)\n",
                       table.limits->inc_lim_deg,
@@ -75,7 +80,9 @@ void add_correct(CLI::App& app) {
   cmd->add_option("table", o->table, "table JSON from plumb calibrate")->required();
   cmd->add_option("input", o->input, "samples CSV (gx,gy,gz; bx,by,bz for azimuth); - for stdin")->required();
   cmd->add_option("-o,--output", o->output, "output CSV; - for stdout")->capture_default_str();
-  cmd->add_option("--method", o->method, "interpolation: spline (Hyman-limited Akima), triangulation or linear")
+  cmd->add_option("--method", o->method,
+                  "interpolation: spline (Hyman-limited Akima), triangulation, linear, or model (the residual-error "
+                  "model's absolute correction, docs/model.md)")
       ->capture_default_str();
   cmd->add_option("--average", o->average, "average N consecutive rows into one frame (never across a station)")
       ->check(whole_number())
