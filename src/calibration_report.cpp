@@ -413,30 +413,47 @@ report::Table cross_validation_table(const std::vector<std::pair<InterpolationMe
 Figure toolface_gain_figure(const Evaluation& ev) {
   std::vector<Panel> panels;
   for (const auto& b : ev.bands) {
-    std::vector<std::pair<double, std::pair<double, double>>> pts;
+    struct Point {
+      double tf, raw, corr;
+      std::optional<double> clean;
+    };
+    std::vector<Point> pts;
     for (const auto& p : ev.positions)
       if (std::abs(std::log(p.inc_deg / b.inc_mean_deg)) < 0.2)
-        pts.push_back({p.set_tf_deg, {std::abs(p.dtf_raw_deg), std::abs(p.dtf_corr_deg)}});
-    std::sort(pts.begin(), pts.end());
-    Series raw{"raw", {}, {}, Style::points}, cor{"corrected", {}, {}, Style::points};
-    for (const auto& [x, y] : pts) {
-      raw.x.push_back(x);
-      raw.y.push_back(y.first);
-      cor.x.push_back(x);
-      cor.y.push_back(y.second);
+        pts.push_back({p.set_tf_deg, std::abs(p.dtf_raw_deg), std::abs(p.dtf_corr_deg),
+                       p.dtf_clean_deg ? std::optional<double>(std::abs(*p.dtf_clean_deg)) : std::nullopt});
+    std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& c) { return a.tf < c.tf; });
+    Series raw{"raw", {}, {}, Style::points}, cor{"corrected", {}, {}, Style::points},
+        lim{"noise limit (clean readings)", {}, {}, Style::points};
+    for (const auto& q : pts) {
+      raw.x.push_back(q.tf);
+      raw.y.push_back(q.raw);
+      cor.x.push_back(q.tf);
+      cor.y.push_back(q.corr);
+      if (q.clean) {
+        lim.x.push_back(q.tf);
+        lim.y.push_back(*q.clean);
+      }
     }
     Axis xa = axis("set toolface (deg)");
     xa.min = 0;
     xa.max = 360;
     xa.tick_step = 90;
-    Panel p = panel(fmt::format("<inc> = {:.2f} deg: {:.2f}x", b.inc_mean_deg, b.tf_ratio), xa, axis("|dphi| (deg)"),
-                    {raw, cor});
+    std::vector<Series> series{raw, cor};
+    if (!lim.x.empty()) series.push_back(lim);
+    const std::string title = b.tf_to_limit ? fmt::format("<inc> = {:.2f} deg: {:.2f}x, {:.2f}x the noise limit",
+                                                          b.inc_mean_deg, b.tf_ratio, *b.tf_to_limit)
+                                            : fmt::format("<inc> = {:.2f} deg: {:.2f}x", b.inc_mean_deg, b.tf_ratio);
+    Panel p = panel(title, xa, axis("|dphi| (deg)"), series);
+    if (b.tf_limit_model_mean) p.y_marks.push_back({*b.tf_limit_model_mean, "noise limit, model mean"});
     if (!panels.empty()) p.legend = report::Legend::none;
     panels.push_back(p);
   }
   return figure("fig6", "Toolface error raw and corrected per band (paper Fig. 6)",
-                "Absolute toolface error against the set toolface, before and after the correction; "
-                "the panel title gives the mean gain.",
+                "Absolute toolface error against the set toolface, before and after the correction, beside the "
+                "noise limit - the error a perfect correction would leave: per position from the clean "
+                "(noise-free) readings when the check file has them, and the noise model's expected mean "
+                "(horizontal line). The panel title gives the mean gain and the corrected mean over the limit.",
                 panels, 2);
 }
 
@@ -445,7 +462,8 @@ Figure azimuth_gain_figure(const Evaluation& ev) {
   for (const auto& p : ev.positions) by_azi[std::lround(wrap_360(p.set_azi_deg) / 45.0)].push_back(&p);
   std::vector<Panel> panels;
   for (const auto& [key, list] : by_azi) {
-    std::map<int, std::array<double, 4>> band;  // inc bucket -> sum inc, raw, corr, n
+    // inc bucket -> sum inc, raw, corr, n, clean, n clean, model, n model
+    std::map<int, std::array<double, 8>> band;
     for (const auto* p : list) {
       const int k = static_cast<int>(std::lround(std::log(p->inc_deg) * 4));
       auto& a = band[k];
@@ -453,37 +471,87 @@ Figure azimuth_gain_figure(const Evaluation& ev) {
       a[1] += std::abs(p->dazi_raw_deg);
       a[2] += std::abs(p->dazi_corr_deg);
       a[3] += 1;
+      if (p->dazi_clean_deg) {
+        a[4] += std::abs(*p->dazi_clean_deg);
+        a[5] += 1;
+      }
+      if (p->azi_limit_model_deg) {
+        a[6] += *p->azi_limit_model_deg;
+        a[7] += 1;
+      }
     }
-    Series raw{"raw", {}, {}, Style::linespoints}, cor{"corrected", {}, {}, Style::linespoints};
+    Series raw{"raw", {}, {}, Style::linespoints}, cor{"corrected", {}, {}, Style::linespoints},
+        clean{"noise limit (clean readings)", {}, {}, Style::linespoints},
+        model{"noise limit (model)", {}, {}, Style::lines};
     for (const auto& [k, a] : band) {
-      raw.x.push_back(a[0] / a[3]);
+      const double x = a[0] / a[3];
+      raw.x.push_back(x);
       raw.y.push_back(a[1] / a[3]);
-      cor.x.push_back(a[0] / a[3]);
+      cor.x.push_back(x);
       cor.y.push_back(a[2] / a[3]);
+      if (a[5] > 0 && a[4] > 0) {
+        clean.x.push_back(x);
+        clean.y.push_back(a[4] / a[5]);
+      }
+      if (a[7] > 0 && a[6] > 0) {
+        model.x.push_back(x);
+        model.y.push_back(a[6] / a[7]);
+      }
     }
+    std::vector<Series> series{raw, cor};
+    if (!clean.x.empty()) series.push_back(clean);
+    if (!model.x.empty()) series.push_back(model);
     Panel p = panel(fmt::format("azimuth {} deg", key * 45), axis("inclination (deg)", true),
-                    axis("mean |dalpha| (deg)", true), {raw, cor});
+                    axis("mean |dalpha| (deg)", true), series);
     if (!panels.empty()) p.legend = report::Legend::none;
     panels.push_back(p);
   }
   return figure("fig7", "Azimuth error raw and corrected per band and azimuth (paper Fig. 7)",
                 "Mean absolute azimuth error of the check positions at each set azimuth, azimuth "
-                "recomputed from the corrected toolface.",
+                "recomputed from the corrected toolface, beside the noise limit (clean readings; noise model). "
+                "The method corrects the toolface only: the magnetometer's and the inclination's own "
+                "systematic errors stay in the corrected azimuth.",
                 panels, 2);
 }
 
 report::Table band_table(const Evaluation& ev, InterpolationMethod method) {
   report::Table t;
   t.id = "tab-eval";
-  t.title = fmt::format("Errors per band ({}), deg", method_name(method));
-  t.header = {"band",        "n",       "<inc>",        "tf raw mean", "tf raw max",    "tf corr mean",
-              "tf corr max", "tf gain", "azi raw mean", "azi raw max", "azi corr mean", "azi corr max",
-              "azi gain"};
+  t.title = fmt::format("Errors per band ({}) and the noise limit, deg", method_name(method));
+  t.header = {"band",
+              "n",
+              "<inc>",
+              "tf raw mean",
+              "tf raw max",
+              "tf corr mean",
+              "tf corr max",
+              "tf gain",
+              "tf limit clean",
+              "tf limit model",
+              "tf corr/limit",
+              "azi raw mean",
+              "azi raw max",
+              "azi corr mean",
+              "azi corr max",
+              "azi gain",
+              "azi limit clean",
+              "azi limit model",
+              "azi corr/limit"};
+  const auto opt = [](const std::optional<double>& v) { return v ? num(*v) : std::string("-"); };
+  const auto times = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}", *v) : std::string("-"); };
+  const auto mean = [](const std::optional<ErrorStats>& s) { return s ? num(s->mean) : std::string("-"); };
   for (const auto& b : ev.bands)
     t.rows.push_back({b.band, std::to_string(b.n), fmt::format("{:.3f}", b.inc_mean_deg), num(b.tf_raw_mean),
                       num(b.tf_raw_max), num(b.tf_corr_mean), num(b.tf_corr_max), fmt::format("{:.2f}", b.tf_ratio),
-                      num(b.azi_raw_mean), num(b.azi_raw_max), num(b.azi_corr_mean), num(b.azi_corr_max),
-                      fmt::format("{:.2f}", b.azi_ratio)});
+                      mean(b.tf_limit_clean), opt(b.tf_limit_model_mean), times(b.tf_to_limit), num(b.azi_raw_mean),
+                      num(b.azi_raw_max), num(b.azi_corr_mean), num(b.azi_corr_max), fmt::format("{:.2f}", b.azi_ratio),
+                      mean(b.azi_limit_clean), opt(b.azi_limit_model_mean), times(b.azi_to_limit)});
+  t.note = fmt::format(
+      "Noise limit: the mean |error| a perfect correction would leave (the check readings' own noise): 'clean' "
+      "from the check file's noise-free readings (simulated files), 'model' from the noise model at each position's "
+      "inclination and toolface. corr/limit: corrected mean over the {} limit (1 = perfect).{}",
+      ev.has_clean ? "clean" : "model",
+      ev.noise_model_note.empty() ? "" : " Model noise: " + ev.noise_model_note + ".");
   return t;
 }
 
@@ -497,7 +565,10 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
 
   CalibrationReport out;
   const Corrector corrector(table, CorrectorOptions{options.method, options.below, std::nullopt}, data.table_file);
-  out.evaluation = evaluate_checks(data.checks, corrector, data.check_file);
+  CheckNoiseModel check_noise;
+  check_noise.record = noise;
+  check_noise.seed = options.seed;
+  out.evaluation = evaluate_checks(data.checks, corrector, data.check_file, check_noise);
   const Evaluation& ev = out.evaluation;
 
   // The model curves: from plumb model's output when given, else run here.
@@ -521,7 +592,9 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
                                                       paper_notation(paper::mean_sigma_inc_deg))});
   for (const auto& b : ev.bands)
     r.facts.push_back({fmt::format("gain at {:.2f} deg (toolface / azimuth)", b.inc_mean_deg),
-                       fmt::format("{:.2f}x / {:.2f}x", b.tf_ratio, b.azi_ratio)});
+                       b.tf_to_limit ? fmt::format("{:.2f}x / {:.2f}x; toolface {:.2f}x the noise limit", b.tf_ratio,
+                                                   b.azi_ratio, *b.tf_to_limit)
+                                     : fmt::format("{:.2f}x / {:.2f}x", b.tf_ratio, b.azi_ratio)});
 
   report::Section noise_sec;
   noise_sec.heading = "Noise of the primary converters and its propagation";
@@ -547,15 +620,18 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
   table_sec.blocks.push_back(table_table(table));
   std::vector<std::pair<InterpolationMethod, CrossValidation>> cv;
   for (auto m : {InterpolationMethod::spline, InterpolationMethod::triangulation})
-    cv.emplace_back(m, cross_validate(table, m, options.below));
+    if (auto r = cross_validate(table, m, options.below)) cv.emplace_back(m, *r);
   table_sec.blocks.push_back(cross_validation_table(cv));
   r.sections.push_back(std::move(table_sec));
 
   report::Section ev_sec;
   ev_sec.heading = "Validation on check positions between the nodes";
   ev_sec.blocks.push_back(report::Paragraph{fmt::format(
-      "Check file {}: {} positions between the nodes in inclination and toolface. Errors are against the set values.",
-      data.check_file, ev.positions.size())});
+      "Check file {}: {} positions between the nodes in inclination and toolface. Errors are against the set values. "
+      "The noise limit is the error a perfect correction would leave - the check readings' own noise: {}.",
+      data.check_file, ev.positions.size(),
+      ev.has_clean ? "exactly, from the check file's clean (noise-free) readings, and as the noise model expects it"
+                   : "as the noise model expects it (the check file has no clean readings)")});
   ev_sec.blocks.push_back(toolface_gain_figure(ev));
   ev_sec.blocks.push_back(azimuth_gain_figure(ev));
   ev_sec.blocks.push_back(band_table(ev, options.method));

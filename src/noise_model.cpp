@@ -702,6 +702,8 @@ AngleSpread projected_normal_spread(double mu_u, double mu_v, double s_u, double
   const double centre = beta + delta;
   const double ms = integrate(breaks(centre), [&](double p) { return (p - centre) * (p - centre) * f(p); }) / total;
   r.rms_rad = std::sqrt(ms);
+  // Against the noise-free angle beta (a break point of b0, where |p - beta| has its kink).
+  r.mean_abs_rad = integrate(b0, [&](double p) { return std::abs(p - beta) * f(p); }) / total;
   return r;
 }
 

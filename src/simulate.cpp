@@ -187,8 +187,11 @@ double set_inclination(double nominal_deg, double sd_deg, NormalSource& rng) {
 // `rows_per_position` rows, each the mean of `frame_samples` consecutive raw
 // samples (1: raw samples; 100: the paper's frames of 1.6 s); t_s is the time
 // of a row's first sample.
+// `with_clean`: every row also holds the noise-free reading at `o`.
 void record_position(VirtualSensor& sensor, const Orientation& o, std::string station, int tilt, int roll,
-                     std::size_t rows_per_position, std::size_t frame_samples, std::vector<StandRow>& rows) {
+                     std::size_t rows_per_position, std::size_t frame_samples, std::vector<StandRow>& rows,
+                     bool with_clean = false) {
+  const std::optional<RawSample> clean = with_clean ? std::optional<RawSample>(sensor.expected(o)) : std::nullopt;
   for (std::size_t k = 0; k < rows_per_position; ++k) {
     StandRow r;
     r.station = station;
@@ -209,6 +212,7 @@ void record_position(VirtualSensor& sensor, const Orientation& o, std::string st
       r.reading.b = {sum.b.x / n, sum.b.y / n, sum.b.z / n};
     }
     r.set = o;
+    r.clean = clean;
     rows.push_back(std::move(r));
   }
 }
@@ -269,7 +273,7 @@ std::vector<StandRow> simulate_check(const SensorModel& model, const CheckPlan& 
         const double tf = plan.tfs_deg[j] + plan.tf_jitter_deg * setting.normal();
         const Orientation o{inc, wrap_360(tf), wrap_360(plan.azimuths_deg[a])};
         record_position(sensor, o, fmt::format("A{}T{}R{:02}", a, i, j), static_cast<int>(i), static_cast<int>(j),
-                        plan.samples_per_position, plan.frame_samples, rows);
+                        plan.samples_per_position, plan.frame_samples, rows, true);
       }
     }
   }

@@ -163,3 +163,4 @@ plumb_configure_test(tests_without_gtest EXPECT_ERROR "PLUMB_BUILD_TESTS needs G
                      -DPLUMB_BUILD_TESTS=ON -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON)
 plumb_configure_test(cross_without_compiler EXPECT_ERROR "PLUMB_BUILD_FIRMWARE_CROSS needs arm-none-eabi-gcc.*gcc-arm-none-eabi"
                      -DPLUMB_BUILD_FIRMWARE_CROSS=ON -DPLUMB_ARM_GCC=/nonexistent/arm-none-eabi-gcc)
+plumb_test(test_evaluation test_evaluation.cpp)

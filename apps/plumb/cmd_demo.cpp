@@ -18,6 +18,7 @@
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/evaluation.hpp"
+#include "plumb/noise.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/process.hpp"
 
@@ -79,12 +80,13 @@ class Steps {
   std::ofstream script_;
 };
 
-/// The evaluation of the check positions by `method`, as the evaluate step made it.
+/// The evaluation of the check positions by `method`, as the evaluate step
+/// made it (with the noise record for the model's noise limit).
 Evaluation evaluation_of(const CalibrationTable& table, const std::string& table_path,
                          const std::vector<CheckPosition>& checks, const std::string& check_path,
-                         InterpolationMethod method) {
+                         InterpolationMethod method, const CheckNoiseModel& noise) {
   const Corrector corrector(table, CorrectorOptions{method, Extrapolation::inverse_sine, std::nullopt}, table_path);
-  return evaluate_checks(checks, corrector, check_path);
+  return evaluate_checks(checks, corrector, check_path, noise);
 }
 
 void run_demo(const DemoOptions& o) {
@@ -115,13 +117,14 @@ void run_demo(const DemoOptions& o) {
       {"limits", f("table.json"), "--noise", f("noise.json"), "--inc-accuracy", acc, "-o", f("table.json"), "--json"},
       f("limits.json"));
   steps.run("check positions", {"simulate", "check", "--seed", s2, "-o", f("check.csv")});
+  steps.run("evaluation (spline)",
+            {"evaluate", f("table.json"), f("check.csv"), "--method", "spline", "--noise", f("noise.json"), "--json",
+             "-o", f("check_positions.csv")},
+            f("evaluation.json"));
   steps.run(
-      "evaluation (spline)",
-      {"evaluate", f("table.json"), f("check.csv"), "--method", "spline", "--json", "-o", f("check_positions.csv")},
-      f("evaluation.json"));
-  steps.run("evaluation (triangulation)",
-            {"evaluate", f("table.json"), f("check.csv"), "--method", "triangulation", "--json"},
-            f("evaluation_triangulation.json"));
+      "evaluation (triangulation)",
+      {"evaluate", f("table.json"), f("check.csv"), "--method", "triangulation", "--noise", f("noise.json"), "--json"},
+      f("evaluation_triangulation.json"));
   steps.run("report", {"report", f("table.json"), "--noise", f("noise.json"), "--stand", f("stand.csv"), "--check",
                        f("check.csv"), "--model", f("model.json"), "-o", f("report.html")});
 
@@ -134,21 +137,30 @@ void run_demo(const DemoOptions& o) {
     csv::Input in(f("check.csv"));
     checks = read_check_positions(in.stream(), in.name());
   }
-  const Evaluation ev = evaluation_of(table, f("table.json"), checks, f("check.csv"), InterpolationMethod::spline);
+  CheckNoiseModel noise;
+  noise.record = read_noise_file(f("noise.json"));
+  const Evaluation ev =
+      evaluation_of(table, f("table.json"), checks, f("check.csv"), InterpolationMethod::spline, noise);
   const Evaluation ev_t =
-      evaluation_of(table, f("table.json"), checks, f("check.csv"), InterpolationMethod::triangulation);
+      evaluation_of(table, f("table.json"), checks, f("check.csv"), InterpolationMethod::triangulation, noise);
   const MethodLimits& limits = *table.limits;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << fmt::format("plumb demo: done in {:.1f} s; the report is {}\n", secs,
                            fs::absolute(f("report.html")).string());
   std::cout << fmt::format("  dead zone theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n", limits.inc_lim_deg,
                            limits.inc_min_deg ? fmt::format("{:.4f} deg", *limits.inc_min_deg) : std::string("none"));
-  std::cout << "  gain raw/corrected per band    spline tf  azi   triangulation tf  azi\n";
+  std::cout << "  gain raw/corrected per band    spline tf  azi   triangulation tf  azi   spline tf: corrected, "
+               "noise limit (clean / model), corrected/limit\n";
+  const auto deg = [](const std::optional<double>& v) { return v ? fmt::format("{:.4f}", *v) : std::string("-"); };
   for (std::size_t i = 0; i < ev.bands.size() && i < ev_t.bands.size(); ++i) {
     const BandStats& b = ev.bands[i];
     const BandStats& t = ev_t.bands[i];
-    std::cout << fmt::format("    <inc> = {:6.3f} deg              {:5.2f}x {:5.2f}x           {:5.2f}x {:5.2f}x\n",
-                             b.inc_mean_deg, b.tf_ratio, b.azi_ratio, t.tf_ratio, t.azi_ratio);
+    std::cout << fmt::format(
+        "    <inc> = {:6.3f} deg              {:5.2f}x {:5.2f}x           {:5.2f}x {:5.2f}x   {:.4f} deg, {} / {} deg, "
+        "{}\n",
+        b.inc_mean_deg, b.tf_ratio, b.azi_ratio, t.tf_ratio, t.azi_ratio, b.tf_corr_mean,
+        deg(b.tf_limit_clean ? std::optional<double>(b.tf_limit_clean->mean) : std::nullopt),
+        deg(b.tf_limit_model_mean), b.tf_to_limit ? fmt::format("{:.2f}x", *b.tf_to_limit) : std::string("-"));
   }
   std::cout << "  every step can be re-run by hand: " << f("commands.sh") << "\n";
 }

@@ -1,6 +1,9 @@
-// plumb evaluate TABLE.json CHECK.csv [--method ...] [--json] [-o POSITIONS.csv]
+// plumb evaluate TABLE.json CHECK.csv [--method M[,M...]] [--noise NOISE.json | --sigma SX,SY,SZ]
+//   [--row-samples N] [--json] [-o POSITIONS.csv]
 // Per inclination band: n, mean and max |dphi| and |dalpha| against the set
-// values, raw and corrected, and their ratio (paper Figs. 6-7;
+// values, raw and corrected, their ratio, and the noise limit - the error a
+// perfect correction would leave - from the check file's clean readings
+// (simulated files) and from the noise model (paper Figs. 6-7;
 // docs/method.md, "7. Validation").
 #include <fmt/format.h>
 
@@ -11,42 +14,96 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "plumb/csv.hpp"
+#include "plumb/error.hpp"
 #include "plumb/evaluation.hpp"
+#include "plumb/noise.hpp"
 
 namespace plumb::cli {
 
 namespace {
 struct EvaluateOptions {
-  std::string table, input, method = "spline", axes, extrapolate = "inverse_sine", positions;
+  std::string table, input, axes, extrapolate = "inverse_sine", positions, noise, sigma, mag_sigma;
+  std::vector<std::string> methods{"spline"};
+  std::optional<std::size_t> row_samples;
   bool json = false;
 };
 
+nlohmann::json opt_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+std::string opt_text(const std::optional<double>& v, const char* fmt_spec) {
+  return v ? fmt::format(fmt::runtime(fmt_spec), *v) : std::string("-");
+}
+
 void run_evaluate(const EvaluateOptions& o) {
-  const CorrectorOptions copt{parse_method(o.method), parse_extrapolation(o.extrapolate), std::nullopt};
+  if (!o.noise.empty() && !o.sigma.empty()) throw UsageError("give at most one of --noise and --sigma");
+  if (!o.mag_sigma.empty() && o.sigma.empty()) throw UsageError("--mag-sigma goes with --sigma");
+  if (o.row_samples && o.noise.empty()) throw UsageError("--row-samples goes with --noise");
+  if (o.methods.empty()) throw UsageError("--method needs at least one method");
   const AxisMap axes = AxisMap::parse(o.axes);
-  const Corrector corrector(load_table(o.table), copt, o.table);
+  const CalibrationTable table = load_table(o.table);
+  std::vector<Corrector> correctors;
+  correctors.reserve(o.methods.size());
+  for (const auto& m : o.methods)
+    correctors.emplace_back(table, CorrectorOptions{parse_method(m), parse_extrapolation(o.extrapolate), std::nullopt},
+                            o.table);
+  std::vector<NamedCorrector> named;
+  for (std::size_t i = 0; i < correctors.size(); ++i) named.push_back({o.methods[i], &correctors[i]});
+
+  std::optional<CheckNoiseModel> noise;
+  if (!o.sigma.empty()) {
+    noise = CheckNoiseModel{};
+    noise->sigma = parse_triple("--sigma", o.sigma);
+    if (!o.mag_sigma.empty()) noise->mag_sigma = parse_triple("--mag-sigma", o.mag_sigma);
+  } else if (!o.noise.empty()) {
+    noise = CheckNoiseModel{};
+    noise->record = read_noise_file(o.noise);
+    noise->row_samples = o.row_samples;
+  }
   csv::Input in(o.input);
   const auto checks = read_check_positions(in.stream(), in.name(), axes);
-  const Evaluation ev = evaluate_checks(checks, corrector, in.name());
+  const Evaluation ev = evaluate_checks(checks, named, in.name(), noise);
 
   if (!o.positions.empty()) {
     csv::AtomicOutput out(o.positions);
     csv::write_row(out.stream(),
                    {"station", "inc_deg", "set_inc", "set_tf", "set_azi", "tf_deg", "tf_corr_deg", "azi_deg",
-                    "azi_corr_deg", "dtf_raw_deg", "dtf_corr_deg", "dazi_raw_deg", "dazi_corr_deg", "flags"});
+                    "azi_corr_deg", "dtf_raw_deg", "dtf_corr_deg", "dazi_raw_deg", "dazi_corr_deg", "flags",
+                    "dtf_clean_deg", "dazi_clean_deg", "tf_limit_model_deg", "azi_limit_model_deg"});
+    const auto cell = [](const std::optional<double>& v) { return v ? csv::format_number(*v) : std::string(); };
     for (const auto& r : ev.positions) {
       std::vector<std::string> f{r.station};
       for (double v : {r.inc_deg, r.set_inc_deg, r.set_tf_deg, r.set_azi_deg, r.tf_deg, r.tf_corr_deg, r.azi_deg,
                        r.azi_corr_deg, r.dtf_raw_deg, r.dtf_corr_deg, r.dazi_raw_deg, r.dazi_corr_deg})
         f.push_back(csv::format_number(v));
       f.push_back(correction_flag_words(r.flags));
+      for (const auto& v : {r.dtf_clean_deg, r.dazi_clean_deg, r.tf_limit_model_deg, r.azi_limit_model_deg})
+        f.push_back(cell(v));
       csv::write_row(out.stream(), f);
     }
     out.commit();
   }
+  const std::string limit_source =
+      ev.has_clean ? "clean readings" : (noise ? "noise model" : "none (no clean readings; give --noise or --sigma)");
   if (o.json) {
     nlohmann::json bands = nlohmann::json::array();
-    for (const auto& b : ev.bands)
+    for (const auto& b : ev.bands) {
+      nlohmann::json corrected = nlohmann::json::array();
+      for (const auto& m : b.methods)
+        corrected.push_back({{"method", m.method},
+                             {"tf_mean_deg", m.tf.mean},
+                             {"tf_max_deg", m.tf.max},
+                             {"tf_ratio", m.tf_ratio},
+                             {"tf_to_limit", opt_json(m.tf_to_limit)},
+                             {"azi_mean_deg", m.azi.mean},
+                             {"azi_max_deg", m.azi.max},
+                             {"azi_ratio", m.azi_ratio},
+                             {"azi_to_limit", opt_json(m.azi_to_limit)}});
+      const auto clean_mean = [](const std::optional<ErrorStats>& s) {
+        return s ? nlohmann::json(s->mean) : nlohmann::json(nullptr);
+      };
+      const auto clean_max = [](const std::optional<ErrorStats>& s) {
+        return s ? nlohmann::json(s->max) : nlohmann::json(nullptr);
+      };
       bands.push_back({{"band", b.band},
                        {"n", b.n},
                        {"inc_mean_deg", b.inc_mean_deg},
@@ -55,24 +112,63 @@ void run_evaluate(const EvaluateOptions& o) {
                        {"tf_corr_mean_deg", b.tf_corr_mean},
                        {"tf_corr_max_deg", b.tf_corr_max},
                        {"tf_ratio", b.tf_ratio},
+                       {"tf_limit_clean_mean_deg", clean_mean(b.tf_limit_clean)},
+                       {"tf_limit_clean_max_deg", clean_max(b.tf_limit_clean)},
+                       {"tf_limit_model_mean_deg", opt_json(b.tf_limit_model_mean)},
+                       {"tf_limit_mean_deg", opt_json(b.tf_limit_mean)},
+                       {"tf_corr_to_limit", opt_json(b.tf_to_limit)},
                        {"azi_raw_mean_deg", b.azi_raw_mean},
                        {"azi_raw_max_deg", b.azi_raw_max},
                        {"azi_corr_mean_deg", b.azi_corr_mean},
                        {"azi_corr_max_deg", b.azi_corr_max},
-                       {"azi_ratio", b.azi_ratio}});
-    std::cout << nlohmann::json{{"table", o.table}, {"check", o.input}, {"method", o.method}, {"bands", bands}}.dump(2)
+                       {"azi_ratio", b.azi_ratio},
+                       {"azi_limit_clean_mean_deg", clean_mean(b.azi_limit_clean)},
+                       {"azi_limit_clean_max_deg", clean_max(b.azi_limit_clean)},
+                       {"azi_limit_model_mean_deg", opt_json(b.azi_limit_model_mean)},
+                       {"azi_limit_mean_deg", opt_json(b.azi_limit_mean)},
+                       {"azi_corr_to_limit", opt_json(b.azi_to_limit)},
+                       {"corrected", corrected}});
+    }
+    std::cout << nlohmann::json{{"table", o.table},
+                                {"check", o.input},
+                                {"method", o.methods.front()},
+                                {"methods", o.methods},
+                                {"noise_limit",
+                                 {{"from", ev.has_clean ? "clean" : (noise ? "model" : "none")},
+                                  {"clean_readings", ev.has_clean},
+                                  {"model", ev.noise_model_note.empty() ? nlohmann::json(nullptr)
+                                                                        : nlohmann::json(ev.noise_model_note)}}},
+                                {"bands", bands}}
+                     .dump(2)
               << "\n";
     return;
   }
-  std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", o.table, o.input, o.method);
-  std::cout << "  band              n   inc_deg | tf raw mean/max   corr mean/max   ratio | azi raw mean/max  corr "
-               "mean/max   ratio\n";
-  for (const auto& b : ev.bands)
+  std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", o.table, o.input,
+                           o.methods.front());
+  std::cout << fmt::format("noise limit (the error a perfect correction would leave): {}\n", limit_source);
+  if (!ev.noise_model_note.empty()) std::cout << "  model: " << ev.noise_model_note << "\n";
+  std::cout << "  band              n   inc_deg | tf raw mean/max   corr mean/max   ratio  limit clean/model  "
+               "corr/lim | azi raw mean/max  corr mean/max   ratio  limit clean/model  corr/lim\n";
+  for (const auto& b : ev.bands) {
+    const std::optional<double> tc = b.tf_limit_clean ? std::optional<double>(b.tf_limit_clean->mean) : std::nullopt;
+    const std::optional<double> ac = b.azi_limit_clean ? std::optional<double>(b.azi_limit_clean->mean) : std::nullopt;
     std::cout << fmt::format(
-        "  {:<14} {:>4} {:>9.3f} | {:>7.3f} {:>7.3f}  {:>7.3f} {:>7.3f}  {:>6.2f} | {:>7.3f} {:>7.3f}  {:>7.3f} "
-        "{:>7.3f}  {:>6.2f}\n",
+        "  {:<14} {:>4} {:>9.3f} | {:>7.3f} {:>7.3f}  {:>7.3f} {:>7.3f}  {:>6.2f}  {:>7} {:>7}  {:>7} | {:>7.3f} "
+        "{:>7.3f}  {:>7.3f} {:>7.3f}  {:>6.2f}  {:>7} {:>7}  {:>7}\n",
         b.band, b.n, b.inc_mean_deg, b.tf_raw_mean, b.tf_raw_max, b.tf_corr_mean, b.tf_corr_max, b.tf_ratio,
-        b.azi_raw_mean, b.azi_raw_max, b.azi_corr_mean, b.azi_corr_max, b.azi_ratio);
+        opt_text(tc, "{:.4f}"), opt_text(b.tf_limit_model_mean, "{:.4f}"), opt_text(b.tf_to_limit, "{:.2f}x"),
+        b.azi_raw_mean, b.azi_raw_max, b.azi_corr_mean, b.azi_corr_max, b.azi_ratio, opt_text(ac, "{:.4f}"),
+        opt_text(b.azi_limit_model_mean, "{:.4f}"), opt_text(b.azi_to_limit, "{:.2f}x"));
+  }
+  if (ev.methods.size() > 1) {
+    std::cout << "per method: corrected mean |error| (raw / corrected; corrected / noise limit)\n";
+    std::cout << "  band           method          tf mean   ratio  corr/lim |  azi mean   ratio  corr/lim\n";
+    for (const auto& b : ev.bands)
+      for (const auto& m : b.methods)
+        std::cout << fmt::format("  {:<14} {:<14} {:>8.4f}  {:>6.2f}  {:>8} | {:>8.4f}  {:>6.2f}  {:>8}\n", b.band,
+                                 m.method, m.tf.mean, m.tf_ratio, opt_text(m.tf_to_limit, "{:.2f}x"), m.azi.mean,
+                                 m.azi_ratio, opt_text(m.azi_to_limit, "{:.2f}x"));
+  }
 }
 }  // namespace
 
@@ -80,13 +176,27 @@ void add_evaluate(CLI::App& app) {
   auto o = std::make_shared<EvaluateOptions>();
   auto* cmd = app.add_subcommand("evaluate", "Raw vs corrected toolface and azimuth errors on check positions");
   cmd->add_option("table", o->table, "table JSON")->required();
-  cmd->add_option("check", o->input, "check CSV: station,gx..bz,set_inc,set_tf,set_azi[,tilt]; - for stdin")
+  cmd->add_option("check", o->input,
+                  "check CSV: station,gx..bz,set_inc,set_tf,set_azi[,tilt][,t][,gx_clean..bz_clean]; - for stdin")
       ->required();
-  cmd->add_option("--method", o->method, "spline, triangulation or linear")->capture_default_str();
+  cmd->add_option("--method", o->methods,
+                  "spline, triangulation or linear; several, comma separated, are compared (the first is the "
+                  "main one)")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row: inverse_sine, linear_log, hold")
       ->capture_default_str();
   cmd->add_option("--axes", o->axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");
-  cmd->add_option("-o,--positions", o->positions, "also write every position's errors to this CSV");
+  cmd->add_option("--noise", o->noise,
+                  "NOISE.json (plumb noise): the noise limit from the noise model, with the sigma of each check "
+                  "position's averaging from the record's sweep");
+  cmd->add_option("--sigma", o->sigma,
+                  "instead of --noise: accelerometer sd SX,SY,SZ of a check position's mean reading, normalised");
+  cmd->add_option("--mag-sigma", o->mag_sigma, "with --sigma: magnetometer sd of the mean reading (default: none)");
+  cmd->add_option("--row-samples", o->row_samples,
+                  "with --noise: raw samples averaged into each check row (default: t step / the record's period, "
+                  "else the record's N)");
+  cmd->add_option("-o,--positions", o->positions, "also write every position's errors to this CSV (first method)");
   cmd->add_flag("--json", o->json, "print the bands as JSON");
   cmd->callback([o] { run_evaluate(*o); });
 }

@@ -53,8 +53,12 @@ void provenance(csv::RowWriter& w, const char* what, const CommonOptions& c, con
   w.comment("units: gx,gy,gz m/s^2; bx,by,bz nT; t s; angles deg");
 }
 
-void write_stand_rows(csv::RowWriter& w, const std::vector<StandRow>& rows) {
-  w.line("station,tilt,roll,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi");
+// With `clean`, the rows' clean readings in gx_clean..bz_clean after the
+// columns every reader knows.
+void write_stand_rows(csv::RowWriter& w, const std::vector<StandRow>& rows, bool clean = false) {
+  w.line(clean ? "station,tilt,roll,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi,gx_clean,gy_clean,gz_clean,bx_clean,"
+                 "by_clean,bz_clean"
+               : "station,tilt,roll,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi");
   for (const StandRow& r : rows) {
     w.text(r.station);
     w.integer(r.tilt);
@@ -65,6 +69,11 @@ void write_stand_rows(csv::RowWriter& w, const std::vector<StandRow>& rows) {
     w.number(r.set.inc_deg);
     w.number(r.set.tf_deg);
     w.number(r.set.azi_deg);
+    if (clean) {
+      if (!r.clean) throw DataError("-", 0, "internal: a check row without its clean reading");
+      write_vec(w, r.clean->g);
+      write_vec(w, r.clean->b);
+    }
     w.end_row();
   }
 }
@@ -92,7 +101,8 @@ void add_stand(CLI::App* sim) {
   cmd->add_option("--rolls", o->plan.n_rolls, "roll positions per inclination")->capture_default_str();
   cmd->add_option("--roll-offset", o->plan.roll_offset_deg, "toolface of roll position 0, deg")->capture_default_str();
   cmd->add_option("--azimuth", o->plan.azimuth_deg, "azimuth of the stand's tilt plane, deg")->capture_default_str();
-  cmd->add_option("--samples", o->plan.samples_per_position, "rows per position (frames, or raw samples with --frame-samples 1)")
+  cmd->add_option("--samples", o->plan.samples_per_position,
+                  "rows per position (frames, or raw samples with --frame-samples 1)")
       ->capture_default_str();
   cmd->add_option("--frame-samples", o->plan.frame_samples, "raw samples averaged into each row (1: raw samples)")
       ->capture_default_str();
@@ -133,6 +143,7 @@ void add_check(CLI::App* sim) {
   struct Opts {
     CommonOptions c;
     CheckPlan plan;
+    bool no_clean = false;
   };
   auto o = std::make_shared<Opts>();
   auto* cmd = sim->add_subcommand("check", "check positions between the table's nodes (the paper's Figs. 6-7)");
@@ -150,9 +161,12 @@ void add_check(CLI::App* sim) {
   cmd->add_option("--settle", o->plan.settle_s, "seconds between toolface positions")->capture_default_str();
   cmd->add_option("--tilt-change", o->plan.tilt_change_s, "seconds between inclination settings")
       ->capture_default_str();
+  cmd->add_flag("--no-clean", o->no_clean, "leave out the clean readings (a check file as a real stand writes it)");
   cmd->footer(
-      "Columns as `simulate stand`; station A<azimuth>T<inc>R<tf> labels a position, tilt and roll index\n"
-      "the inclination and toolface lists; set_* are the true settings.");
+      "Columns as `simulate stand`, then gx_clean,gy_clean,gz_clean,bx_clean,by_clean,bz_clean: the\n"
+      "position's noise-free reading (every systematic error, no noise), for the exact noise limit of\n"
+      "`plumb evaluate`. Station A<azimuth>T<inc>R<tf> labels a position, tilt and roll index the\n"
+      "inclination and toolface lists; set_* are the true settings.");
   cmd->callback([o] {
     const SensorModel s = load_sensor(o->c);
     const auto rows = simulate_check(s, o->plan, o->c.seed);
@@ -165,9 +179,10 @@ void add_check(CLI::App* sim) {
                     "raw samples; "
                     "inc setting error sd {} deg; toolface jitter sd {} deg",
                     list_text(p.incs_deg), list_text(p.tfs_deg), list_text(p.azimuths_deg), p.samples_per_position,
-                    p.frame_samples,
-                    p.inc_setting_error_deg, p.tf_jitter_deg));
-    write_stand_rows(w, rows);
+                    p.frame_samples, p.inc_setting_error_deg, p.tf_jitter_deg));
+    if (!o->no_clean)
+      w.comment("*_clean: the position's reading without noise (every systematic error kept), in every row");
+    write_stand_rows(w, rows, !o->no_clean);
     w.flush();
     out.commit();
   });

@@ -143,6 +143,9 @@ struct AngleSpread {
   double resultant = 0;    ///< mean resultant length R, [0, 1]
   double circ_sd_rad = 0;  ///< sqrt(-2 ln R)
   double rms_rad = 0;      ///< RMS of wrap(psi - mean), [0, pi]
+  /// Mean |wrap(psi - atan2(mu_v, mu_u))|: the mean absolute error of the
+  /// angle against its noise-free value, [0, pi] (pi/2 when mu = 0).
+  double mean_abs_rad = 0;
 };
 AngleSpread projected_normal_spread(double mu_u, double mu_v, double s_u, double s_v);
 

@@ -27,6 +27,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -121,6 +122,9 @@ struct StandRow {
   double t_s = 0.0;     ///< sample time
   RawSample reading;
   Orientation set;  ///< true orientation of the position (what the stand really set)
+  /// The noise-free reading at `set` (VirtualSensor::expected: every
+  /// systematic error, no noise); check rows only.
+  std::optional<RawSample> clean;
 };
 
 /// The paper's stand procedure (sec. "Results", the table of eq. (5)). Tilt i is set to
@@ -172,7 +176,9 @@ struct CheckPlan {
 };
 
 /// Rows with tilt = inclination index, roll = toolface index; station labels
-/// "A<azimuth>T<tilt>R<roll>" (e.g. "A2T5R11"). Throws ParameterError on a
+/// "A<azimuth>T<tilt>R<roll>" (e.g. "A2T5R11"); every row carries the
+/// position's clean reading (the same random draws as without it, so the
+/// noisy readings do not depend on it). Throws ParameterError on a
 /// plan it cannot run.
 std::vector<StandRow> simulate_check(const SensorModel& model, const CheckPlan& plan, std::uint64_t seed);
 
