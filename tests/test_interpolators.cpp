@@ -1,11 +1,12 @@
-// What the two table interpolators (plumb/triangulation.hpp,
-// plumb/spline_surface.hpp) share, as one typed suite over both, and the
+// What the three table interpolators (plumb/triangulation.hpp,
+// plumb/spline_surface.hpp, plumb/linear_surface.hpp) share, as one typed
+// suite over all three, and the
 // validation of the node grid they share (plumb/node_grid.hpp). Independent
 // truth: closed-form data (v = a + b ln theta, v = a + c phi, v = a + c /
 // sin theta), the node values themselves, each row's theta range, and a
 // toolface error computed directly from a biased accelerometer reading.
-// Method-specific properties stay in test_triangulation.cpp and
-// test_spline_surface.cpp.
+// Method-specific properties stay in test_triangulation.cpp,
+// test_spline_surface.cpp and test_linear_surface.cpp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +20,7 @@
 
 #include "interp_grid.hpp"
 #include "plumb/error.hpp"
+#include "plumb/linear_surface.hpp"
 #include "plumb/spline_surface.hpp"
 #include "plumb/triangulation.hpp"
 
@@ -66,6 +68,20 @@ struct SplineMethod {
   static constexpr double kLinearPhiFromDeg = 120.0, kLinearPhiToDeg = 240.0;
 };
 
+struct LinearMethod {
+  using Interpolator = plumb::LinearSurface;
+  static Interpolator make(const NodeGrid& g, Extrapolation below) {
+    return Interpolator(g, plumb::LinearOptions{below, plumb::AcrossRows::log_theta});
+  }
+  static std::vector<Interpolator> variants(const NodeGrid& g, Extrapolation below) {
+    return {Interpolator(g, plumb::LinearOptions{below, plumb::AcrossRows::log_theta}),
+            Interpolator(g, plumb::LinearOptions{below, plumb::AcrossRows::inverse_sine})};
+  }
+  // Toolfaces where neither row's polyline piece spans the seam (the nodes
+  // next to it are within about 12 deg of it).
+  static constexpr double kLinearPhiFromDeg = 60.0, kLinearPhiToDeg = 300.0;
+};
+
 template <class Method>
 class Interpolators : public ::testing::Test {
  protected:
@@ -80,10 +96,11 @@ class Interpolators : public ::testing::Test {
 struct MethodName {
   template <class Method>
   static std::string GetName(int /*index*/) {
-    return std::is_same_v<Method, TriangulationMethod> ? "Triangulation" : "SplineSurface";
+    if (std::is_same_v<Method, TriangulationMethod>) return "Triangulation";
+    return std::is_same_v<Method, SplineMethod> ? "SplineSurface" : "LinearSurface";
   }
 };
-using Methods = ::testing::Types<TriangulationMethod, SplineMethod>;
+using Methods = ::testing::Types<TriangulationMethod, SplineMethod, LinearMethod>;
 TYPED_TEST_SUITE(Interpolators, Methods, MethodName);
 
 TYPED_TEST(Interpolators, PassesThroughEveryNode) {
@@ -321,9 +338,13 @@ TYPED_TEST(Interpolators, SmallestGridTwoRowsThreePositions) {
   for (const auto& s : this->variants(g)) {
     EXPECT_NEAR(s.evaluate(0.01, 2.0).value, 2.0, kExact);
     EXPECT_NEAR(s.evaluate(0.02, 3.0).value, 5.0, kExact);
-    EXPECT_NEAR(s.evaluate(std::sqrt(0.01 * 0.02), 2.0).value, 3.5, kExact);
-    EXPECT_NEAR(s.evaluate(std::sqrt(0.01 * 0.02), 4.0).value, 4.0, kExact);
   }
+  // Midway in ln theta: the mean of the rows for every method's default
+  // (linear in ln theta between two rows; not the linear surface's 1 / sin
+  // theta variant).
+  const auto s = this->make(g);
+  EXPECT_NEAR(s.evaluate(std::sqrt(0.01 * 0.02), 2.0).value, 3.5, kExact);
+  EXPECT_NEAR(s.evaluate(std::sqrt(0.01 * 0.02), 4.0).value, 4.0, kExact);
 }
 
 std::string grid_error(std::vector<std::vector<GridNode>> rows) {

@@ -4,8 +4,9 @@
 //
 // Query (theta, phi), rows found by the core shared with the other two
 // methods (plumb/row_locator.hpp), the row curves being the polylines
-// through each row's nodes sorted by phi (RowLocator::polyline, the same
-// curves as the triangulation's):
+// through each row's nodes sorted by phi, linear in phi on each piece both
+// in the value and in the across-row variable (for ln theta:
+// RowLocator::polyline, the triangulation's row curves):
 //  * the two rows lo, lo + 1 that enclose the query give their polyline
 //    points (u_lo(phi), v_lo(phi)) and (u_hi(phi), v_hi(phi));
 //  * the value is the straight line through them in the across-row
@@ -26,6 +27,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "plumb/node_grid.hpp"
 #include "plumb/row_locator.hpp"
@@ -62,8 +64,14 @@ class LinearSurface {
   AcrossRows across() const noexcept { return across_; }
 
  private:
+  struct Point {
+    double u, w, v;  // ln theta, the across-row variable, value
+  };
+  Point row_at(std::size_t i, double phi) const noexcept;  // row i's curve, phi in [0, 2 pi)
+
   AcrossRows across_;
   RowLocator rows_;
+  std::vector<double> w_;  // 1 / sin theta at the locator's nodes (inverse_sine only)
 };
 
 }  // namespace plumb
