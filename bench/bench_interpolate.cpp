@@ -1,5 +1,6 @@
-// Per-query cost of the two table interpolators (plumb/triangulation.hpp,
-// plumb/spline_surface.hpp) on a stand-shaped table: 7 rows x 12 positions.
+// Per-query cost of the table interpolators (plumb/triangulation.hpp,
+// plumb/spline_surface.hpp, plumb/linear_surface.hpp) on a stand-shaped
+// table: 7 rows x 12 positions.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -7,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "plumb/linear_surface.hpp"
 #include "plumb/node_grid.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/spline_surface.hpp"
@@ -56,6 +58,10 @@ void run(benchmark::State& state, const Interpolator& f) {
 
 void BM_TriangulationQuery(benchmark::State& state) { run(state, plumb::Triangulation(stand_grid())); }
 void BM_SplineSurfaceQuery(benchmark::State& state) { run(state, plumb::SplineSurface(stand_grid())); }
+void BM_LinearSurfaceQuery(benchmark::State& state) { run(state, plumb::LinearSurface(stand_grid())); }
+void BM_LinearSurfaceInverseSineQuery(benchmark::State& state) {
+  run(state, plumb::LinearSurface(stand_grid(), {plumb::Extrapolation::inverse_sine, plumb::AcrossRows::inverse_sine}));
+}
 void BM_TriangulationBuild(benchmark::State& state) {
   const plumb::NodeGrid g = stand_grid();
   for (auto _ : state) benchmark::DoNotOptimize(plumb::Triangulation(g));
@@ -69,6 +75,8 @@ void BM_SplineSurfaceBuild(benchmark::State& state) {
 
 BENCHMARK(BM_TriangulationQuery);
 BENCHMARK(BM_SplineSurfaceQuery);
+BENCHMARK(BM_LinearSurfaceQuery);
+BENCHMARK(BM_LinearSurfaceInverseSineQuery);
 BENCHMARK(BM_TriangulationBuild);
 BENCHMARK(BM_SplineSurfaceBuild);
 BENCHMARK_MAIN();

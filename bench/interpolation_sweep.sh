@@ -47,11 +47,13 @@ for k in (0, 1):
     a["misalignment_rad"][k][2] *= 3
 s["name"] = "built-in sensor, 3x residual transverse bias and axial misalignment"
 json.dump(s, open("x3.json", "w"), indent=1)
-for part in ("accelerometer", "magnetometer"):
-    s[part]["white_sigma"] = [0.0, 0.0, 0.0]
-    s[part]["gm_sigma"] = [0.0, 0.0, 0.0]
-s["name"] += ", no noise"
-json.dump(s, open("x3-exact.json", "w"), indent=1)
+for name in ("default", "x3"):
+    s = json.load(open(name + ".json"))
+    for part in ("accelerometer", "magnetometer"):
+        s[part]["white_sigma"] = [0.0, 0.0, 0.0]
+        s[part]["gm_sigma"] = [0.0, 0.0, 0.0]
+    s["name"] += ", no noise"
+    json.dump(s, open(name + "-exact.json", "w"), indent=1)
 EOF
 
 incs=7.03,3.13,1.56,0.77,0.4,0.23  # simulate check's default bands
@@ -72,9 +74,14 @@ for s in $seeds; do
 done
 first=${seeds%% *}
 run exact "$first" x3-exact.json "--inc-error 0 --roll-jitter 0" "--inc-error 0 --tf-jitter 0"
-"$plumb" simulate check --sensor x3-exact.json --seed $((first + 100)) --incs 16,16,16,16,16,16 --inc-error 0 \
-  --tf-jitter 0 -o exact/reference.csv
-"$plumb" evaluate "exact/$first/table.json" exact/reference.csv -o exact/reference-positions.csv > /dev/null
+# The reference row's own error (its toolface error at 16 deg, which eq. (5)
+# copies into every table value) at the check toolfaces, per sensor: a check
+# run at 16 deg by the sensor without noise, at the nominal toolfaces.
+for sensor in default x3; do
+  "$plumb" simulate check --sensor $sensor-exact.json --seed $((first + 100)) --incs 16,16,16,16,16,16 \
+    --inc-error 0 --tf-jitter 0 -o $sensor-reference.csv
+  "$plumb" evaluate "exact/$first/table.json" $sensor-reference.csv -o $sensor-reference-positions.csv > /dev/null
+done
 
 METHODS="$methods" SEEDS="$seeds" python3 - <<'EOF'
 import csv, os, re
@@ -101,7 +108,7 @@ def table(case, seed_list, reference=None):
             for r in rows:
                 e = float(r["dtf_raw_deg" if m == "raw" else "dtf_corr_deg"])
                 if reference is not None and m != "raw":
-                    e -= reference[r["station"]]
+                    e -= reference[(s, r["station"])]
                 per[tilt(r["station"])].append(abs(e))
                 if m == "raw":
                     inc[tilt(r["station"])].append(float(r["inc_deg"]))
@@ -120,16 +127,32 @@ for case, what in [("default", "built-in sensor"), ("x3", "3x residual bias and 
                    ("one-frame", "built-in sensor, one frame per stand position")]:
     print(f"{case} ({what}): mean corrected |dtf|, deg, over seeds {' '.join(seeds)} (ratio to linear)\n")
     table(case, seeds)
-# The reference row's own error at each check position, by station's azimuth and roll
-ref_err = {}
-for r in positions("exact/reference-positions.csv"):
-    key = re.sub(r"T\d+", "", r["station"])
-    ref_err[key] = float(r["dtf_raw_deg"])
+def reference_error(sensor, case, seed_list):
+    """The reference row's own toolface error at every check position of the
+    case: linear in the set toolface between the 16-deg run's nominal ones."""
+    by_azimuth = defaultdict(list)
+    for r in positions(f"{sensor}-reference-positions.csv"):
+        a = re.search(r"A(\d+)", r["station"]).group(1)
+        by_azimuth[a].append((float(r["set_tf"]) % 360.0, float(r["dtf_raw_deg"])))
+    out = {}
+    for s in seed_list:
+        for r in positions(f"{case}/{s}/{methods[0]}.csv"):
+            nodes = sorted(by_azimuth[re.search(r"A(\d+)", r["station"]).group(1)])
+            tf = float(r["set_tf"]) % 360.0
+            ext = [(nodes[-1][0] - 360.0, nodes[-1][1])] + nodes + [(nodes[0][0] + 360.0, nodes[0][1])]
+            for (x0, y0), (x1, y1) in zip(ext, ext[1:]):
+                if x0 <= tf <= x1:
+                    out[(s, r["station"])] = y0 + (tf - x0) / (x1 - x0) * (y1 - y0)
+                    break
+    return out
+
 first = seeds[0]
-exact = {}
-for r in positions(f"exact/{first}/{methods[0]}.csv"):
-    exact[r["station"]] = ref_err[re.sub(r"T\d+", "", r["station"])]
-print(f"exact (x3 without noise, seed {first}): interpolation error proper, "
-      "mean |corrected error - reference row's error|, deg (ratio to linear)\n")
-table("exact", [first], exact)
+print(f"exact (x3 without noise, seed {first}): mean corrected |dtf|, deg (ratio to linear)\n")
+table("exact", [first])
+print(f"exact, interpolation error proper: mean |corrected error - the reference row's own error|, deg\n")
+table("exact", [first], reference_error("x3", "exact", [first]))
+for case, sensor in [("default", "default"), ("x3", "x3"), ("one-frame", "default")]:
+    print(f"{case}, the reference row's own error removed: mean |corrected error - that error|, deg, "
+          f"over seeds {' '.join(seeds)}\n")
+    table(case, seeds, reference_error(sensor, case, seeds))
 EOF

@@ -125,6 +125,34 @@ TEST(LinearSurface, DiffersFromTheTriangulationOnlyInsideTheStrips) {
   EXPECT_GT(worst, 1e-3);
 }
 
+// Where the rows share their toolfaces, the surface is bilinear in (phi, w)
+// on each cell: a product (a + b u)(c + d phi), a toolface term whose
+// amplitude changes across the rows as the residual errors' does, is
+// reproduced exactly. A triangulation of the same cells is linear on each
+// triangle and misses the cross term b d u phi whichever diagonal it takes.
+TEST(LinearSurface, ReproducesACrossTermOfToolfaceAndInclinationOnSharedToolfaces) {
+  auto f = [](double theta, double phi) { return (0.7 - 1.3 * std::log(theta)) * (0.2 + 0.9 * phi); };
+  StandShape shape;
+  shape.inc_jitter = 0.0;
+  shape.shift_deg_at_lowest = 0.0;
+  shape.phi_jitter_deg = 0.0;
+  const NodeGrid g = make_grid(shape, f);
+  const InsideSampler in(g);
+  const LinearSurface lin(g, LinearOptions{Extrapolation::inverse_sine, AcrossRows::log_theta});
+  const plumb::Triangulation tri(g, plumb::TriangulationOptions{Extrapolation::inverse_sine});
+  std::mt19937_64 rng(32);
+  std::uniform_real_distribution<double> phi(60.0 * kDeg, 300.0 * kDeg);
+  double worst_tri = 0.0;
+  for (int q = 0; q < 5000; ++q) {
+    const double th = in.theta(rng);
+    const double ph = phi(rng);
+    ASSERT_NEAR(lin.evaluate(th, ph).value, f(th, ph), kExact * 100.0) << th << " " << ph;
+    worst_tri = std::max(worst_tri, std::fabs(tri.evaluate(th, ph).value - f(th, ph)));
+  }
+  // A cell is ln 2 by 30 deg: the cross term's error reaches b d ln2 (pi/6) / 4.
+  EXPECT_GT(worst_tri, 0.5 * 1.3 * 0.9 * std::log(2.0) * (kPi / 6.0) / 4.0);
+}
+
 TEST(LinearSurface, IsAMethodOfTheCorrector) {
   EXPECT_EQ(plumb::parse_method("linear"), plumb::InterpolationMethod::linear);
   EXPECT_STREQ(plumb::method_name(plumb::InterpolationMethod::linear), "linear");
