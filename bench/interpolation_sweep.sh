@@ -25,7 +25,13 @@
 #             when the table's values are exact and only the interpolation
 #             between them errs.
 # For each case: per band (the check's tilt) the mean corrected |dtf| (deg)
-# of each method averaged over the seeds, its ratio to linear, and the raw.
+# of each method averaged over the seeds, its ratio to linear, and the raw;
+# then the same with the reference row's own error removed (|corrected error
+# - that error|, that error taken from a noise-free run of the case's sensor
+# at 16 deg). When BUILD_DIR/bench/interpolation_variants is built
+# (-DPLUMB_BUILD_BENCHMARKS=ON), the same cases for the interpolation's parts
+# taken apart (row curves and rules across rows, bench/interpolation_variants.cpp)
+# and the methods' gain on independent node noise.
 set -euo pipefail
 
 build=${1:-build}
@@ -33,6 +39,7 @@ work=${2:-/tmp/plumb-interpolation-sweep}
 seeds=${SEEDS:-1 2 3 4 5 6 7 8}
 methods=${METHODS:-spline triangulation linear}
 plumb=$(cd "$build" && pwd)/plumb
+variants=$(cd "$build" && pwd)/bench/interpolation_variants
 [[ -x $plumb ]] || { echo "interpolation_sweep: no executable $plumb (build target plumb_cli)" >&2; exit 2; }
 mkdir -p "$work"
 cd "$work"
@@ -154,5 +161,38 @@ table("exact", [first], reference_error("x3", "exact", [first]))
 for case, sensor in [("default", "default"), ("x3", "x3"), ("one-frame", "default")]:
     print(f"{case}, the reference row's own error removed: mean |corrected error - that error|, deg, "
           f"over seeds {' '.join(seeds)}\n")
-    table(case, seeds, reference_error(sensor, case, seeds))
+    e = reference_error(sensor, case, seeds)
+    table(case, seeds, e)
+    for s in seeds:  # for interpolation_variants
+        with open(f"{case}/{s}/eref.csv", "w") as f:
+            for (seed, station), v in e.items():
+                if seed == s:
+                    f.write(f"{station},{v!r}\n")
+with open(f"exact/{first}/eref.csv", "w") as f:
+    for (seed, station), v in reference_error("x3", "exact", [first]).items():
+        f.write(f"{station},{v!r}\n")
 EOF
+
+[[ -x $variants ]] || exit 0
+for c in default x3 one-frame; do
+  pairs=() triples=()
+  for s in $seeds; do
+    pairs+=("$c/$s/table.json" "$c/$s/check.csv")
+    triples+=("$c/$s/table.json" "$c/$s/check.csv" "$c/$s/eref.csv")
+  done
+  echo "$c, variants: mean corrected |dtf|, deg, over seeds $seeds (ratio to linear)"
+  echo
+  "$variants" compare "${pairs[@]}"
+  echo
+  echo "$c, variants, the reference row's own error removed"
+  echo
+  "$variants" compare --eref "${triples[@]}"
+  echo
+done
+echo "exact, variants: interpolation error proper"
+echo
+"$variants" compare --eref "exact/$first/table.json" "exact/$first/check.csv" "exact/$first/eref.csv"
+echo
+echo "noise gain: rms of the interpolated node noise / the node noise's sd at the query inclination"
+echo
+"$variants" noise-gain

@@ -1,22 +1,23 @@
-// plumb/row_locator.hpp - the core shared by the two table interpolators,
-// plumb/triangulation.hpp and plumb/spline_surface.hpp: a NodeGrid's rows in
+// plumb/row_locator.hpp - the core shared by the table interpolators,
+// plumb/triangulation.hpp, plumb/spline_surface.hpp and
+// plumb/linear_surface.hpp: a NodeGrid's rows in
 // the interpolation coordinates (phi, u = ln theta), the piece of a row that
 // holds a toolface, the pair of rows that encloses a query, and the region
 // rules (below the lowest row: an Extrapolation rule; inside; above the top
 // row: the top row held). See docs/interpolation.md, "Regions and
 // extrapolation".
 //
-// The two methods differ only where they must, as Boost.Math's cubic_hermite,
+// The methods differ only where they must, as Boost.Math's cubic_hermite,
 // makima and pchip share one core (boost/math/interpolators/detail/
 // cubic_hermite_detail.hpp) and differ only in their slopes. Here a method
 // supplies
 //  * its row curve, phi -> (u_i(phi), v_i(phi)): the polyline through row i's
-//    nodes (triangulation) or row i's Hermite splines (spline surface), both
-//    built on RowLocator::piece; a curve stays inside its row's node u-range
+//    nodes (RowLocator::polyline: triangulation, linear surface) or row i's
+//    Hermite splines (spline surface), all built on RowLocator::piece; a curve stays inside its row's node u-range
 //    (NodeGrid makes those ranges disjoint), which is what lets the locator
 //    find the row pair from the ranges and at most one curve evaluation;
-//  * its value between rows lo and lo + 1 (a triangle's plane, or a makima
-//    spline across rows).
+//  * its value between rows lo and lo + 1 (a triangle's plane, a makima
+//    spline across rows, or a straight line across rows).
 #pragma once
 
 #include <algorithm>
