@@ -181,13 +181,18 @@ json model_to_json(const ResidualModel& m) {
                     {"fit_rms_deg", r.fit_rms_deg},
                     {"sigma_deg", r.sigma_deg},
                     {"residual_rms_deg", r.residual_rms_deg},
-                    {"loo_rms_deg", r.loo_rms_deg},
+                    {"roll_out_rms_deg", r.roll_out_rms_deg},
+                    {"row_out_rms_deg", r.row_out_rms_deg},
                     {"gate", r.gate}});
   json cov = json::array();
   for (const auto& row : m.covariance) cov.push_back(row);
   return json{{"d0", m.d0},
               {"mu_rad", m.mu},
               {"covariance", cov},
+              {"tilt_fitted", m.tilt_fitted},
+              {"tilt_wald", m.tilt_wald},
+              {"mu_full_rad", m.mu_full},
+              {"mu_full_sd_rad", m.mu_full_sd},
               {"weighting", m.weighting},
               {"nodes", m.nodes},
               {"dof", m.dof},
@@ -274,6 +279,13 @@ ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable
         cov[k][l].fail(fmt::format("the covariance must be symmetric: {} here, {} at [{}][{}]", m.covariance[k][l],
                                    m.covariance[l][k], l, k));
   }
+  m.tilt_fitted = f["tilt_fitted"].boolean();
+  m.tilt_wald = f["tilt_wald"].number();
+  if (!(m.tilt_wald >= 0)) f["tilt_wald"].fail(fmt::format("a Wald statistic is >= 0, got {}", m.tilt_wald));
+  m.mu_full = pair_of(f["mu_full_rad"]);
+  m.mu_full_sd = pair_of(f["mu_full_sd_rad"]);
+  if (!m.tilt_fitted && (m.mu[0] != 0 || m.mu[1] != 0))
+    f["mu_rad"].fail(fmt::format("must be [0, 0] when tilt_fitted is false, got [{}, {}]", m.mu[0], m.mu[1]));
   const auto weighting = f["weighting"];
   m.weighting = weighting.text();
   try {
@@ -305,7 +317,8 @@ ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable
     row.fit_rms_deg = r["fit_rms_deg"].number();
     row.sigma_deg = r["sigma_deg"].number();
     row.residual_rms_deg = r["residual_rms_deg"].number();
-    row.loo_rms_deg = r["loo_rms_deg"].number();
+    row.roll_out_rms_deg = r["roll_out_rms_deg"].number();
+    row.row_out_rms_deg = r["row_out_rms_deg"].number();
     row.gate = r["gate"].number();
     if (!(row.gate >= 0 && row.gate <= 1)) r["gate"].fail(fmt::format("{} is outside [0, 1]", row.gate));
     m.rows.push_back(row);

@@ -169,6 +169,12 @@ double scaled_condition(const Eigen::MatrixXd& a) {
 }
 
 constexpr double rad2deg = 180.0 / std::numbers::pi;
+// The 95 % point of the chi-square distribution with 2 degrees of freedom.
+constexpr double kTiltWaldThreshold = 5.991464547107979;
+// A row's residual is kept when its leave-one-roll-out and leave-one-row-out
+// predictions each leave less than this share of its sum of squares (pure
+// noise: a prediction adds the neighbours' noise, the share is ~1.5).
+constexpr double kGateShare = 0.5;
 
 }  // namespace
 
@@ -209,105 +215,153 @@ std::optional<ResidualModel> fit_residual_model(const CalibrationTable& table, c
   Eigen::VectorXd f;
   Eigen::MatrixXd jac, a;
   std::size_t steps = 0;
-  const std::size_t passes = options.weighting == ModelWeighting::sine_squared ? 1 : 1 + options.weight_passes;
-  for (std::size_t pass = 0; pass < passes; ++pass) {
-    bool converged = false;
-    for (std::size_t it = 0; it < options.max_iterations; ++it) {
-      residuals(nodes, p, false, f, jac);
-      const Eigen::VectorXd w = var.cwiseInverse();
-      a = jac.transpose() * w.asDiagonal() * jac;
-      const Eigen::VectorXd rhs = -(jac.transpose() * w.cwiseProduct(f));
-      const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
-      if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-15))
-        return refuse("the normal matrix is singular: the rows do not separate the offset from the toolfaces");
-      const Eigen::VectorXd dp = ldlt.solve(rhs);
-      p += dp;
-      ++steps;
-      // Converged when no parameter moves by more than 1e-13 (normalized
-      // units or rad): far below any parameter's sd (>= 1e-7 for frame noise
-      // of 1e-5), above the rounding of a toolface (~1e-15 rad).
-      const double step = dp.cwiseAbs().maxCoeff();
-      if (!std::isfinite(step)) return refuse("the fit diverged");
-      if (step < 1e-13) {
-        converged = true;
-        break;
-      }
-    }
-    if (!converged) return refuse(fmt::format("the fit did not converge in {} steps", options.max_iterations));
+  bool with_mu = true;
+  // Residuals and Jacobian at p; without mu its columns are zero and the
+  // normal matrix gets 1 on their diagonal, so that mu stays at 0.
+  auto linearize = [&] {
     residuals(nodes, p, false, f, jac);
-    if (pass + 1 == passes) break;
-    // Feasible GLS: re-estimate the variances from the residuals, each
-    // squared residual divided by 1 - its leverage (so that its expectation
-    // is the node's variance).
-    const Eigen::VectorXd w = var.cwiseInverse();
-    a = jac.transpose() * w.asDiagonal() * jac;
-    const Eigen::MatrixXd ainv = a.inverse();
-    Eigen::VectorXd q(static_cast<Eigen::Index>(n)), keep(static_cast<Eigen::Index>(n));
-    for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
-      const double h = w[k] * jac.row(k).dot(ainv * jac.row(k).transpose());
-      keep[k] = std::max(1e-3, 1.0 - h);
-      q[k] = f[k] * f[k] / keep[k];
-    }
-    if (options.weighting == ModelWeighting::per_row) {
-      for (std::size_t i = 0; i < table.rows.size(); ++i) {
-        double s = 0, d = 0;
-        for (std::size_t k = 0; k < n; ++k)
-          if (nodes[k].row == i)
-            s += f[static_cast<Eigen::Index>(k)] * f[static_cast<Eigen::Index>(k)],
-                d += keep[static_cast<Eigen::Index>(k)];
-        const double v = std::max(s / d, 1e-24);
-        for (std::size_t k = 0; k < n; ++k)
-          if (nodes[k].row == i) var[static_cast<Eigen::Index>(k)] = v;
+    if (!with_mu) jac.middleCols(2, 2).setZero();
+    a = jac.transpose() * var.cwiseInverse().asDiagonal() * jac;
+    if (!with_mu) a(2, 2) = a(3, 3) = 1.0;
+  };
+  // Gauss-Newton from the linearized solution (p = 0, psi = phi_ref: the
+  // first step solves the problem linearized in d0, mu, psi), then the
+  // feasible-GLS passes that re-estimate the variances.
+  auto solve = [&]() -> std::optional<std::string> {
+    const std::size_t passes = options.weighting == ModelWeighting::sine_squared ? 1 : 1 + options.weight_passes;
+    for (std::size_t pass = 0; pass < passes; ++pass) {
+      bool converged = false;
+      for (std::size_t it = 0; it < options.max_iterations; ++it) {
+        linearize();
+        const Eigen::VectorXd rhs = -(jac.transpose() * var.cwiseInverse().cwiseProduct(f));
+        const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
+        if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-15))
+          return std::string("the normal matrix is singular: the rows do not separate the offset from the toolfaces");
+        const Eigen::VectorXd dp = ldlt.solve(rhs);
+        p += dp;
+        ++steps;
+        // Converged when no parameter moves by more than 1e-13 (normalized
+        // units or rad): far below any parameter's sd (>= 1e-7 for frame noise
+        // of 1e-5), above the rounding of a toolface (~1e-15 rad).
+        const double step = dp.cwiseAbs().maxCoeff();
+        if (!std::isfinite(step)) return std::string("the fit diverged");
+        if (step < 1e-13) {
+          converged = true;
+          break;
+        }
       }
-    } else {
-      // q ~ A + C / sin^2, weighted by the current variance squared (the sd
-      // of a squared normal residual is sqrt(2) times its variance); A, C >= 0.
-      Eigen::MatrixXd m(static_cast<Eigen::Index>(n), 2);
-      Eigen::VectorXd wq(static_cast<Eigen::Index>(n));
+      if (!converged) return fmt::format("the fit did not converge in {} steps", options.max_iterations);
+      linearize();
+      if (pass + 1 == passes) break;
+      // Feasible GLS: re-estimate the variances from the residuals, each
+      // squared residual divided by 1 - its leverage (so that its expectation
+      // is the node's variance).
+      const Eigen::VectorXd w = var.cwiseInverse();
+      const Eigen::MatrixXd ainv = a.inverse();
+      Eigen::VectorXd q(static_cast<Eigen::Index>(n)), keep(static_cast<Eigen::Index>(n));
       for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
-        const double s = nodes[static_cast<std::size_t>(k)].sin_inc;
-        m(k, 0) = 1.0 / var[k];
-        m(k, 1) = 1.0 / (s * s * var[k]);
-        wq[k] = q[k] / var[k];
+        const double h = w[k] * jac.row(k).dot(ainv * jac.row(k).transpose());
+        keep[k] = std::max(1e-3, 1.0 - h);
+        q[k] = f[k] * f[k] / keep[k];
       }
-      Eigen::Vector2d ac = m.colPivHouseholderQr().solve(wq);
-      if (ac[0] < 0 || ac[1] < 0) {  // one term only: the better of the two
-        const double c_only = m.col(1).dot(wq) / m.col(1).squaredNorm();
-        const double a_only = m.col(0).dot(wq) / m.col(0).squaredNorm();
-        const double rc = (wq - c_only * m.col(1)).squaredNorm(), ra = (wq - a_only * m.col(0)).squaredNorm();
-        ac = rc <= ra ? Eigen::Vector2d(0.0, std::max(c_only, 0.0)) : Eigen::Vector2d(std::max(a_only, 0.0), 0.0);
-      }
-      for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
-        const double s = nodes[static_cast<std::size_t>(k)].sin_inc;
-        var[k] = std::max(ac[0] + ac[1] / (s * s), 1e-24);
+      if (options.weighting == ModelWeighting::per_row) {
+        for (std::size_t i = 0; i < table.rows.size(); ++i) {
+          double sq = 0, d = 0;
+          for (std::size_t k = 0; k < n; ++k)
+            if (nodes[k].row == i) {
+              sq += f[static_cast<Eigen::Index>(k)] * f[static_cast<Eigen::Index>(k)];
+              d += keep[static_cast<Eigen::Index>(k)];
+            }
+          const double v = std::max(sq / d, 1e-24);
+          for (std::size_t k = 0; k < n; ++k)
+            if (nodes[k].row == i) var[static_cast<Eigen::Index>(k)] = v;
+        }
+      } else {
+        // q ~ A + C / sin^2, weighted by the current variance (the sd of a
+        // squared normal residual is sqrt(2) times its variance); A, C >= 0.
+        Eigen::MatrixXd m(static_cast<Eigen::Index>(n), 2);
+        Eigen::VectorXd wq(static_cast<Eigen::Index>(n));
+        for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
+          const double sn = nodes[static_cast<std::size_t>(k)].sin_inc;
+          m(k, 0) = 1.0 / var[k];
+          m(k, 1) = 1.0 / (sn * sn * var[k]);
+          wq[k] = q[k] / var[k];
+        }
+        Eigen::Vector2d ac = m.colPivHouseholderQr().solve(wq);
+        if (ac[0] < 0 || ac[1] < 0) {  // one term only: the better of the two
+          const double c_only = m.col(1).dot(wq) / m.col(1).squaredNorm();
+          const double a_only = m.col(0).dot(wq) / m.col(0).squaredNorm();
+          const double rc = (wq - c_only * m.col(1)).squaredNorm(), ra = (wq - a_only * m.col(0)).squaredNorm();
+          ac = rc <= ra ? Eigen::Vector2d(0.0, std::max(c_only, 0.0)) : Eigen::Vector2d(std::max(a_only, 0.0), 0.0);
+        }
+        for (Eigen::Index k = 0; k < static_cast<Eigen::Index>(n); ++k) {
+          const double sn = nodes[static_cast<std::size_t>(k)].sin_inc;
+          var[k] = std::max(ac[0] + ac[1] / (sn * sn), 1e-24);
+        }
       }
     }
-  }
+    return std::nullopt;
+  };
+  // Covariance of the free parameters, scaled by the weighted residual variance.
+  auto covariance = [&](std::size_t dof) {
+    const double s2 = var.cwiseInverse().dot(f.cwiseProduct(f)) / static_cast<double>(dof);
+    Eigen::MatrixXd c = s2 * a.inverse();
+    c = 0.5 * (c + c.transpose()).eval();  // exactly symmetric, as the table's reader requires
+    if (!with_mu) {
+      c.middleRows(2, 2).setZero();
+      c.middleCols(2, 2).setZero();
+    }
+    return std::pair{c, s2};
+  };
 
-  const Eigen::VectorXd w = var.cwiseInverse();
-  a = jac.transpose() * w.asDiagonal() * jac;
-  const std::size_t dof = n - n_par;
-  const double s2 = w.dot(f.cwiseProduct(f)) / static_cast<double>(dof);
-  Eigen::MatrixXd cov = s2 * a.inverse();
-  cov = 0.5 * (cov + cov.transpose()).eval();  // exactly symmetric, as the table's reader requires
+  if (options.tilt == TiltTerm::never) {
+    with_mu = false;
+  }
+  if (const auto err = solve()) return refuse(*err);
+  std::size_t dof = n - n_par + (with_mu ? 0 : 2);
+  auto [cov, s2] = covariance(dof);
+  // The tilt's Wald statistic mu' C_mu^-1 mu (chi-square, 2 dof, when mu = 0).
+  double wald = 0;
+  std::array<double, 2> mu_full{}, mu_full_sd{};
+  if (with_mu) {
+    const Eigen::Vector2d mu = p.segment(2, 2);
+    wald = mu.dot(cov.block(2, 2, 2, 2).ldlt().solve(mu));
+    mu_full = {mu[0], mu[1]};
+    mu_full_sd = {std::sqrt(cov(2, 2)), std::sqrt(cov(3, 3))};
+  }
+  const double condition = scaled_condition(a);
+  Eigen::MatrixXd jb;
+  {
+    Eigen::VectorXd fb;
+    residuals(nodes, p, true, fb, jb);  // the same solution, columns of (b, mu)
+  }
+  const double condition_b_mu = scaled_condition(jb.transpose() * var.cwiseInverse().asDiagonal() * jb);
+  bool tilt_fitted = with_mu;
+  if (options.tilt == TiltTerm::automatic && wald < kTiltWaldThreshold) {
+    with_mu = false;  // not significant: refit with mu = 0, which the correction then uses
+    p[2] = p[3] = 0.0;
+    if (const auto err = solve()) return refuse(*err);
+    dof = n - n_par + 2;
+    std::tie(cov, s2) = covariance(dof);
+    tilt_fitted = false;
+  }
 
   ResidualModel m;
   m.d0 = {p[0], p[1]};
   m.mu = {p[2], p[3]};
   for (Eigen::Index k = 0; k < 4; ++k)
     for (Eigen::Index l = 0; l < 4; ++l) m.covariance[k][l] = cov(k, l);
+  m.tilt_fitted = tilt_fitted;
+  m.tilt_wald = wald;
+  m.mu_full = mu_full;
+  m.mu_full_sd = mu_full_sd;
   m.weighting = weighting_name(options.weighting);
   m.nodes = n;
   m.dof = dof;
   m.iterations = steps;
   m.sigma_scale = std::sqrt(s2);
-  m.condition = scaled_condition(a);
-  {
-    Eigen::VectorXd fb;
-    Eigen::MatrixXd jb;
-    residuals(nodes, p, true, fb, jb);  // the same solution, columns of (b, mu)
-    m.condition_b_mu = scaled_condition(jb.transpose() * w.asDiagonal() * jb);
-  }
+  m.condition = condition;
+  m.condition_b_mu = condition_b_mu;
   for (std::size_t i = 0; i < table.rows.size(); ++i) {
     ResidualModelRow r;
     r.tilt = table.rows[i].tilt;
@@ -323,43 +377,64 @@ std::optional<ResidualModel> fit_residual_model(const CalibrationTable& table, c
     m.rows.push_back(r);
   }
 
-  // The residual after the model and its gate: leave each roll out in turn,
-  // predict its residual in every non-reference row from the others (the
-  // spline surface over the residual grid), and keep a row's residual only
-  // when the prediction beats predicting 0.
+  // The residual after the model and its gate. Two leave-out predictions by
+  // the spline surface over the residual grid: each roll left out in turn
+  // (its residual in every non-reference row predicted from the other rolls)
+  // and each non-reference row left out in turn (predicted from the other
+  // rows; the lowest row by the next one, held). A row's residual is kept
+  // only when both leave less than the share kGateShare of its sum of
+  // squares (predicting 0 leaves all of it): structure the model misses varies smoothly in toolface AND
+  // repeats from row to row, while the stand's noise, which the slow part of
+  // the sensor's noise correlates between neighbouring rolls, does not repeat
+  // between rows.
   const auto res = table_residuals(table, m);
-  std::vector<double> sse_loo(table.rows.size(), 0.0), sse_zero(table.rows.size(), 0.0);
-  bool loo_ok = n_rolls > 3;
+  const std::size_t n_rows = table.rows.size();
+  std::vector<double> sse_roll(n_rows, 0.0), sse_row(n_rows, 0.0), sse_zero(n_rows, 0.0);
+  auto surface = [&](std::size_t skip_row, std::size_t skip_roll) {
+    std::vector<std::vector<GridNode>> rows;
+    for (std::size_t i = 0; i < n_rows; ++i) {
+      if (i == skip_row) continue;
+      std::vector<GridNode> row;
+      for (std::size_t l = 0; l < n_rolls; ++l)
+        if (l != skip_roll) {
+          const auto& nd = table.rows[i].nodes[l];
+          row.push_back({deg_to_rad(nd.inc_deg), deg_to_rad(nd.tf_deg), res[i][l]});
+        }
+      rows.push_back(std::move(row));
+    }
+    return SplineSurface(NodeGrid(std::move(rows)), SplineOptions{Extrapolation::hold, SlopeLimit::hyman});
+  };
+  auto add_error = [&](const SplineSurface& s, std::size_t i, std::size_t j, std::vector<double>& sse) {
+    const auto& nd = table.rows[i].nodes[j];
+    const double e = s.evaluate(deg_to_rad(nd.inc_deg), deg_to_rad(nd.tf_deg)).value - res[i][j];
+    sse[i] += e * e;
+  };
+  bool loo_ok = n_rolls > 3 && n_rows > 2;
   if (loo_ok) {
     try {
       for (std::size_t j = 0; j < n_rolls; ++j) {
-        std::vector<std::vector<GridNode>> rows;
-        for (std::size_t i = 0; i < table.rows.size(); ++i) {
-          std::vector<GridNode> row;
-          for (std::size_t l = 0; l < n_rolls; ++l)
-            if (l != j) {
-              const auto& nd = table.rows[i].nodes[l];
-              row.push_back({deg_to_rad(nd.inc_deg), deg_to_rad(nd.tf_deg), res[i][l]});
-            }
-          rows.push_back(std::move(row));
-        }
-        const SplineSurface s(NodeGrid(std::move(rows)), SplineOptions{Extrapolation::hold, SlopeLimit::hyman});
-        for (std::size_t i = 0; i + 1 < table.rows.size(); ++i) {
-          const auto& nd = table.rows[i].nodes[j];
-          const double e = s.evaluate(deg_to_rad(nd.inc_deg), deg_to_rad(nd.tf_deg)).value - res[i][j];
-          sse_loo[i] += e * e;
-        }
+        const SplineSurface s = surface(n_rows, j);
+        for (std::size_t i = 0; i + 1 < n_rows; ++i) add_error(s, i, j, sse_roll);
+      }
+      for (std::size_t i = 0; i + 1 < n_rows; ++i) {
+        const SplineSurface s = surface(i, n_rolls);
+        for (std::size_t j = 0; j < n_rolls; ++j) add_error(s, i, j, sse_row);
       }
     } catch (const DataError&) {
       loo_ok = false;  // a table that cannot be interpolated: no residual is added
     }
   }
-  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+  for (std::size_t i = 0; i < n_rows; ++i) {
     for (double v : res[i]) sse_zero[i] += v * v;
     ResidualModelRow& r = m.rows[i];
-    r.residual_rms_deg = std::sqrt(sse_zero[i] / static_cast<double>(n_rolls));
-    r.loo_rms_deg = loo_ok ? std::sqrt(sse_loo[i] / static_cast<double>(n_rolls)) : r.residual_rms_deg;
-    r.gate = (loo_ok && i + 1 < table.rows.size() && sse_loo[i] < sse_zero[i]) ? 1.0 : 0.0;
+    const double nr = static_cast<double>(n_rolls);
+    r.residual_rms_deg = std::sqrt(sse_zero[i] / nr);
+    r.roll_out_rms_deg = loo_ok ? std::sqrt(sse_roll[i] / nr) : r.residual_rms_deg;
+    r.row_out_rms_deg = loo_ok ? std::sqrt(sse_row[i] / nr) : r.residual_rms_deg;
+    r.gate =
+        (loo_ok && i + 1 < n_rows && sse_roll[i] < kGateShare * sse_zero[i] && sse_row[i] < kGateShare * sse_zero[i])
+            ? 1.0
+            : 0.0;
   }
   return m;
 }

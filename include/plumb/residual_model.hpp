@@ -29,8 +29,9 @@
 // (ModelWeighting). The table's residual after the model,
 //     r_ij = dphi_ij - [e_model(ref_j) - e_model(ij)]     (0 on the reference row),
 // is what the model misses; a per-row gate keeps it only where it has
-// structure (its leave-one-roll-out prediction from its neighbours beats
-// predicting 0).
+// structure: its leave-one-roll-out prediction from the other rolls and its
+// leave-one-row-out prediction from the other rows each leave less than half
+// of its sum of squares.
 #pragma once
 
 #include <array>
@@ -55,6 +56,15 @@ enum class ModelWeighting {
                  ///< inclination-free scatter, c the transverse noise
 };
 
+/// Whether the fit keeps the axial tilt mu, whose toolface error mu tan(theta / 2)
+/// the stand's rows determine poorly (its sd on the default stand is ~30 times
+/// a plausible tilt, docs/model.md).
+enum class TiltTerm {
+  automatic,  ///< fit it; keep it when its Wald test rejects mu = 0 at 5 %, else refit without it
+  always,     ///< fit and keep it
+  never,      ///< mu = 0
+};
+
 /// "sine_squared", "per_row" or "two_term"; ParameterError("weighting") otherwise.
 ModelWeighting parse_weighting(const std::string& text);
 const char* weighting_name(ModelWeighting w);
@@ -66,7 +76,8 @@ struct ResidualModelRow {
   double fit_rms_deg = 0;       ///< rms of the fit's residuals wrap(phi_model - psi_j) in the row
   double sigma_deg = 0;         ///< the toolface sd the weights assume, rms over the row's nodes
   double residual_rms_deg = 0;  ///< rms of the table's residual after the model r_ij
-  double loo_rms_deg = 0;       ///< rms of r_ij minus its leave-one-roll-out prediction (spline)
+  double roll_out_rms_deg = 0;  ///< rms of r_ij minus its prediction with roll j left out (spline)
+  double row_out_rms_deg = 0;   ///< rms of r_ij minus its prediction with row i left out (spline)
   double gate = 0;              ///< 1: r is added by the model correction in this row; 0: not
   bool operator==(const ResidualModelRow&) const = default;
 };
@@ -75,14 +86,19 @@ struct ResidualModelRow {
 struct ResidualModel {
   std::array<double, 2> d0{};  ///< delta at vertical (x, y), normalized units
   std::array<double, 2> mu{};  ///< axial tilt of the x, y axes (M_xz, M_yz), rad
-  /// Covariance of (d0_x, d0_y, mu_x, mu_y), scaled by the weighted residual variance.
+  /// Covariance of (d0_x, d0_y, mu_x, mu_y), scaled by the weighted residual
+  /// variance; the rows and columns of mu are 0 when the tilt is not fitted.
   std::array<std::array<double, 4>, 4> covariance{};
+  bool tilt_fitted = true;             ///< mu is part of the model (else mu = 0)
+  double tilt_wald = 0;                ///< Wald statistic of mu in the fit with the tilt (0 when never fitted)
+  std::array<double, 2> mu_full{};     ///< mu of the fit with the tilt, rad (0 when never fitted)
+  std::array<double, 2> mu_full_sd{};  ///< its sd, rad
   std::string weighting;               ///< weighting_name() of the fit
   std::size_t nodes = 0;               ///< residuals fitted (all rows' nodes)
-  std::size_t dof = 0;                 ///< nodes - (4 + rolls)
+  std::size_t dof = 0;                 ///< nodes - (2 + rolls), 2 fewer with the tilt
   std::size_t iterations = 0;          ///< Gauss-Newton steps taken
   double sigma_scale = 1;              ///< sqrt(weighted residual sum of squares / dof)
-  double condition = 0;                ///< of the column-scaled normal matrix, (d0, mu, psi)
+  double condition = 0;                ///< of the column-scaled normal matrix, (d0, mu, psi), with the tilt
   double condition_b_mu = 0;           ///< the same for the parametrization (b, mu, psi), for comparison
   std::vector<ResidualModelRow> rows;  ///< as the table's rows
 
@@ -119,6 +135,7 @@ Vec3<double> node_reading(double inc_rad, double tf_rad);
 
 struct ModelFitOptions {
   ModelWeighting weighting = ModelWeighting::two_term;
+  TiltTerm tilt = TiltTerm::automatic;
   std::size_t max_iterations = 50;  ///< Gauss-Newton steps per weighting pass
   std::size_t weight_passes = 5;    ///< re-estimations of the variance (feasible GLS)
 };
