@@ -9,6 +9,7 @@
 #include <set>
 
 #include "json_reader.hpp"
+#include "plumb/correction.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/frames.hpp"
@@ -209,6 +210,15 @@ std::string table_to_json(const CalibrationTable& t) {
   for (const auto& r : t.rows) {
     json nodes = json::array();
     for (const auto& n : r.nodes)
+json default_method_to_json(const DefaultMethod& d) {
+  json scores = json::array();
+  for (const auto& m : d.scores)
+    scores.push_back({{"method", m.method},
+                      {"roll_out_rms_deg", m.roll_out_rms_deg},
+                      {"row_out_rms_deg", m.row_out_rms_deg},
+                      {"score_deg", m.score_deg}});
+  return json{{"method", d.method}, {"reason", d.reason}, {"scores", scores}};
+}
       nodes.push_back({{"roll", n.roll},
                        {"station", n.station},
                        {"inc_deg", n.inc_deg},
@@ -238,6 +248,7 @@ void write_table_file(const std::string& path, const CalibrationTable& table) {
   const std::string text = table_to_json(table);
   csv::AtomicOutput out(path);
   out.stream() << text;
+  if (t.default_method) j["default_method"] = default_method_to_json(*t.default_method);
   out.commit();
 }
 
@@ -272,6 +283,36 @@ ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable
     row.array_size(4, 4);
     for (std::size_t l = 0; l < 4; ++l) m.covariance[k][l] = row[l].number();
   }
+// The default method's keys (plumb/cross_validation.hpp); every one is required.
+DefaultMethod default_method_from_json(const detail::JsonField& f) {
+  auto method_name_of = [](const detail::JsonField& field, bool model_only_allowed) {
+    std::string name = field.text();
+    if (model_only_allowed && name == "model_only") return name;
+    try {
+      return std::string(method_name(parse_method(name)));
+    } catch (const ParameterError&) {
+      field.fail(fmt::format("'{}' is not a correction method (spline, triangulation, linear, model{})", name,
+                             model_only_allowed ? ", model_only" : ""));
+    }
+  };
+  DefaultMethod d;
+  d.method = method_name_of(f["method"], false);
+  d.reason = f["reason"].text();
+  const auto scores = f["scores"];
+  for (std::size_t k = 0, n = scores.array_size(); k < n; ++k) {
+    const auto sf = scores[k];
+    MethodScore m;
+    m.method = method_name_of(sf["method"], true);
+    for (auto [key, v] : {std::pair{"roll_out_rms_deg", &m.roll_out_rms_deg},
+                          std::pair{"row_out_rms_deg", &m.row_out_rms_deg}, std::pair{"score_deg", &m.score_deg}}) {
+      *v = sf[key].number();
+      if (!(*v >= 0)) sf[key].fail(fmt::format("a root mean square is >= 0, got {}", *v));
+    }
+    d.scores.push_back(std::move(m));
+  }
+  return d;
+}
+
   for (std::size_t k = 0; k < 4; ++k) {
     if (!(m.covariance[k][k] >= 0)) cov[k][k].fail(fmt::format("a variance must be >= 0, got {}", m.covariance[k][k]));
     for (std::size_t l = 0; l < k; ++l)
@@ -385,3 +426,4 @@ CalibrationTable table_from_json(const std::string& text, const std::string& fil
 CalibrationTable read_table_file(const std::string& path) { return table_from_json(csv::read_whole(path), path); }
 
 }  // namespace plumb
+  if (const auto d = root.find("default_method")) t.default_method = default_method_from_json(*d);

@@ -79,6 +79,7 @@ plumb_test(test_triangulation test_triangulation.cpp)
 plumb_test(test_spline_surface test_spline_surface.cpp)
 plumb_test(test_interpolators test_interpolators.cpp)
 plumb_test(test_linear_surface test_linear_surface.cpp)
+plumb_test(test_cross_validation test_cross_validation.cpp)
 
 # The firmware corrector against the library (firmware/, docs/firmware.md).
 # The table header it embeds is made at build time by the plumb CLI, as a

@@ -1,7 +1,8 @@
 // plumb calibrate STAND.csv -o TABLE.json [--average N] [--reference-inc DEG]
 //   [--sensor-id ID] [--axes MAP] [--sigma SX,SY,SZ --inc-accuracy DEG] [--json]
-// Builds the table of toolface errors (paper eq. 5; docs/method.md) and
-// reports P_max per row and a leave-out cross-validation of both interpolators.
+// Builds the table of toolface errors (paper eq. 5; docs/method.md), reports
+// P_max per row and a leave-out cross-validation of every correction method,
+// and records the default method the cross-validation chooses.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -50,26 +51,33 @@ void run_calibrate(const CalibrateOptions& o) {
     table.limits =
         noise_limits(table, parse_triple("--sigma", o.sigma), parse_triple("--mu", o.mu), *o.inc_accuracy_deg);
 
-  std::vector<std::pair<InterpolationMethod, CrossValidation>> cvs;
-  for (auto m : {InterpolationMethod::spline, InterpolationMethod::triangulation})
-    cvs.emplace_back(m, cross_validate(table, m, below));
+  // Every method's leave-out cross-validation, and the default it gives (plumb/cross_validation.hpp).
+  const MethodComparison cmp = compare_methods(table, below);
+  table.default_method = cmp.default_method;
   write_table_file(o.output, table);
 
   if (o.json) {
     nlohmann::json cv_json;
     auto stats = [](const LeaveOutStats& s) {
-      return nlohmann::json{{"n", s.n}, {"rms_deg", s.rms_deg}, {"max_abs_deg", s.max_abs_deg}};
+      return nlohmann::json{
+          {"n", s.n}, {"rms_deg", s.rms_deg}, {"max_abs_deg", s.max_abs_deg}, {"rms_scaled_deg", s.rms_scaled_deg}};
     };
-    for (const auto& [m, cv] : cvs)
-      cv_json[method_name(m)] = {{"roll_out", stats(cv.roll_out)}, {"row_out", stats(cv.row_out)}};
+    auto cv_entry = [&](const CrossValidation& cv) {
+      return nlohmann::json{
+          {"roll_out", stats(cv.roll_out)}, {"row_out", stats(cv.row_out)}, {"score_deg", cv.score_deg()}};
+    };
+    for (const auto& [m, cv] : cmp.methods) cv_json[method_name(m)] = cv_entry(cv);
+    if (cmp.model_only) cv_json["model_only"] = cv_entry(*cmp.model_only);
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& r : table.rows)
       rows.push_back({{"tilt", r.tilt}, {"inc_deg", r.inc_deg}, {"p_max_deg", r.p_max_deg}, {"rolls", r.nodes.size()}});
-    nlohmann::json j{{"table", o.output},
-                     {"rows", rows},
-                     {"reference_inc_deg", table.reference_inc_deg},
-                     {"source_sha256", table.source_sha256},
-                     {"cross_validation", cv_json}};
+    nlohmann::json j{
+        {"table", o.output},
+        {"rows", rows},
+        {"reference_inc_deg", table.reference_inc_deg},
+        {"source_sha256", table.source_sha256},
+        {"cross_validation", cv_json},
+        {"default_method", {{"method", cmp.default_method.method}, {"reason", cmp.default_method.reason}}}};
     if (table.limits)
       j["limits"] = {{"inc_lim_deg", table.limits->inc_lim_deg},
                      {"inc_min_deg", table.limits->inc_min_deg ? nlohmann::json(*table.limits->inc_min_deg)
@@ -83,11 +91,15 @@ void run_calibrate(const CalibrateOptions& o) {
   std::cout << "  tilt   inc_deg   P_max_deg\n";
   for (const auto& r : table.rows)
     std::cout << fmt::format("  {:>4}  {:>8.4f}  {:>10.4f}\n", r.tilt, r.inc_deg, r.p_max_deg);
-  std::cout << "leave-out cross-validation of dphi (deg):        roll out (rms / max)   row out (rms / max)\n";
-  for (const auto& [m, cv] : cvs)
-    std::cout << fmt::format("  {:<14}                                  {:>7.4f} / {:<7.4f}     {:>7.4f} / {:<7.4f}\n",
-                             method_name(m), cv.roll_out.rms_deg, cv.roll_out.max_abs_deg, cv.row_out.rms_deg,
-                             cv.row_out.max_abs_deg);
+  std::cout << "leave-out cross-validation of dphi (deg): roll out (rms / max)   row out (rms / max)   score\n";
+  auto cv_line = [](const std::string& name, const CrossValidation& cv) {
+    return fmt::format("  {:<14}  {:>7.4f} / {:<7.4f}     {:>7.4f} / {:<7.4f}    {:>7.4f}\n", name, cv.roll_out.rms_deg,
+                       cv.roll_out.max_abs_deg, cv.row_out.rms_deg, cv.row_out.max_abs_deg, cv.score_deg());
+  };
+  for (const auto& [m, cv] : cmp.methods) std::cout << cv_line(method_name(m), cv);
+  if (cmp.model_only) std::cout << cv_line("model alone", *cmp.model_only);
+  std::cout << "  (score: rms of error x sin(inc) over both schemes, deg)\n";
+  std::cout << fmt::format("default method: {}: {}\n", cmp.default_method.method, cmp.default_method.reason);
   if (table.limits)
     std::cout << fmt::format("limits: theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n",
                              table.limits->inc_lim_deg,

@@ -10,6 +10,7 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "plumb/correction.hpp"
+#include "plumb/cross_validation.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/frames.hpp"
 #include "station_columns.hpp"
@@ -18,15 +19,18 @@ namespace plumb::cli {
 
 namespace {
 struct CorrectOptions {
-  std::string table, input, output = "-", method = "spline", axes, extrapolate = "inverse_sine";
+  // method empty: the table's recorded default
+  std::string table, input, output = "-", method, axes, extrapolate = "inverse_sine";
   std::size_t average = 1;
   std::optional<double> max_inc_deg;
 };
 
 void run_correct(const CorrectOptions& o) {
-  const CorrectorOptions copt{parse_method(o.method), parse_extrapolation(o.extrapolate), o.max_inc_deg};
+  const CalibrationTable loaded = load_table(o.table);
+  const InterpolationMethod method = o.method.empty() ? recorded_default_method(loaded) : parse_method(o.method);
+  const CorrectorOptions copt{method, parse_extrapolation(o.extrapolate), o.max_inc_deg};
   const AxisMap axes = AxisMap::parse(o.axes);
-  const Corrector corrector(load_table(o.table), copt, o.table);
+  const Corrector corrector(loaded, copt, o.table);
   refuse_las(o.input);
   csv::Input in(o.input);
   csv::Reader reader(in.stream(), in.name());
@@ -36,7 +40,7 @@ void run_correct(const CorrectOptions& o) {
   write_preamble(os, reader, axes);
   const auto& table = corrector.table();
   os << fmt::format("# plumb correct: table {} (sensor '{}', source sha256 {}), method {}, below the lowest row {}\n",
-                    o.table, table.sensor_id, table.source_sha256, o.method, o.extrapolate);
+                    o.table, table.sensor_id, table.source_sha256, method_name(method), o.extrapolate);
   if (const ResidualModel* m = corrector.residual_model())
     os << fmt::format(
         "# model (docs/model.md): d0 = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}), mu = ({:.4e}, {:.4e}) "
@@ -82,8 +86,8 @@ void add_correct(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "output CSV; - for stdout")->capture_default_str();
   cmd->add_option("--method", o->method,
                   "interpolation: spline (Hyman-limited Akima), triangulation, linear, or model (the residual-error "
-                  "model's absolute correction, docs/model.md)")
-      ->capture_default_str();
+                  "model's absolute correction, docs/model.md); default: the table's recorded default "
+                  "(calibrate's cross-validation), spline for a table without one");
   cmd->add_option("--average", o->average, "average N consecutive rows into one frame (never across a station)")
       ->check(whole_number())
       ->capture_default_str();

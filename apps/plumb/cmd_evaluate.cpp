@@ -13,6 +13,7 @@
 
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "plumb/cross_validation.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/evaluation.hpp"
@@ -23,7 +24,7 @@ namespace plumb::cli {
 namespace {
 struct EvaluateOptions {
   std::string table, input, axes, extrapolate = "inverse_sine", positions, noise, sigma, mag_sigma;
-  std::vector<std::string> methods{"spline"};
+  std::vector<std::string> methods;  // empty: the table's recorded default
   std::optional<std::size_t> row_samples;
   bool json = false;
 };
@@ -38,16 +39,17 @@ void run_evaluate(const EvaluateOptions& o) {
   if (!o.noise.empty() && !o.sigma.empty()) throw UsageError("give at most one of --noise and --sigma");
   if (!o.mag_sigma.empty() && o.sigma.empty()) throw UsageError("--mag-sigma goes with --sigma");
   if (o.row_samples && o.noise.empty()) throw UsageError("--row-samples goes with --noise");
-  if (o.methods.empty()) throw UsageError("--method needs at least one method");
   const AxisMap axes = AxisMap::parse(o.axes);
   const CalibrationTable table = load_table(o.table);
+  const std::vector<std::string> methods =
+      o.methods.empty() ? std::vector<std::string>{method_name(recorded_default_method(table))} : o.methods;
   std::vector<Corrector> correctors;
-  correctors.reserve(o.methods.size());
-  for (const auto& m : o.methods)
+  correctors.reserve(methods.size());
+  for (const auto& m : methods)
     correctors.emplace_back(table, CorrectorOptions{parse_method(m), parse_extrapolation(o.extrapolate), std::nullopt},
                             o.table);
   std::vector<NamedCorrector> named;
-  for (std::size_t i = 0; i < correctors.size(); ++i) named.push_back({o.methods[i], &correctors[i]});
+  for (std::size_t i = 0; i < correctors.size(); ++i) named.push_back({methods[i], &correctors[i]});
 
   std::optional<CheckNoiseModel> noise;
   if (!o.sigma.empty()) {
@@ -131,8 +133,8 @@ void run_evaluate(const EvaluateOptions& o) {
     }
     std::cout << nlohmann::json{{"table", o.table},
                                 {"check", o.input},
-                                {"method", o.methods.front()},
-                                {"methods", o.methods},
+                                {"method", methods.front()},
+                                {"methods", methods},
                                 {"noise_limit",
                                  {{"from", ev.has_clean ? "clean" : (noise ? "model" : "none")},
                                   {"clean_readings", ev.has_clean},
@@ -144,7 +146,7 @@ void run_evaluate(const EvaluateOptions& o) {
     return;
   }
   std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", o.table, o.input,
-                           o.methods.front());
+                           methods.front());
   std::cout << fmt::format("noise limit (the error a perfect correction would leave): {}\n", limit_source);
   if (!ev.noise_model_note.empty()) std::cout << "  model: " << ev.noise_model_note << "\n";
   std::cout << "  band              n   inc_deg | tf raw mean/max   corr mean/max   ratio  limit clean/model  "
@@ -181,9 +183,9 @@ void add_evaluate(CLI::App& app) {
       ->required();
   cmd->add_option("--method", o->methods,
                   "spline, triangulation or linear; several, comma separated, are compared (the first is the "
-                  "main one)")
-      ->delimiter(',')
-      ->capture_default_str();
+                  "main one); default: the table's recorded default (calibrate's cross-validation), spline for a "
+                  "table without one")
+      ->delimiter(',');
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row: inverse_sine, linear_log, hold")
       ->capture_default_str();
   cmd->add_option("--axes", o->axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");

@@ -84,6 +84,23 @@ struct CalibrationTable {
   /// (plumb/residual_model.hpp), once `calibrate` has fitted it.
   std::optional<ResidualModel> model;
 
+/// One method's leave-out cross-validation score (plumb/cross_validation.hpp).
+struct MethodScore {
+  std::string method;  ///< a method name, or "model_only": the model without its residual
+  double roll_out_rms_deg = 0, row_out_rms_deg = 0;  ///< rms of predicted - tabulated dphi, each scheme
+  double score_deg = 0;  ///< rms of (predicted - tabulated) x sin(theta) over both: what ranks the methods
+  bool operator==(const MethodScore&) const = default;
+};
+
+/// The correction method `calibrate` chose for this tool by cross-validation
+/// (plumb/cross_validation.hpp); `correct` and `evaluate` use it unless told.
+struct DefaultMethod {
+  std::string method;               ///< a method name (plumb/correction.hpp: parse_method)
+  std::string reason;               ///< why, in words, with the scores that decided it
+  std::vector<MethodScore> scores;  ///< every method cross-validated
+  bool operator==(const DefaultMethod&) const = default;
+};
+
   const TableRow& reference_row() const { return rows.back(); }
   bool operator==(const CalibrationTable&) const = default;
 };
@@ -100,6 +117,8 @@ struct TableOptions {
 /// form the stand pattern: fewer than two tilts, no tilt near the reference,
 /// a tilt above the reference, roll positions that differ between tilts,
 /// duplicate positions, too few rolls or samples, a vertical reading.
+  /// The method to correct with unless told, once `calibrate` has chosen it.
+  std::optional<DefaultMethod> default_method;
 /// ParameterError("reference_inc_deg") when that is not a finite number > 0.
 CalibrationTable build_table(const std::vector<StandPosition>& positions, const TableOptions& options,
                              const std::string& file);
@@ -123,14 +142,17 @@ std::vector<StandPosition> stand_positions(const std::vector<StandRow>& rows, co
 
 /// The table's file, schema plumb.calibration_table, version 1 (docs/formats.md):
 /// JSON with 2-space indentation, keys in alphabetical order, numbers that
-/// read back exactly; `limits` and `model` only when the table has them.
+/// read back exactly; `limits`, `model` and `default_method` only when the
+/// table has them.
 std::string table_to_json(const CalibrationTable& table);
 /// Writes table_to_json(table) to `path` whole or not at all ("-" = standard output).
 void write_table_file(const std::string& path, const CalibrationTable& table);
 /// Parses and validates a table. Every key is required except `units`,
 /// `limits`, `limits.inc_upper_deg` and `model` (whose own keys are all
 /// required when it is there: one entry per row in `model.rows`, a symmetric
-/// 4 x 4 covariance with a diagonal >= 0, gates in [0, 1]); numbers must be finite, integers JSON
+/// 4 x 4 covariance with a diagonal >= 0, gates in [0, 1]) and `default_method`
+/// (all of whose keys are required: `method` a method name, every score's
+/// `method` a method name or "model_only", scores >= 0); numbers must be finite, integers JSON
 /// integers (counts >= 0), rows at least two in increasing inclination, each
 /// of at least three nodes with inc in (0, 180), tf in [0, 360), dphi in
 /// (-180, 180], the last row the reference tilt. A DataError names `file` and
