@@ -171,6 +171,13 @@ json limits_to_json(const MethodLimits& l) {
          {"inc_upper_deg", l.inc_upper_deg ? json(*l.inc_upper_deg) : json(nullptr)},
          {"inc_min_note", l.inc_min_note},
          {"sigma_xyz", l.sigma_xyz}};
+  if (l.model) {
+    const ModelLimits& m = *l.model;
+    j["model"] = {{"inc_min_deg", m.inc_min_deg ? json(*m.inc_min_deg) : json(nullptr)},
+                  {"inc_extrap_deg", m.inc_extrap_deg ? json(*m.inc_extrap_deg) : json(nullptr)},
+                  {"residual_ratio_max", m.residual_ratio_max},
+                  {"note", m.note}};
+  }
   return j;
 }
 
@@ -203,13 +210,6 @@ json model_to_json(const ResidualModel& m) {
               {"condition_b_mu", m.condition_b_mu},
               {"rows", rows}};
 }
-}  // namespace
-
-std::string table_to_json(const CalibrationTable& t) {
-  json rows = json::array();
-  for (const auto& r : t.rows) {
-    json nodes = json::array();
-    for (const auto& n : r.nodes)
 json default_method_to_json(const DefaultMethod& d) {
   json scores = json::array();
   for (const auto& m : d.scores)
@@ -219,6 +219,13 @@ json default_method_to_json(const DefaultMethod& d) {
                       {"score_deg", m.score_deg}});
   return json{{"method", d.method}, {"reason", d.reason}, {"scores", scores}};
 }
+}  // namespace
+
+std::string table_to_json(const CalibrationTable& t) {
+  json rows = json::array();
+  for (const auto& r : t.rows) {
+    json nodes = json::array();
+    for (const auto& n : r.nodes)
       nodes.push_back({{"roll", n.roll},
                        {"station", n.station},
                        {"inc_deg", n.inc_deg},
@@ -241,6 +248,7 @@ json default_method_to_json(const DefaultMethod& d) {
          {"rows", rows}};
   if (t.limits) j["limits"] = limits_to_json(*t.limits);
   if (t.model) j["model"] = model_to_json(*t.model);
+  if (t.default_method) j["default_method"] = default_method_to_json(*t.default_method);
   return j.dump(2) + "\n";
 }
 
@@ -248,7 +256,6 @@ void write_table_file(const std::string& path, const CalibrationTable& table) {
   const std::string text = table_to_json(table);
   csv::AtomicOutput out(path);
   out.stream() << text;
-  if (t.default_method) j["default_method"] = default_method_to_json(*t.default_method);
   out.commit();
 }
 
@@ -263,26 +270,19 @@ MethodLimits limits_from_json(const detail::JsonField& f) {
   if (const auto u = f.find("inc_upper_deg")) l.inc_upper_deg = u->number();
   l.inc_min_note = f["inc_min_note"].text();
   l.sigma_xyz = f["sigma_xyz"].numbers();
+  if (const auto mf = f.find("model")) {  // the model's limits: every key required, the limits null when absent
+    ModelLimits m;
+    m.inc_min_deg = (*mf)["inc_min_deg"].number_or_null();
+    m.inc_extrap_deg = (*mf)["inc_extrap_deg"].number_or_null();
+    m.residual_ratio_max = (*mf)["residual_ratio_max"].number();
+    if (!(m.residual_ratio_max >= 0))
+      (*mf)["residual_ratio_max"].fail(fmt::format("a ratio of magnitudes is >= 0, got {}", m.residual_ratio_max));
+    m.note = (*mf)["note"].text();
+    l.model = m;
+  }
   return l;
 }
 
-std::array<double, 2> pair_of(const detail::JsonField& f) {
-  f.array_size(2, 2);
-  return {f[std::size_t{0}].number(), f[1].number()};
-}
-
-// The model's keys (plumb/residual_model.hpp); every one is required.
-ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable& t) {
-  ResidualModel m;
-  m.d0 = pair_of(f["d0"]);
-  m.mu = pair_of(f["mu_rad"]);
-  const auto cov = f["covariance"];
-  cov.array_size(4, 4);
-  for (std::size_t k = 0; k < 4; ++k) {
-    const auto row = cov[k];
-    row.array_size(4, 4);
-    for (std::size_t l = 0; l < 4; ++l) m.covariance[k][l] = row[l].number();
-  }
 // The default method's keys (plumb/cross_validation.hpp); every one is required.
 DefaultMethod default_method_from_json(const detail::JsonField& f) {
   auto method_name_of = [](const detail::JsonField& field, bool model_only_allowed) {
@@ -313,6 +313,23 @@ DefaultMethod default_method_from_json(const detail::JsonField& f) {
   return d;
 }
 
+std::array<double, 2> pair_of(const detail::JsonField& f) {
+  f.array_size(2, 2);
+  return {f[std::size_t{0}].number(), f[1].number()};
+}
+
+// The model's keys (plumb/residual_model.hpp); every one is required.
+ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable& t) {
+  ResidualModel m;
+  m.d0 = pair_of(f["d0"]);
+  m.mu = pair_of(f["mu_rad"]);
+  const auto cov = f["covariance"];
+  cov.array_size(4, 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const auto row = cov[k];
+    row.array_size(4, 4);
+    for (std::size_t l = 0; l < 4; ++l) m.covariance[k][l] = row[l].number();
+  }
   for (std::size_t k = 0; k < 4; ++k) {
     if (!(m.covariance[k][k] >= 0)) cov[k][k].fail(fmt::format("a variance must be >= 0, got {}", m.covariance[k][k]));
     for (std::size_t l = 0; l < k; ++l)
@@ -352,8 +369,8 @@ DefaultMethod default_method_from_json(const detail::JsonField& f) {
     ResidualModelRow row;
     row.tilt = r["tilt"].integer();
     if (row.tilt != t.rows[i].tilt)
-      r["tilt"].fail(fmt::format("the model's row {} is tilt {}, the table's row {} is tilt {}", i, row.tilt, i,
-                                 t.rows[i].tilt));
+      r["tilt"].fail(
+          fmt::format("the model's row {} is tilt {}, the table's row {} is tilt {}", i, row.tilt, i, t.rows[i].tilt));
     row.inc_deg = r["inc_deg"].number();
     row.fit_rms_deg = r["fit_rms_deg"].number();
     row.sigma_deg = r["sigma_deg"].number();
@@ -420,10 +437,10 @@ CalibrationTable table_from_json(const std::string& text, const std::string& fil
   if (t.rows.back().tilt != t.reference_tilt) made["reference_tilt"].fail("the last row must be the reference tilt");
   if (const auto limits = root.find("limits")) t.limits = limits_from_json(*limits);
   if (const auto model = root.find("model")) t.model = model_from_json(*model, t);
+  if (const auto d = root.find("default_method")) t.default_method = default_method_from_json(*d);
   return t;
 }
 
 CalibrationTable read_table_file(const std::string& path) { return table_from_json(csv::read_whole(path), path); }
 
 }  // namespace plumb
-  if (const auto d = root.find("default_method")) t.default_method = default_method_from_json(*d);

@@ -45,6 +45,46 @@ double dead_zone_deg(double inc_accuracy_deg, double sigma_inc_deg) {
   return std::abs(inc_accuracy_deg) + 2.0 * sigma_inc_deg;
 }
 
+namespace {
+
+// The inclinations where f changes sign on a log grid of kSteps from `from`
+// to `top`, refined by bisection to 1e-6 relative: the first rise through 0
+// (lower) and the first fall after it or after a start >= 0 (upper).
+struct Crossings {
+  std::optional<double> lower, upper;
+  bool ok_at_floor = false, any_ok = false;
+};
+
+Crossings find_crossings(const std::function<double(double)>& f, double from, double top) {
+  constexpr int kSteps = 400;
+  const double l0 = std::log(from), l1 = std::log(top);
+  auto bisect = [&](double lo, double hi) {
+    const bool lo_sign = f(lo) >= 0;
+    while (hi / lo - 1.0 > 1e-6) {
+      const double mid = std::sqrt(lo * hi);
+      ((f(mid) >= 0) == lo_sign ? lo : hi) = mid;
+    }
+    return std::sqrt(lo * hi);
+  };
+  Crossings c;
+  double prev = from;
+  bool prev_ok = f(prev) >= 0;
+  c.ok_at_floor = prev_ok;
+  c.any_ok = prev_ok;
+  for (int k = 1; k <= kSteps; ++k) {
+    const double inc = std::exp(l0 + (l1 - l0) * k / kSteps);
+    const bool ok = f(inc) >= 0;
+    c.any_ok = c.any_ok || ok;
+    if (ok && !prev_ok && !c.lower) c.lower = bisect(prev, inc);
+    if (!ok && prev_ok && (c.lower || c.ok_at_floor) && !c.upper) c.upper = bisect(prev, inc);
+    prev = inc;
+    prev_ok = ok;
+  }
+  return c;
+}
+
+}  // namespace
+
 LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_deg, double sigma_inc_deg,
                            const std::function<double(double)>& sigma_tf_deg, double search_from_deg) {
   if (!(std::isfinite(inc_accuracy_deg) && inc_accuracy_deg >= 0))
@@ -56,29 +96,10 @@ LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_de
   const PmaxCurve pmax(table);
   const double top = table.reference_inc_deg;
   auto f = [&](double inc) { return pmax(inc) - 4.0 * sigma_tf_deg(inc); };
-  constexpr int kSteps = 400;
-  const double l0 = std::log(search_from_deg), l1 = std::log(top);
-  auto bisect = [&](double lo, double hi) {
-    const bool lo_sign = f(lo) >= 0;
-    while (hi / lo - 1.0 > 1e-6) {
-      const double mid = std::sqrt(lo * hi);
-      ((f(mid) >= 0) == lo_sign ? lo : hi) = mid;
-    }
-    return std::sqrt(lo * hi);
-  };
-  double prev = search_from_deg;
-  bool prev_ok = f(prev) >= 0;
-  const bool ok_at_floor = prev_ok;
-  bool any_ok = prev_ok;
-  for (int k = 1; k <= kSteps; ++k) {
-    const double inc = std::exp(l0 + (l1 - l0) * k / kSteps);
-    const bool ok = f(inc) >= 0;
-    any_ok = any_ok || ok;
-    if (ok && !prev_ok && !out.inc_min_deg) out.inc_min_deg = bisect(prev, inc);
-    if (!ok && prev_ok && (out.inc_min_deg || ok_at_floor) && !out.inc_upper_deg) out.inc_upper_deg = bisect(prev, inc);
-    prev = inc;
-    prev_ok = ok;
-  }
+  const Crossings c = find_crossings(f, search_from_deg, top);
+  out.inc_min_deg = c.lower;
+  out.inc_upper_deg = c.upper;
+  const bool any_ok = c.any_ok, ok_at_floor = c.ok_at_floor;
   if (!any_ok) {
     out.note = fmt::format(
         "P_max never reaches 4 sigma_tf between {} and {:.3g} deg: the table's errors are below the noise, "
@@ -94,6 +115,70 @@ LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_de
         "through the two lowest rows)",
         *out.inc_min_deg, table.rows.front().inc_deg);
   }
+  return out;
+}
+
+ModelLimits model_limits(const CalibrationTable& table, const ResidualModel& model,
+                         const std::function<double(double)>& sigma_tf_deg, double search_from_deg) {
+  ModelLimits out;
+  const double top = table.reference_inc_deg, low = table.rows.front().inc_deg;
+  // Eq. (9) with the model's largest correction.
+  const Crossings c = find_crossings(
+      [&](double inc) { return rad_to_deg(model.max_error_rad(deg_to_rad(inc))) - 4.0 * sigma_tf_deg(inc); },
+      search_from_deg, top);
+  out.inc_min_deg = c.lower;
+  std::string eq9;
+  if (!c.any_ok)
+    eq9 = fmt::format("the model's correction stays below 4 sigma_tf from {} to {:.3g} deg", search_from_deg, top);
+  else if (c.ok_at_floor)
+    eq9 = fmt::format("the model's correction exceeds 4 sigma_tf down to {} deg, the bottom of the search",
+                      search_from_deg);
+  else
+    eq9 = fmt::format("the model's largest correction = 4 sigma_tf at {:.4g} deg (eq. 9)", *c.lower);
+  // Below the lowest row: where the model's uncertainty reaches the noise
+  // (searched downwards: the highest inclination below the lowest row where
+  // it does).
+  std::string ext;
+  if (low > search_from_deg) {
+    auto g = [&](double inc) { return sigma_tf_deg(inc) - rad_to_deg(model.max_sd_rad(deg_to_rad(inc))); };
+    const Crossings e = find_crossings(g, search_from_deg, low);
+    if (!e.any_ok) {
+      out.inc_extrap_deg = low;
+      ext = fmt::format("the model's uncertainty exceeds sigma_tf already at the lowest row ({:.3g} deg)", low);
+    } else if (e.ok_at_floor && !e.upper) {
+      ext = fmt::format("the model's uncertainty stays below sigma_tf down to {} deg, the bottom of the search",
+                        search_from_deg);
+    } else {
+      // The highest point below which the uncertainty exceeds the noise.
+      out.inc_extrap_deg = e.upper ? *e.upper : *e.lower;
+      ext = fmt::format(
+          "below the lowest row the model holds down to {:.4g} deg, where its uncertainty reaches "
+          "sigma_tf",
+          *out.inc_extrap_deg);
+    }
+  }
+  // The residual the model misses, against eq. (9)'s threshold.
+  const auto res = table_residuals(table, model);
+  std::size_t worst = 0;
+  for (std::size_t i = 0; i + 1 < table.rows.size(); ++i) {
+    double pr = 0;
+    for (double v : res[i]) pr = std::max(pr, std::abs(v));
+    const double ratio = pr / (4.0 * sigma_tf_deg(table.rows[i].inc_deg));
+    if (ratio > out.residual_ratio_max) {
+      out.residual_ratio_max = ratio;
+      worst = i;
+    }
+  }
+  const std::string miss =
+      out.residual_ratio_max >= 1.0
+          ? fmt::format(
+                "the table's residual after the model reaches {:.2f} x 4 sigma_tf (row at {:.3g} deg): the "
+                "model misses an error above the noise",
+                out.residual_ratio_max, table.rows[worst].inc_deg)
+          : fmt::format("the table's residual after the model stays below 4 sigma_tf in every row (largest {:.2f} x)",
+                        out.residual_ratio_max);
+  out.note =
+      eq9 + "; " + (ext.empty() ? std::string("no inclination below the lowest row searched") : ext) + "; " + miss;
   return out;
 }
 
@@ -155,6 +240,7 @@ MethodLimits noise_limits(const CalibrationTable& table, const Vec3<double>& sig
   m.inc_upper_deg = r.inc_upper_deg;
   m.inc_min_note = r.note;
   m.sigma_xyz = {sigma.x, sigma.y, sigma.z};
+  if (table.model) m.model = model_limits(table, *table.model, sigma_tf_deg, search_from_deg);
   return m;
 }
 

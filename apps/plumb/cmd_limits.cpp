@@ -39,15 +39,19 @@ void run_limits(const LimitsOptions& o) {
   }
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   if (o.json) {
-    std::cout << nlohmann::json{{"inc_lim_deg", l.inc_lim_deg},
-                                {"inc_min_deg", opt(l.inc_min_deg)},
-                                {"inc_upper_deg", opt(l.inc_upper_deg)},
-                                {"sigma_inc_deg", l.sigma_inc_deg},
-                                {"inc_accuracy_deg", l.inc_accuracy_deg},
-                                {"sigma_xyz", l.sigma_xyz},
-                                {"note", l.inc_min_note}}
-                     .dump(2)
-              << "\n";
+    nlohmann::json j{{"inc_lim_deg", l.inc_lim_deg},
+                     {"inc_min_deg", opt(l.inc_min_deg)},
+                     {"inc_upper_deg", opt(l.inc_upper_deg)},
+                     {"sigma_inc_deg", l.sigma_inc_deg},
+                     {"inc_accuracy_deg", l.inc_accuracy_deg},
+                     {"sigma_xyz", l.sigma_xyz},
+                     {"note", l.inc_min_note}};
+    if (l.model)
+      j["model"] = {{"inc_min_deg", opt(l.model->inc_min_deg)},
+                    {"inc_extrap_deg", opt(l.model->inc_extrap_deg)},
+                    {"residual_ratio_max", l.model->residual_ratio_max},
+                    {"note", l.model->note}};
+    std::cout << j.dump(2) << "\n";
     return;
   }
   std::cout << fmt::format("dead zone (eq. 7): theta_lim = |{}| + 2 x {:.5f} = {:.4f} deg\n", l.inc_accuracy_deg,
@@ -64,6 +68,16 @@ void run_limits(const LimitsOptions& o) {
   std::cout << l.inc_min_note << "\n";
   const double from = l.inc_min_deg ? std::max(*l.inc_min_deg, l.inc_lim_deg) : l.inc_lim_deg;
   std::cout << fmt::format("the correction is trustworthy from {:.4f} deg up\n", from);
+  if (l.model) {  // the residual-error model's limits (docs/model.md)
+    const ModelLimits& m = *l.model;
+    std::cout << fmt::format("model: applicability (eq. 9 with the model's correction): theta_min = {}\n",
+                             m.inc_min_deg ? fmt::format("{:.4f} deg", *m.inc_min_deg) : std::string("none"));
+    std::cout << fmt::format(
+        "model: extrapolation below the lowest row holds down to {}\n",
+        m.inc_extrap_deg ? fmt::format("{:.4f} deg", *m.inc_extrap_deg) : std::string("the bottom of the search"));
+    std::cout << fmt::format("model: largest residual after the model = {:.2f} x 4 sigma_tf\n", m.residual_ratio_max);
+    std::cout << "model: " << m.note << "\n";
+  }
 }
 }  // namespace
 

@@ -55,6 +55,22 @@ struct TableRow {
   bool operator==(const TableRow&) const = default;
 };
 
+/// Limits of the model's correction (plumb/limits.hpp, docs/model.md).
+struct ModelLimits {
+  /// Eq. (9) with the model's largest correction P_model(theta) = max over
+  /// toolface |e_model| in place of P_max; absent when they do not cross.
+  std::optional<double> inc_min_deg;
+  /// Below the lowest row: where the model's uncertainty (largest over
+  /// toolface) reaches sigma_phi; absent when it stays below it down to the
+  /// bottom of the search.
+  std::optional<double> inc_extrap_deg;
+  /// Largest over the non-reference rows of max_j |r_ij| / (4 sigma_phi(theta_i)):
+  /// >= 1 where the model misses an error the noise does not hide.
+  double residual_ratio_max = 0;
+  std::string note;  ///< the three in words
+  bool operator==(const ModelLimits&) const = default;
+};
+
 /// Limits of the method (paper eq. 7-9, plumb/limits.hpp), stored in a table once known.
 struct MethodLimits {
   double inc_accuracy_deg = 0;          ///< |dtheta_abs|, the tool's permitted inclination error (passport)
@@ -64,25 +80,9 @@ struct MethodLimits {
   std::optional<double> inc_upper_deg;  ///< above it P_max < 4 sigma_phi again: eq. (8) fails
   std::string inc_min_note;             ///< how inc_min was found, or why it was not
   std::vector<double> sigma_xyz;        ///< the noise sigmas used (normalised units)
+  std::optional<ModelLimits> model;     ///< when the table has a model
   bool operator==(const MethodLimits&) const = default;
 };
-
-struct CalibrationTable {
-  static constexpr const char* schema_name = "plumb.calibration_table";
-  static constexpr int schema_version = 1;
-
-  std::string sensor_id;      ///< identity of the tool (serial, model)
-  std::string source_file;    ///< stand file name as given
-  std::string source_sha256;  ///< digest of the stand file's bytes
-  std::size_t average = 0;    ///< rows averaged per position (0: all rows of a station)
-  long long reference_tilt = 0;
-  double reference_inc_deg = 0;
-  std::string created_by;      ///< "plumb VERSION"
-  std::vector<TableRow> rows;  ///< ascending inclination; the last is the reference row
-  std::optional<MethodLimits> limits;
-  /// The physical model of the toolface error fitted to the rows
-  /// (plumb/residual_model.hpp), once `calibrate` has fitted it.
-  std::optional<ResidualModel> model;
 
 /// One method's leave-out cross-validation score (plumb/cross_validation.hpp).
 struct MethodScore {
@@ -101,6 +101,25 @@ struct DefaultMethod {
   bool operator==(const DefaultMethod&) const = default;
 };
 
+struct CalibrationTable {
+  static constexpr const char* schema_name = "plumb.calibration_table";
+  static constexpr int schema_version = 1;
+
+  std::string sensor_id;      ///< identity of the tool (serial, model)
+  std::string source_file;    ///< stand file name as given
+  std::string source_sha256;  ///< digest of the stand file's bytes
+  std::size_t average = 0;    ///< rows averaged per position (0: all rows of a station)
+  long long reference_tilt = 0;
+  double reference_inc_deg = 0;
+  std::string created_by;      ///< "plumb VERSION"
+  std::vector<TableRow> rows;  ///< ascending inclination; the last is the reference row
+  std::optional<MethodLimits> limits;
+  /// The physical model of the toolface error fitted to the rows
+  /// (plumb/residual_model.hpp), once `calibrate` has fitted it.
+  std::optional<ResidualModel> model;
+  /// The method to correct with unless told, once `calibrate` has chosen it.
+  std::optional<DefaultMethod> default_method;
+
   const TableRow& reference_row() const { return rows.back(); }
   bool operator==(const CalibrationTable&) const = default;
 };
@@ -117,8 +136,6 @@ struct TableOptions {
 /// form the stand pattern: fewer than two tilts, no tilt near the reference,
 /// a tilt above the reference, roll positions that differ between tilts,
 /// duplicate positions, too few rolls or samples, a vertical reading.
-  /// The method to correct with unless told, once `calibrate` has chosen it.
-  std::optional<DefaultMethod> default_method;
 /// ParameterError("reference_inc_deg") when that is not a finite number > 0.
 CalibrationTable build_table(const std::vector<StandPosition>& positions, const TableOptions& options,
                              const std::string& file);

@@ -14,6 +14,16 @@
 // lowest row, 0.25 deg): P = a + c / sin(theta) through the two lowest rows,
 // the form of the toolface error of a residual transverse bias; capped at
 // 180 deg, the largest possible wrapped error. Above the reference row P = 0.
+//
+// With a residual-error model in the table (plumb/residual_model.hpp,
+// docs/model.md) the same noise curve sigma_phi(theta) also gives
+//  * eq. (9) from the model: theta where the model's largest correction
+//    P_model(theta) = max over toolface |e_model| equals 4 sigma_phi;
+//  * how far below the lowest row the model's extrapolation holds: the
+//    inclination where its uncertainty (largest over toolface, from the
+//    parameters' covariance) reaches sigma_phi;
+//  * the residual the model misses, max_j |r_ij| / (4 sigma_phi(theta_i)),
+//    largest over the rows.
 #pragma once
 
 #include <functional>
@@ -44,6 +54,13 @@ struct LimitsResult {
   std::string note;                     ///< how inc_min was found, or why there is none
 };
 
+/// The limits of a model's correction (above) with the noise curve
+/// `sigma_tf_deg(inc_deg)`, searched on a log grid from `search_from_deg` up
+/// to the reference inclination (eq. 9) or the lowest row (extrapolation)
+/// and refined by bisection to 1e-6 relative.
+ModelLimits model_limits(const CalibrationTable& table, const ResidualModel& model,
+                         const std::function<double(double)>& sigma_tf_deg, double search_from_deg = 0.01);
+
 /// Eq. (7): |inc_accuracy_deg| + 2 sigma_inc_deg.
 double dead_zone_deg(double inc_accuracy_deg, double sigma_inc_deg);
 
@@ -63,7 +80,8 @@ LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_de
 /// inclination spread averaged over 20 inclinations spread evenly from the
 /// lowest to the reference row (it is flat there: paper Fig. 2). sigma_phi
 /// for eq. (9) is tabulated on 121 log-spaced inclinations from
-/// `search_from_deg` to the reference and interpolated log-log.
+/// `search_from_deg` to the reference and interpolated log-log. With a model
+/// in the table, its limits too (model_limits, the same sigma_phi).
 MethodLimits noise_limits(const CalibrationTable& table, const Vec3<double>& sigma, const Vec3<double>& mu,
                           double inc_accuracy_deg, double search_from_deg = 0.01);
 
