@@ -99,7 +99,7 @@ TEST_F(Demo, HeadlineNumbersAgreeWithLimitsAndEvaluateRunByHand) {
   ASSERT_TRUE(std::regex_search(result_->out, m, std::regex("theta_min = ([0-9.]+) deg")));
   EXPECT_NEAR(std::stod(m[1]), l["inc_min_deg"].get<double>(), 5e-5);
 
-  const auto spline = run_plumb({"evaluate", file("table.json"), file("check.csv"), "--json"});
+  const auto spline = run_plumb({"evaluate", file("table.json"), file("check.csv"), "--method", "spline", "--json"});
   const auto tri =
       run_plumb({"evaluate", file("table.json"), file("check.csv"), "--method", "triangulation", "--json"});
   ASSERT_EQ(spline.exit_code, 0) << spline.err;

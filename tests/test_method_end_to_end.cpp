@@ -97,7 +97,7 @@ TEST_F(MethodEndToEnd, CorrectFlagsEveryCase) {
   ASSERT_LT(0.0049, limits["inc_min_deg"].get<double>());
   ASSERT_GT(0.128, limits["inc_min_deg"].get<double>());
   const auto out = dir_->file("corr.csv");
-  const auto r = run_plumb({"correct", dir_->file("table.json"), "-", "-o", out}, text);
+  const auto r = run_plumb({"correct", dir_->file("table.json"), "-", "-o", out, "--method", "spline"}, text);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::istringstream in(test::read_file(out));
   csv::Reader reader(in, "corr.csv");
