@@ -337,7 +337,8 @@ TEST(CorrectionParameters, UnknownMethodOrRuleIsAParameterErrorNamingTheField) {
     FAIL() << "no throw";
   } catch (const ParameterError& e) {
     EXPECT_EQ(e.parameter(), "method");
-    EXPECT_EQ(std::string(e.what()), "the interpolation method must be spline, triangulation or linear, got 'cubic'");
+    EXPECT_EQ(std::string(e.what()),
+              "the interpolation method must be spline, triangulation, linear or model, got 'cubic'");
   }
   try {
     (void)parse_extrapolation("quadratic");
@@ -371,7 +372,7 @@ TEST(CorrectionParameters, CommandLineNamesTheFlagOfEachParameter) {
   const auto m = test::run_plumb({"correct", table, "-", "--method", "cubic"}, in);
   EXPECT_EQ(m.exit_code, 2);
   EXPECT_EQ(m.err,
-            "plumb: usage: --method: the interpolation method must be spline, triangulation or linear, got "
+            "plumb: usage: --method: the interpolation method must be spline, triangulation, linear or model, got "
             "'cubic'\n");
   const auto e = test::run_plumb({"evaluate", table, "-", "--extrapolate", "quadratic"}, in);
   EXPECT_EQ(e.exit_code, 2);
