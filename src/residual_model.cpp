@@ -171,9 +171,9 @@ double scaled_condition(const Eigen::MatrixXd& a) {
 constexpr double rad2deg = 180.0 / std::numbers::pi;
 // The 95 % point of the chi-square distribution with 2 degrees of freedom.
 constexpr double kTiltWaldThreshold = 5.991464547107979;
-// A row's residual is kept when its leave-one-roll-out and leave-one-row-out
-// predictions each leave less than this share of its sum of squares (pure
-// noise: a prediction adds the neighbours' noise, the share is ~1.5).
+// A row's residual is kept when its leave-one-row-out prediction leaves less
+// than this share of its sum of squares (pure noise: the prediction adds the
+// neighbours' noise, the share is ~1.5 or more).
 constexpr double kGateShare = 0.5;
 
 }  // namespace
@@ -234,10 +234,14 @@ std::optional<ResidualModel> fit_residual_model(const CalibrationTable& table, c
       for (std::size_t it = 0; it < options.max_iterations; ++it) {
         linearize();
         const Eigen::VectorXd rhs = -(jac.transpose() * var.cwiseInverse().cwiseProduct(f));
-        const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
-        if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-15))
+        // Solved with the columns scaled to a unit diagonal: the parameters'
+        // scales differ by orders of magnitude (offsets over sin(theta), tilt
+        // times tan(theta / 2), toolfaces).
+        const Eigen::VectorXd d = a.diagonal().cwiseMax(1e-300).cwiseSqrt().cwiseInverse();
+        const Eigen::LDLT<Eigen::MatrixXd> ldlt(d.asDiagonal() * a * d.asDiagonal());
+        if (ldlt.info() != Eigen::Success || !(ldlt.rcond() > 1e-13))
           return std::string("the normal matrix is singular: the rows do not separate the offset from the toolfaces");
-        const Eigen::VectorXd dp = ldlt.solve(rhs);
+        const Eigen::VectorXd dp = d.asDiagonal() * ldlt.solve(d.asDiagonal() * rhs);
         p += dp;
         ++steps;
         // Converged when no parameter moves by more than 1e-13 (normalized
@@ -382,11 +386,14 @@ std::optional<ResidualModel> fit_residual_model(const CalibrationTable& table, c
   // (its residual in every non-reference row predicted from the other rolls)
   // and each non-reference row left out in turn (predicted from the other
   // rows; the lowest row by the next one, held). A row's residual is kept
-  // only when both leave less than the share kGateShare of its sum of
-  // squares (predicting 0 leaves all of it): structure the model misses varies smoothly in toolface AND
-  // repeats from row to row, while the stand's noise, which the slow part of
-  // the sensor's noise correlates between neighbouring rolls, does not repeat
-  // between rows.
+  // when the row-out prediction leaves less than the share kGateShare of its
+  // sum of squares (predicting 0 leaves all of it): structure the model
+  // misses repeats from row to row, the stand's noise does not. The roll-out
+  // prediction is recorded but does not decide: the slow part of the
+  // sensor's noise correlates neighbouring rolls (one-frame stands pass it on
+  // noise alone), and a third harmonic in toolface, at the Nyquist limit of
+  // every other 30-deg roll, fails it although it is structure
+  // (docs/model.md).
   const auto res = table_residuals(table, m);
   const std::size_t n_rows = table.rows.size();
   std::vector<double> sse_roll(n_rows, 0.0), sse_row(n_rows, 0.0), sse_zero(n_rows, 0.0);
@@ -431,10 +438,7 @@ std::optional<ResidualModel> fit_residual_model(const CalibrationTable& table, c
     r.residual_rms_deg = std::sqrt(sse_zero[i] / nr);
     r.roll_out_rms_deg = loo_ok ? std::sqrt(sse_roll[i] / nr) : r.residual_rms_deg;
     r.row_out_rms_deg = loo_ok ? std::sqrt(sse_row[i] / nr) : r.residual_rms_deg;
-    r.gate =
-        (loo_ok && i + 1 < n_rows && sse_roll[i] < kGateShare * sse_zero[i] && sse_row[i] < kGateShare * sse_zero[i])
-            ? 1.0
-            : 0.0;
+    r.gate = (loo_ok && i + 1 < n_rows && sse_row[i] < kGateShare * sse_zero[i]) ? 1.0 : 0.0;
   }
   return m;
 }

@@ -79,6 +79,7 @@ plumb_test(test_triangulation test_triangulation.cpp)
 plumb_test(test_spline_surface test_spline_surface.cpp)
 plumb_test(test_interpolators test_interpolators.cpp)
 plumb_test(test_linear_surface test_linear_surface.cpp)
+plumb_test(test_residual_model test_residual_model.cpp SUITES ResidualModelCoverage)
 plumb_test(test_cross_validation test_cross_validation.cpp)
 
 # The accuracy claims of docs/accuracy.md on the study's sensors (examples/sensors/).

@@ -29,9 +29,8 @@
 // (ModelWeighting). The table's residual after the model,
 //     r_ij = dphi_ij - [e_model(ref_j) - e_model(ij)]     (0 on the reference row),
 // is what the model misses; a per-row gate keeps it only where it has
-// structure: its leave-one-roll-out prediction from the other rolls and its
-// leave-one-row-out prediction from the other rows each leave less than half
-// of its sum of squares.
+// structure: its leave-one-row-out prediction from the other rows leaves
+// less than half of its sum of squares.
 #pragma once
 
 #include <array>
