@@ -92,6 +92,42 @@ CalibrationTable noise_free_table(const SensorModel& s) {
   return stand_table(s, plan, 3);
 }
 
+// What the table cannot see: scale errors and x-y non-orthogonality give a
+// toolface error that does not vary with inclination (it cancels in dphi),
+// to first order e(phi) = (M_xy - M_yx) / 2 + (s_x - s_y) / 2 sin 2 phi +
+// (M_xy + M_yx) / 2 cos 2 phi. Held to the forward model at two inclinations;
+// the default sensor's numbers are printed for docs/model.md.
+TEST(ResidualModelForward, ScaleAndNonOrthogonalityErrorDoesNotVaryWithInclination) {
+  const SensorModel d = default_sensor();
+  SensorModel s = ideal_sensor();
+  s.accelerometer.scale = d.accelerometer.scale;
+  s.accelerometer.misalignment = d.accelerometer.misalignment;
+  s.accelerometer.misalignment[0][2] = s.accelerometer.misalignment[1][2] = 0.0;  // the tilt is in the model
+  const auto& a = s.accelerometer;
+  const double c0 = (a.misalignment[0][1] - a.misalignment[1][0]) / 2, s2 = (a.scale[0] - a.scale[1]) / 2,
+               c2 = (a.misalignment[0][1] + a.misalignment[1][0]) / 2;
+  const VirtualSensor v(s, 1);
+  double sum2 = 0, sum_abs = 0, worst = 0;
+  int n = 0;
+  for (double tf = 0; tf < 360; tf += 1.0) {
+    double e_at[2];
+    int k = 0;
+    for (double inc : {0.5, 8.0}) {
+      const auto g = normalized(v.expected({inc, tf, 0.0}).g);
+      e_at[k++] = wrap_180(rad_to_deg(*toolface_rad(*g)) - tf);
+    }
+    EXPECT_NEAR(e_at[0], e_at[1], 1e-6) << tf;
+    const double phi = deg_to_rad(tf);
+    EXPECT_NEAR(e_at[0], rad_to_deg(c0 + s2 * std::sin(2 * phi) + c2 * std::cos(2 * phi)), 1e-5) << tf;
+    sum2 += e_at[0] * e_at[0];
+    sum_abs += std::abs(e_at[0]);
+    worst = std::max(worst, std::abs(e_at[0]));
+    ++n;
+  }
+  std::printf("default sensor, scale and non-orthogonality: toolface error rms %.4f, mean |.| %.4f, max %.4f deg\n",
+              std::sqrt(sum2 / n), sum_abs / n, worst);
+}
+
 // Fitting a noise-free stand of such a tool recovers the parameters, and the
 // model's correction of noise-free readings is the forward model's toolface,
 // inside the table, below its lowest row and above its reference row.
