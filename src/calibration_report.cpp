@@ -462,10 +462,15 @@ Figure azimuth_gain_figure(const Evaluation& ev) {
   for (const auto& p : ev.positions) by_azi[std::lround(wrap_360(p.set_azi_deg) / 45.0)].push_back(&p);
   std::vector<Panel> panels;
   for (const auto& [key, list] : by_azi) {
-    // inc bucket -> sum inc, raw, corr, n, clean, n clean, model, n model
-    std::map<int, std::array<double, 8>> band;
+    // nearest band -> sum inc, raw, corr, n, clean, n clean, model, n model
+    std::map<std::size_t, std::array<double, 8>> band;
     for (const auto* p : list) {
-      const int k = static_cast<int>(std::lround(std::log(p->inc_deg) * 4));
+      std::size_t k = 0;
+      for (std::size_t j = 1; j < ev.bands.size(); ++j)
+        if (std::abs(std::log(p->inc_deg / ev.bands[j].inc_mean_deg)) <
+            std::abs(std::log(p->inc_deg / ev.bands[k].inc_mean_deg)))
+          k = j;
+      if (!ev.bands.empty()) k = ev.bands.size() - 1 - k;  // bands descend; the panel's x ascends
       auto& a = band[k];
       a[0] += p->inc_deg;
       a[1] += std::abs(p->dazi_raw_deg);
@@ -507,7 +512,7 @@ Figure azimuth_gain_figure(const Evaluation& ev) {
     panels.push_back(p);
   }
   return figure("fig7", "Azimuth error raw and corrected per band and azimuth (paper Fig. 7)",
-                "Mean absolute azimuth error of the check positions at each set azimuth, azimuth "
+                "Mean absolute azimuth error of the check positions of each band at each set azimuth, azimuth "
                 "recomputed from the corrected toolface, beside the noise limit (clean readings; noise model). "
                 "The method corrects the toolface only: the magnetometer's and the inclination's own "
                 "systematic errors stay in the corrected azimuth.",

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -59,6 +60,56 @@ TEST(CliSimulate, IdealCheckThroughAnglesGivesTheSetValues) {
   const auto f = dir.file("check.csv");
   ASSERT_EQ(run_plumb({"simulate", "check", "--ideal", "--samples", "3", "-o", f}).exit_code, 0);
   expect_angles_equal_set(f);
+}
+
+// The clean readings of a check file (gx_clean..bz_clean): the mean of the
+// position's noisy rows tends to them (a sensor with white noise only, so
+// that averaging removes the noise), they keep the systematic errors (far
+// from the ideal sensor's reading), an ideal sensor's rows equal them, and
+// --no-clean leaves the rest of the file as it was.
+TEST(CliSimulate, CheckFileCarriesEachPositionsCleanReading) {
+  TempDir dir;
+  auto sensor = nlohmann::json::parse(run_plumb({"simulate", "sensor"}).out);
+  for (const char* triad : {"accelerometer", "magnetometer"})
+    sensor[triad]["gm_sigma"] = std::vector<double>{0.0, 0.0, 0.0};
+  const auto s = dir.write("white.json", sensor.dump());
+  const std::vector<std::string> one{"--incs", "2", "--tfs", "40", "--azimuths", "30"};
+  auto check = [&](std::vector<std::string> extra) {
+    std::vector<std::string> a{"simulate", "check", "-o", "-"};
+    a.insert(a.end(), one.begin(), one.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    const auto r = run_plumb(a);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+  };
+  const std::size_t n = 20000;
+  const Table t = parse(check({"--sensor", s, "--samples", std::to_string(n)}));
+  ASSERT_EQ(t.rows.size(), n);
+  const char* ch[] = {"gx", "gy", "gz", "bx", "by", "bz"};
+  const double magnitude[] = {9.81, 9.81, 9.81, 50000, 50000, 50000};
+  for (int k = 0; k < 6; ++k) {
+    const std::string clean = std::string(ch[k]) + "_clean";
+    double mean = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      mean += t.num(i, ch[k]) / n;
+      ASSERT_EQ(t.num(i, clean), t.num(0, clean)) << "one clean reading per position";
+    }
+    const double sd =
+        sensor[k < 3 ? "accelerometer" : "magnetometer"]["white_sigma"][k % 3].get<double>() * magnitude[k];
+    EXPECT_NEAR(mean, t.num(0, clean), 5 * sd / std::sqrt(double(n))) << clean;
+  }
+  // The systematic errors are in it: the accelerometer's bias alone moves gx by 3e-4 g.
+  const Table ideal = parse(check({"--ideal", "--samples", "3"}));
+  EXPECT_GT(std::abs(t.num(0, "gx_clean") - ideal.num(0, "gx_clean")), 1e-4 * 9.81);
+  for (std::size_t i = 0; i < ideal.rows.size(); ++i)
+    for (const char* c : ch) EXPECT_NEAR(ideal.num(i, c), ideal.num(i, std::string(c) + "_clean"), 1e-9) << c;
+  // Without the clean readings: the same rows, the columns of older files.
+  const Table with = parse(check({"--samples", "5"})), without = parse(check({"--samples", "5", "--no-clean"}));
+  ASSERT_EQ(without.header.size(), 13u);
+  EXPECT_EQ(with.header.size(), 19u);
+  ASSERT_EQ(with.rows.size(), without.rows.size());
+  for (std::size_t i = 0; i < with.rows.size(); ++i)
+    EXPECT_EQ(std::vector<std::string>(with.rows[i].begin(), with.rows[i].begin() + 13), without.rows[i]);
 }
 
 TEST(CliSimulate, IdealSurveyThroughAnglesGivesTheSetValues) {

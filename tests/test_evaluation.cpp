@@ -292,8 +292,7 @@ TEST(NoiseLimitFromTheModel, AgreesWithTheCleanReadingsOnTheDefaultSensor) {
   rec.b = b;
   CheckNoiseModel noise;
   noise.record = analyze_noise(rec, NoiseOptions{});
-  CheckPlan plan = dense_plan({7.03, 1.56, 0.40});
-  plan.azimuths_deg = {10, 100, 190, 280};
+  const CheckPlan plan = dense_plan({7.03, 1.56, 0.40});
   const auto checks = read_text(check_csv(simulate_check(s, plan, 31)));
   const Corrector flat(flat_table(), CorrectorOptions{}, "flat.json");
   const Evaluation ev = evaluate_checks(checks, flat, "check.csv", noise);
@@ -301,6 +300,7 @@ TEST(NoiseLimitFromTheModel, AgreesWithTheCleanReadingsOnTheDefaultSensor) {
   for (const auto& band : ev.bands) {
     SCOPED_TRACE(band.band);
     ASSERT_TRUE(band.tf_limit_model_mean && band.tf_limit_clean);
+    // 288 positions per band: sampling sd of the ratio ~5 % (the slow noise shared by neighbours).
     EXPECT_NEAR(*band.tf_limit_model_mean / band.tf_limit_clean->mean, 1.0, 0.15);
     EXPECT_NEAR(*band.azi_limit_model_mean / band.azi_limit_clean->mean, 1.0, 0.15);
     EXPECT_EQ(band.tf_limit_mean, band.tf_limit_clean->mean) << "the ratios use the exact limit when known";

@@ -72,6 +72,49 @@ TEST_F(MethodEndToEnd, CorrectionHalvesErrorsFromDeadZoneTo6DegForBothMethods) {
   }
 }
 
+// The noise limit: the check file's clean readings give it exactly, the
+// noise model (the paper's sigma, that of a mean of 100 raw samples, as the
+// check positions are) its expectation; no correction beats the noise.
+TEST_F(MethodEndToEnd, EvaluateGivesTheNoiseLimitFromCleanReadingsAndFromTheModel) {
+  const auto r = run_plumb({"evaluate", dir_->file("table.json"), dir_->file("check.csv"), "--method",
+                            "spline,triangulation", "--sigma", kPaperSigma, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto ev = nlohmann::json::parse(r.out);
+  EXPECT_EQ(ev["noise_limit"]["from"], "clean");
+  const auto spline = evaluate("spline"), tri = evaluate("triangulation");
+  ASSERT_EQ(ev["bands"].size(), 6u);
+  double pooled = 0;
+  for (std::size_t i = 0; i < ev["bands"].size(); ++i) {
+    const auto& b = ev["bands"][i];
+    SCOPED_TRACE(b["band"].get<std::string>());
+    const double clean = b["tf_limit_clean_mean_deg"].get<double>(), model = b["tf_limit_model_mean_deg"].get<double>();
+    ASSERT_GT(clean, 0.0);
+    // A band of 48 positions: the ratio's sd over seeds is 9-15 % (20 seeds
+    // measured; the slow noise is shared by neighbouring positions).
+    EXPECT_NEAR(model / clean, 1.0, 0.45);
+    pooled += model / clean / 6;
+    EXPECT_LE(b["tf_limit_clean_mean_deg"].get<double>(), b["tf_limit_clean_max_deg"].get<double>());
+    EXPECT_DOUBLE_EQ(b["tf_corr_to_limit"].get<double>(), b["tf_corr_mean_deg"].get<double>() / clean);
+    EXPECT_GT(b["azi_limit_model_mean_deg"].get<double>(), 0.0);
+    // Each method's stats are those of its own run; none is below 0.9x the noise.
+    ASSERT_EQ(b["corrected"].size(), 2u);
+    EXPECT_EQ(b["corrected"][0]["tf_mean_deg"], spline["bands"][i]["tf_corr_mean_deg"]);
+    EXPECT_EQ(b["corrected"][1]["tf_mean_deg"], tri["bands"][i]["tf_corr_mean_deg"]);
+    for (const auto& m : b["corrected"]) EXPECT_GE(m["tf_to_limit"].get<double>(), 0.9) << m["method"];
+  }
+  EXPECT_NEAR(pooled, 1.0, 0.15);  // sd ~5 % over seeds
+  // Without --noise/--sigma the clean readings still give the limit; the text has its columns.
+  const auto text = run_plumb({"evaluate", dir_->file("table.json"), dir_->file("check.csv")});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("limit clean/model  corr/lim"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("noise limit (the error a perfect correction would leave): clean readings"),
+            std::string::npos);
+  EXPECT_EQ(run_plumb({"evaluate", dir_->file("table.json"), dir_->file("check.csv"), "--sigma", kPaperSigma, "--noise",
+                       "n.json"})
+                .exit_code,
+            2);
+}
+
 TEST_F(MethodEndToEnd, CalibrateReportsCrossValidationForBothInterpolators) {
   for (const char* m : {"spline", "triangulation"}) {
     const auto& cv = (*calibrate_)["cross_validation"][m];
