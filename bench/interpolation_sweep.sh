@@ -8,7 +8,9 @@
 #     WORK_DIR   scratch files (default: /tmp/plumb-interpolation-sweep)
 #   Environment: SEEDS (default "1 2 3 4 5 6 7 8"), METHODS (default
 #   "spline triangulation linear"; ratios are to linear when it is listed, to
-#   the first method otherwise).
+#   the first method otherwise; `model`, the residual-error model's absolute
+#   correction, may be added: it removes the reference row's error itself, so
+#   the tables "with that error removed" show its plain error).
 #
 # Cases, each over SEEDS (stand seed S, check seed S + 100):
 #   default   the built-in sensor, the stand's 100 frames per position
@@ -114,7 +116,7 @@ def table(case, seed_list, reference=None):
             per = defaultdict(list)
             for r in rows:
                 e = float(r["dtf_raw_deg" if m == "raw" else "dtf_corr_deg"])
-                if reference is not None and m != "raw":
+                if reference is not None and m not in ("raw", "model"):  # model: absolute already
                     e -= reference[(s, r["station"])]
                 per[tilt(r["station"])].append(abs(e))
                 if m == "raw":
