@@ -6,6 +6,7 @@
 // (plumb/calibration_report.hpp) on hand-made data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <regex>
 #include <set>
@@ -407,6 +408,69 @@ TEST(CalibrationReportParts, AzimuthGainHasOnePanelPerSetAzimuthWithBandMeans) {
   EXPECT_DOUBLE_EQ(raw.x[1], 4.1);
   EXPECT_DOUBLE_EQ(raw.y[1], 0.7);
   EXPECT_DOUBLE_EQ(corr.y[1], 0.15);
+}
+
+/// two_bands() with the noise limit: clean-reading noise per position, the
+/// model's expectation per position and per band, the ratios.
+Evaluation two_bands_with_limit() {
+  Evaluation ev = two_bands();
+  ev.has_clean = true;
+  const double clean[] = {0.05, -0.02, 0.04, 0.3, -0.2};
+  for (std::size_t i = 0; i < ev.positions.size(); ++i) {
+    ev.positions[i].dtf_clean_deg = clean[i];
+    ev.positions[i].dazi_clean_deg = 2 * clean[i];
+    ev.positions[i].tf_limit_model_deg = 0.04;
+    ev.positions[i].azi_limit_model_deg = 0.08;
+  }
+  ev.bands[0].tf_limit_clean = plumb::ErrorStats{0.11 / 3, 0.05};
+  ev.bands[0].tf_limit_model_mean = 0.04;
+  ev.bands[0].tf_to_limit = 2.0;
+  ev.bands[1].tf_limit_clean = plumb::ErrorStats{0.25, 0.3};
+  ev.bands[1].tf_limit_model_mean = 0.3;
+  ev.bands[1].tf_to_limit = 1.6;
+  return ev;
+}
+
+TEST(CalibrationReportParts, ToolfaceGainShowsTheNoiseLimitBesideRawAndCorrected) {
+  const Figure f = plumb::toolface_gain_figure(two_bands_with_limit());
+  ASSERT_EQ(f.panels.size(), 2u);
+  EXPECT_EQ(f.panels[0].title, "<inc> = 4.03 deg: 2.50x, 2.00x the noise limit");
+  ASSERT_EQ(f.panels[0].series.size(), 3u);
+  EXPECT_EQ(f.panels[0].series[2].label, "noise limit (clean readings)");
+  EXPECT_EQ(f.panels[0].series[2].x, (std::vector<double>{20, 110, 200}));      // sorted by set toolface
+  EXPECT_EQ(f.panels[0].series[2].y, (std::vector<double>{0.02, 0.04, 0.05}));  // |clean|
+  ASSERT_EQ(f.panels[1].y_marks.size(), 1u);
+  EXPECT_DOUBLE_EQ(f.panels[1].y_marks[0].at, 0.3);  // the model's band mean
+  // Without a limit: raw and corrected only, the title as before.
+  EXPECT_EQ(plumb::toolface_gain_figure(two_bands()).panels[0].series.size(), 2u);
+}
+
+TEST(CalibrationReportParts, AzimuthGainAddsTheNoiseLimitsPerBand) {
+  const Figure f = plumb::azimuth_gain_figure(two_bands_with_limit());
+  const auto& s = f.panels[0].series;  // azimuth 45: bands ~0.5 and ~4 deg
+  ASSERT_EQ(s.size(), 4u);
+  EXPECT_EQ(s[2].label, "noise limit (clean readings)");
+  EXPECT_EQ(s[3].label, "noise limit (model)");
+  ASSERT_EQ(s[2].y.size(), 2u);
+  EXPECT_DOUBLE_EQ(s[2].y[0], (0.6 + 0.4) / 2);   // mean |dazi_clean| of the 0.5 and 0.52 deg positions
+  EXPECT_DOUBLE_EQ(s[2].y[1], (0.1 + 0.04) / 2);  // of the 4.0 and 4.2 deg positions
+  EXPECT_DOUBLE_EQ(s[3].y[1], 0.08);
+}
+
+TEST(CalibrationReportParts, BandTableHasTheNoiseLimitColumnsAndADashWhenUnknown) {
+  const Table t = plumb::band_table(two_bands_with_limit(), plumb::InterpolationMethod::spline);
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(t.header.begin(), t.header.end(), name) - t.header.begin());
+  };
+  ASSERT_LT(col("tf limit clean"), t.header.size());
+  ASSERT_LT(col("tf corr/limit"), t.header.size());
+  EXPECT_EQ(t.rows[1][col("tf limit clean")], "0.25");
+  EXPECT_EQ(t.rows[1][col("tf limit model")], "0.3");
+  EXPECT_EQ(t.rows[1][col("tf corr/limit")], "1.60");
+  EXPECT_EQ(t.rows[1][col("azi corr/limit")], "-");
+  const Table bare = plumb::band_table(two_bands(), plumb::InterpolationMethod::spline);
+  EXPECT_EQ(bare.rows[0][col("tf limit clean")], "-");
+  EXPECT_EQ(bare.rows[0][col("tf limit model")], "-");
 }
 
 TEST(CalibrationReportParts, LimitsTableSaysWhenTheLimitsAreNotKnown) {
