@@ -623,10 +623,10 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
   table_sec.blocks.push_back(error_surface_figure(table, corrector, options.method));
   table_sec.blocks.push_back(limits_table(table.limits));
   table_sec.blocks.push_back(table_table(table));
-  std::vector<std::pair<InterpolationMethod, CrossValidation>> cv;
-  for (auto m : {InterpolationMethod::spline, InterpolationMethod::triangulation})
-    if (auto r = cross_validate(table, m, options.below)) cv.emplace_back(m, *r);
-  table_sec.blocks.push_back(cross_validation_table(cv));
+  const MethodComparison cmp = compare_methods(table, options.below);  // every method, and the default
+  table_sec.blocks.push_back(cross_validation_table(cmp.methods));
+  table_sec.blocks.push_back(report::Paragraph{fmt::format("Default method by this cross-validation: {}. {}",
+                                                           cmp.default_method.method, cmp.default_method.reason)});
   r.sections.push_back(std::move(table_sec));
 
   report::Section ev_sec;
