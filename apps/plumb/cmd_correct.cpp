@@ -4,6 +4,7 @@
 // (Corrector::correct_reading; docs/method.md, "6. Correction").
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
@@ -43,9 +44,14 @@ void run_correct(const CorrectOptions& o) {
                     o.table, table.sensor_id, table.source_sha256, method_name(method), o.extrapolate);
   if (const ResidualModel* m = corrector.residual_model())
     os << fmt::format(
-        "# model (docs/model.md): d0 = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}), mu = ({:.4e}, {:.4e}) "
-        "+- ({:.1e}, {:.1e}) rad\n",
-        m->d0[0], m->d0[1], m->sd(0), m->sd(1), m->mu[0], m->mu[1], m->sd(2), m->sd(3));
+        "# model (docs/model.md): d0 = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}), {}; the residual added in {} of "
+        "{} rows; below the lowest row the model extrapolates itself\n",
+        m->d0[0], m->d0[1], m->sd(0), m->sd(1),
+        m->tilt_fitted
+            ? fmt::format("mu = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}) rad", m->mu[0], m->mu[1], m->sd(2), m->sd(3))
+            : fmt::format("mu not fitted (Wald statistic {:.2f} < 5.99)", m->tilt_wald),
+        std::count_if(m->rows.begin(), m->rows.end(), [](const ResidualModelRow& r) { return r.gate > 0; }),
+        m->rows.size());
   if (table.limits) {
     os << fmt::format("# dead zone below {:.4f} deg (eq. 7); correction meaningful from {} (eq. 9)\n",
                       table.limits->inc_lim_deg,
