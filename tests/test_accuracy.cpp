@@ -81,7 +81,7 @@ struct Case {
   std::vector<std::string> defaults;
 };
 
-Case run_case(const std::string& sensor_name, std::size_t stand_frames, bool choose_default) {
+Case run_case(const std::string& sensor_name, std::size_t stand_frames) {
   const SensorModel sensor = example_sensor(sensor_name);
   Case c;
   for (int s = 1; s <= kSeeds; ++s) {
@@ -92,8 +92,7 @@ Case run_case(const std::string& sensor_name, std::size_t stand_frames, bool cho
     table.model = fit_residual_model(table);
     // Eq. (7) with the paper's sigma_theta (the noise model of plumb limits gives 0.1643 deg, this 0.1641).
     c.inc_lim_deg = dead_zone_deg(paper::inc_accuracy_deg, paper::mean_sigma_inc_deg);
-    const std::string chosen =
-        choose_default ? compare_methods(table, Extrapolation::inverse_sine).default_method.method : "";
+    const std::string chosen = compare_methods(table, Extrapolation::inverse_sine).default_method.method;
     c.defaults.push_back(chosen);
 
     std::vector<Corrector> correctors;
@@ -128,10 +127,10 @@ class AccuracyStudy : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     cases_ = new std::map<std::string, Case>;
-    (*cases_)["default/100"] = run_case("default", paper::frames_per_stand_position, false);
-    (*cases_)["default/1"] = run_case("default", 1, false);
-    (*cases_)["large_residual/100"] = run_case("large_residual", paper::frames_per_stand_position, false);
-    (*cases_)["outside_model/100"] = run_case("outside_model", paper::frames_per_stand_position, true);
+    (*cases_)["default/100"] = run_case("default", paper::frames_per_stand_position);
+    (*cases_)["default/1"] = run_case("default", 1);
+    (*cases_)["large_residual/100"] = run_case("large_residual", paper::frames_per_stand_position);
+    (*cases_)["outside_model/100"] = run_case("outside_model", paper::frames_per_stand_position);
   }
   static void TearDownTestSuite() { delete cases_; }
   static const Case& get(const std::string& key) { return cases_->at(key); }
@@ -159,6 +158,11 @@ TEST_F(AccuracyStudy, DefaultSensorModelWithin125PercentOfTheNoiseLimitAndWithin
       EXPECT_LE(b.method.at("model"), 1.05 * best_other);
     }
   }
+}
+
+TEST_F(AccuracyStudy, WithinTheModelTheCrossValidationRecordsTheModelAsTheDefault) {
+  for (const char* key : {"default/100", "default/1", "large_residual/100"})
+    for (const auto& d : get(key).defaults) EXPECT_EQ(d, "model") << key;
 }
 
 TEST_F(AccuracyStudy, LargeResidualSensorModelWithin150PercentOfTheNoiseLimitWhereTheSplineIsAtLeast3x) {
