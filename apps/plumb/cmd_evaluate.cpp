@@ -64,6 +64,11 @@ void run_evaluate(const EvaluateOptions& o) {
   csv::Input in(o.input);
   const auto checks = read_check_positions(in.stream(), in.name(), axes);
   const Evaluation ev = evaluate_checks(checks, named, in.name(), noise);
+  if (noise && noise->record && !o.row_samples && !checks.empty() && !checks.front().row_step_s)
+    std::cerr << fmt::format(
+        "plumb: note: {} has no t column: each check row is taken as a frame of the noise record's N = {} raw "
+        "samples for the model's noise limit (--row-samples to say otherwise)\n",
+        in.name(), noise->record->average);
 
   if (!o.positions.empty()) {
     csv::AtomicOutput out(o.positions);
