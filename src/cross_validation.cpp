@@ -15,6 +15,7 @@ namespace plumb {
 namespace {
 
 constexpr double rad2deg = 180.0 / pi_v<double>;
+constexpr double exact_deg = 1e-9;  // a score below this is rounding: the prediction is exact
 
 double wrap_180(double deg) { return deg - 360.0 * std::round(deg / 360.0); }
 
@@ -206,6 +207,14 @@ MethodComparison compare_methods(const CalibrationTable& table, Extrapolation be
     return out;
   }
   const std::string best_name = method_name(best->first);
+  if (best->second.roll_out.n + best->second.row_out.n == 0) {
+    d.method = method_name(InterpolationMethod::spline);
+    d.reason = fmt::format(
+        "the table is too small to leave anything out ({} rows x {} rolls: a roll out needs 4 rolls, a row out 3 "
+        "rows); default: spline",
+        table.rows.size(), table.reference_row().nodes.size());
+    return out;
+  }
   if (!out.model_only || !model_why.empty()) {
     d.method = best_name;
     d.reason =
@@ -216,7 +225,8 @@ MethodComparison compare_methods(const CalibrationTable& table, Extrapolation be
   const double ratio = out.model_only->score_deg() / best->second.score_deg();
   const std::string versus = fmt::format("model alone {} vs {}", scores_text("", *out.model_only).substr(1),
                                          scores_text(best_name, best->second));
-  if (ratio <= model_adequacy_ratio) {
+  // A table the model reproduces to rounding (a noise-free tool within the model) describes it whatever the ratio.
+  if (ratio <= model_adequacy_ratio || out.model_only->score_deg() < exact_deg) {
     d.method = method_name(InterpolationMethod::model);
     d.reason = fmt::format(
         "{} (x{:.2f} <= {:.2f}): the model describes the table; default: model (it also removes the reference "

@@ -158,6 +158,16 @@ TEST(CrossValidation, AnErrorTheModelLacksMakesTheDefaultFallBackToTheBestInterp
   EXPECT_NE(cmp.default_method.reason.find("lacks a term"), std::string::npos) << cmp.default_method.reason;
 }
 
+TEST(CrossValidation, ATableTooSmallToLeaveAnythingOutDefaultsToTheSplineAndSaysWhy) {
+  CalibrationTable t = simulated_table(0.0);
+  t.rows.erase(t.rows.begin() + 1, t.rows.end() - 1);  // the lowest and the reference row
+  for (auto& r : t.rows) r.nodes.resize(3);
+  t.model.reset();
+  const auto cmp = compare_methods(t, Extrapolation::inverse_sine);
+  EXPECT_EQ(cmp.default_method.method, "spline");
+  EXPECT_NE(cmp.default_method.reason.find("too small"), std::string::npos) << cmp.default_method.reason;
+}
+
 TEST(CrossValidation, TheDefaultMethodRoundTripsThroughTheTableFileAndItsErrorsNameTheField) {
   CalibrationTable t = simulated_table(0.0);
   t.default_method = compare_methods(t, Extrapolation::inverse_sine).default_method;

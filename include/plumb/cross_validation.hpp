@@ -31,7 +31,10 @@
 // best interpolator's - even where its score ties or trails by that much.
 // Where it predicts worse than that, it lacks a term the data have, its
 // estimate of the reference row's error cannot be trusted, and the default
-// falls back to the interpolator with the best score.
+// falls back to the interpolator with the best score. A table too small to
+// leave anything out (fewer than 4 rolls and 3 rows), or one the model cannot
+// be fitted to, keeps the best interpolator (spline when nothing can be
+// cross-validated), and the reason says so.
 #pragma once
 
 #include <array>
