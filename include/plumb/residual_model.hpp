@@ -12,8 +12,10 @@
 //     delta(z)    = b + mu z = d0 + mu (z - 1),    d0 = b + mu
 // (all in fractions of |g|). The model takes the true toolface of a reading
 // to be
-//     phi_model(g) = atan2(x - delta_x(z), y - delta_y(z))
-// exactly (not linearized: the error is degrees at 0.25 deg), so its toolface
+//     phi_model(g) = atan2(lambda x - delta_x(u_z), lambda y - delta_y(u_z)),  u_z = lambda z
+// exactly (not linearized: the error is degrees at 0.25 deg), lambda being the
+// reading's length, lost in normalization, that makes lambda g - (delta, 0) a
+// unit vector (without it the model would miss by ~1e-5 deg). Its toolface
 // error e_model = wrap(phi - phi_model) goes as a first harmonic in toolface
 // over sin(theta) (d0) plus one times tan(theta / 2) (mu). Scale errors and
 // non-orthogonality give a constant and a second harmonic in toolface that do
