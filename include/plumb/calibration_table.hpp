@@ -86,7 +86,7 @@ struct MethodLimits {
 
 /// One method's leave-out cross-validation score (plumb/cross_validation.hpp).
 struct MethodScore {
-  std::string method;  ///< a method name, or "model_only": the model without its residual
+  std::string method;                                ///< a method name, or "model_only": the model without its residual
   double roll_out_rms_deg = 0, row_out_rms_deg = 0;  ///< rms of predicted - tabulated dphi, each scheme
   double score_deg = 0;  ///< rms of (predicted - tabulated) x sin(theta) over both: what ranks the methods
   bool operator==(const MethodScore&) const = default;
