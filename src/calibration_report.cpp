@@ -394,17 +394,214 @@ report::Table table_table(const CalibrationTable& table) {
   return t;
 }
 
-report::Table cross_validation_table(const std::vector<std::pair<InterpolationMethod, CrossValidation>>& results) {
+report::Table cross_validation_table(const MethodComparison& cmp, const std::string& default_method) {
   report::Table t;
   t.id = "tab-cv";
-  t.title = "Leave-out cross-validation of the interpolators (deg)";
-  t.header = {"method", "roll out rms", "roll out max", "row out rms", "row out max"};
-  for (const auto& [m, cv] : results)
-    t.rows.push_back({method_name(m), num(cv.roll_out.rms_deg), num(cv.roll_out.max_abs_deg), num(cv.row_out.rms_deg),
-                      num(cv.row_out.max_abs_deg)});
+  t.title = "Leave-out cross-validation of every method (deg)";
+  t.header = {"method", "roll out rms", "roll out max", "row out rms", "row out max", "score", "default"};
+  const auto row = [&](const std::string& name, const CrossValidation& cv, bool is_default) {
+    t.rows.push_back({name, num(cv.roll_out.rms_deg), num(cv.roll_out.max_abs_deg), num(cv.row_out.rms_deg),
+                      num(cv.row_out.max_abs_deg), num(cv.score_deg()), is_default ? "yes" : ""});
+  };
+  for (const auto& [m, cv] : cmp.methods) row(method_name(m), cv, default_method == method_name(m));
+  if (cmp.model_only) row("model alone", *cmp.model_only, false);
   t.note =
       "Roll out: every roll position left out in turn and predicted from the others (twice the spacing); row "
-      "out: every interior row.";
+      "out: every interior row. The model and the model alone are refitted to the kept nodes. Score: rms of the "
+      "prediction error times sin(theta) over both schemes, which ranks the methods (a node's noise goes as "
+      "1/sin(theta)).";
+  if (!cmp.model_only && !cmp.model_note.empty()) t.note += " The model alone: " + cmp.model_note + ".";
+  return t;
+}
+
+// ---------------------------------------------------------------- model section
+
+namespace {
+
+/// e_model of the reading at computed (inc, tf), deg; empty where the model has no toolface.
+std::optional<double> model_error_deg(const ResidualModel& model, double inc_deg, double tf_deg) {
+  const auto e = model.toolface_error_rad(node_reading(deg_to_rad(inc_deg), deg_to_rad(tf_deg)));
+  return e ? std::optional<double>(rad_to_deg(*e)) : std::nullopt;
+}
+
+/// The model's dphi at computed toolface tf_deg of a row at inc_deg:
+/// e_model(ref) - e_model(row), the reference reading at the same true
+/// toolface psi = phi_model(row reading), i.e. its computed toolface solves
+/// phi_ref = psi + e_model(ref reading at phi_ref) (a fixed point: e_model
+/// varies slowly with toolface at the reference inclination).
+std::optional<double> model_dphi_deg(const ResidualModel& model, double inc_deg, double ref_inc_deg, double tf_deg) {
+  const auto psi = model.true_toolface_rad(node_reading(deg_to_rad(inc_deg), deg_to_rad(tf_deg)));
+  if (!psi) return std::nullopt;
+  double phi_ref = *psi;
+  for (int k = 0; k < 30; ++k) {
+    const auto e = model.toolface_error_rad(node_reading(deg_to_rad(ref_inc_deg), phi_ref));
+    if (!e) return std::nullopt;
+    const double next = *psi + *e;
+    const bool done = std::abs(next - phi_ref) < 1e-12;
+    phi_ref = next;
+    if (done) break;
+  }
+  return rad_to_deg(wrap_pi(phi_ref - deg_to_rad(tf_deg)));
+}
+
+}  // namespace
+
+ReferenceError reference_row_error(const CalibrationTable& table, const ResidualModel& model) {
+  ReferenceError r;
+  std::size_t n = 0;
+  for (int k = 0; k < 360; ++k)
+    if (const auto e = model_error_deg(model, table.reference_inc_deg, k)) {
+      r.mean_deg += std::abs(*e);
+      r.max_deg = std::max(r.max_deg, std::abs(*e));
+      ++n;
+    }
+  if (n > 0) r.mean_deg /= static_cast<double>(n);
+  return r;
+}
+
+Figure model_rows_figure(const CalibrationTable& table, const ResidualModel& model) {
+  std::vector<Panel> panels;
+  const double ref_inc = table.reference_inc_deg;
+  for (std::size_t i = 0; i < table.rows.size(); ++i) {
+    const TableRow& row = table.rows[i];
+    const bool reference = i + 1 == table.rows.size();
+    Series nodes{"table dphi (nodes)", {}, {}, Style::points};
+    for (const auto& n : row.nodes) {
+      nodes.x.push_back(wrap_360(n.tf_deg));
+      nodes.y.push_back(n.dphi_deg);
+    }
+    Series curve{"model", {}, {}, Style::lines};
+    for (int k = 0; k <= 360; k += 2) {
+      const auto v =
+          reference ? model_error_deg(model, row.inc_deg, k) : model_dphi_deg(model, row.inc_deg, ref_inc, k);
+      if (!v) continue;
+      curve.x.push_back(k);
+      curve.y.push_back(*v);
+    }
+    Axis xa = axis("toolface (deg)");
+    xa.min = 0;
+    xa.max = 360;
+    xa.tick_step = 90;
+    std::vector<Series> series{nodes};
+    if (!curve.x.empty()) series.push_back(curve);
+    const std::string title =
+        i < model.rows.size()
+            ? fmt::format("tilt {}, {:.3g} deg{}: residual rms {:.3g} deg", row.tilt, row.inc_deg,
+                          reference ? " (reference)" : "", model.rows[i].residual_rms_deg)
+            : fmt::format("tilt {}, {:.3g} deg{}", row.tilt, row.inc_deg, reference ? " (reference)" : "");
+    Panel p = panel(title, xa, axis("dphi (deg)"), series);
+    if (!panels.empty()) p.legend = report::Legend::none;
+    panels.push_back(p);
+  }
+  return figure(
+      "fig-model", "The fitted residual-error model against the table, row by row",
+      fmt::format("Each panel is one table row: the nodes' dphi (eq. 5, toolface read at the reference "
+                  "{:.2f} deg minus the row's) against their toolface, and the model's prediction "
+                  "e_model(ref) - e_model(row) over toolface at the row's inclination (curve). The last panel is "
+                  "the reference row, whose dphi is 0 by construction: its curve is the reference row's own "
+                  "error that eq. (5) copies into every row and the model's correction removes.",
+                  ref_inc),
+      panels, 2);
+}
+
+report::Table model_rows_table(const CalibrationTable& table, const ResidualModel& model) {
+  report::Table t;
+  t.id = "tab-model-rows";
+  t.title = "The model row by row (deg)";
+  t.header = {"tilt", "inc (deg)", "dphi rms", "residual rms after the model", "roll out rms", "row out rms",
+              "gate", "fit rms",   "sigma"};
+  for (std::size_t i = 0; i < table.rows.size() && i < model.rows.size(); ++i) {
+    const TableRow& row = table.rows[i];
+    const ResidualModelRow& m = model.rows[i];
+    double ss = 0;
+    for (const auto& n : row.nodes) ss += n.dphi_deg * n.dphi_deg;
+    const double dphi_rms = std::sqrt(ss / static_cast<double>(std::max<std::size_t>(1, row.nodes.size())));
+    t.rows.push_back({std::to_string(row.tilt), fmt::format("{:.4f}", row.inc_deg), num(dphi_rms),
+                      num(m.residual_rms_deg), num(m.roll_out_rms_deg), num(m.row_out_rms_deg),
+                      m.gate > 0 ? fmt::format("{:g} (added)", m.gate) : "0", num(m.fit_rms_deg), num(m.sigma_deg)});
+  }
+  t.note =
+      "dphi rms: the table's own; residual: dphi minus the model's prediction, what the model misses; roll out / "
+      "row out: the residual minus its prediction with the roll or the row left out; gate: whether `correct "
+      "--method model` adds the interpolated residual in the row (only where it has structure); fit rms: of the "
+      "fit's toolface residuals; sigma: the toolface sd the fit's weights assume (both over all of the row's nodes, "
+      "the reference row's included).";
+  return t;
+}
+
+report::Table model_parameters_table(const CalibrationTable& table, const ResidualModel& model) {
+  report::Table t;
+  t.id = "tab-model-params";
+  t.title = "The model's parameters with standard uncertainties";
+  t.header = {"parameter", "value", "sd", fmt::format("toolface error at {:.3g} deg (deg)", table.reference_inc_deg),
+              "its sd (deg)"};
+  const double inc = deg_to_rad(table.reference_inc_deg);
+  // The first-harmonic amplitude each term makes at the reference inclination:
+  // an offset d of (x, y) turns the toolface by d / sin(theta) (eq. 1), and
+  // delta(z) = d0 + mu (z - 1) gives mu the offset mu (cos(theta) - 1).
+  const double per_d0 = rad_to_deg(1.0 / std::sin(inc)), per_mu = rad_to_deg((std::cos(inc) - 1.0) / std::sin(inc));
+  const auto b = model.bias();
+  const auto b_sd = model.bias_sd();
+  const char* axes[] = {"x", "y"};
+  for (int k = 0; k < 2; ++k)
+    t.rows.push_back({fmt::format("d0_{}", axes[k]), fmt::format("{:.4e}", model.d0[k]),
+                      fmt::format("{:.2e}", model.sd(k)), fmt::format("{:.4f}", model.d0[k] * per_d0),
+                      fmt::format("{:.4f}", model.sd(k) * per_d0)});
+  for (int k = 0; k < 2; ++k)
+    t.rows.push_back(
+        model.tilt_fitted
+            ? std::vector<std::string>{fmt::format("mu_{} (rad)", axes[k]), fmt::format("{:.4e}", model.mu[k]),
+                                       fmt::format("{:.2e}", model.sd(2 + k)),
+                                       fmt::format("{:.4f}", model.mu[k] * per_mu),
+                                       fmt::format("{:.4f}", std::abs(model.sd(2 + k) * per_mu))}
+            : std::vector<std::string>{fmt::format("mu_{} (rad)", axes[k]), "0 (not kept)", "-", "0", "-"});
+  for (int k = 0; k < 2; ++k)
+    t.rows.push_back({fmt::format("b_{} = d0_{} - mu_{}", axes[k], axes[k], axes[k]), fmt::format("{:.4e}", b[k]),
+                      fmt::format("{:.2e}", b_sd[k]), fmt::format("{:.4f}", b[k] * per_d0),
+                      fmt::format("{:.4f}", b_sd[k] * per_d0)});
+  t.note = fmt::format(
+      "Normalized units (fractions of |g|) for d0 and b; mu in rad. d0 = delta(1), the transverse offset at "
+      "vertical; mu the axial tilt of the x, y axes; b the transverse bias. The toolface column is the "
+      "amplitude of the first harmonic in toolface the term makes at the reference inclination: d / sin(theta) for "
+      "d0 and b, mu (cos(theta) - 1) / sin(theta) = -mu tan(theta/2) for mu in delta(z) = d0 + mu (z - 1). "
+      "Uncertainties from the fit's covariance (scaled by its residual variance, sigma scale {:.3g}).",
+      model.sigma_scale);
+  return t;
+}
+
+report::Table model_fit_table(const CalibrationTable& table, const ResidualModel& model) {
+  report::Table t;
+  t.id = "tab-model-fit";
+  t.title = "The model's fit";
+  t.header = {"quantity", "value"};
+  const ReferenceError ref = reference_row_error(table, model);
+  t.rows.push_back({"correlation d0_x / mu_x, d0_y / mu_y",
+                    model.tilt_fitted ? fmt::format("{:.3f}, {:.3f}", model.correlation(0, 2), model.correlation(1, 3))
+                                      : std::string("- (mu not kept)")});
+  t.rows.push_back({"condition number (d0, mu, psi) / (b, mu, psi)",
+                    fmt::format("{:.3g} / {:.3g}", model.condition, model.condition_b_mu)});
+  t.rows.push_back({"nodes fitted, degrees of freedom", fmt::format("{}, {}", model.nodes, model.dof)});
+  t.rows.push_back({"weighting", model.weighting});
+  t.rows.push_back({"Gauss-Newton steps, sigma scale", fmt::format("{}, {:.3g}", model.iterations, model.sigma_scale)});
+  t.rows.push_back(
+      {"tilt mu",
+       model.tilt_fitted
+           ? fmt::format("kept (Wald statistic {:.3g}; mu = 0 rejected at 5 %, or the fit was told to keep it)",
+                         model.tilt_wald)
+           : (model.tilt_wald > 0
+                  ? fmt::format("not kept: its Wald test does not reject mu = 0 at 5 % (statistic {:.3g}; fitted mu "
+                                "= {:.3e} +- {:.2e}, {:.3e} +- {:.2e} rad)",
+                                model.tilt_wald, model.mu_full[0], model.mu_full_sd[0], model.mu_full[1],
+                                model.mu_full_sd[1])
+                  : std::string("not fitted (mu = 0)"))});
+  t.rows.push_back({fmt::format("the reference row's own error at {:.3g} deg, mean / max |e_model| over toolface",
+                                table.reference_inc_deg),
+                    fmt::format("{:.4f} / {:.4f} deg", ref.mean_deg, ref.max_deg)});
+  t.note =
+      "Eq. (5) takes the toolface read at the reference inclination as true; the model estimates that row's own "
+      "error from the 1/sin(theta) shape across the rows, and `correct --method model` removes it. Harmonics "
+      "that do not vary with inclination (scale, non-orthogonality) cancel in dphi and are not in the model "
+      "(docs/model.md).";
   return t;
 }
 
@@ -450,10 +647,11 @@ Figure toolface_gain_figure(const Evaluation& ev) {
     panels.push_back(p);
   }
   return figure("fig6", "Toolface error raw and corrected per band (paper Fig. 6)",
-                "Absolute toolface error against the set toolface, before and after the correction, beside the "
-                "noise limit - the error a perfect correction would leave: per position from the clean "
-                "(noise-free) readings when the check file has them, and the noise model's expected mean "
-                "(horizontal line). The panel title gives the mean gain and the corrected mean over the limit.",
+                (ev.methods.empty() ? std::string() : "Corrected by " + ev.methods.front() + ". ") +
+                    "Absolute toolface error against the set toolface, before and after the correction, beside the "
+                    "noise limit - the error a perfect correction would leave: per position from the clean "
+                    "(noise-free) readings when the check file has them, and the noise model's expected mean "
+                    "(horizontal line). The panel title gives the mean gain and the corrected mean over the limit.",
                 panels, 2);
 }
 
@@ -560,6 +758,101 @@ report::Table band_table(const Evaluation& ev, InterpolationMethod method) {
   return t;
 }
 
+report::Table methods_table(const Evaluation& ev, const std::string& default_method) {
+  report::Table t;
+  t.id = "tab-methods";
+  t.title = "Every method against the noise limit: corrected mean |dphi| per band, deg";
+  t.header = {"band", "<inc>", "raw mean", "noise limit"};
+  for (const auto& m : ev.methods) {
+    const std::string name = m == default_method ? m + " (default)" : m;
+    t.header.push_back(name);
+    t.header.push_back(name + " / limit");
+  }
+  t.header.push_back("best");
+  for (const auto& b : ev.bands) {
+    std::vector<std::string> cells{b.band, fmt::format("{:.3f}", b.inc_mean_deg), num(b.tf_raw_mean),
+                                   b.tf_limit_mean ? num(*b.tf_limit_mean) : std::string("-")};
+    const MethodBand* best = nullptr;
+    for (const auto& name : ev.methods) {
+      const auto it =
+          std::find_if(b.methods.begin(), b.methods.end(), [&](const MethodBand& m) { return m.method == name; });
+      if (it == b.methods.end()) {
+        cells.insert(cells.end(), {"-", "-"});
+        continue;
+      }
+      cells.push_back(num(it->tf.mean));
+      cells.push_back(it->tf_to_limit ? fmt::format("{:.2f}", *it->tf_to_limit) : std::string("-"));
+      if (!best || it->tf.mean < best->tf.mean) best = &*it;
+    }
+    cells.push_back(best ? best->method : std::string("-"));
+    t.rows.push_back(cells);
+  }
+  t.note = fmt::format(
+      "The same check positions corrected by each method (Figs. 6-7 and the band table show the {}). Noise "
+      "limit: the mean |error| a perfect correction would leave, {}; / limit: 1 = perfect. The default is the "
+      "method the table records (calibrate's cross-validation) unless the report was told another.",
+      ev.methods.empty() ? std::string("first") : ev.methods.front(),
+      ev.has_clean ? "from the check file's clean readings" : "from the noise model");
+  return t;
+}
+
+Figure methods_figure(const Evaluation& ev, const std::string& default_method) {
+  std::vector<Series> series;
+  Series raw{"raw", {}, {}, Style::linespoints}, lim{"noise limit", {}, {}, Style::linespoints};
+  // Bands descend in inclination: draw them ascending.
+  for (auto b = ev.bands.rbegin(); b != ev.bands.rend(); ++b) {
+    if (!(b->inc_mean_deg > 0)) continue;
+    if (b->tf_raw_mean > 0) {
+      raw.x.push_back(b->inc_mean_deg);
+      raw.y.push_back(b->tf_raw_mean);
+    }
+    if (b->tf_limit_mean && *b->tf_limit_mean > 0) {
+      lim.x.push_back(b->inc_mean_deg);
+      lim.y.push_back(*b->tf_limit_mean);
+    }
+  }
+  // The methods first, so that they keep their colours in the ratio panel.
+  for (const auto& name : ev.methods) {
+    Series s{name == default_method ? name + " (default)" : name, {}, {}, Style::linespoints};
+    for (auto b = ev.bands.rbegin(); b != ev.bands.rend(); ++b)
+      for (const auto& m : b->methods)
+        if (m.method == name && b->inc_mean_deg > 0 && m.tf.mean > 0) {
+          s.x.push_back(b->inc_mean_deg);
+          s.y.push_back(m.tf.mean);
+        }
+    if (!s.x.empty()) series.push_back(s);
+  }
+  if (!raw.x.empty()) series.push_back(raw);
+  if (!lim.x.empty()) series.push_back(lim);
+  if (series.empty()) series.push_back(Series{"no band", {1.0}, {1.0}, Style::points});
+  Panel p = panel("mean |dphi|", axis("inclination (deg)", true), axis("mean |dphi| (deg)", true), series);
+  std::vector<Panel> panels{p};
+  // Corrected / limit, where the limit is known: 1 is a perfect correction.
+  std::vector<Series> ratios;
+  for (const auto& name : ev.methods) {
+    Series s{name == default_method ? name + " (default)" : name, {}, {}, Style::linespoints};
+    for (auto b = ev.bands.rbegin(); b != ev.bands.rend(); ++b)
+      for (const auto& m : b->methods)
+        if (m.method == name && b->inc_mean_deg > 0 && m.tf_to_limit) {
+          s.x.push_back(b->inc_mean_deg);
+          s.y.push_back(*m.tf_to_limit);
+        }
+    if (!s.x.empty()) ratios.push_back(s);
+  }
+  if (!ratios.empty()) {
+    Panel q = panel("corrected / noise limit", axis("inclination (deg)", true), axis("corrected / limit"), ratios);
+    q.y_marks.push_back({1.0, "the noise limit"});
+    q.legend = report::Legend::none;
+    panels.push_back(q);
+  }
+  panels.front().legend = report::Legend::below;
+  return figure("fig-methods", "Every method against the noise limit per band",
+                "Mean absolute toolface error of each band's check positions: raw, corrected by each method, and the "
+                "noise limit (the error a perfect correction would leave); right, each method's corrected mean over "
+                "the limit (1: nothing of the tool's systematic error is left).",
+                panels, static_cast<int>(panels.size()));
+}
+
 // ---------------------------------------------------------------- the report
 
 CalibrationReport build_calibration_report(const CalibrationReportData& data, const CalibrationReportOptions& options) {
@@ -569,11 +862,33 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
   const ModelOptions mo = report_model(noise, options);
 
   CalibrationReport out;
-  const Corrector corrector(table, CorrectorOptions{options.method, options.below, std::nullopt}, data.table_file);
+  const InterpolationMethod method = options.method ? *options.method : recorded_default_method(table);
+  out.method = method;
+  const std::string method_text = method_name(method);
+  // The report's method first, then every other method that can be built (a
+  // table the model cannot be fitted to has no model method).
+  std::vector<Corrector> correctors;
+  std::vector<std::string> names;
+  correctors.reserve(correction_methods.size());
+  correctors.emplace_back(table, CorrectorOptions{method, options.below, std::nullopt}, data.table_file);
+  names.push_back(method_text);
+  std::string not_built;
+  for (InterpolationMethod m : correction_methods) {
+    if (m == method) continue;
+    try {
+      correctors.emplace_back(table, CorrectorOptions{m, options.below, std::nullopt}, data.table_file);
+      names.push_back(method_name(m));
+    } catch (const DataError& e) {
+      not_built += fmt::format(" Method {} could not be built: {}.", method_name(m), e.message());
+    }
+  }
+  std::vector<NamedCorrector> named;
+  for (std::size_t i = 0; i < correctors.size(); ++i) named.push_back({names[i], &correctors[i]});
+  const Corrector& corrector = correctors.front();
   CheckNoiseModel check_noise;
   check_noise.record = noise;
   check_noise.seed = options.seed;
-  out.evaluation = evaluate_checks(data.checks, corrector, data.check_file, check_noise);
+  out.evaluation = evaluate_checks(data.checks, named, data.check_file, check_noise);
   const Evaluation& ev = out.evaluation;
 
   // The model curves: from plumb model's output when given, else run here.
@@ -595,6 +910,11 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
                      fmt::format("{:.4g}, {:.4g}, {:.4g}", sigma.x, sigma.y, sigma.z)});
   r.facts.push_back({"model <sigma_inc>", fmt::format("{:.3e} deg (paper: {})", curves.mean_sigma_inc_deg,
                                                       paper_notation(paper::mean_sigma_inc_deg))});
+  r.facts.push_back({"correction method (figures)",
+                     fmt::format("{}{}", method_text,
+                                 options.method ? ""
+                                                : (table.default_method ? " (the table's recorded default)"
+                                                                        : " (spline: the table records no default)"))});
   for (const auto& b : ev.bands)
     r.facts.push_back({fmt::format("gain at {:.2f} deg (toolface / azimuth)", b.inc_mean_deg),
                        b.tf_to_limit ? fmt::format("{:.2f}x / {:.2f}x; toolface {:.2f}x the noise limit", b.tf_ratio,
@@ -615,31 +935,74 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
   report::Section table_sec;
   table_sec.heading = "Calibration table and limits of the method";
   table_sec.blocks.push_back(report::Paragraph{fmt::format(
-      "Table from {} (sha256 {}), {} rows x {} roll positions, reference tilt {} at {:.4f} deg. Interpolation: {}; "
-      "below the lowest row: {}.",
+      "Table from {} (sha256 {}), {} rows x {} roll positions, reference tilt {} at {:.4f} deg. Correction method "
+      "of Figs. 5-7: {} ({}); below the lowest row: {}.",
       table.source_file, table.source_sha256, table.rows.size(), table.rows.front().nodes.size(), table.reference_tilt,
-      table.reference_inc_deg, method_name(options.method), extrapolation_name(options.below))});
+      table.reference_inc_deg, method_text,
+      options.method ? "as asked"
+                     : (table.default_method ? "the table's recorded default" : "spline: the table records no default"),
+      extrapolation_name(options.below))});
   table_sec.blocks.push_back(pmax_figure(table, curves));
-  table_sec.blocks.push_back(error_surface_figure(table, corrector, options.method));
+  table_sec.blocks.push_back(error_surface_figure(table, corrector, method));
   table_sec.blocks.push_back(limits_table(table.limits));
   table_sec.blocks.push_back(table_table(table));
-  const MethodComparison cmp = compare_methods(table, options.below);  // every method, and the default
-  table_sec.blocks.push_back(cross_validation_table(cmp.methods));
-  table_sec.blocks.push_back(report::Paragraph{fmt::format("Default method by this cross-validation: {}. {}",
-                                                           cmp.default_method.method, cmp.default_method.reason)});
   r.sections.push_back(std::move(table_sec));
+
+  report::Section model_sec;
+  model_sec.heading = "The residual-error model and the choice of method";
+  if (const auto& model = table.model) {
+    const ReferenceError ref = reference_row_error(table, *model);
+    model_sec.blocks.push_back(report::Paragraph{fmt::format(
+        "The physical model of the toolface error near vertical (docs/model.md): a transverse offset d0 and an "
+        "axial tilt mu of the accelerometer's x, y axes, fitted to every node of the table by weighted least "
+        "squares ({} weighting, {} nodes, {} degrees of freedom). By it the reference row's own error - which eq. "
+        "(5) takes as 0 and copies into every corrected reading - is {:.4f} deg mean, {:.4f} deg at most over "
+        "toolface.",
+        model->weighting, model->nodes, model->dof, ref.mean_deg, ref.max_deg)});
+    model_sec.blocks.push_back(model_rows_figure(table, *model));
+    model_sec.blocks.push_back(model_rows_table(table, *model));
+    model_sec.blocks.push_back(model_parameters_table(table, *model));
+    model_sec.blocks.push_back(model_fit_table(table, *model));
+  } else {
+    model_sec.blocks.push_back(report::Paragraph{
+        "No model in this table: it was made before calibrate fitted the residual-error model, or the table "
+        "cannot determine it (re-run plumb calibrate to fit it). The fitted model against the table, its parameters "
+        "and their uncertainties are not shown."});
+  }
+  const MethodComparison cmp = compare_methods(table, options.below);  // every method, and the default
+  const std::string recorded = table.default_method ? table.default_method->method : std::string();
+  model_sec.blocks.push_back(cross_validation_table(cmp, recorded.empty() ? cmp.default_method.method : recorded));
+  if (table.default_method) {
+    std::string text = fmt::format("Default method recorded by calibrate: {}. {}", table.default_method->method,
+                                   table.default_method->reason);
+    if (cmp.default_method.method != table.default_method->method)
+      text += fmt::format("\n\nThis cross-validation (extrapolation {}) would choose {}: {}",
+                          extrapolation_name(options.below), cmp.default_method.method, cmp.default_method.reason);
+    model_sec.blocks.push_back(report::Paragraph{text});
+  } else {
+    model_sec.blocks.push_back(report::Paragraph{fmt::format(
+        "This table records no default method (made before calibrate chose one; correct and evaluate then use the "
+        "spline). This cross-validation would choose {}. {}",
+        cmp.default_method.method, cmp.default_method.reason)});
+  }
+  r.sections.push_back(std::move(model_sec));
 
   report::Section ev_sec;
   ev_sec.heading = "Validation on check positions between the nodes";
   ev_sec.blocks.push_back(report::Paragraph{fmt::format(
-      "Check file {}: {} positions between the nodes in inclination and toolface. Errors are against the set values. "
+      "Check file {}: {} positions between the nodes in inclination and toolface, corrected by {} (Figs. 6-7, the "
+      "band table) and by every other method (the last figure and table). Errors are against the set values. "
       "The noise limit is the error a perfect correction would leave - the check readings' own noise: {}.",
-      data.check_file, ev.positions.size(),
+      data.check_file, ev.positions.size(), method_text,
       ev.has_clean ? "exactly, from the check file's clean (noise-free) readings, and as the noise model expects it"
                    : "as the noise model expects it (the check file has no clean readings)")});
   ev_sec.blocks.push_back(toolface_gain_figure(ev));
   ev_sec.blocks.push_back(azimuth_gain_figure(ev));
-  ev_sec.blocks.push_back(band_table(ev, options.method));
+  ev_sec.blocks.push_back(band_table(ev, method));
+  const std::string default_text = method_name(recorded_default_method(table));  // what correct uses unless told
+  ev_sec.blocks.push_back(methods_figure(ev, default_text));
+  ev_sec.blocks.push_back(methods_table(ev, default_text));
+  if (!not_built.empty()) ev_sec.blocks.push_back(report::Paragraph{not_built.substr(1)});
   r.sections.push_back(std::move(ev_sec));
   r.footer = fmt::format(
       "plumb {} - Grinev, Korolev, Sitnikov, \"Increasing the accuracy of inclinometric "

@@ -1,5 +1,5 @@
 // plumb demo end to end (docs/report.md): the report renders in headless
-// Chromium with all seven figures, its numbers come from the run, the
+// Chromium with all its figures, its numbers come from the run, the
 // headline numbers agree with plumb limits and plumb evaluate run by hand,
 // and plumb report refuses a broken artifact naming the file and the field.
 #include <fmt/format.h>
@@ -22,13 +22,18 @@ namespace {
 using test::run_plumb;
 using test::TempDir;
 
-constexpr int kFigures = 7;
+// The report's figures in page order: the paper's Figs. 1-5, the residual-error
+// model against the table, the paper's Figs. 6-7, every method against the
+// noise limit.
+const std::vector<std::string> kFigureIds{"fig1",      "fig2", "fig3", "fig4",       "fig5",
+                                          "fig-model", "fig6", "fig7", "fig-methods"};
+const int kFigures = static_cast<int>(kFigureIds.size());
 constexpr double kMinFigureWidthPx = 300, kMinFigureHeightPx = 150;
 
-// The seven <figure> elements of a report, by id.
+// The <figure> elements of a report, by id.
 std::map<std::string, std::string> figures_of(const std::string& html) {
   std::map<std::string, std::string> out;
-  const std::regex open("<figure id=\"(fig[1-7])\"");
+  const std::regex open("<figure id=\"(fig[1-7]|fig-model|fig-methods)\"");
   for (auto it = std::sregex_iterator(html.begin(), html.end(), open); it != std::sregex_iterator(); ++it) {
     const auto start = static_cast<std::size_t>(it->position());
     const auto end = html.find("</figure>", start);
@@ -62,7 +67,7 @@ TEST_F(Demo, RunsAndSaysWhereTheReportIs) {
   EXPECT_EQ(figures_of(test::read_file(file("report.html"))).size(), static_cast<std::size_t>(kFigures));
 }
 
-TEST_F(Demo, ReportLoadsInHeadlessChromiumWithSevenNonEmptyFigures) {
+TEST_F(Demo, ReportLoadsInHeadlessChromiumWithEveryFigureNonEmpty) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const auto chromium = test::find_chromium();
   if (!chromium) {
@@ -78,7 +83,7 @@ TEST_F(Demo, ReportLoadsInHeadlessChromiumWithSevenNonEmptyFigures) {
   ASSERT_EQ(seen.figures.size(), static_cast<std::size_t>(kFigures));
   for (int k = 0; k < kFigures; ++k) {
     const auto& f = seen.figures[k];
-    EXPECT_EQ(f.id, "fig" + std::to_string(k + 1));
+    EXPECT_EQ(f.id, kFigureIds[k]);
     EXPECT_GE(f.width_px, kMinFigureWidthPx) << f.id;
     EXPECT_GE(f.height_px, kMinFigureHeightPx) << f.id;
     EXPECT_GE(f.bbox_width, kMinFigureWidthPx) << f.id;
@@ -99,27 +104,53 @@ TEST_F(Demo, HeadlineNumbersAgreeWithLimitsAndEvaluateRunByHand) {
   ASSERT_TRUE(std::regex_search(result_->out, m, std::regex("theta_min = ([0-9.]+) deg")));
   EXPECT_NEAR(std::stod(m[1]), l["inc_min_deg"].get<double>(), 5e-5);
 
-  const auto spline = run_plumb({"evaluate", file("table.json"), file("check.csv"), "--method", "spline", "--json"});
-  const auto tri =
-      run_plumb({"evaluate", file("table.json"), file("check.csv"), "--method", "triangulation", "--json"});
-  ASSERT_EQ(spline.exit_code, 0) << spline.err;
-  const auto bs = nlohmann::json::parse(spline.out)["bands"], bt = nlohmann::json::parse(tri.out)["bands"];
-  const std::regex band("<inc> = +([0-9.]+) deg +([0-9.]+)x +([0-9.]+)x +([0-9.]+)x +([0-9.]+)x");
+  // The default method: the one the table records, named and starred in the summary.
+  const auto table = nlohmann::json::parse(test::read_file(file("table.json")));
+  const std::string def = table["default_method"]["method"].get<std::string>();
+  EXPECT_NE(result_->out.find("  default method: " + def + " ("), std::string::npos) << result_->out;
+  ASSERT_TRUE(std::regex_search(result_->out, m, std::regex("<inc> +raw +limit +(.*)\n")));
+  const std::string header = m[1];
+  EXPECT_NE(header.find(def + "*"), std::string::npos) << header;
+
+  // Every method per band against the noise limit, as plumb evaluate gives it by hand.
+  const auto all = run_plumb({"evaluate", file("table.json"), file("check.csv"), "--method",
+                              "spline,triangulation,linear,model", "--noise", file("noise.json"), "--json"});
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  const auto j = nlohmann::json::parse(all.out);
+  const auto bs = j["bands"];
+  std::vector<std::string> methods;
+  for (const auto& x : j["methods"]) methods.push_back(x.get<std::string>());
+  std::string names;
+  for (const auto& x : methods) names += " +" + x + (x == def ? "\\*" : "");
+  EXPECT_TRUE(std::regex_search(header, std::regex("^" + names.substr(2) + "$"))) << header;
+  const std::string cell = " +([0-9.]+) +([0-9.]+)x";
+  std::string pattern = "\n +([0-9.]+) +([0-9.]+) +([0-9.]+)";
+  for (std::size_t k = 0; k < methods.size(); ++k) pattern += cell;
+  const std::regex band(pattern + "(?=\n)");
   std::size_t i = 0;
   for (auto it = std::sregex_iterator(result_->out.begin(), result_->out.end(), band); it != std::sregex_iterator();
        ++it, ++i) {
     ASSERT_LT(i, bs.size());
-    EXPECT_NEAR(std::stod((*it)[1]), bs[i]["inc_mean_deg"].get<double>(), 5e-4);
-    EXPECT_NEAR(std::stod((*it)[2]), bs[i]["tf_ratio"].get<double>(), 5e-3);
-    EXPECT_NEAR(std::stod((*it)[3]), bs[i]["azi_ratio"].get<double>(), 5e-3);
-    EXPECT_NEAR(std::stod((*it)[4]), bt[i]["tf_ratio"].get<double>(), 5e-3);
-    EXPECT_NEAR(std::stod((*it)[5]), bt[i]["azi_ratio"].get<double>(), 5e-3);
+    const auto& b = bs[i];
+    EXPECT_NEAR(std::stod((*it)[1]), b["inc_mean_deg"].get<double>(), 5e-4);
+    EXPECT_NEAR(std::stod((*it)[2]), b["tf_raw_mean_deg"].get<double>(), 5e-5);
+    EXPECT_NEAR(std::stod((*it)[3]), b["tf_limit_mean_deg"].get<double>(), 5e-5);
+    for (std::size_t k = 0; k < methods.size(); ++k) {
+      const auto& c = b["corrected"][k];
+      EXPECT_EQ(c["method"], methods[k]);
+      EXPECT_NEAR(std::stod((*it)[4 + 2 * k]), c["tf_mean_deg"].get<double>(), 5e-5) << methods[k];
+      EXPECT_NEAR(std::stod((*it)[5 + 2 * k]), c["tf_to_limit"].get<double>(), 5e-3) << methods[k];
+    }
   }
   EXPECT_EQ(i, bs.size()) << "one headline line per band";
-  // The report shows the same numbers.
+  // The report shows the default method's numbers.
+  const auto by_default = run_plumb({"evaluate", file("table.json"), file("check.csv"), "--json"});
+  ASSERT_EQ(by_default.exit_code, 0) << by_default.err;
+  const auto bd = nlohmann::json::parse(by_default.out);
+  EXPECT_EQ(bd["method"], def);
   const auto html = test::read_file(file("report.html"));
   char ratio[32];
-  std::snprintf(ratio, sizeof ratio, "%.2fx", bs[0]["tf_ratio"].get<double>());
+  std::snprintf(ratio, sizeof ratio, "%.2fx", bd["bands"][0]["tf_ratio"].get<double>());
   EXPECT_NE(html.find(ratio), std::string::npos) << ratio;
 }
 

@@ -7,15 +7,20 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
 #include <string>
 
 #include "cli_runner.hpp"
 #include "plumb/calibration_report.hpp"
+#include "plumb/calibration_table.hpp"
 #include "plumb/error.hpp"
 #include "plumb/report.hpp"
+#include "plumb/residual_model.hpp"
 #include "report_fixture.hpp"
 
 namespace {
@@ -565,5 +570,261 @@ TEST(CalibrationReportParts, StandComparisonNeedsTheSweepEntryOfTheStandRows) {
 }
 
 }  // namespace parts
+
+// ---------------------------------------------------------------- the calibration report of a stand
+// The whole report built from a simulated stand made by the plumb tool (as a
+// lab would run it), against the table JSON read independently (nlohmann)
+// and closed forms; and the same table stripped of its model, as an older
+// plumb wrote it.
+
+namespace built {
+
+using plumb::test::run_plumb;
+using plumb::test::TempDir;
+
+template <class T>
+const T* find_block(const Report& r, const std::string& id) {
+  for (const auto& s : r.sections)
+    for (const auto& b : s.blocks)
+      if (const T* x = std::get_if<T>(&b); x && x->id == id) return x;
+  return nullptr;
+}
+
+std::string paragraphs(const Report& r) {
+  std::string out;
+  for (const auto& s : r.sections)
+    for (const auto& b : s.blocks)
+      if (const auto* p = std::get_if<Paragraph>(&b)) out += p->text + "\n";
+  return out;
+}
+
+class CalibrationReportOfAStand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    const auto step = [](const std::vector<std::string>& args) {
+      const auto r = run_plumb(args);
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+    };
+    step({"simulate", "stationary", "--seed", "1", "--duration", "600", "-o", file("stationary.csv")});
+    step({"noise", file("stationary.csv"), "--average", std::to_string(plumb::paper::samples_per_frame), "-o",
+          file("noise.json")});
+    step({"simulate", "stand", "--seed", "2", "-o", file("stand.csv")});
+    step({"calibrate", file("stand.csv"), "-o", file("table.json")});
+    step({"simulate", "check", "--seed", "3", "-o", file("check.csv")});
+    json_ = new nlohmann::json(nlohmann::json::parse(plumb::test::read_file(file("table.json"))));
+    nlohmann::json old = *json_;
+    old.erase("model");
+    old.erase("default_method");
+    dir_->write("old.json", old.dump(2));
+
+    plumb::CalibrationReportOptions o;
+    o.mc_samples = 400;
+    plumb::CalibrationReportFiles files{file("table.json"), file("noise.json"), file("stand.csv"), file("check.csv"),
+                                        ""};
+    report_ =
+        new plumb::CalibrationReport(plumb::build_calibration_report(plumb::load_calibration_report_data(files), o));
+    html_ = new std::string(html_document(report_->report));
+    files.table_path = file("old.json");
+    old_ = new plumb::CalibrationReport(plumb::build_calibration_report(plumb::load_calibration_report_data(files), o));
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    delete json_;
+    delete report_;
+    delete old_;
+    delete html_;
+  }
+  static std::string file(const std::string& name) { return dir_->file(name); }
+  static const Table& table(const std::string& id) {
+    const Table* t = find_block<Table>(report_->report, id);
+    if (!t) throw std::runtime_error("no table " + id);
+    return *t;
+  }
+  static TempDir* dir_;
+  static nlohmann::json* json_;
+  static plumb::CalibrationReport *report_, *old_;
+  static std::string* html_;
+};
+TempDir* CalibrationReportOfAStand::dir_ = nullptr;
+nlohmann::json* CalibrationReportOfAStand::json_ = nullptr;
+plumb::CalibrationReport* CalibrationReportOfAStand::report_ = nullptr;
+plumb::CalibrationReport* CalibrationReportOfAStand::old_ = nullptr;
+std::string* CalibrationReportOfAStand::html_ = nullptr;
+
+TEST_F(CalibrationReportOfAStand, TheTableHasAModelAndARecordedDefault) {
+  ASSERT_TRUE(json_->contains("model"));
+  ASSERT_TRUE(json_->contains("default_method"));
+}
+
+TEST_F(CalibrationReportOfAStand, ModelFigureHasOnePanelPerTableRowWithItsNodesAndIsDrawn) {
+  const Figure* f = find_block<Figure>(report_->report, "fig-model");
+  ASSERT_NE(f, nullptr);
+  const auto& rows = (*json_)["rows"];
+  ASSERT_EQ(f->panels.size(), rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Panel& p = f->panels[i];
+    ASSERT_EQ(p.series.size(), 2u) << i;
+    EXPECT_EQ(p.series[0].x.size(), rows[i]["nodes"].size()) << i;
+    for (std::size_t j = 0; j < rows[i]["nodes"].size(); ++j)
+      EXPECT_DOUBLE_EQ(p.series[0].y[j], rows[i]["nodes"][j]["dphi_deg"].get<double>()) << i << " " << j;
+    EXPECT_GE(p.series[1].x.size(), 170u) << "the model's curve over toolface";
+    EXPECT_NE(p.title.find("tilt " + std::to_string(rows[i]["tilt"].get<long long>())), std::string::npos) << p.title;
+  }
+  const std::string fig = figure_html(*html_, "fig-model");
+  ASSERT_FALSE(fig.empty());
+  EXPECT_GE(count(fig.substr(fig.find("<svg")), "<path"), 10u * rows.size());
+  EXPECT_NE(fig.find("<figcaption>"), std::string::npos);
+}
+
+TEST_F(CalibrationReportOfAStand, ModelCurvePassesThroughTheNodesLessTheirResidual) {
+  // At a node the model predicts dphi - r (r: the table's residual after the
+  // model); the curve is drawn at the row's mean inclination on a 2-deg grid,
+  // so away from the lowest rows (where dphi changes fastest with inclination)
+  // it passes within a few percent of P_max.
+  const Figure* f = find_block<Figure>(report_->report, "fig-model");
+  ASSERT_NE(f, nullptr);
+  const plumb::CalibrationTable t = plumb::read_table_file(file("table.json"));
+  const auto r = plumb::table_residuals(t, *t.model);
+  for (std::size_t i = 0; i + 1 < t.rows.size(); ++i) {
+    if (t.rows[i].inc_deg < 0.9) continue;
+    const Series& c = f->panels[i].series[1];
+    for (std::size_t j = 0; j < t.rows[i].nodes.size(); ++j) {
+      const double tf = t.rows[i].nodes[j].tf_deg;
+      const auto k = static_cast<std::size_t>(std::upper_bound(c.x.begin(), c.x.end(), tf) - c.x.begin());
+      ASSERT_GT(k, 0u);
+      ASSERT_LT(k, c.x.size());
+      const double a = (tf - c.x[k - 1]) / (c.x[k] - c.x[k - 1]);
+      const double curve = c.y[k - 1] + a * (c.y[k] - c.y[k - 1]);
+      EXPECT_NEAR(curve, t.rows[i].nodes[j].dphi_deg - r[i][j], 0.03 * t.rows[i].p_max_deg) << i << " " << j;
+    }
+  }
+  // The reference row's panel: its nodes are 0 and its curve, the row's own
+  // error, is as large as the model says (max over toolface).
+  const Series& ref = f->panels.back().series[1];
+  double max_abs = 0;
+  for (double v : ref.y) max_abs = std::max(max_abs, std::abs(v));
+  EXPECT_NEAR(max_abs, t.model->max_error_rad(t.reference_inc_deg * M_PI / 180) * 180 / M_PI, 2e-3);
+}
+
+TEST_F(CalibrationReportOfAStand, ModelRowsTableHasEveryRowWithTheStoredResidualAndGate) {
+  const Table& t = table("tab-model-rows");
+  const auto& rows = (*json_)["model"]["rows"];
+  ASSERT_EQ(t.rows.size(), rows.size());
+  ASSERT_EQ(t.rows.size(), (*json_)["rows"].size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_NEAR(std::stod(t.rows[i][3]), rows[i]["residual_rms_deg"].get<double>(),
+                1e-3 * rows[i]["residual_rms_deg"].get<double>() + 1e-12)
+        << i;
+    EXPECT_EQ(t.rows[i][6].rfind("0", 0) == 0, rows[i]["gate"].get<double>() == 0) << i;
+  }
+}
+
+TEST_F(CalibrationReportOfAStand, ParameterTableHoldsTheTablesD0MuAndBWithTheirUncertainties) {
+  const Table& t = table("tab-model-params");
+  const auto& m = (*json_)["model"];
+  ASSERT_EQ(t.rows.size(), 6u);
+  const double ref = (*json_)["made"]["reference_inc_deg"].get<double>() * M_PI / 180;
+  for (int k = 0; k < 2; ++k) {
+    const double d0 = m["d0"][k].get<double>();
+    const double sd = std::sqrt(m["covariance"][k][k].get<double>());
+    EXPECT_NEAR(std::stod(t.rows[k][1]), d0, 1e-4 * std::abs(d0)) << k;
+    EXPECT_NEAR(std::stod(t.rows[k][2]), sd, 1e-2 * sd) << k;
+    // The first harmonic an offset d makes at the reference inclination: d / sin(theta) rad.
+    EXPECT_NEAR(std::stod(t.rows[k][3]), d0 / std::sin(ref) * 180 / M_PI,
+                1e-4 + 1e-4 * std::abs(d0 / std::sin(ref) * 180 / M_PI))
+        << k;
+    const double mu = m["mu_rad"][k].get<double>();
+    if (m["tilt_fitted"].get<bool>()) {
+      EXPECT_NEAR(std::stod(t.rows[2 + k][1]), mu, 1e-4 * std::abs(mu)) << k;
+    } else {
+      EXPECT_EQ(t.rows[2 + k][1], "0 (not kept)");
+    }
+    EXPECT_NEAR(std::stod(t.rows[4 + k][1]), d0 - mu, 1e-4 * std::abs(d0 - mu) + 1e-12) << k;
+  }
+}
+
+TEST_F(CalibrationReportOfAStand, FitTableSaysDofWeightingTiltAndTheReferenceRowsError) {
+  const Table& t = table("tab-model-fit");
+  const auto& m = (*json_)["model"];
+  std::map<std::string, std::string> v;
+  for (const auto& row : t.rows) v[row[0]] = row[1];
+  EXPECT_EQ(v.at("nodes fitted, degrees of freedom"),
+            fmt::format("{}, {}", m["nodes"].get<std::size_t>(), m["dof"].get<std::size_t>()));
+  EXPECT_EQ(v.at("weighting"), m["weighting"].get<std::string>());
+  EXPECT_EQ(v.at("tilt mu").rfind(m["tilt_fitted"].get<bool>() ? "kept" : "not", 0), 0u) << v.at("tilt mu");
+  const plumb::CalibrationTable table_ = plumb::read_table_file(file("table.json"));
+  const auto e = plumb::reference_row_error(table_, *table_.model);
+  EXPECT_GT(e.mean_deg, 0);
+  EXPECT_LT(e.mean_deg, e.max_deg);
+  // A first harmonic a sin(tf + c) has mean |.| = 2 a / pi over toolface.
+  EXPECT_NEAR(e.mean_deg, 2 / M_PI * e.max_deg, 0.03 * e.max_deg);
+}
+
+TEST_F(CalibrationReportOfAStand, CrossValidationListsEveryMethodAndTheModelAloneAndTheRecordedDefault) {
+  const Table& t = table("tab-cv");
+  const auto& d = (*json_)["default_method"];
+  std::vector<std::string> names;
+  std::string marked;
+  for (const auto& row : t.rows) {
+    names.push_back(row[0]);
+    if (row.back() == "yes") marked = row[0];
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"spline", "triangulation", "linear", "model", "model alone"}));
+  EXPECT_EQ(marked, d["method"].get<std::string>());
+  // The scores are calibrate's (recorded in the table): the report and calibrate agree.
+  for (const auto& s : d["scores"]) {
+    const std::string name = s["method"] == "model_only" ? "model alone" : s["method"].get<std::string>();
+    const auto row = std::find_if(t.rows.begin(), t.rows.end(), [&](const auto& r) { return r[0] == name; });
+    ASSERT_NE(row, t.rows.end()) << name;
+    EXPECT_NEAR(std::stod((*row)[1]), s["roll_out_rms_deg"].get<double>(), 1e-3 * s["roll_out_rms_deg"].get<double>());
+    EXPECT_NEAR(std::stod((*row)[5]), s["score_deg"].get<double>(), 1e-3 * s["score_deg"].get<double>());
+  }
+  EXPECT_NE(paragraphs(report_->report)
+                .find("Default method recorded by calibrate: " + d["method"].get<std::string>() + ". " +
+                      d["reason"].get<std::string>()),
+            std::string::npos);
+}
+
+TEST_F(CalibrationReportOfAStand, FiguresUseTheRecordedDefaultAndEveryMethodIsComparedToTheNoiseLimit) {
+  const std::string def = (*json_)["default_method"]["method"].get<std::string>();
+  EXPECT_EQ(plumb::method_name(report_->method), def);
+  const auto& ev = report_->evaluation;
+  ASSERT_EQ(ev.methods.size(), 4u);
+  EXPECT_EQ(ev.methods.front(), def);
+  const Table& t = table("tab-methods");
+  EXPECT_EQ(t.rows.size(), ev.bands.size());
+  for (const char* m : {"spline", "triangulation", "linear", "model"}) {
+    const std::string h = m == def ? std::string(m) + " (default)" : std::string(m);
+    EXPECT_NE(std::find(t.header.begin(), t.header.end(), h), t.header.end()) << h;
+  }
+  // Every method's corrected mean over the clean-reading limit, as the evaluation gives it.
+  for (std::size_t i = 0; i < ev.bands.size(); ++i)
+    for (std::size_t k = 0; k < ev.methods.size(); ++k) {
+      const auto& mb = ev.bands[i].methods[k];
+      ASSERT_TRUE(mb.tf_to_limit);
+      EXPECT_EQ(t.rows[i][5 + 2 * k], fmt::format("{:.2f}", *mb.tf_to_limit));
+    }
+  const std::string fig = figure_html(*html_, "fig-methods");
+  ASSERT_FALSE(fig.empty());
+  EXPECT_GE(count(fig.substr(fig.find("<svg")), "<path"), 10u);
+  EXPECT_NE(fig.find(def + " (default)"), std::string::npos);
+}
+
+TEST_F(CalibrationReportOfAStand, ATableWithoutAModelSaysSoAndStillMakesAReport) {
+  const Report& r = old_->report;
+  EXPECT_NE(paragraphs(r).find("No model in this table"), std::string::npos);
+  EXPECT_EQ(find_block<Figure>(r, "fig-model"), nullptr);
+  EXPECT_EQ(find_block<Table>(r, "tab-model-params"), nullptr);
+  EXPECT_EQ(find_block<Table>(r, "tab-model-rows"), nullptr);
+  EXPECT_NE(find_block<Table>(r, "tab-cv"), nullptr);
+  EXPECT_NE(paragraphs(r).find("This table records no default method"), std::string::npos);
+  // Without a recorded default the report corrects as correct does: spline.
+  EXPECT_EQ(old_->method, plumb::InterpolationMethod::spline);
+  EXPECT_EQ(old_->evaluation.methods.front(), "spline");
+  EXPECT_NE(find_block<Figure>(r, "fig6"), nullptr);
+}
+
+}  // namespace built
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "plumb/calibration_table.hpp"
 #include "plumb/correction.hpp"
+#include "plumb/cross_validation.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/evaluation.hpp"
@@ -80,13 +81,20 @@ class Steps {
   std::ofstream script_;
 };
 
-/// The evaluation of the check positions by `method`, as the evaluate step
-/// made it (with the noise record for the model's noise limit).
+/// The evaluation of the check positions by every method (correction_methods'
+/// order), as the evaluate step "every method" made it (with the noise record
+/// for the model's noise limit).
 Evaluation evaluation_of(const CalibrationTable& table, const std::string& table_path,
                          const std::vector<CheckPosition>& checks, const std::string& check_path,
-                         InterpolationMethod method, const CheckNoiseModel& noise) {
-  const Corrector corrector(table, CorrectorOptions{method, Extrapolation::inverse_sine, std::nullopt}, table_path);
-  return evaluate_checks(checks, corrector, check_path, noise);
+                         const CheckNoiseModel& noise) {
+  std::vector<Corrector> correctors;
+  correctors.reserve(correction_methods.size());
+  std::vector<NamedCorrector> named;
+  for (InterpolationMethod m : correction_methods)
+    correctors.emplace_back(table, CorrectorOptions{m, Extrapolation::inverse_sine, std::nullopt}, table_path);
+  for (std::size_t i = 0; i < correctors.size(); ++i)
+    named.push_back({method_name(correction_methods[i]), &correctors[i]});
+  return evaluate_checks(checks, named, check_path, noise);
 }
 
 void run_demo(const DemoOptions& o) {
@@ -117,14 +125,15 @@ void run_demo(const DemoOptions& o) {
       {"limits", f("table.json"), "--noise", f("noise.json"), "--inc-accuracy", acc, "-o", f("table.json"), "--json"},
       f("limits.json"));
   steps.run("check positions", {"simulate", "check", "--seed", s2, "-o", f("check.csv")});
-  steps.run("evaluation (spline)",
-            {"evaluate", f("table.json"), f("check.csv"), "--method", "spline", "--noise", f("noise.json"), "--json",
-             "-o", f("check_positions.csv")},
+  steps.run("evaluation (the table's default method)",
+            {"evaluate", f("table.json"), f("check.csv"), "--noise", f("noise.json"), "--json", "-o",
+             f("check_positions.csv")},
             f("evaluation.json"));
-  steps.run(
-      "evaluation (triangulation)",
-      {"evaluate", f("table.json"), f("check.csv"), "--method", "triangulation", "--noise", f("noise.json"), "--json"},
-      f("evaluation_triangulation.json"));
+  std::string every;
+  for (InterpolationMethod m : correction_methods) every += (every.empty() ? "" : ",") + std::string(method_name(m));
+  steps.run("evaluation (every method)",
+            {"evaluate", f("table.json"), f("check.csv"), "--method", every, "--noise", f("noise.json"), "--json"},
+            f("evaluation_methods.json"));
   steps.run("report", {"report", f("table.json"), "--noise", f("noise.json"), "--stand", f("stand.csv"), "--check",
                        f("check.csv"), "--model", f("model.json"), "-o", f("report.html")});
 
@@ -139,28 +148,29 @@ void run_demo(const DemoOptions& o) {
   }
   CheckNoiseModel noise;
   noise.record = read_noise_file(f("noise.json"));
-  const Evaluation ev =
-      evaluation_of(table, f("table.json"), checks, f("check.csv"), InterpolationMethod::spline, noise);
-  const Evaluation ev_t =
-      evaluation_of(table, f("table.json"), checks, f("check.csv"), InterpolationMethod::triangulation, noise);
+  const Evaluation ev = evaluation_of(table, f("table.json"), checks, f("check.csv"), noise);
+  const std::string default_method = method_name(recorded_default_method(table));
   const MethodLimits& limits = *table.limits;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << fmt::format("plumb demo: done in {:.1f} s; the report is {}\n", secs,
                            fs::absolute(f("report.html")).string());
   std::cout << fmt::format("  dead zone theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n", limits.inc_lim_deg,
                            limits.inc_min_deg ? fmt::format("{:.4f} deg", *limits.inc_min_deg) : std::string("none"));
-  std::cout << "  gain raw/corrected per band    spline tf  azi   triangulation tf  azi   spline tf: corrected, "
-               "noise limit (clean / model), corrected/limit\n";
-  const auto deg = [](const std::optional<double>& v) { return v ? fmt::format("{:.4f}", *v) : std::string("-"); };
-  for (std::size_t i = 0; i < ev.bands.size() && i < ev_t.bands.size(); ++i) {
-    const BandStats& b = ev.bands[i];
-    const BandStats& t = ev_t.bands[i];
-    std::cout << fmt::format(
-        "    <inc> = {:6.3f} deg              {:5.2f}x {:5.2f}x           {:5.2f}x {:5.2f}x   {:.4f} deg, {} / {} deg, "
-        "{}\n",
-        b.inc_mean_deg, b.tf_ratio, b.azi_ratio, t.tf_ratio, t.azi_ratio, b.tf_corr_mean,
-        deg(b.tf_limit_clean ? std::optional<double>(b.tf_limit_clean->mean) : std::nullopt),
-        deg(b.tf_limit_model_mean), b.tf_to_limit ? fmt::format("{:.2f}x", *b.tf_to_limit) : std::string("-"));
+  std::cout << fmt::format(
+      "  default method: {} ({})\n", default_method,
+      table.default_method ? "calibrate's cross-validation, recorded in the table" : "the table records none");
+  if (table.default_method) std::cout << "    why: " << table.default_method->reason << "\n";
+  std::cout << fmt::format("  toolface mean |error| per band, deg, and corrected / noise limit ({}); * default\n",
+                           ev.has_clean ? "limit from the clean readings" : "limit from the noise model");
+  std::string head = fmt::format("    {:>7} {:>7} {:>7}", "<inc>", "raw", "limit");
+  for (const auto& m : ev.methods) head += fmt::format(" {:>15}", m == default_method ? m + "*" : m);
+  std::cout << head << "\n";
+  const auto ratio = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}x", *v) : std::string("-"); };
+  for (const BandStats& b : ev.bands) {
+    std::string line = fmt::format("    {:7.3f} {:7.4f} {:>7}", b.inc_mean_deg, b.tf_raw_mean,
+                                   b.tf_limit_mean ? fmt::format("{:.4f}", *b.tf_limit_mean) : std::string("-"));
+    for (const MethodBand& m : b.methods) line += fmt::format(" {:7.4f} {:>7}", m.tf.mean, ratio(m.tf_to_limit));
+    std::cout << line << "\n";
   }
   std::cout << "  every step can be re-run by hand: " << f("commands.sh") << "\n";
 }

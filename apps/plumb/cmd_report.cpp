@@ -14,7 +14,7 @@ namespace {
 struct ReportOptions {
   CalibrationReportFiles files;
   CalibrationReportOptions report;
-  std::string method = "spline", extrapolate = "inverse_sine", output = "report.html";
+  std::string method, extrapolate = "inverse_sine", output = "report.html";
 };
 }  // namespace
 
@@ -27,13 +27,14 @@ void add_report(CLI::App& app) {
   cmd->add_option("--stand", o->files.stand_path, "the stand CSV the table was built from")->required();
   cmd->add_option("--check", o->files.check_path, "check CSV with set_inc,set_tf,set_azi")->required();
   cmd->add_option("--model", o->files.model_path, "plumb model --json output; default: run the model here");
-  cmd->add_option("--method", o->method, "interpolation for the figures: spline, triangulation or linear")
-      ->capture_default_str();
+  cmd->add_option("--method", o->method,
+                  "correction method of Figs. 5-7: spline, triangulation, linear or model (every method is compared "
+                  "beside it); default: the table's recorded default, spline for a table without one");
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row")->capture_default_str();
   cmd->add_option("--seed", o->report.seed, "Monte Carlo seed (without --model)")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "report HTML to write")->capture_default_str();
   cmd->callback([o] {
-    o->report.method = parse_method(o->method);
+    if (!o->method.empty()) o->report.method = parse_method(o->method);
     o->report.below = parse_extrapolation(o->extrapolate);
     const auto rep = build_calibration_report(load_calibration_report_data(o->files), o->report);
     report::render_html(rep.report, o->output);

@@ -78,7 +78,10 @@ CalibrationReportData load_calibration_report_data(const CalibrationReportFiles&
 // ---- Building
 
 struct CalibrationReportOptions {
-  InterpolationMethod method = InterpolationMethod::spline;
+  /// The method of Figs. 5-7 and the band table; empty: the table's recorded
+  /// default (recorded_default_method: calibrate's cross-validation, spline
+  /// for a table without one). Every other method is evaluated beside it.
+  std::optional<InterpolationMethod> method;
   Extrapolation below = Extrapolation::inverse_sine;
   std::uint64_t seed = 1;                       ///< Monte Carlo seed of the noise model figures
   std::size_t mc_samples = paper::model_draws;  ///< draws per (inc, tf) point
@@ -87,12 +90,18 @@ struct CalibrationReportOptions {
 
 struct CalibrationReport {
   report::Report report;
-  Evaluation evaluation;  ///< the evaluation shown (Figs. 6-7, band table)
+  /// The evaluation shown (Figs. 6-7, band table): the report's method first,
+  /// then every other method of correction_methods that can be built.
+  Evaluation evaluation;
+  InterpolationMethod method = InterpolationMethod::spline;  ///< the report's method (options or the table's default)
 };
 
 /// The report of `data`: the noise section (Figs. 1-3, noise table), the
-/// table section (Figs. 4-5, limits, table, cross-validation), the validation
-/// section (Figs. 6-7, band table). DataError when the data cannot make it
+/// table section (Figs. 4-5, limits, table), the model section (the fitted
+/// residual-error model against the table row by row, its parameters, the
+/// cross-validation of every method and the default; or the sentence "no
+/// model in this table"), the validation section (Figs. 6-7, band table,
+/// every method against the noise limit). DataError when the data cannot make it
 /// (a model with fewer than two inclinations, a noise sweep without the
 /// stand rows' N, a table that cannot be interpolated, ...).
 CalibrationReport build_calibration_report(const CalibrationReportData& data, const CalibrationReportOptions& options);
@@ -157,8 +166,37 @@ report::SurfaceFigure error_surface_figure(const CalibrationTable& table, const 
 report::Table limits_table(const std::optional<MethodLimits>& limits);
 /// The table itself: dphi per roll position, P_max per row.
 report::Table table_table(const CalibrationTable& table);
-/// Leave-out cross-validation, one row per interpolation method.
-report::Table cross_validation_table(const std::vector<std::pair<InterpolationMethod, CrossValidation>>& results);
+/// Leave-out cross-validation of every method and of the model alone
+/// (compare_methods), with the score that ranks them; `default_method` is
+/// marked.
+report::Table cross_validation_table(const MethodComparison& comparison, const std::string& default_method);
+
+// ---- The model section (plumb/residual_model.hpp, docs/model.md)
+
+/// The fitted model against the table, one panel per table row in the
+/// table's order: the nodes' dphi_ij against their toolface, and the model's
+/// prediction e_model(ref) - e_model(row) as a curve over toolface at the
+/// row's inclination (the reference reading taken at the same true toolface
+/// as the model gives it). The reference row's panel draws its own error
+/// e_model(ref), which eq. (5) copies into every row and the model removes.
+report::Figure model_rows_figure(const CalibrationTable& table, const ResidualModel& model);
+/// Per row: the table's rms dphi, the fit's rms and assumed sigma, the
+/// residual rms after the model, its leave-out rms and its gate.
+report::Table model_rows_table(const CalibrationTable& table, const ResidualModel& model);
+/// The parameters d0, mu, b = d0 - mu with standard uncertainties, in
+/// normalized units and as the toolface harmonic they make at the reference
+/// inclination (deg).
+report::Table model_parameters_table(const CalibrationTable& table, const ResidualModel& model);
+/// The fit: correlation of d0 and mu, condition numbers, dof, weighting,
+/// whether mu was kept by its test, and the reference row's own error the
+/// model removes (mean and largest |e_model| over toolface, deg).
+report::Table model_fit_table(const CalibrationTable& table, const ResidualModel& model);
+/// The reference row's own error by the model: mean and largest |e_model|
+/// over a 1-deg grid of toolface at the reference inclination, deg.
+struct ReferenceError {
+  double mean_deg = 0, max_deg = 0;
+};
+ReferenceError reference_row_error(const CalibrationTable& table, const ResidualModel& model);
 
 /// Fig. 6: |dphi| raw and corrected against the set toolface, one panel per band.
 report::Figure toolface_gain_figure(const Evaluation& evaluation);
@@ -166,5 +204,11 @@ report::Figure toolface_gain_figure(const Evaluation& evaluation);
 report::Figure azimuth_gain_figure(const Evaluation& evaluation);
 /// The errors per band of `method`.
 report::Table band_table(const Evaluation& evaluation, InterpolationMethod method);
+/// Every evaluated method's corrected mean toolface error per band against
+/// the noise limit; the first method of the evaluation is the report's.
+report::Table methods_table(const Evaluation& evaluation, const std::string& default_method);
+/// The same as a figure: mean |dphi| per band, raw, every method and the
+/// noise limit, against inclination.
+report::Figure methods_figure(const Evaluation& evaluation, const std::string& default_method);
 
 }  // namespace plumb
