@@ -3,7 +3,10 @@
 // the table (plumb calibrate + limits), the noise (plumb noise), the stand
 // file, the check file and the noise model (plumb model, or a seeded Monte
 // Carlo run here) - with tables of the noise figures, the limits, the table
-// itself, its cross-validation and the evaluation. `plumb demo` and
+// itself and the evaluation; beyond the paper, the residual-error model the
+// table stores against the table row by row with its parameters, the
+// cross-validation of every method with the default, and every method
+// against the noise limit. `plumb demo` and
 // `plumb report` both make it, so a real stand gets the same report as the
 // virtual one.
 //
