@@ -81,10 +81,10 @@ plumb_test(test_interpolators test_interpolators.cpp)
 plumb_test(test_linear_surface test_linear_surface.cpp)
 plumb_test(test_residual_model test_residual_model.cpp SUITES ResidualModelCoverage)
 plumb_test(test_cross_validation test_cross_validation.cpp)
-
 # The accuracy claims of docs/accuracy.md on the study's sensors (examples/sensors/).
 plumb_test(test_accuracy test_accuracy.cpp SUITES AccuracyStudy)
 target_compile_definitions(test_accuracy PRIVATE PLUMB_EXAMPLE_SENSORS="${PROJECT_SOURCE_DIR}/examples/sensors")
+
 # The firmware corrector against the library (firmware/, docs/firmware.md).
 # The table header it embeds is made at build time by the plumb CLI, as a
 # user makes it; the sensor id has quotes, a comment end and '?' to test the
