@@ -4,7 +4,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "cli_runner.hpp"
@@ -157,6 +159,35 @@ TEST_F(MethodEndToEnd, CorrectFlagsEveryCase) {
   EXPECT_EQ(rows[3][flags], "extrapolated|dead_zone|below_min|no_magnetic");
   EXPECT_EQ(rows[4][flags], "vertical|no_magnetic");
   EXPECT_EQ(rows[4][tfc], "");
+}
+
+TEST_F(MethodEndToEnd, CorrectWithTheModelGivesTheUncertaintyOfTheCorrectedToolface) {
+  // The model's correction moves the transverse reading by the fitted offset
+  // delta, so its toolface uncertainty is sd(delta) / |(x, y)|: at one
+  // toolface it goes as 1 / sin(theta) (to the few per cent that delta is of
+  // sin(theta) at >= 1 deg). Below the lowest row it is given too; the
+  // interpolators give no such column.
+  const double tf = 40.0 * std::numbers::pi / 180.0;
+  std::string text = "station,gx,gy,gz\n";
+  for (double inc_deg : {0.1, 1.0, 8.0}) {
+    const double inc = inc_deg * std::numbers::pi / 180.0;
+    text += fmt::format("i{},{},{},{}\n", inc_deg, std::sin(inc) * std::sin(tf), std::sin(inc) * std::cos(tf),
+                        std::cos(inc));
+  }
+  const auto r = run_plumb({"correct", dir_->file("table.json"), "-", "--method", "model"}, text);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto csv = test::parse_csv(r.out);
+  ASSERT_EQ(csv.rows.size(), 3u);
+  EXPECT_EQ(csv.rows[0][csv.col("flags")], "extrapolated|dead_zone|no_magnetic");
+  const double sd_01 = csv.num(0, "tf_corr_sd_deg"), sd_1 = csv.num(1, "tf_corr_sd_deg"),
+               sd_8 = csv.num(2, "tf_corr_sd_deg");
+  EXPECT_GT(sd_8, 0.0);
+  EXPECT_NEAR(sd_1 / sd_8, std::sin(8.0 * std::numbers::pi / 180) / std::sin(1.0 * std::numbers::pi / 180),
+              0.08 * 7.97);
+  EXPECT_GT(sd_01, 5.0 * sd_1);  // 10x in sin(theta), less what delta takes near the lowest rows
+  const auto spline = run_plumb({"correct", dir_->file("table.json"), "-", "--method", "spline"}, text);
+  ASSERT_EQ(spline.exit_code, 0) << spline.err;
+  EXPECT_EQ(spline.out.find("tf_corr_sd_deg"), std::string::npos);
 }
 
 TEST_F(MethodEndToEnd, CorrectWithoutLimitsSaysNoDeadZoneBoundIsKnown) {

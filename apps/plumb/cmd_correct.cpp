@@ -64,7 +64,12 @@ void run_correct(const CorrectOptions& o) {
   std::vector<std::string> header = reader.header();
   if (o.average > 1) header.push_back("n_avg");
   header.insert(header.end(), station_column_names.begin(), station_column_names.end());
+  // With the model: the standard uncertainty of the corrected toolface that
+  // its parameters' covariance gives (it grows as 1 / sin(theta) below the
+  // lowest row, where the model extrapolates itself).
+  const bool with_sd = corrector.residual_model() != nullptr;
   for (const char* c : {"tf_corr_deg", "azi_corr_deg", "flags"}) header.emplace_back(c);
+  if (with_sd) header.emplace_back("tf_corr_sd_deg");
   csv::write_row(os, header);
   Frame frame;
   std::size_t n_frames = 0;
@@ -76,6 +81,11 @@ void run_correct(const CorrectOptions& o) {
     frame.fields.push_back(degrees_field(r->tf_corr_rad));
     frame.fields.push_back(degrees_field(r->azi_corr_rad));
     frame.fields.push_back(correction_flag_words(r->flags));
+    if (with_sd) {
+      const bool corrected = r->flags & (unsigned(CorrectionFlag::corrected) | unsigned(CorrectionFlag::extrapolated));
+      const auto sd_deg = corrected ? corrector.correction_sd_deg(r->angles.inc_rad, *r->angles.tf_rad) : std::nullopt;
+      frame.fields.push_back(sd_deg ? csv::format_number(*sd_deg) : std::string());
+    }
     csv::write_row(os, frame.fields);
     ++n_frames;
   }
@@ -103,7 +113,9 @@ void add_correct(CLI::App& app) {
   cmd->add_option("--max-inc", o->max_inc_deg,
                   "pass toolface through above this inclination, deg (default: the reference row)");
   cmd->footer(
-      "Output: the input columns, inc_deg,tf_deg,azi_deg,gtotal,btotal,dip_deg, then tf_corr_deg,azi_corr_deg,flags.\n"
+      "Output: the input columns, inc_deg,tf_deg,azi_deg,gtotal,btotal,dip_deg, then tf_corr_deg,azi_corr_deg,flags;\n"
+      "with --method model also tf_corr_sd_deg (the model's standard uncertainty of tf_corr; empty where not "
+      "corrected).\n"
       "flags: corrected | extrapolated (below the lowest row) | passed_through (above the reference or --max-inc),\n"
       "plus dead_zone (below theta_lim, eq. 7) and below_min (below theta_min, eq. 9) when the table has limits,\n"
       "vertical (no toolface) and no_magnetic (no azimuth).");
