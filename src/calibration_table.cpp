@@ -323,6 +323,10 @@ ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable
   ResidualModel m;
   m.d0 = pair_of(f["d0"]);
   m.mu = pair_of(f["mu_rad"]);
+  for (const auto& [key, v] : {std::pair{"d0", m.d0}, std::pair{"mu_rad", m.mu}})
+    for (std::size_t k = 0; k < 2; ++k)
+      if (!(std::abs(v[k]) <= max_model_term))
+        f[key][k].fail(fmt::format("|{}| exceeds {}: not a residual error of a calibrated tool", v[k], max_model_term));
   const auto cov = f["covariance"];
   cov.array_size(4, 4);
   for (std::size_t k = 0; k < 4; ++k) {

@@ -260,6 +260,9 @@ TEST(ResidualModelJson, BadFieldIsNamed) {
   };
   expect_error([](auto& d) { d["model"].erase("d0"); }, "model.d0");
   expect_error([](auto& d) { d["model"]["mu_rad"] = {1.0}; }, "model.mu_rad");
+  // Not a residual error: half of |g| of offset, a tilt of 0.2 rad.
+  expect_error([](auto& d) { d["model"]["d0"][0] = 0.5; }, "model.d0[0]");
+  expect_error([](auto& d) { d["model"]["mu_rad"][1] = -0.2; }, "model.mu_rad[1]");
   expect_error([](auto& d) { d["model"]["rows"][1]["gate"] = 2.0; }, "model.rows[1].gate");
   expect_error([](auto& d) { d["model"]["rows"].erase(0); }, "model.rows");
   expect_error([](auto& d) { d["model"]["rows"][2]["tilt"] = 99; }, "model.rows[2].tilt");

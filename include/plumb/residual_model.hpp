@@ -48,6 +48,13 @@ namespace plumb {
 
 struct CalibrationTable;  // plumb/calibration_table.hpp
 
+/// The largest |d0_x|, |d0_y| (normalized) and |mu_x|, |mu_y| (rad) the model
+/// accepts, fitted or read from a table: 0.1 (a tenth of |g|, 5.7 deg of axis
+/// tilt), the bound the sensor file puts on bias and misalignment. Beyond it
+/// an offset is not a residual error of a calibrated tool, and the exact
+/// model's toolface would be meaningless near vertical.
+inline constexpr double max_model_term = 0.1;
+
 /// How the fit weights a node: the variance it assumes for a node's toolface.
 enum class ModelWeighting {
   sine_squared,  ///< sigma_ij ~ 1 / sin(theta_ij): transverse noise only, one common scale
