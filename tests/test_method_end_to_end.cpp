@@ -197,7 +197,9 @@ TEST_F(MethodEndToEnd, CorrectWithoutLimitsSaysNoDeadZoneBoundIsKnown) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("no dead-zone bound is known"), std::string::npos);
   EXPECT_NE(r.out.find("# no dead-zone bound is known"), std::string::npos);
-  EXPECT_NE(r.out.find(",extrapolated|no_magnetic\n"), std::string::npos);
+  const auto csv = test::parse_csv(r.out);
+  ASSERT_EQ(csv.rows.size(), 1u);
+  EXPECT_EQ(csv.rows[0][csv.col("flags")], "extrapolated|no_magnetic");
 }
 
 TEST_F(MethodEndToEnd, BadRequestsAndBadDataExitAsPromised) {
