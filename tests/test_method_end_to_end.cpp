@@ -203,6 +203,11 @@ TEST_F(MethodEndToEnd, CorrectWithoutLimitsSaysNoDeadZoneBoundIsKnown) {
 }
 
 TEST_F(MethodEndToEnd, BadRequestsAndBadDataExitAsPromised) {
+  const auto twice =
+      run_plumb({"evaluate", dir_->file("table.json"), dir_->file("check.csv"), "--method", "model,spline,model"});
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_EQ(twice.out, "");
+  EXPECT_EQ(twice.err, "plumb: usage: --method: 'model' is given twice\n");
   EXPECT_EQ(run_plumb({"correct", dir_->file("table.json"), "-", "--method", "cubic"}, "gx,gy,gz\n0,0,1\n").exit_code,
             2);
   const auto out = dir_->file("never.csv");

@@ -44,6 +44,10 @@ void run_evaluate(const EvaluateOptions& o) {
   const std::vector<std::string> methods =
       o.methods.empty() ? std::vector<std::string>{method_name(recorded_default_method(table))} : o.methods;
   std::vector<Corrector> correctors;
+  for (std::size_t i = 0; i < methods.size(); ++i)
+    for (std::size_t k = 0; k < i; ++k)
+      if (parse_method(methods[i]) == parse_method(methods[k]))
+        throw UsageError(fmt::format("--method: '{}' is given twice", methods[i]));
   correctors.reserve(methods.size());
   for (const auto& m : methods)
     correctors.emplace_back(table, CorrectorOptions{parse_method(m), parse_extrapolation(o.extrapolate), std::nullopt},
