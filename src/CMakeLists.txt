@@ -13,6 +13,7 @@ add_library(plumb
   frames.cpp
   hermite.cpp
   json_reader.cpp
+  las.cpp
   limits.cpp
   linear_surface.cpp
   model_run.cpp

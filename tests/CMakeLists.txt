@@ -170,3 +170,11 @@ plumb_configure_test(tests_without_gtest EXPECT_ERROR "PLUMB_BUILD_TESTS needs G
 plumb_configure_test(cross_without_compiler EXPECT_ERROR "PLUMB_BUILD_FIRMWARE_CROSS needs arm-none-eabi-gcc.*gcc-arm-none-eabi"
                      -DPLUMB_BUILD_FIRMWARE_CROSS=ON -DPLUMB_ARM_GCC=/nonexistent/arm-none-eabi-gcc)
 plumb_test(test_evaluation test_evaluation.cpp)
+# The LAS reader and writer over the real LAS files in ../shared/data/las
+# (lasio's test files, MIT: read in place, never copied here).
+set(plumb_las_corpus "${PROJECT_SOURCE_DIR}/../shared/data/las")
+if(NOT IS_DIRECTORY "${plumb_las_corpus}")
+  message(FATAL_ERROR "tests/CMakeLists.txt: test_las needs the LAS corpus at ${plumb_las_corpus} (not found)")
+endif()
+plumb_test(test_las test_las.cpp)
+target_compile_definitions(test_las PRIVATE PLUMB_LAS_CORPUS="${plumb_las_corpus}")

@@ -1,0 +1,100 @@
+// plumb/las.hpp - well logs in CWLS LAS 1.2 / 2.0: a reader that keeps the
+// original text of every header line and every data value, and a writer that
+// writes the input back (LAS 2.0, one line per depth step) with computed
+// curves appended. The format as plumb reads and writes it: docs/las.md.
+#pragma once
+
+#include <cstddef>
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace plumb {
+
+/// One "MNEM.UNIT VALUE : DESCRIPTION" line of a header section. The fields
+/// are trimmed; in a LAS 1.2 ~W section (other than STRT, STOP, STEP, NULL)
+/// the file holds the description before the colon and the value after it:
+/// value and description are given here in their meaning, not their place.
+struct LasHeaderItem {
+  std::string mnemonic;
+  std::string unit;
+  std::string value;  ///< in ~C: the API code
+  std::string description;
+  std::size_t line = 0;        ///< 1-based line in the file
+  std::size_t line_index = 0;  ///< index into LasSection::lines
+};
+
+/// A header section as it stands in the file: its '~' line, every following
+/// line (comments and blank lines included) as text, and the parsed items.
+/// ~O holds free text: no items.
+struct LasSection {
+  char kind = 0;                   ///< 'V', 'W', 'C', 'P' or 'O'
+  std::string title;               ///< the '~' line as written
+  std::size_t line = 0;            ///< its 1-based line
+  std::vector<std::string> lines;  ///< the lines after it, as written
+  std::vector<LasHeaderItem> items;
+};
+
+/// A curve of the file: its ~C entry and one text value per depth step, as
+/// written in ~A (NULL values included, as written).
+struct LasCurve {
+  std::string mnemonic;
+  std::string unit;
+  std::string api_code;
+  std::string description;
+  std::vector<std::string> text;
+};
+
+/// A curve to append: absent values (std::nullopt) are written as the file's
+/// NULL value.
+struct LasAppendedCurve {
+  std::string mnemonic;
+  std::string unit;
+  std::string description;
+  std::vector<std::optional<double>> values;
+};
+
+struct LasFile {
+  std::string file;                      ///< the name errors name
+  std::string version;                   ///< VERS as written ("1.2", "2.0", ...)
+  bool las12 = false;                    ///< VERS 1.x: ~W value/description swapped
+  bool wrapped = false;                  ///< WRAP YES
+  std::optional<std::string> null_text;  ///< NULL of ~W as written
+  std::optional<double> null_value;      ///< its number
+  std::vector<LasSection> sections;      ///< ~V ~W ~C ~P ~O in file order
+  std::vector<LasCurve> curves;          ///< curves[0] is the index (depth or time)
+  std::vector<std::size_t> row_lines;    ///< 1-based line where each depth step starts
+  std::string data_title;                ///< the ~A line as written
+  /// Disagreements that do not stop the reading (STRT/STOP/STEP against the
+  /// index values), each "FILE:LINE: message", for the caller to print.
+  std::vector<std::string> warnings;
+
+  std::size_t rows() const noexcept { return row_lines.size(); }
+  /// The curve whose mnemonic is `mnemonic` (ASCII case-insensitive).
+  std::optional<std::size_t> find_curve(std::string_view mnemonic) const;
+  /// The section of that kind, or nullptr.
+  const LasSection* section(char kind) const;
+  /// The ~W item of that mnemonic (case-insensitive), or nullptr.
+  const LasHeaderItem* well_item(std::string_view mnemonic) const;
+  /// Curve `index`'s values as numbers: std::nullopt where the value is the
+  /// NULL value. A value that is not a number throws DataError naming its
+  /// line and curve.
+  std::vector<std::optional<double>> numbers(std::size_t index) const;
+};
+
+/// Reads a LAS 1.2 or 2.0 file (UTF-8 with or without BOM, bytes invalid in
+/// UTF-8 taken as CP1252, UTF-16 with BOM; CR, LF or CRLF line ends). Bad
+/// data throws DataError(file, line, ...); LAS 3.0 is refused.
+LasFile read_las(std::istream& in, const std::string& file);
+
+/// Writes `las` as LAS 2.0, WRAP NO, in UTF-8: its ~V ~W ~C ~P ~O lines as
+/// read (VERS and WRAP lines rewritten to 2.0 / NO, a LAS 1.2 ~W rewritten in
+/// the 2.0 order, a NULL item added when the input has none), then every
+/// input curve's values as read and the appended curves' values. Throws
+/// ParameterError("appended", ...) when an appended curve has the wrong
+/// number of values or a mnemonic or unit LAS cannot hold.
+void write_las(std::ostream& out, const LasFile& las, const std::vector<LasAppendedCurve>& appended);
+
+}  // namespace plumb

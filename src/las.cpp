@@ -1,0 +1,491 @@
+// las.cpp - the LAS 1.2 / 2.0 reader and writer (docs/las.md).
+#include "plumb/las.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <istream>
+#include <iterator>
+#include <ostream>
+
+#include "plumb/error.hpp"
+
+namespace plumb {
+namespace {
+
+void append_utf8(std::string& out, std::uint32_t cp) {
+  if (cp < 0x80) {
+    out += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    out += static_cast<char>(0xC0 | (cp >> 6));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    out += static_cast<char>(0xE0 | (cp >> 12));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    out += static_cast<char>(0xF0 | (cp >> 18));
+    out += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+    out += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    out += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+}
+
+// CP1252's 0x80..0x9F (0 = undefined: kept as the C1 control of that number,
+// as Windows' MultiByteToWideChar does); 0xA0..0xFF are U+00A0..U+00FF.
+constexpr std::array<std::uint16_t, 32> cp1252_high = {0x20AC, 0x0081, 0x201A, 0x0192, 0x201E, 0x2026, 0x2020, 0x2021,
+                                                       0x02C6, 0x2030, 0x0160, 0x2039, 0x0152, 0x008D, 0x017D, 0x008F,
+                                                       0x0090, 0x2018, 0x2019, 0x201C, 0x201D, 0x2022, 0x2013, 0x2014,
+                                                       0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0x009D, 0x017E, 0x0178};
+
+// Length of the valid UTF-8 sequence at s[i], or 0.
+std::size_t utf8_sequence(const std::string& s, std::size_t i) {
+  const auto b = static_cast<unsigned char>(s[i]);
+  std::size_t n = 0;
+  std::uint32_t min = 0;
+  if (b < 0x80) return 1;
+  if ((b & 0xE0) == 0xC0) {
+    n = 2;
+    min = 0x80;
+  } else if ((b & 0xF0) == 0xE0) {
+    n = 3;
+    min = 0x800;
+  } else if ((b & 0xF8) == 0xF0) {
+    n = 4;
+    min = 0x10000;
+  } else
+    return 0;
+  if (i + n > s.size()) return 0;
+  std::uint32_t cp = b & (0x7F >> n);
+  for (std::size_t k = 1; k < n; ++k) {
+    const auto c = static_cast<unsigned char>(s[i + k]);
+    if ((c & 0xC0) != 0x80) return 0;
+    cp = (cp << 6) | (c & 0x3F);
+  }
+  if (cp < min || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return 0;
+  return n;
+}
+
+// The file's bytes as UTF-8 text.
+std::string decode(const std::string& bytes, const std::string& file) {
+  if (bytes.size() >= 2 && ((bytes[0] == '\xFF' && bytes[1] == '\xFE') || (bytes[0] == '\xFE' && bytes[1] == '\xFF'))) {
+    const bool le = bytes[0] == '\xFF';
+    if (bytes.size() % 2 != 0) throw DataError(file, 0, "UTF-16 file with an odd number of bytes (truncated?)");
+    std::string out;
+    out.reserve(bytes.size() / 2);
+    auto unit = [&](std::size_t i) {
+      const auto a = static_cast<unsigned char>(bytes[i]), b = static_cast<unsigned char>(bytes[i + 1]);
+      return static_cast<std::uint32_t>(le ? (a | (b << 8)) : ((a << 8) | b));
+    };
+    for (std::size_t i = 2; i < bytes.size(); i += 2) {
+      std::uint32_t cp = unit(i);
+      if (cp >= 0xD800 && cp <= 0xDBFF && i + 3 < bytes.size()) {
+        const std::uint32_t lo = unit(i + 2);
+        if (lo >= 0xDC00 && lo <= 0xDFFF) {
+          cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
+          i += 2;
+        } else {
+          throw DataError(file, 0, "UTF-16 file with an unpaired surrogate");
+        }
+      } else if (cp >= 0xD800 && cp <= 0xDFFF) {
+        throw DataError(file, 0, "UTF-16 file with an unpaired surrogate");
+      }
+      append_utf8(out, cp);
+    }
+    return out;
+  }
+  std::size_t start = 0;
+  if (bytes.size() >= 3 && bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;
+  std::string out;
+  out.reserve(bytes.size() - start);
+  for (std::size_t i = start; i < bytes.size();) {
+    const std::size_t n = utf8_sequence(bytes, i);
+    if (n > 0) {
+      out.append(bytes, i, n);
+      i += n;
+    } else {  // not UTF-8: CP1252
+      const auto b = static_cast<unsigned char>(bytes[i]);
+      append_utf8(out, b < 0xA0 ? cp1252_high[b - 0x80] : b);
+      ++i;
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t begin = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n' || text[i] == '\r') {
+      lines.emplace_back(text, begin, i - begin);
+      if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+      begin = i + 1;
+    }
+  }
+  if (begin < text.size()) lines.emplace_back(text, begin, text.size() - begin);
+  return lines;
+}
+
+bool is_space(char c) { return c == ' ' || c == '\t'; }
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (is_space(s.front()) || s.front() == '\v' || s.front() == '\f')) s.remove_prefix(1);
+  while (!s.empty() && (is_space(s.back()) || s.back() == '\v' || s.back() == '\f')) s.remove_suffix(1);
+  return s;
+}
+
+char upper(char c) { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c; }
+
+bool iequal(std::string_view a, std::string_view b) {
+  return a.size() == b.size() &&
+         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) { return upper(x) == upper(y); });
+}
+
+std::optional<double> parse_number(std::string_view s) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  double v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size() || s.empty() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// "MNEM.UNIT VALUE : DESCRIPTION" (LAS 2.0): the mnemonic up to the first
+// '.', the unit from there to the first space, the value up to the colon
+// that delimits the description: the first ':' after the unit followed by a
+// space or the line's end (so that times like 21:30 stay in the value and a
+// description may hold colons), else the last ':'.
+LasHeaderItem parse_item(std::string_view raw, const std::string& file, std::size_t line) {
+  const std::string_view s = trim(raw);
+  const std::size_t dot = s.find('.');
+  if (dot == std::string_view::npos)
+    throw DataError(file, line, fmt::format("header line '{}' is not MNEM.UNIT VALUE : DESCRIPTION (no '.')", s));
+  LasHeaderItem item;
+  item.line = line;
+  item.mnemonic = std::string(trim(s.substr(0, dot)));
+  if (item.mnemonic.empty())
+    throw DataError(file, line, fmt::format("header line '{}' has no mnemonic before the '.'", s));
+  std::size_t unit_end = dot + 1;
+  while (unit_end < s.size() && !is_space(s[unit_end])) ++unit_end;
+  std::string_view rest = s.substr(unit_end);
+  std::string_view unit = s.substr(dot + 1, unit_end - dot - 1);
+  std::size_t colon = std::string_view::npos;
+  for (std::size_t i = 0; i < rest.size(); ++i)
+    if (rest[i] == ':' && (i + 1 == rest.size() || is_space(rest[i + 1]))) {
+      colon = i;
+      break;
+    }
+  if (colon == std::string_view::npos) colon = rest.rfind(':');
+  if (colon == std::string_view::npos) {
+    // the unit ran into the colon ("STRT.M:" or "NULL.:")
+    const std::size_t ucolon = unit.rfind(':');
+    if (ucolon == std::string_view::npos)
+      throw DataError(file, line, fmt::format("header line '{}' has no ':' before its description", s));
+    rest = s.substr(dot + 1 + ucolon);
+    unit = unit.substr(0, ucolon);
+    colon = 0;
+  }
+  item.unit = std::string(unit);
+  item.value = std::string(trim(rest.substr(0, colon)));
+  item.description = std::string(trim(rest.substr(colon + 1)));
+  return item;
+}
+
+std::vector<std::string_view> tokens(std::string_view s) {
+  std::vector<std::string_view> out;
+  std::size_t i = 0;
+  while (i < s.size()) {
+    while (i < s.size() && (is_space(s[i]) || s[i] == '\v' || s[i] == '\f')) ++i;
+    const std::size_t b = i;
+    while (i < s.size() && !(is_space(s[i]) || s[i] == '\v' || s[i] == '\f')) ++i;
+    if (i > b) out.push_back(s.substr(b, i - b));
+  }
+  return out;
+}
+
+bool close(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max({1.0, std::abs(a), std::abs(b)}); }
+
+}  // namespace
+
+std::optional<std::size_t> LasFile::find_curve(std::string_view mnemonic) const {
+  for (std::size_t i = 0; i < curves.size(); ++i)
+    if (iequal(curves[i].mnemonic, mnemonic)) return i;
+  return std::nullopt;
+}
+
+const LasSection* LasFile::section(char kind) const {
+  for (const LasSection& s : sections)
+    if (s.kind == kind) return &s;
+  return nullptr;
+}
+
+const LasHeaderItem* LasFile::well_item(std::string_view mnemonic) const {
+  if (const LasSection* w = section('W'))
+    for (const LasHeaderItem& item : w->items)
+      if (iequal(item.mnemonic, mnemonic)) return &item;
+  return nullptr;
+}
+
+std::vector<std::optional<double>> LasFile::numbers(std::size_t index) const {
+  if (index >= curves.size())
+    throw ParameterError("index", fmt::format("curve {} asked of a file with {} curves", index, curves.size()));
+  const LasCurve& c = curves[index];
+  std::vector<std::optional<double>> out(c.text.size());
+  for (std::size_t r = 0; r < c.text.size(); ++r) {
+    const std::optional<double> v = parse_number(c.text[r]);
+    if (!v)
+      throw DataError(file, row_lines[r],
+                      fmt::format("curve {}: value '{}' is not a number (nor the NULL value)", c.mnemonic, c.text[r]));
+    if (!(null_value && close(*v, *null_value))) out[r] = v;
+  }
+  return out;
+}
+
+LasFile read_las(std::istream& in, const std::string& file) {
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (in.bad()) throw DataError(file, 0, "cannot read the file");
+  const std::vector<std::string> lines = split_lines(decode(bytes, file));
+  LasFile las;
+  las.file = file;
+  std::size_t n = 0;  // 0-based index of the current line
+  auto blank_or_comment = [](std::string_view s) {
+    s = trim(s);
+    return s.empty() || s.front() == '#';
+  };
+  while (n < lines.size() && blank_or_comment(lines[n])) ++n;
+  if (n == lines.size()) throw DataError(file, lines.empty() ? 0 : lines.size(), "empty file: no LAS sections");
+  {
+    const std::string_view first = trim(lines[n]);
+    if (first.size() < 2 || first[0] != '~' || upper(first[1]) != 'V')
+      throw DataError(file, n + 1, "not a LAS file: the first section must be ~V (version)");
+  }
+  bool have_data = false;
+  bool vers_checked = false;
+  while (n < lines.size()) {
+    const std::string_view head = trim(lines[n]);
+    if (head.empty() || head.front() == '#') {  // comments between sections
+      if (!las.sections.empty()) las.sections.back().lines.push_back(lines[n]);
+      ++n;
+      continue;
+    }
+    if (head.front() != '~') throw DataError(file, n + 1, "expected a section ('~') line");
+    const char kind = head.size() > 1 ? upper(head[1]) : ' ';
+    const std::size_t section_line = n + 1;
+    if (kind == 'A') {
+      if (!las.section('C')) throw DataError(file, section_line, "~A (data) section before the ~C (curve) section");
+      las.data_title = lines[n];
+      ++n;
+      have_data = true;
+      break;
+    }
+    if (kind != 'V' && kind != 'W' && kind != 'C' && kind != 'P' && kind != 'O')
+      throw DataError(file, section_line, fmt::format("unknown section '{}' (LAS 2.0 has ~V ~W ~C ~P ~O ~A)", head));
+    if (las.section(kind)) throw DataError(file, section_line, fmt::format("second ~{} section", kind));
+    if (kind != 'V' && !vers_checked) {
+      // ~V is complete: the version decides how the rest is read.
+      const LasSection& v = las.sections.front();
+      const LasHeaderItem* vers = nullptr;
+      const LasHeaderItem* wrap = nullptr;
+      for (const LasHeaderItem& item : v.items) {
+        if (iequal(item.mnemonic, "VERS")) vers = &item;
+        if (iequal(item.mnemonic, "WRAP")) wrap = &item;
+      }
+      if (!vers) throw DataError(file, v.line, "the ~V section has no VERS item");
+      const std::optional<double> version = parse_number(vers->value);
+      if (version && *version >= 3.0 && *version < 4.0)
+        throw DataError(file, vers->line,
+                        fmt::format("LAS {} is not supported: plumb reads LAS 1.2 and 2.0", vers->value));
+      if (!version || !((*version >= 1.0 && *version < 1.3) || (*version >= 2.0 && *version < 2.1)))
+        throw DataError(file, vers->line, fmt::format("VERS '{}': plumb reads LAS 1.2 and 2.0", vers->value));
+      las.version = vers->value;
+      las.las12 = *version < 2.0;
+      if (!wrap) throw DataError(file, v.line, "the ~V section has no WRAP item");
+      if (iequal(wrap->value, "YES"))
+        las.wrapped = true;
+      else if (!iequal(wrap->value, "NO"))
+        throw DataError(file, wrap->line, fmt::format("WRAP '{}' must be YES or NO", wrap->value));
+      vers_checked = true;
+    }
+    LasSection section;
+    section.kind = kind;
+    section.title = lines[n];
+    section.line = section_line;
+    ++n;
+    for (; n < lines.size(); ++n) {
+      const std::string_view s = trim(lines[n]);
+      if (!s.empty() && s.front() == '~') break;
+      section.lines.push_back(lines[n]);
+      if (kind == 'O' || s.empty() || s.front() == '#') continue;
+      LasHeaderItem item = parse_item(lines[n], file, n + 1);
+      item.line_index = section.lines.size() - 1;
+      if (kind == 'W' && las.las12 && !iequal(item.mnemonic, "STRT") && !iequal(item.mnemonic, "STOP") &&
+          !iequal(item.mnemonic, "STEP") && !iequal(item.mnemonic, "NULL"))
+        std::swap(item.value, item.description);  // LAS 1.2: "WELL. WELL: ANY ET AL"
+      section.items.push_back(std::move(item));
+    }
+    if (kind == 'C') {
+      for (const LasHeaderItem& item : section.items) {
+        for (const LasCurve& c : las.curves)
+          if (iequal(c.mnemonic, item.mnemonic))
+            throw DataError(file, item.line, fmt::format("curve mnemonic {} defined twice in ~C", item.mnemonic));
+        las.curves.push_back({item.mnemonic, item.unit, item.value, item.description, {}});
+      }
+      if (las.curves.empty()) throw DataError(file, section.line, "the ~C section defines no curve");
+    }
+    if (kind == 'W') {
+      for (const LasHeaderItem& item : section.items)
+        if (iequal(item.mnemonic, "NULL") && !item.value.empty()) {
+          las.null_value = parse_number(item.value);
+          if (!las.null_value)
+            throw DataError(file, item.line, fmt::format("NULL value '{}' is not a number", item.value));
+          las.null_text = item.value;
+        }
+    }
+    las.sections.push_back(std::move(section));
+  }
+  if (!vers_checked) throw DataError(file, lines.size(), "truncated: the file ends after its ~V section");
+  if (!las.section('W')) throw DataError(file, lines.size(), "the file has no ~W (well) section");
+  if (!have_data) throw DataError(file, lines.size(), "the file has no ~A (data) section");
+
+  // ~A: one depth step per line (WRAP NO) or spanning lines (WRAP YES).
+  const std::size_t ncurves = las.curves.size();
+  for (LasCurve& c : las.curves) c.text.reserve(lines.size() - n);
+  std::size_t filled = 0;  // values of the current depth step so far
+  std::size_t row_start = 0;
+  for (; n < lines.size(); ++n) {
+    const std::string_view s = trim(lines[n]);
+    if (s.empty() || s.front() == '#') continue;
+    if (s.front() == '~') throw DataError(file, n + 1, "a section after the ~A (data) section, which must be last");
+    const std::vector<std::string_view> values = tokens(s);
+    if (!las.wrapped && values.size() != ncurves)
+      throw DataError(
+          file, n + 1,
+          fmt::format("{} values on a data line; the ~C section defines {} curves", values.size(), ncurves));
+    if (filled == 0) row_start = n + 1;
+    if (filled + values.size() > ncurves)
+      throw DataError(file, n + 1,
+                      fmt::format("wrapped depth step (from line {}) does not add up: {} values, {} curves", row_start,
+                                  filled + values.size(), ncurves));
+    for (std::string_view v : values) las.curves[filled++].text.emplace_back(v);
+    if (filled == ncurves) {
+      las.row_lines.push_back(row_start);
+      filled = 0;
+    }
+  }
+  if (filled != 0)
+    throw DataError(
+        file, lines.size(),
+        fmt::format("truncated: the depth step from line {} has {} of {} values", row_start, filled, ncurves));
+
+  // The index (first curve): numbers, never NULL; STRT/STOP/STEP against it.
+  const LasCurve& index = las.curves.front();
+  std::vector<double> depth(las.rows());
+  for (std::size_t r = 0; r < las.rows(); ++r) {
+    const std::optional<double> v = parse_number(index.text[r]);
+    if (!v)
+      throw DataError(file, las.row_lines[r],
+                      fmt::format("index {} value '{}' is not a number", index.mnemonic, index.text[r]));
+    if (las.null_value && close(*v, *las.null_value))
+      throw DataError(file, las.row_lines[r],
+                      fmt::format("index {} value '{}' is the NULL value: the depth step has no index", index.mnemonic,
+                                  index.text[r]));
+    depth[r] = *v;
+  }
+  if (las.rows() > 0) {
+    auto check = [&](const char* mnemonic, double actual, const char* what) {
+      const LasHeaderItem* item = las.well_item(mnemonic);
+      if (!item) {
+        las.warnings.push_back(fmt::format("{}: the ~W section has no {}", file, mnemonic));
+        return;
+      }
+      const std::optional<double> v = parse_number(item->value);
+      if (!v) {
+        las.warnings.push_back(fmt::format("{}:{}: {} '{}' is not a number", file, item->line, mnemonic, item->value));
+      } else if (!close(*v, actual)) {
+        las.warnings.push_back(fmt::format("{}:{}: {} is {} but the {} index value is {}", file, item->line, mnemonic,
+                                           item->value, what, fmt::format("{}", actual)));
+      }
+    };
+    check("STRT", depth.front(), "first");
+    check("STOP", depth.back(), "last");
+    const LasHeaderItem* step = las.well_item("STEP");
+    const std::optional<double> step_value = step ? parse_number(step->value) : std::nullopt;
+    if (step_value && *step_value != 0.0) {
+      for (std::size_t r = 1; r < las.rows(); ++r)
+        if (!close(depth[r] - depth[r - 1], *step_value)) {
+          las.warnings.push_back(fmt::format("{}:{}: STEP is {} but the index steps by {} at line {}", file, step->line,
+                                             step->value, depth[r] - depth[r - 1], las.row_lines[r]));
+          break;
+        }
+    }
+  }
+  return las;
+}
+
+void write_las(std::ostream& out, const LasFile& las, const std::vector<LasAppendedCurve>& appended) {
+  const std::size_t rows = las.rows();
+  auto bad_text = [](std::string_view s, bool allow_space) {
+    return std::any_of(s.begin(), s.end(), [&](char c) {
+      return c == '\n' || c == '\r' || (!allow_space && (is_space(c) || c == '.' || c == ':'));
+    });
+  };
+  for (const LasAppendedCurve& c : appended) {
+    if (c.values.size() != rows)
+      throw ParameterError("appended", fmt::format("curve {} has {} values; the file has {} depth steps", c.mnemonic,
+                                                   c.values.size(), rows));
+    if (c.mnemonic.empty() || bad_text(c.mnemonic, false))
+      throw ParameterError(
+          "appended", fmt::format("curve mnemonic '{}' must be non-empty, without spaces, '.' or ':'", c.mnemonic));
+    if (std::any_of(c.unit.begin(), c.unit.end(),
+                    [](char ch) { return is_space(ch) || ch == ':' || ch == '\n' || ch == '\r'; }))
+      throw ParameterError("appended",
+                           fmt::format("curve {}: unit '{}' must hold no space or ':'", c.mnemonic, c.unit));
+    if (bad_text(c.description, true))
+      throw ParameterError("appended", fmt::format("curve {}: the description must be one line", c.mnemonic));
+    if (las.find_curve(c.mnemonic))
+      throw ParameterError("appended", fmt::format("curve {} is already in the file", c.mnemonic));
+  }
+  const std::string null_text = las.null_text.value_or("-999.25");
+  for (const LasSection& s : las.sections) {
+    std::vector<std::string> lines = s.lines;
+    for (const LasHeaderItem& item : s.items) {
+      std::string& line = lines[item.line_index];
+      if (s.kind == 'V' && iequal(item.mnemonic, "VERS") && las.las12)
+        line = "VERS.   2.0 : CWLS LOG ASCII STANDARD - VERSION 2.0";
+      else if (s.kind == 'V' && iequal(item.mnemonic, "WRAP") && las.wrapped)
+        line = "WRAP.   NO : ONE LINE PER DEPTH STEP";
+      else if (s.kind == 'W' && las.las12)
+        line = fmt::format("{}.{} {} : {}", item.mnemonic, item.unit, item.value, item.description);
+    }
+    if (s.kind == 'W' && !las.null_text) lines.push_back(fmt::format("NULL. {} : NULL VALUE", null_text));
+    if (s.kind == 'C')
+      for (const LasAppendedCurve& c : appended)
+        lines.push_back(fmt::format("{}.{} : {}", c.mnemonic, c.unit, c.description));
+    out << s.title << '\n';
+    for (const std::string& line : lines) out << line << '\n';
+  }
+  out << "~A\n";
+  std::string row;
+  for (std::size_t r = 0; r < rows; ++r) {
+    row.clear();
+    for (const LasCurve& c : las.curves) {
+      if (!row.empty()) row += ' ';
+      row += c.text[r];
+    }
+    for (const LasAppendedCurve& c : appended) {
+      row += ' ';
+      if (c.values[r] && std::isfinite(*c.values[r]))
+        row += fmt::format("{}", *c.values[r]);
+      else
+        row += null_text;
+    }
+    row += '\n';
+    out << row;
+  }
+  if (!out) throw DataError(las.file, 0, "cannot write the LAS file");
+}
+
+}  // namespace plumb
