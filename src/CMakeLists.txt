@@ -29,6 +29,7 @@ add_library(plumb
   row_locator.cpp
   sensor.cpp
   simulate.cpp
+  smoothing.cpp
   spline_surface.cpp
   triangulation.cpp
 )

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "plumb/error.hpp"
@@ -27,7 +28,8 @@ FrameReader::FrameReader(csv::Reader& reader, const AxisMap& axes, std::size_t a
   }
   has_b_ = present == 3;
   if (need_magnetic && !has_b_)
-    reader_.fail(reader_.header_line(), fmt::format("missing required column '{}' (magnetometer)", axes.channel[3].column));
+    reader_.fail(reader_.header_line(),
+                 fmt::format("missing required column '{}' (magnetometer)", axes.channel[3].column));
   if (has_b_)
     for (std::size_t k = 3; k < 6; ++k) {
       col_[k] = *reader_.find(axes.channel[k].column);
@@ -37,6 +39,15 @@ FrameReader::FrameReader(csv::Reader& reader, const AxisMap& axes, std::size_t a
   for (std::size_t k = 0; k < (has_b_ ? 6u : 3u); ++k) mean_cols_.push_back(col_[k]);
   for (const char* name : {"t", "md"})
     if (auto c = reader_.find(name)) mean_cols_.push_back(*c);
+}
+
+FrameReader::FrameReader(csv::Reader& reader, const AxisMap& axes, const AutoAverage& rule, bool need_magnetic)
+    : FrameReader(reader, axes, rule.near_vertical, need_magnetic) {
+  if (rule.inclined < 1 || rule.inclined > rule.near_vertical)
+    throw ParameterError("average", "the rows per inclined frame must be between 1 and the rows near vertical");
+  if (!std::isfinite(rule.switch_inc_deg)) throw ParameterError("average", "the switching inclination must be finite");
+  auto_ = rule;
+  average_ = rule.inclined;
 }
 
 bool FrameReader::read_row() {
@@ -51,6 +62,7 @@ bool FrameReader::next(Frame& frame) {
   std::vector<double> sum(mean_cols_.size(), 0.0);
   const std::string* station = nullptr;  // the first row's station (never an averaged column)
   std::array<double, 6> channel{};
+  std::size_t target = average_;  // with AutoAverage: the inclined count until the inclination is known
   do {
     for (std::size_t i = 0; i < mean_cols_.size(); ++i) sum[i] += reader_.number(pending_, mean_cols_[i]);
     if (frame.count++ == 0) {
@@ -59,8 +71,13 @@ bool FrameReader::next(Frame& frame) {
       frame.fields.swap(pending_.fields);
       if (station_col_) station = &frame.fields[*station_col_];
     }
+    if (auto_ && frame.count == auto_->inclined) {
+      // The gravity columns are mean_cols_[0..2]; the mean's inclination, eq. (2).
+      const Vec3<double> g{sign_[0] * sum[0], sign_[1] * sum[1], sign_[2] * sum[2]};
+      if (rad_to_deg(inclination_rad(g)) < auto_->switch_inc_deg) target = auto_->near_vertical;
+    }
     if (!read_row()) break;
-  } while (frame.count < average_ && (!station || pending_.fields[*station_col_] == *station));
+  } while (frame.count < target && (!station || pending_.fields[*station_col_] == *station));
 
   const double n = static_cast<double>(frame.count);
   for (std::size_t i = 0; i < mean_cols_.size(); ++i) {
@@ -73,8 +90,10 @@ bool FrameReader::next(Frame& frame) {
   if (!(norm(frame.G) > 0.0))
     reader_.fail(frame.line, fmt::format("gravity reading ({}, {}, {}) has zero length: no direction", channel[0],
                                          channel[1], channel[2]));
-  if (has_b_) frame.B = Vec3<double>{channel[3], channel[4], channel[5]};
-  else frame.B.reset();
+  if (has_b_)
+    frame.B = Vec3<double>{channel[3], channel[4], channel[5]};
+  else
+    frame.B.reset();
   return true;
 }
 

@@ -10,6 +10,7 @@ namespace {
 // parameter is the field's name in the library's options struct.
 constexpr std::pair<std::string_view, std::string_view> kParameterFlags[] = {
     {"average", "--average"},  // plumb::FrameReader
+    {"smooth", "--smooth"},    // plumb::MovingCircularMean (correct)
     // plumb::AxisMap::parse
     {"axes", "--axes"},
     // plumb::CorrectorOptions, parse_method, parse_extrapolation (correct, evaluate, calibrate, report)

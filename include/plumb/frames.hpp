@@ -19,8 +19,24 @@
 #include "plumb/angles.hpp"
 #include "plumb/axes.hpp"
 #include "plumb/csv.hpp"
+#include "plumb/paper.hpp"
 
 namespace plumb {
+
+/// The number of raw samples per frame chosen by inclination (`correct
+/// --average auto`), after the paper ("Problem statement"): averaging 100
+/// points "is advisable only at small theta, that is, at theta >= 7 deg data
+/// can be obtained considerably more often", and the high-frequency noise
+/// "yields well to filtering by averaging over a sufficiently large (more than
+/// 50) number of points". A frame first averages `inclined` rows; when the
+/// inclination of their mean (eq. 2) is below `switch_inc_deg` it goes on to
+/// `near_vertical` rows. As with a fixed count, a frame never crosses a change
+/// of station (the last frame of a station may hold fewer rows).
+struct AutoAverage {
+  std::size_t near_vertical = paper::samples_per_frame;        ///< rows per frame below switch_inc_deg
+  std::size_t inclined = paper::high_frequency_filter_points;  ///< rows per frame from switch_inc_deg up
+  double switch_inc_deg = paper::frequent_frames_inc_deg;
+};
 
 struct Frame {
   Vec3<double> G;                   ///< mean accelerometer reading, tool frame, input units
@@ -37,6 +53,9 @@ class FrameReader {
   /// all three are present (one or two of them alone is an error), and
   /// required when `need_magnetic`.
   FrameReader(csv::Reader& reader, const AxisMap& axes, std::size_t average, bool need_magnetic = false);
+  /// Rows per frame by inclination (AutoAverage); ParameterError "average"
+  /// unless 1 <= inclined <= near_vertical.
+  FrameReader(csv::Reader& reader, const AxisMap& axes, const AutoAverage& rule, bool need_magnetic = false);
 
   bool has_magnetic() const noexcept { return has_b_; }
   /// Next frame; false at the end. DataError on bad rows. A zero-length
@@ -47,6 +66,7 @@ class FrameReader {
   bool read_row();
   csv::Reader& reader_;
   std::size_t average_;
+  std::optional<AutoAverage> auto_;
   std::array<std::size_t, 6> col_{};
   std::array<int, 6> sign_{};
   bool has_b_ = false;

@@ -24,6 +24,14 @@ inline constexpr std::size_t samples_per_frame = 100;
 /// Length of a stationary record for the noise figures, s: "no less than two
 /// hours per point" ("Results").
 inline constexpr double stationary_record_s = 7200.0;
+/// Inclination from which frames may come much more often, deg: averaging 100
+/// points "is advisable only at small theta, that is, at theta >= 7 deg data
+/// can be obtained considerably more often" ("Problem statement").
+inline constexpr double frequent_frames_inc_deg = 7.0;
+/// Points that average out the high-frequency noise: it "yields well to
+/// filtering by averaging over a sufficiently large (more than 50) number of
+/// points" ("Problem statement").
+inline constexpr std::size_t high_frequency_filter_points = 50;
 
 // --- Noise of the primary converters, eq. (4) ("Results") -----------------
 
