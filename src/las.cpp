@@ -239,7 +239,7 @@ std::vector<std::optional<double>> LasFile::numbers(std::size_t index) const {
     if (!v)
       throw DataError(file, row_lines[r],
                       fmt::format("curve {}: value '{}' is not a number (nor the NULL value)", c.mnemonic, c.text[r]));
-    if (!(null_value && close(*v, *null_value))) out[r] = v;
+    if (!(null_value && *v == *null_value)) out[r] = v;
   }
   return out;
 }
@@ -388,7 +388,7 @@ LasFile read_las(std::istream& in, const std::string& file) {
     if (!v)
       throw DataError(file, las.row_lines[r],
                       fmt::format("index {} value '{}' is not a number", index.mnemonic, index.text[r]));
-    if (las.null_value && close(*v, *las.null_value))
+    if (las.null_value && *v == *las.null_value)
       throw DataError(file, las.row_lines[r],
                       fmt::format("index {} value '{}' is the NULL value: the depth step has no index", index.mnemonic,
                                   index.text[r]));

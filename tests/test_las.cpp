@@ -488,6 +488,16 @@ TEST(LasSynthetic, MalformedInputIsRefusedWithFileAndLine) {
   }
 }
 
+TEST(LasSynthetic, NullIsTheNumberNotTheText) {
+  // "-999.250" and "-999.25" are the NULL value; "-999.2501" is a value.
+  const LasFile las = read_text(replace(synthetic(), "100.1 -1.5e-3 20000", "100.1 -1.5e-3 -999.2501"));
+  const auto bx = las.numbers(2);
+  EXPECT_FALSE(bx[0].has_value());
+  EXPECT_EQ(bx[1], -999.2501);
+  EXPECT_FALSE(bx[2].has_value());
+  EXPECT_EQ(las.curves[2].text[2], "-999.250");  // the text as written
+}
+
 TEST(LasSynthetic, StartStopStepDisagreementsAreWarnings) {
   const std::string s = synthetic();
   const LasFile strt = read_text(replace(s, "STRT.M  100.0", "STRT.M  99.0"));
