@@ -71,7 +71,7 @@ std::size_t utf8_sequence(const std::string& s, std::size_t i) {
 }
 
 // The file's bytes as UTF-8 text.
-std::string decode(const std::string& bytes, const std::string& file) {
+std::string decode(std::string&& bytes, const std::string& file) {
   if (bytes.size() >= 2 && ((bytes[0] == '\xFF' && bytes[1] == '\xFE') || (bytes[0] == '\xFE' && bytes[1] == '\xFF'))) {
     const bool le = bytes[0] == '\xFF';
     if (bytes.size() % 2 != 0) throw DataError(file, 0, "UTF-16 file with an odd number of bytes (truncated?)");
@@ -100,9 +100,30 @@ std::string decode(const std::string& bytes, const std::string& file) {
   }
   std::size_t start = 0;
   if (bytes.size() >= 3 && bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;
+  bool valid = true;  // valid UTF-8 without a BOM is the text as it is
+  for (std::size_t i = start; i < bytes.size() && valid;) {
+    if (static_cast<unsigned char>(bytes[i]) < 0x80) {
+      ++i;
+    } else {
+      const std::size_t n = utf8_sequence(bytes, i);
+      valid = n > 0;
+      i += n;
+    }
+  }
+  if (valid) {
+    bytes.erase(0, start);
+    return std::move(bytes);
+  }
   std::string out;
   out.reserve(bytes.size() - start);
   for (std::size_t i = start; i < bytes.size();) {
+    std::size_t ascii = i;  // a run of ASCII bytes is copied at once
+    while (ascii < bytes.size() && static_cast<unsigned char>(bytes[ascii]) < 0x80) ++ascii;
+    if (ascii > i) {
+      out.append(bytes, i, ascii - i);
+      i = ascii;
+      continue;
+    }
     const std::size_t n = utf8_sequence(bytes, i);
     if (n > 0) {
       out.append(bytes, i, n);
@@ -116,17 +137,18 @@ std::string decode(const std::string& bytes, const std::string& file) {
   return out;
 }
 
-std::vector<std::string> split_lines(const std::string& text) {
-  std::vector<std::string> lines;
+// The lines of `text` (views into it), without their ends.
+std::vector<std::string_view> split_lines(const std::string& text) {
+  std::vector<std::string_view> lines;
   std::size_t begin = 0;
   for (std::size_t i = 0; i < text.size(); ++i) {
     if (text[i] == '\n' || text[i] == '\r') {
-      lines.emplace_back(text, begin, i - begin);
+      lines.emplace_back(text.data() + begin, i - begin);
       if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
       begin = i + 1;
     }
   }
-  if (begin < text.size()) lines.emplace_back(text, begin, text.size() - begin);
+  if (begin < text.size()) lines.emplace_back(text.data() + begin, text.size() - begin);
   return lines;
 }
 
@@ -245,9 +267,21 @@ std::vector<std::optional<double>> LasFile::numbers(std::size_t index) const {
 }
 
 LasFile read_las(std::istream& in, const std::string& file) {
-  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::string bytes;
+  const std::istream::pos_type here = in.tellg();
+  if (here != std::istream::pos_type(-1) && in.seekg(0, std::ios::end)) {  // a file: one read
+    const std::streamoff size = in.tellg() - here;
+    in.seekg(here);
+    bytes.resize(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)));
+    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    bytes.resize(static_cast<std::size_t>(in.gcount()));
+  } else {
+    in.clear();
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
   if (in.bad()) throw DataError(file, 0, "cannot read the file");
-  const std::vector<std::string> lines = split_lines(decode(bytes, file));
+  const std::string text = decode(std::move(bytes), file);
+  const std::vector<std::string_view> lines = split_lines(text);
   LasFile las;
   las.file = file;
   std::size_t n = 0;  // 0-based index of the current line
@@ -267,7 +301,7 @@ LasFile read_las(std::istream& in, const std::string& file) {
   while (n < lines.size()) {
     const std::string_view head = trim(lines[n]);
     if (head.empty() || head.front() == '#') {  // comments between sections
-      if (!las.sections.empty()) las.sections.back().lines.push_back(lines[n]);
+      if (!las.sections.empty()) las.sections.back().lines.emplace_back(lines[n]);
       ++n;
       continue;
     }
@@ -276,7 +310,7 @@ LasFile read_las(std::istream& in, const std::string& file) {
     const std::size_t section_line = n + 1;
     if (kind == 'A') {
       if (!las.section('C')) throw DataError(file, section_line, "~A (data) section before the ~C (curve) section");
-      las.data_title = lines[n];
+      las.data_title = std::string(lines[n]);
       ++n;
       have_data = true;
       break;
@@ -311,13 +345,13 @@ LasFile read_las(std::istream& in, const std::string& file) {
     }
     LasSection section;
     section.kind = kind;
-    section.title = lines[n];
+    section.title = std::string(lines[n]);
     section.line = section_line;
     ++n;
     for (; n < lines.size(); ++n) {
       const std::string_view s = trim(lines[n]);
       if (!s.empty() && s.front() == '~') break;
-      section.lines.push_back(lines[n]);
+      section.lines.emplace_back(lines[n]);
       if (kind == 'O' || s.empty() || s.front() == '#') continue;
       LasHeaderItem item = parse_item(lines[n], file, n + 1);
       item.line_index = section.lines.size() - 1;
