@@ -644,3 +644,72 @@ TEST(LasRoundTrip, AppendedCurvesAreChecked) {
 
 }  // namespace
 }  // namespace plumb
+
+namespace plumb {
+namespace {
+
+std::string file_bytes(const std::string& name) {
+  std::ifstream in(corpus / name, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A LAS 2.0 input's header comes back line for line: the writer adds the
+// appended curves' ~C lines and rewrites nothing else.
+TEST(LasRoundTrip, A20HeaderIsWrittenBackAsItWas) {
+  const std::string in = file_bytes("2.0_sample_2.0.las");
+  std::ostringstream out;
+  write_las(out, read_text(in, "2.0_sample_2.0.las"), {{"TF", "deg", "TOOLFACE", {1.0, 2.0, 3.0}}});
+  const std::vector<std::string> a = split(in.substr(0, in.find("~A")), '\n');
+  const std::vector<std::string> b = split(out.str().substr(0, out.str().find("~A")), '\n');
+  ASSERT_EQ(b.size(), a.size() + 1);
+  std::vector<std::string> expected = a;
+  const auto param = std::find(expected.begin(), expected.end(), "~PARAMETER INFORMATION");
+  ASSERT_NE(param, expected.end());
+  expected.insert(param, "TF.deg : TOOLFACE");
+  EXPECT_EQ(b, expected);
+}
+
+// Cut or damaged copies of every corpus file are read or refused with a
+// DataError naming the file; none crashes (the library never aborts).
+TEST(LasCorpus, DamagedCopiesAreReadOrRefused) {
+  std::size_t read = 0, refused_count = 0;
+  std::uint32_t state = 12345;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  for (const auto& entry : std::filesystem::directory_iterator(corpus)) {
+    if (entry.path().extension() != ".las") continue;
+    const std::string bytes = file_bytes(entry.path().filename().string());
+    for (int k = 0; k < 150; ++k) {
+      std::string m = bytes;
+      if (k < 50) {
+        m.resize(bytes.size() * static_cast<std::size_t>(k) / 50);  // truncated
+      } else {
+        for (int j = 0; j < 3; ++j) {
+          const std::size_t p = next() % m.size();
+          if (j == 0) m[p] = static_cast<char>(next() >> 24);
+          if (j == 1) m.insert(p, 1, "~.:# \t\r\n\xFF"[next() % 9]);
+          if (j == 2) m.erase(p, next() % 8);
+          if (m.empty()) break;
+        }
+      }
+      try {
+        const LasFile las = read_text(m, "damaged.las");
+        for (std::size_t c = 0; c < las.curves.size(); ++c) {
+          try {
+            (void)las.numbers(c);
+          } catch (const DataError& e) {
+            EXPECT_EQ(e.file(), "damaged.las");
+          }
+        }
+        ++read;
+      } catch (const DataError& e) {
+        EXPECT_EQ(e.file(), "damaged.las");
+        ++refused_count;
+      }
+    }
+  }
+  EXPECT_GT(read, 0u);
+  EXPECT_GT(refused_count, 0u);
+}
+
+}  // namespace
+}  // namespace plumb
