@@ -232,6 +232,13 @@ bool close(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max({1.0,
 
 }  // namespace
 
+std::vector<std::string> LasText::strings() const {
+  std::vector<std::string> out;
+  out.reserve(size());
+  for (std::size_t i = 0; i < size(); ++i) out.emplace_back((*this)[i]);
+  return out;
+}
+
 std::optional<std::size_t> LasFile::find_curve(std::string_view mnemonic) const {
   for (std::size_t i = 0; i < curves.size(); ++i)
     if (iequal(curves[i].mnemonic, mnemonic)) return i;
@@ -365,7 +372,7 @@ LasFile read_las(std::istream& in, const std::string& file) {
         for (const LasCurve& c : las.curves)
           if (iequal(c.mnemonic, item.mnemonic))
             throw DataError(file, item.line, fmt::format("curve mnemonic {} defined twice in ~C", item.mnemonic));
-        las.curves.push_back({item.mnemonic, item.unit, item.value, item.description, {}});
+        las.curves.push_back({item.mnemonic, item.unit, item.value, item.description, LasText{}});
       }
       if (las.curves.empty()) throw DataError(file, section.line, "the ~C section defines no curve");
     }
@@ -386,7 +393,9 @@ LasFile read_las(std::istream& in, const std::string& file) {
 
   // ~A: one depth step per line (WRAP NO) or spanning lines (WRAP YES).
   const std::size_t ncurves = las.curves.size();
-  for (LasCurve& c : las.curves) c.text.reserve(lines.size() - n);
+  const std::size_t data_chars = static_cast<std::size_t>(
+      text.data() + text.size() - (n < lines.size() ? lines[n].data() : text.data() + text.size()));
+  for (LasCurve& c : las.curves) c.text.reserve(lines.size() - n, data_chars / ncurves + 16);
   std::size_t filled = 0;  // values of the current depth step so far
   std::size_t row_start = 0;
   for (; n < lines.size(); ++n) {
@@ -403,7 +412,7 @@ LasFile read_las(std::istream& in, const std::string& file) {
       throw DataError(file, n + 1,
                       fmt::format("wrapped depth step (from line {}) does not add up: {} values, {} curves", row_start,
                                   filled + values.size(), ncurves));
-    for (std::string_view v : values) las.curves[filled++].text.emplace_back(v);
+    for (std::string_view v : values) las.curves[filled++].text.push_back(v);
     if (filled == ncurves) {
       las.row_lines.push_back(row_start);
       filled = 0;

@@ -274,7 +274,8 @@ TEST(LasCorpus, HeaderFieldsAsTheStandardReadsThem) {
   EXPECT_TRUE(cp.section('O')->items.empty());
   // Tab-delimited data: the same values as the space-delimited sample.
   const LasFile tab = read_file("2.0_sample_2.0_tab_dlm.las");
-  for (std::size_t k = 0; k < v2.curves.size(); ++k) EXPECT_EQ(tab.curves[k].text, v2.curves[k].text);
+  for (std::size_t k = 0; k < v2.curves.size(); ++k)
+    EXPECT_EQ(tab.curves[k].text.strings(), v2.curves[k].text.strings());
   // The wrapped KGS log: the second depth step's GSGR..ILD values from lines 106-110.
   const LasFile kgs = read_file("1001178549.las");
   EXPECT_EQ(kgs.row_lines, (std::vector<std::size_t>{101, 106, 111, 116, 121}));
@@ -324,8 +325,8 @@ void expect_synthetic(const LasFile& las) {
   ASSERT_EQ(las.rows(), 3u);
   EXPECT_EQ(join_mnemonics(las), "DEPT GX BX");
   EXPECT_EQ(join_units(las), "M|m/s2|nT");
-  EXPECT_EQ(las.curves[1].text, (std::vector<std::string>{"1.5", "-1.5e-3", "0.000"}));
-  EXPECT_EQ(las.curves[2].text, (std::vector<std::string>{"-999.25", "20000", "-999.250"}));
+  EXPECT_EQ(las.curves[1].text.strings(), (std::vector<std::string>{"1.5", "-1.5e-3", "0.000"}));
+  EXPECT_EQ(las.curves[2].text.strings(), (std::vector<std::string>{"-999.25", "20000", "-999.250"}));
   const auto bx = las.numbers(2);
   EXPECT_FALSE(bx[0].has_value());
   EXPECT_EQ(bx[1], 20000.0);
@@ -431,8 +432,8 @@ TEST(LasSynthetic, WrappedRows) {
   const std::string head = s.substr(0, data);
   const LasFile ok = read_text(head + "100.0\n1.5 -999.25\n100.1\n-1.5e-3\n20000\n100.2 0.000 -999.250\n");
   EXPECT_TRUE(ok.wrapped);
-  EXPECT_EQ(ok.curves[1].text, (std::vector<std::string>{"1.5", "-1.5e-3", "0.000"}));
-  EXPECT_EQ(ok.curves[2].text, (std::vector<std::string>{"-999.25", "20000", "-999.250"}));
+  EXPECT_EQ(ok.curves[1].text.strings(), (std::vector<std::string>{"1.5", "-1.5e-3", "0.000"}));
+  EXPECT_EQ(ok.curves[2].text.strings(), (std::vector<std::string>{"-999.25", "20000", "-999.250"}));
   EXPECT_EQ(ok.row_lines, (std::vector<std::size_t>{20, 22, 25}));
   // A line that runs past the depth step's last value (line 21: 100.0 then 3 values).
   EXPECT_EQ(refusal(head + "100.0\n1.5 -999.25 7\n"),
@@ -549,7 +550,7 @@ void expect_round_trip(const LasFile& in) {
     EXPECT_EQ(out.curves[k].unit, in.curves[k].unit);
     EXPECT_EQ(out.curves[k].api_code, in.curves[k].api_code);
     EXPECT_EQ(out.curves[k].description, in.curves[k].description);
-    EXPECT_EQ(out.curves[k].text, in.curves[k].text) << in.curves[k].mnemonic;
+    EXPECT_EQ(out.curves[k].text.strings(), in.curves[k].text.strings()) << in.curves[k].mnemonic;
   }
   for (char kind : {'W', 'P'}) {
     const LasSection* a = in.section(kind);

@@ -37,6 +37,37 @@ struct LasSection {
   std::vector<LasHeaderItem> items;
 };
 
+/// A curve's values as written in ~A, one per depth step: value i is
+/// operator[](i). (The texts are held end to end in one buffer: a curve of a
+/// million values is a few allocations, not a million.)
+class LasText {
+ public:
+  std::size_t size() const noexcept { return ends_.size(); }
+  bool empty() const noexcept { return ends_.empty(); }
+  std::string_view operator[](std::size_t i) const noexcept {
+    const std::size_t begin = i == 0 ? 0 : ends_[i - 1];
+    return std::string_view(chars_).substr(begin, ends_[i] - begin);
+  }
+  std::string_view front() const noexcept { return (*this)[0]; }
+  std::string_view back() const noexcept { return (*this)[size() - 1]; }
+  void push_back(std::string_view value) {
+    chars_.append(value);
+    ends_.push_back(chars_.size());
+  }
+  void reserve(std::size_t values, std::size_t chars) {
+    ends_.reserve(values);
+    chars_.reserve(chars);
+  }
+  std::vector<std::string> strings() const;  ///< a copy, value by value
+  friend bool operator==(const LasText& a, const LasText& b) noexcept {
+    return a.ends_ == b.ends_ && a.chars_ == b.chars_;
+  }
+
+ private:
+  std::string chars_;
+  std::vector<std::size_t> ends_;
+};
+
 /// A curve of the file: its ~C entry and one text value per depth step, as
 /// written in ~A (NULL values included, as written).
 struct LasCurve {
@@ -44,7 +75,7 @@ struct LasCurve {
   std::string unit;
   std::string api_code;
   std::string description;
-  std::vector<std::string> text;
+  LasText text;
 };
 
 /// A curve to append: absent values (std::nullopt) are written as the file's
