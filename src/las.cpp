@@ -8,9 +8,15 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <istream>
 #include <iterator>
+#include <memory>
 #include <ostream>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "plumb/error.hpp"
 
@@ -43,7 +49,7 @@ constexpr std::array<std::uint16_t, 32> cp1252_high = {0x20AC, 0x0081, 0x201A, 0
                                                        0x02DC, 0x2122, 0x0161, 0x203A, 0x0153, 0x009D, 0x017E, 0x0178};
 
 // Length of the valid UTF-8 sequence at s[i], or 0.
-std::size_t utf8_sequence(const std::string& s, std::size_t i) {
+std::size_t utf8_sequence(std::string_view s, std::size_t i) {
   const auto b = static_cast<unsigned char>(s[i]);
   std::size_t n = 0;
   std::uint32_t min = 0;
@@ -70,8 +76,38 @@ std::size_t utf8_sequence(const std::string& s, std::size_t i) {
   return n;
 }
 
-// The file's bytes as UTF-8 text.
-std::string decode(std::string&& bytes, const std::string& file) {
+// Asks the kernel to back [p, p + bytes) with huge pages where it can (a
+// hint; Linux transparent huge pages in "madvise" mode). A buffer of tens of
+// megabytes is then a few dozen page faults instead of thousands, which is
+// most of the cost of filling it the first time on a virtual machine.
+void advise_huge_pages(const void* p, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t huge = std::uintptr_t(2) << 20;
+  if (bytes < 2 * huge) return;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(p) + huge - 1) & ~(huge - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(p) + bytes) & ~(huge - 1);
+  if (end > begin) (void)::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)p;
+  (void)bytes;
+#endif
+}
+
+// Offset of the first byte >= 0x80 in s[from, size), or size (8 bytes at a time).
+std::size_t first_non_ascii(std::string_view s, std::size_t from) {
+  std::size_t i = from;
+  for (; i + 8 <= s.size(); i += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, s.data() + i, 8);
+    if (word & 0x8080808080808080ULL) break;
+  }
+  while (i < s.size() && static_cast<unsigned char>(s[i]) < 0x80) ++i;
+  return i;
+}
+
+// The file's bytes as UTF-8 text: a view of `bytes` when they are valid UTF-8
+// (after a BOM), else the text decoded into `decoded`.
+std::string_view decode(std::string_view bytes, std::string& decoded, const std::string& file) {
   if (bytes.size() >= 2 && ((bytes[0] == '\xFF' && bytes[1] == '\xFE') || (bytes[0] == '\xFE' && bytes[1] == '\xFF'))) {
     const bool le = bytes[0] == '\xFF';
     if (bytes.size() % 2 != 0) throw DataError(file, 0, "UTF-16 file with an odd number of bytes (truncated?)");
@@ -96,29 +132,22 @@ std::string decode(std::string&& bytes, const std::string& file) {
       }
       append_utf8(out, cp);
     }
-    return out;
+    decoded = std::move(out);
+    return decoded;
   }
   std::size_t start = 0;
   if (bytes.size() >= 3 && bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;
-  bool valid = true;  // valid UTF-8 without a BOM is the text as it is
-  for (std::size_t i = start; i < bytes.size() && valid;) {
-    if (static_cast<unsigned char>(bytes[i]) < 0x80) {
-      ++i;
-    } else {
-      const std::size_t n = utf8_sequence(bytes, i);
-      valid = n > 0;
-      i += n;
-    }
+  bool valid = true;  // valid UTF-8 (after a BOM) is the text as it is
+  for (std::size_t i = first_non_ascii(bytes, start); i < bytes.size() && valid; i = first_non_ascii(bytes, i)) {
+    const std::size_t n = utf8_sequence(bytes, i);
+    valid = n > 0;
+    i += n;
   }
-  if (valid) {
-    bytes.erase(0, start);
-    return std::move(bytes);
-  }
+  if (valid) return bytes.substr(start);
   std::string out;
   out.reserve(bytes.size() - start);
   for (std::size_t i = start; i < bytes.size();) {
-    std::size_t ascii = i;  // a run of ASCII bytes is copied at once
-    while (ascii < bytes.size() && static_cast<unsigned char>(bytes[ascii]) < 0x80) ++ascii;
+    const std::size_t ascii = first_non_ascii(bytes, i);  // a run of ASCII bytes is copied at once
     if (ascii > i) {
       out.append(bytes, i, ascii - i);
       i = ascii;
@@ -134,22 +163,8 @@ std::string decode(std::string&& bytes, const std::string& file) {
       ++i;
     }
   }
-  return out;
-}
-
-// The lines of `text` (views into it), without their ends.
-std::vector<std::string_view> split_lines(const std::string& text) {
-  std::vector<std::string_view> lines;
-  std::size_t begin = 0;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    if (text[i] == '\n' || text[i] == '\r') {
-      lines.emplace_back(text.data() + begin, i - begin);
-      if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
-      begin = i + 1;
-    }
-  }
-  if (begin < text.size()) lines.emplace_back(text.data() + begin, text.size() - begin);
-  return lines;
+  decoded = std::move(out);
+  return decoded;
 }
 
 bool is_space(char c) { return c == ' ' || c == '\t'; }
@@ -167,8 +182,71 @@ bool iequal(std::string_view a, std::string_view b) {
          std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) { return upper(x) == upper(y); });
 }
 
+// The header: the lines of `text` (views into it, without their ends) up to
+// and including the first section line "~A..." (or all lines when there is
+// none); `data` is set to the text after that line's end.
+std::vector<std::string_view> split_header(std::string_view text, std::string_view& data) {
+  std::vector<std::string_view> lines;
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    std::size_t i = begin;
+    while (i < text.size() && text[i] != '\n' && text[i] != '\r') ++i;
+    const std::string_view line = text.substr(begin, i - begin);
+    lines.push_back(line);
+    if (i < text.size() && text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+    begin = std::min(i + 1, text.size());
+    const std::string_view head = trim(line);
+    if (head.size() > 1 && head[0] == '~' && upper(head[1]) == 'A') break;
+  }
+  data = text.substr(begin);
+  return lines;
+}
+
+// Character classes of the ~A scanner.
+enum : unsigned char { token_char = 0, blank_char = 1, end_char = 2 };
+constexpr std::array<unsigned char, 256> data_classes = [] {
+  std::array<unsigned char, 256> t{};
+  t[' '] = t['\t'] = t['\v'] = t['\f'] = blank_char;
+  t['\n'] = t['\r'] = end_char;
+  return t;
+}();
+unsigned char data_class(char c) { return data_classes[static_cast<unsigned char>(c)]; }
+
+constexpr std::array<double, 23> powers_of_ten = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                                  1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+// The number a LAS value stands for: what std::from_chars reads (after an
+// optional '+'), finite. The common case of a log, a plain decimal "-12.345"
+// of at most 15 digits, is read directly: its digits as an integer m (exact,
+// m < 2^53) divided by 10^k (exact for k <= 22) is one correctly rounded
+// division, the double nearest the decimal, as from_chars gives it.
 std::optional<double> parse_number(std::string_view s) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  {
+    const char* p = s.data();
+    const char* const e = p + s.size();
+    const bool negative = p < e && *p == '-';
+    if (negative) ++p;
+    std::uint64_t m = 0;
+    const char* const int_begin = p;
+    for (; p < e && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+    std::size_t digits = static_cast<std::size_t>(p - int_begin), frac = 0;
+    bool simple = digits > 0;
+    if (simple && p < e && *p == '.') {
+      const char* const frac_begin = ++p;
+      for (; p < e && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+      frac = static_cast<std::size_t>(p - frac_begin);
+      digits += frac;
+      simple = frac > 0;
+    }
+    if (simple && p == e && digits <= 15) {
+      const double v = static_cast<double>(m) / powers_of_ten[frac];
+      return negative ? -v : v;
+    }
+  }
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || end != s.data() + s.size() || s.empty() || !std::isfinite(v)) return std::nullopt;
@@ -216,18 +294,6 @@ LasHeaderItem parse_item(std::string_view raw, const std::string& file, std::siz
   return item;
 }
 
-std::vector<std::string_view> tokens(std::string_view s) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && (is_space(s[i]) || s[i] == '\v' || s[i] == '\f')) ++i;
-    const std::size_t b = i;
-    while (i < s.size() && !(is_space(s[i]) || s[i] == '\v' || s[i] == '\f')) ++i;
-    if (i > b) out.push_back(s.substr(b, i - b));
-  }
-  return out;
-}
-
 bool close(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max({1.0, std::abs(a), std::abs(b)}); }
 
 }  // namespace
@@ -238,6 +304,18 @@ std::vector<std::string> LasText::strings() const {
   for (std::size_t i = 0; i < size(); ++i) out.emplace_back((*this)[i]);
   return out;
 }
+
+void LasText::reserve(std::size_t values, std::size_t chars) {
+  ends_.reserve(values);
+  advise_huge_pages(ends_.data(), ends_.capacity() * sizeof(std::size_t));
+  if (chars > chars_.size()) {
+    chars_.reserve(chars);
+    advise_huge_pages(chars_.data(), chars_.capacity());
+    chars_.resize(chars);
+  }
+}
+
+void LasText::grow(std::size_t more) { reserve(ends_.size(), std::max(used() + more, 2 * chars_.size() + 64)); }
 
 std::optional<std::size_t> LasFile::find_curve(std::string_view mnemonic) const {
   for (std::size_t i = 0; i < curves.size(); ++i)
@@ -262,33 +340,97 @@ std::vector<std::optional<double>> LasFile::numbers(std::size_t index) const {
   if (index >= curves.size())
     throw ParameterError("index", fmt::format("curve {} asked of a file with {} curves", index, curves.size()));
   const LasCurve& c = curves[index];
-  std::vector<std::optional<double>> out(c.text.size());
+  std::vector<std::optional<double>> out;
+  out.reserve(c.text.size());
+  advise_huge_pages(out.data(), c.text.size() * sizeof(std::optional<double>));
   for (std::size_t r = 0; r < c.text.size(); ++r) {
     const std::optional<double> v = parse_number(c.text[r]);
     if (!v)
       throw DataError(file, row_lines[r],
                       fmt::format("curve {}: value '{}' is not a number (nor the NULL value)", c.mnemonic, c.text[r]));
-    if (!(null_value && *v == *null_value)) out[r] = v;
+    if (null_value && *v == *null_value)
+      out.emplace_back();
+    else
+      out.push_back(v);
   }
   return out;
 }
 
+namespace {
+
+// Reserves the curves' texts and the row lines for the ~A text `data`, from
+// samples of its first and its last lines (an index widens down a log:
+// 999.5 then 1000.0), each curve at the larger of its two shares, with 5 %
+// to spare: a million depth steps are then read without regrowing a buffer.
+void reserve_data(LasFile& las, std::string_view data) {
+  const std::size_t ncurves = las.curves.size();
+  constexpr std::size_t sample_bytes = std::size_t(1) << 16;
+  if (data.size() <= 4 * sample_bytes) return;  // small: the buffers grow as they must
+  std::vector<double> chars_per_byte(ncurves, 0.0);
+  double rows_per_byte = 0;
+  auto sample = [&](std::string_view s) {
+    std::vector<std::size_t> chars(ncurves, 0);
+    std::size_t values = 0;
+    for (std::size_t i = 0; i < s.size();) {
+      if (data_class(s[i]) != token_char) {
+        ++i;
+        continue;
+      }
+      const std::size_t b = i;
+      while (i < s.size() && data_class(s[i]) == token_char) ++i;
+      chars[values++ % ncurves] += i - b;
+    }
+    const double bytes = static_cast<double>(s.size());
+    rows_per_byte = std::max(rows_per_byte, static_cast<double>(values / ncurves) / bytes);
+    for (std::size_t k = 0; k < ncurves; ++k)
+      chars_per_byte[k] = std::max(chars_per_byte[k], static_cast<double>(chars[k]) / bytes);
+  };
+  sample(data.substr(0, sample_bytes));
+  std::string_view tail = data.substr(data.size() - sample_bytes);
+  const std::size_t line_start = tail.find_first_of("\r\n");  // the tail from a line's start
+  if (line_start != std::string_view::npos) sample(tail.substr(line_start));
+  const double bytes = 1.05 * static_cast<double>(data.size());
+  const auto rows = static_cast<std::size_t>(rows_per_byte * bytes) + 16;
+  for (std::size_t k = 0; k < ncurves; ++k)
+    las.curves[k].text.reserve(rows, static_cast<std::size_t>(chars_per_byte[k] * bytes) + 64);
+  las.row_lines.reserve(rows);
+  advise_huge_pages(las.row_lines.data(), rows * sizeof(std::size_t));
+}
+
+}  // namespace
+
 LasFile read_las(std::istream& in, const std::string& file) {
-  std::string bytes;
+  std::unique_ptr<char[]> raw;  // the file's bytes (not zero-filled before the read)
+  std::string streamed;         // or those of a stream that cannot seek
+  std::string_view bytes;
   const std::istream::pos_type here = in.tellg();
   if (here != std::istream::pos_type(-1) && in.seekg(0, std::ios::end)) {  // a file: one read
     const std::streamoff size = in.tellg() - here;
     in.seekg(here);
-    bytes.resize(static_cast<std::size_t>(std::max<std::streamoff>(size, 0)));
-    in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    bytes.resize(static_cast<std::size_t>(in.gcount()));
+    const auto n = static_cast<std::size_t>(std::max<std::streamoff>(size, 0));
+    raw = std::make_unique_for_overwrite<char[]>(std::max<std::size_t>(n, 1));
+    advise_huge_pages(raw.get(), n);
+    in.read(raw.get(), static_cast<std::streamsize>(n));
+    bytes = std::string_view(raw.get(), static_cast<std::size_t>(in.gcount()));
   } else {
     in.clear();
-    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    streamed.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    bytes = streamed;
   }
   if (in.bad()) throw DataError(file, 0, "cannot read the file");
-  const std::string text = decode(std::move(bytes), file);
-  const std::vector<std::string_view> lines = split_lines(text);
+  std::string decoded;
+  const std::string_view text = decode(bytes, decoded, file);
+  std::string_view data;  // the text after the ~A line
+  const std::vector<std::string_view> lines = split_header(text, data);
+  // The file's number of lines (for messages at its end).
+  auto total_lines = [&] {
+    std::size_t count = lines.size();
+    for (std::size_t i = 0; i < data.size(); ++i) {
+      if (data[i] == '\r' && i + 1 < data.size() && data[i + 1] == '\n') ++i;
+      if (data[i] == '\n' || data[i] == '\r' || i + 1 == data.size()) ++count;
+    }
+    return count;
+  };
   LasFile las;
   las.file = file;
   std::size_t n = 0;  // 0-based index of the current line
@@ -387,45 +529,81 @@ LasFile read_las(std::istream& in, const std::string& file) {
     }
     las.sections.push_back(std::move(section));
   }
-  if (!vers_checked) throw DataError(file, lines.size(), "truncated: the file ends after its ~V section");
-  if (!las.section('W')) throw DataError(file, lines.size(), "the file has no ~W (well) section");
-  if (!have_data) throw DataError(file, lines.size(), "the file has no ~A (data) section");
+  if (!vers_checked) throw DataError(file, total_lines(), "truncated: the file ends after its ~V section");
+  if (!las.section('W')) throw DataError(file, total_lines(), "the file has no ~W (well) section");
+  if (!have_data) throw DataError(file, total_lines(), "the file has no ~A (data) section");
 
-  // ~A: one depth step per line (WRAP NO) or spanning lines (WRAP YES).
+  // ~A: one depth step per line (WRAP NO) or spanning lines (WRAP YES),
+  // scanned in one pass over the text: values go straight into the curves.
   const std::size_t ncurves = las.curves.size();
-  const std::size_t data_chars = static_cast<std::size_t>(
-      text.data() + text.size() - (n < lines.size() ? lines[n].data() : text.data() + text.size()));
-  for (LasCurve& c : las.curves) c.text.reserve(lines.size() - n, data_chars / ncurves + 16);
+  reserve_data(las, data);
   std::size_t filled = 0;  // values of the current depth step so far
   std::size_t row_start = 0;
-  for (; n < lines.size(); ++n) {
-    const std::string_view s = trim(lines[n]);
-    if (s.empty() || s.front() == '#') continue;
-    if (s.front() == '~') throw DataError(file, n + 1, "a section after the ~A (data) section, which must be last");
-    const std::vector<std::string_view> values = tokens(s);
-    if (!las.wrapped && values.size() != ncurves)
-      throw DataError(
-          file, n + 1,
-          fmt::format("{} values on a data line; the ~C section defines {} curves", values.size(), ncurves));
-    if (filled == 0) row_start = n + 1;
-    if (filled + values.size() > ncurves)
-      throw DataError(file, n + 1,
-                      fmt::format("wrapped depth step (from line {}) does not add up: {} values, {} curves", row_start,
-                                  filled + values.size(), ncurves));
-    for (std::string_view v : values) las.curves[filled++].text.push_back(v);
+  std::size_t line = lines.size() + 1;  // 1-based number of the line at p
+  const char* p = data.data();
+  const char* const end = data.data() + data.size();
+  auto skip_blanks = [&] {
+    while (p < end && data_class(*p) == blank_char) ++p;
+  };
+  auto end_line = [&] {  // past the line end at p (CR, LF or CRLF), if any
+    while (p < end && data_class(*p) != end_char) ++p;
+    if (p < end) {
+      if (*p == '\r' && p + 1 < end && p[1] == '\n') ++p;
+      ++p;
+      ++line;
+    }
+  };
+  while (p < end) {
+    skip_blanks();
+    if (p == end) break;
+    if (data_class(*p) == end_char || *p == '#') {  // a blank line or a comment
+      end_line();
+      continue;
+    }
+    if (*p == '~') throw DataError(file, line, "a section after the ~A (data) section, which must be last");
+    const std::size_t line_start = filled;
+    if (filled == 0) row_start = line;
+    while (p < end && data_class(*p) == token_char) {
+      const char* const value = p;
+      while (p < end && data_class(*p) == token_char) ++p;
+      if (filled == ncurves) {  // one value too many: count the line's values for the message
+        std::size_t count = filled - line_start + 1;
+        for (skip_blanks(); p < end && data_class(*p) == token_char; skip_blanks()) {
+          ++count;
+          while (p < end && data_class(*p) == token_char) ++p;
+        }
+        if (!las.wrapped)
+          throw DataError(file, line,
+                          fmt::format("{} values on a data line; the ~C section defines {} curves", count, ncurves));
+        throw DataError(file, line,
+                        fmt::format("wrapped depth step (from line {}) does not add up: {} values, {} curves",
+                                    row_start, line_start + count, ncurves));
+      }
+      las.curves[filled++].text.push_back(std::string_view(value, static_cast<std::size_t>(p - value)));
+      skip_blanks();
+    }
+    if (!las.wrapped && filled != ncurves)
+      throw DataError(file, line,
+                      fmt::format("{} values on a data line; the ~C section defines {} curves", filled, ncurves));
     if (filled == ncurves) {
       las.row_lines.push_back(row_start);
       filled = 0;
     }
+    end_line();
   }
   if (filled != 0)
     throw DataError(
-        file, lines.size(),
+        file, total_lines(),
         fmt::format("truncated: the depth step from line {} has {} of {} values", row_start, filled, ncurves));
 
   // The index (first curve): numbers, never NULL; STRT/STOP/STEP against it.
   const LasCurve& index = las.curves.front();
-  std::vector<double> depth(las.rows());
+  const LasHeaderItem* step = las.well_item("STEP");
+  const std::optional<double> step_value = step ? parse_number(step->value) : std::nullopt;
+  const double step_by = step_value.value_or(0.0);  // 0: not checked
+  double first = 0, last = 0;
+  std::optional<std::size_t> off_step;  // the first depth step whose step from the last is not STEP
+  double off_step_by = 0;
   for (std::size_t r = 0; r < las.rows(); ++r) {
     const std::optional<double> v = parse_number(index.text[r]);
     if (!v)
@@ -435,7 +613,12 @@ LasFile read_las(std::istream& in, const std::string& file) {
       throw DataError(file, las.row_lines[r],
                       fmt::format("index {} value '{}' is the NULL value: the depth step has no index", index.mnemonic,
                                   index.text[r]));
-    depth[r] = *v;
+    if (r == 0) first = *v;
+    if (r > 0 && step_by != 0.0 && !off_step && !close(*v - last, step_by)) {
+      off_step = r;
+      off_step_by = *v - last;
+    }
+    last = *v;
   }
   if (las.rows() > 0) {
     auto check = [&](const char* mnemonic, double actual, const char* what) {
@@ -452,18 +635,11 @@ LasFile read_las(std::istream& in, const std::string& file) {
                                            item->value, what, fmt::format("{}", actual)));
       }
     };
-    check("STRT", depth.front(), "first");
-    check("STOP", depth.back(), "last");
-    const LasHeaderItem* step = las.well_item("STEP");
-    const std::optional<double> step_value = step ? parse_number(step->value) : std::nullopt;
-    if (step_value && *step_value != 0.0) {
-      for (std::size_t r = 1; r < las.rows(); ++r)
-        if (!close(depth[r] - depth[r - 1], *step_value)) {
-          las.warnings.push_back(fmt::format("{}:{}: STEP is {} but the index steps by {} at line {}", file, step->line,
-                                             step->value, depth[r] - depth[r - 1], las.row_lines[r]));
-          break;
-        }
-    }
+    check("STRT", first, "first");
+    check("STOP", last, "last");
+    if (off_step)
+      las.warnings.push_back(fmt::format("{}:{}: STEP is {} but the index steps by {} at line {}", file, step->line,
+                                         step->value, off_step_by, las.row_lines[*off_step]));
   }
   return las;
 }

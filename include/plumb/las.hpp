@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstring>
 #include <iosfwd>
 #include <optional>
 #include <string>
@@ -46,25 +47,44 @@ class LasText {
   bool empty() const noexcept { return ends_.empty(); }
   std::string_view operator[](std::size_t i) const noexcept {
     const std::size_t begin = i == 0 ? 0 : ends_[i - 1];
-    return std::string_view(chars_).substr(begin, ends_[i] - begin);
+    return std::string_view(chars_.data() + begin, ends_[i] - begin);
   }
   std::string_view front() const noexcept { return (*this)[0]; }
   std::string_view back() const noexcept { return (*this)[size() - 1]; }
   void push_back(std::string_view value) {
-    chars_.append(value);
-    ends_.push_back(chars_.size());
+    const std::size_t begin = used();
+    if (chars_.size() - begin < value.size()) grow(value.size());
+    copy_chars(chars_.data() + begin, value.data(), value.size());
+    ends_.push_back(begin + value.size());
   }
-  void reserve(std::size_t values, std::size_t chars) {
-    ends_.reserve(values);
-    chars_.reserve(chars);
-  }
+  /// Room for `values` values of `chars` characters in all (large buffers
+  /// are advised to the system for huge pages, where it has them).
+  void reserve(std::size_t values, std::size_t chars);
   std::vector<std::string> strings() const;  ///< a copy, value by value
   friend bool operator==(const LasText& a, const LasText& b) noexcept {
-    return a.ends_ == b.ends_ && a.chars_ == b.chars_;
+    return a.ends_ == b.ends_ &&
+           std::string_view(a.chars_.data(), a.used()) == std::string_view(b.chars_.data(), b.used());
   }
 
  private:
-  std::string chars_;
+  std::size_t used() const noexcept { return ends_.empty() ? 0 : ends_.back(); }
+  void grow(std::size_t more);
+  // A value of a log is a few characters: two overlapping fixed-size copies
+  // in place of a call to memcpy.
+  static void copy_chars(char* to, const char* from, std::size_t n) noexcept {
+    if (n >= 8 && n <= 16) {
+      std::memcpy(to, from, 8);
+      std::memcpy(to + n - 8, from + n - 8, 8);
+    } else if (n >= 4 && n < 8) {
+      std::memcpy(to, from, 4);
+      std::memcpy(to + n - 4, from + n - 4, 4);
+    } else if (n < 4) {
+      for (std::size_t k = 0; k < n; ++k) to[k] = from[k];
+    } else {
+      std::memcpy(to, from, n);
+    }
+  }
+  std::string chars_;  ///< the values end to end from 0 to used(), then room for more
   std::vector<std::size_t> ends_;
 };
 
