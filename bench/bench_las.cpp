@@ -5,6 +5,7 @@
 //   BM_LasRead          read_las of the same samples as LAS 2.0 (WRAP NO),
 //                       then LasFile::numbers() for the six triad curves
 //   BM_LasReadOnly      read_las alone (the curves kept as text)
+//   BM_LasNumbers       LasFile::numbers() alone for the six triad curves
 //   BM_LasWrite         write_las of the file read, with three appended
 //                       curves of numbers (every 97th value absent: NULL)
 //   BM_CsvWrite         csv::RowWriter writing the same ten columns
@@ -153,6 +154,20 @@ void BM_LasReadOnly(benchmark::State& state) {
   set_counters(state, text.size());
 }
 BENCHMARK(BM_LasReadOnly)->Unit(benchmark::kMillisecond);
+
+void BM_LasNumbers(benchmark::State& state) {
+  ViewBuf buf(inputs().las);
+  std::istream in(&buf);
+  const plumb::LasFile las = plumb::read_las(in, "bench.las");
+  for (auto _ : state) {
+    double sum = 0;
+    for (const char* mnemonic : kTriad)
+      for (const std::optional<double>& v : las.numbers(*las.find_curve(mnemonic))) sum += v.value_or(0.0);
+    benchmark::DoNotOptimize(sum);
+  }
+  set_counters(state, inputs().las.size());
+}
+BENCHMARK(BM_LasNumbers)->Unit(benchmark::kMillisecond);
 
 // Three computed curves, as `plumb angles` appends them.
 std::vector<plumb::LasAppendedCurve> appended_curves() {

@@ -218,6 +218,27 @@ constexpr std::array<double, 23> powers_of_ten = {1e0,  1e1,  1e2,  1e3,  1e4,  
 
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
+// A plain decimal "123", "12.345" (digits, at most one '.' with a digit on
+// each side, at most 15 digits in all) as its digits m and the number of
+// them after the '.', or false for any other text.
+bool plain_decimal(std::string_view r, std::uint64_t& m, std::size_t& frac) {
+  const char* p = r.data();
+  const char* const e = p + r.size();
+  m = 0;
+  for (; p < e && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+  std::size_t digits = static_cast<std::size_t>(p - r.data());
+  frac = 0;
+  if (digits == 0) return false;
+  if (p < e && *p == '.') {
+    const char* const frac_begin = ++p;
+    for (; p < e && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
+    frac = static_cast<std::size_t>(p - frac_begin);
+    if (frac == 0) return false;
+    digits += frac;
+  }
+  return p == e && digits <= 15;
+}
+
 // The number a LAS value stands for: what std::from_chars reads (after an
 // optional '+'), finite. The common case of a log, a plain decimal "-12.345"
 // of at most 15 digits, is read directly: its digits as an integer m (exact,
@@ -226,23 +247,10 @@ bool is_digit(char c) { return c >= '0' && c <= '9'; }
 std::optional<double> parse_number(std::string_view s) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   {
-    const char* p = s.data();
-    const char* const e = p + s.size();
-    const bool negative = p < e && *p == '-';
-    if (negative) ++p;
+    const bool negative = !s.empty() && s.front() == '-';
     std::uint64_t m = 0;
-    const char* const int_begin = p;
-    for (; p < e && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
-    std::size_t digits = static_cast<std::size_t>(p - int_begin), frac = 0;
-    bool simple = digits > 0;
-    if (simple && p < e && *p == '.') {
-      const char* const frac_begin = ++p;
-      for (; p < e && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
-      frac = static_cast<std::size_t>(p - frac_begin);
-      digits += frac;
-      simple = frac > 0;
-    }
-    if (simple && p == e && digits <= 15) {
+    std::size_t frac = 0;
+    if (plain_decimal(s.substr(negative ? 1 : 0), m, frac)) {
       const double v = static_cast<double>(m) / powers_of_ten[frac];
       return negative ? -v : v;
     }

@@ -7,9 +7,11 @@
 #include <cstddef>
 #include <cstring>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace plumb {
@@ -38,11 +40,48 @@ struct LasSection {
   std::vector<LasHeaderItem> items;
 };
 
+namespace detail {
+/// An allocator whose resize() leaves new chars uninitialized (LasText writes
+/// them right after), so a buffer of tens of megabytes is not zeroed first.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <class U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+}  // namespace detail
+
 /// A curve's values as written in ~A, one per depth step: value i is
 /// operator[](i). (The texts are held end to end in one buffer: a curve of a
 /// million values is a few allocations, not a million.)
 class LasText {
  public:
+  LasText() = default;
+  LasText(const LasText& other)
+      : chars_(other.chars_.begin(), other.chars_.begin() + other.used()), ends_(other.ends_) {}
+  LasText(LasText&&) noexcept = default;
+  LasText& operator=(const LasText& other) {
+    if (this != &other) {
+      chars_.assign(other.chars_.begin(), other.chars_.begin() + other.used());
+      ends_ = other.ends_;
+    }
+    return *this;
+  }
+  LasText& operator=(LasText&&) noexcept = default;
+  ~LasText() = default;
+
   std::size_t size() const noexcept { return ends_.size(); }
   bool empty() const noexcept { return ends_.empty(); }
   std::string_view operator[](std::size_t i) const noexcept {
@@ -84,7 +123,7 @@ class LasText {
       std::memcpy(to, from, n);
     }
   }
-  std::string chars_;  ///< the values end to end from 0 to used(), then room for more
+  std::vector<char, detail::UninitializedAllocator<char>> chars_;  ///< the values end to end to used(), then room
   std::vector<std::size_t> ends_;
 };
 
