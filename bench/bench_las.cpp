@@ -15,8 +15,9 @@
 // with a fixed seed; the LAS data lines hold the same value texts as the CSV
 // rows, separated by one space (as write_las writes them) instead of a
 // comma. Both inputs are read from memory through the same non-copying
-// stream buffer, so the file system is not timed. items_per_second is depth
-// steps per second.
+// stream buffer, and the writers write into a sink that only counts the
+// bytes, so the file system is not timed. items_per_second is depth steps
+// per second.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
@@ -25,7 +26,6 @@
 #include <istream>
 #include <optional>
 #include <random>
-#include <sstream>
 #include <streambuf>
 #include <string>
 #include <vector>
@@ -99,6 +99,23 @@ class ViewBuf : public std::streambuf {
   }
   pos_type seekpos(pos_type pos, std::ios_base::openmode mode) override {
     return seekoff(off_type(pos), std::ios_base::beg, mode);
+  }
+};
+
+// An ostream sink that counts the bytes and keeps none (the writers are
+// timed, not the growth of a string or the file system).
+class CountingBuf : public std::streambuf {
+ public:
+  std::size_t bytes = 0;
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (!traits_type::eq_int_type(c, traits_type::eof())) ++bytes;
+    return traits_type::not_eof(c);
+  }
+  std::streamsize xsputn(const char*, std::streamsize n) override {
+    bytes += static_cast<std::size_t>(n);
+    return n;
   }
 };
 
@@ -190,9 +207,10 @@ void BM_LasWrite(benchmark::State& state) {
   const std::vector<plumb::LasAppendedCurve> appended = appended_curves();
   std::size_t bytes = 0;
   for (auto _ : state) {
-    std::ostringstream out;
+    CountingBuf sink;
+    std::ostream out(&sink);
     plumb::write_las(out, las, appended);
-    bytes = out.tellp();
+    bytes = sink.bytes;
     benchmark::DoNotOptimize(bytes);
   }
   set_counters(state, bytes);
@@ -206,7 +224,8 @@ void BM_CsvWrite(benchmark::State& state) {
   const std::vector<plumb::LasAppendedCurve> appended = appended_curves();
   std::size_t bytes = 0;
   for (auto _ : state) {
-    std::ostringstream out;
+    CountingBuf sink;
+    std::ostream out(&sink);
     plumb::csv::RowWriter writer(out);
     for (std::size_t r = 0; r < kRows; ++r) {
       for (const plumb::LasCurve& c : las.curves) writer.text(c.text[r]);
@@ -218,7 +237,7 @@ void BM_CsvWrite(benchmark::State& state) {
       writer.end_row();
     }
     writer.flush();
-    bytes = out.tellp();
+    bytes = sink.bytes;
     benchmark::DoNotOptimize(bytes);
   }
   set_counters(state, bytes);

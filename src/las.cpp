@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -244,21 +245,23 @@ bool plain_decimal(std::string_view r, std::uint64_t& m, std::size_t& frac) {
 // of at most 15 digits, is read directly: its digits as an integer m (exact,
 // m < 2^53) divided by 10^k (exact for k <= 22) is one correctly rounded
 // division, the double nearest the decimal, as from_chars gives it.
-std::optional<double> parse_number(std::string_view s) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  {
-    const bool negative = !s.empty() && s.front() == '-';
-    std::uint64_t m = 0;
-    std::size_t frac = 0;
-    if (plain_decimal(s.substr(negative ? 1 : 0), m, frac)) {
-      const double v = static_cast<double>(m) / powers_of_ten[frac];
-      return negative ? -v : v;
-    }
-  }
+[[gnu::noinline]] std::optional<double> parse_other_number(std::string_view s) {
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || end != s.data() + s.size() || s.empty() || !std::isfinite(v)) return std::nullopt;
   return v;
+}
+
+inline std::optional<double> parse_number(std::string_view s) {
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  const bool negative = !s.empty() && s.front() == '-';
+  std::uint64_t m = 0;
+  std::size_t frac = 0;
+  if (plain_decimal(s.substr(negative), m, frac)) {  // a sign without a branch: the sign bit set or not
+    const double v = static_cast<double>(m) / powers_of_ten[frac];
+    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (std::uint64_t(negative) << 63));
+  }
+  return parse_other_number(s);
 }
 
 // "MNEM.UNIT VALUE : DESCRIPTION" (LAS 2.0): the mnemonic up to the first
@@ -695,23 +698,30 @@ void write_las(std::ostream& out, const LasFile& las, const std::vector<LasAppen
     for (const std::string& line : lines) out << line << '\n';
   }
   out << "~A\n";
-  std::string row;
+  std::string block;  // rows go out about 1 MiB at a time
+  constexpr std::size_t block_size = std::size_t(1) << 20;
+  block.reserve(block_size + 4096);
   for (std::size_t r = 0; r < rows; ++r) {
-    row.clear();
+    bool first = true;
     for (const LasCurve& c : las.curves) {
-      if (!row.empty()) row += ' ';
-      row += c.text[r];
+      if (!first) block += ' ';
+      first = false;
+      block += c.text[r];
     }
     for (const LasAppendedCurve& c : appended) {
-      row += ' ';
+      block += ' ';
       if (c.values[r] && std::isfinite(*c.values[r]))
-        row += fmt::format("{}", *c.values[r]);
+        fmt::format_to(std::back_inserter(block), "{}", *c.values[r]);
       else
-        row += null_text;
+        block += null_text;
     }
-    row += '\n';
-    out << row;
+    block += '\n';
+    if (block.size() >= block_size) {
+      out.write(block.data(), static_cast<std::streamsize>(block.size()));
+      block.clear();
+    }
   }
+  out.write(block.data(), static_cast<std::streamsize>(block.size()));
   if (!out) throw DataError(las.file, 0, "cannot write the LAS file");
 }
 
