@@ -815,22 +815,23 @@ TEST_F(CliLas, MalformedLasExitsOneWithFileAndLineAndLeavesNoOutput) {
   struct Case {
     std::string name, text;
     std::optional<std::size_t> line;
+    std::string says = "";  // a part of the message
   };
   std::vector<Case> cases;
   {  // cut in the middle of the last data line
     std::string t = good.text;
     t.resize(t.size() - good_lines.back().size() / 2 - 1);
-    cases.push_back({"truncated_row", t, good.row_line.back()});
+    cases.push_back({"truncated_row", t, good.row_line.back(), "values on a data line"});
   }
   {  // cut in the ~C section: no data
     Strings ls(good_lines.begin(), good_lines.begin() + std::ptrdiff_t(good.curve_line[3]));
-    cases.push_back({"truncated_header", join(ls), std::nullopt});
+    cases.push_back({"truncated_header", join(ls), std::nullopt, "~A"});
   }
   {  // row 5 lost its GR value
     Strings ls = good_lines;
     std::string& l = ls[good.row_line[5] - 1];
     l = l.substr(0, l.find_last_of(" \t"));
-    cases.push_back({"wrong_count", join(ls), good.row_line[5]});
+    cases.push_back({"wrong_count", join(ls), good.row_line[5], "8 values"});
   }
   {  // wrapped: the third step's last line has one value too many
     LasSpec w = small;
@@ -839,7 +840,7 @@ TEST_F(CliLas, MalformedLasExitsOneWithFileAndLineAndLeavesNoOutput) {
     Strings ls = lines_of(wd.text);
     const std::size_t last_of_step = wd.row_line[3] - 1;  // the line before step 3 starts
     ls[last_of_step - 1] += " 1.5";
-    cases.push_back({"wrap_does_not_add_up", join(ls), last_of_step});
+    cases.push_back({"wrap_does_not_add_up", join(ls), last_of_step, "does not add up"});
   }
   {
     std::mt19937_64 rng(99);
@@ -849,24 +850,25 @@ TEST_F(CliLas, MalformedLasExitsOneWithFileAndLineAndLeavesNoOutput) {
     std::string h = good.text.substr(0, good.text.find("~A"));
     cases.push_back({"garbage_data", h + "~A\n" + t, std::nullopt});
   }
-  cases.push_back({"empty", "", std::nullopt});
+  // An empty file has no line: "FILE: what" (docs/cli.md: where no line applies).
+  cases.push_back({"empty", "", std::nullopt, "empty file"});
   {  // ~A (with its data) before ~C
     const std::size_t c0 = good.text.find("~CURVE"), a0 = good.text.find("~A");
     const std::string t = good.text.substr(0, c0) + good.text.substr(a0) + good.text.substr(c0, a0 - c0);
     const std::size_t a_line = std::size_t(std::count(t.begin(), t.begin() + std::ptrdiff_t(t.find("~A")), '\n')) + 1;
-    cases.push_back({"data_before_curves", t, a_line});
+    cases.push_back({"data_before_curves", t, a_line, "~C"});
   }
   {  // a value that is not a number in a triad curve
     Strings ls = good_lines;
     std::string& l = ls[good.row_line[7] - 1];
     const std::string accx = small.curves[2].values[7];
     l.replace(l.find(accx), accx.size(), "ERR");
-    cases.push_back({"text_in_accx", join(ls), good.row_line[7]});
+    cases.push_back({"text_in_accx", join(ls), good.row_line[7], "ACCX"});
   }
   {
     std::string t = good.text;
     t.replace(t.find("2.0 : CWLS"), 3, "3.0");
-    cases.push_back({"las3", t, 2});
+    cases.push_back({"las3", t, 2, "LAS 3.0"});
   }
   for (const auto& c : cases) {
     SCOPED_TRACE(c.name);
@@ -876,7 +878,14 @@ TEST_F(CliLas, MalformedLasExitsOneWithFileAndLineAndLeavesNoOutput) {
          {Strings{"correct", table_, in, "-o", d.file("out.las")}, Strings{"angles", in, "-o", d.file("out.csv")}}) {
       SCOPED_TRACE(cmd[0]);
       const auto r = run_plumb(cmd);
-      expect_one_error_line(r, in, c.line, c.name);
+      if (c.name == "empty") {
+        EXPECT_EQ(r.exit_code, 1);
+        EXPECT_EQ(r.err.rfind("plumb: error: " + in + ": ", 0), 0u) << r.err;
+        EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+      } else {
+        expect_one_error_line(r, in, c.line, c.name);
+      }
+      EXPECT_NE(r.err.find(c.says), std::string::npos) << c.name << ": " << r.err;
       EXPECT_EQ(plumb::test::list_dir(d.path()), Strings{c.name + ".las"}) << "no output, no temporary file";
     }
   }
@@ -976,6 +985,23 @@ TEST_F(CliLas, CsvToLasIndexTimeOrCountAndTextColumnsAsCodes) {
         << "~O has no line for code " << code << " = " << name;
 }
 
+TEST_F(CliLas, LasOnStandardInputIsRecognisedByItsContent) {
+  // CSV requested on stdout; then LAS by default (the input's format).
+  auto r = run_plumb({"angles", "-", "--format", "csv"}, doc_->text);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  if (r.exit_code == 0) {
+    const auto t = plumb::test::parse_csv(r.out);
+    EXPECT_EQ(t.header.front(), "DEPT");
+    EXPECT_EQ(t.rows.size(), kRows);
+  }
+  r = run_plumb({"correct", table_, "-", "--method", "spline", "--max-inc", "6"}, doc_->text);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  if (r.exit_code == 0) expect_correct_curves(read_las_text(r.out, "stdout"));
+  // Said explicitly, it reads.
+  r = run_plumb({"angles", "-", "--input-format", "las", "--format", "csv"}, doc_->text);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
 TEST_F(CliLas, FormatsByExtensionByFlagAndByContent) {
   // LAS in, other extension with --format csv -> CSV.
   auto r = correct(run_las_, dir_->file("out.txt"), {"--format", "csv"});
@@ -990,12 +1016,6 @@ TEST_F(CliLas, FormatsByExtensionByFlagAndByContent) {
   r = run_plumb({"angles", caps});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(read_las_text(r.out, "stdout").rows(), kRows);
-  // LAS on stdin, recognised by its content; CSV requested on stdout.
-  r = run_plumb({"angles", "-", "--format", "csv"}, doc_->text);
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  auto t = plumb::test::parse_csv(r.out);
-  EXPECT_EQ(t.header.front(), "DEPT");
-  EXPECT_EQ(t.rows.size(), kRows);
   // A LAS with another extension, by content; a comment line before ~V.
   const std::string txt = dir_->write("run.txt", "# exported by the acquisition system\n\n" + doc_->text);
   r = run_plumb({"angles", txt, "-o", dir_->file("txt_out.las")});
