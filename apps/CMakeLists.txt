@@ -13,7 +13,7 @@ add_executable(plumb_cli
   plumb/cmd_noise.cpp
   plumb/cmd_simulate.cpp
   plumb/parameter_flags.cpp
-  plumb/station_columns.cpp
+  plumb/log_io.cpp
 )
 set_target_properties(plumb_cli PROPERTIES OUTPUT_NAME plumb RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # Every command includes CLI11, which is header-only: compiled one source at a

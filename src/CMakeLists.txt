@@ -27,11 +27,13 @@ add_library(plumb
   report_html.cpp
   report_svg.cpp
   row_locator.cpp
+  row_source.cpp
   sensor.cpp
   simulate.cpp
   smoothing.cpp
   spline_surface.cpp
   triangulation.cpp
+  well_log.cpp
 )
 add_library(plumb::plumb ALIAS plumb)
 # The Monte Carlo kernel and the normal generator: OpenMP SIMD loops (no

@@ -41,6 +41,7 @@ AxisMap AxisMap::parse(std::string_view spec) {
     source = trim(source);
     if (source.empty()) throw ParameterError("axes", fmt::format("axis mapping: channel '{}' has no column", target));
     map.channel[k] = {std::string(source), sign};
+    map.given[k] = true;
   }
   for (int t = 0; t < 2; ++t) {
     const auto& c = map.channel;

@@ -63,7 +63,7 @@ std::string correction_flag_words(unsigned flags) {
       {CorrectionFlag::corrected, "corrected"},           {CorrectionFlag::extrapolated, "extrapolated"},
       {CorrectionFlag::passed_through, "passed_through"}, {CorrectionFlag::dead_zone, "dead_zone"},
       {CorrectionFlag::below_min, "below_min"},           {CorrectionFlag::vertical, "vertical"},
-      {CorrectionFlag::no_magnetic, "no_magnetic"}};
+      {CorrectionFlag::no_magnetic, "no_magnetic"},       {CorrectionFlag::null_input, "null_input"}};
   std::string out;
   for (const auto& [bit, word] : words) {
     if (!(flags & unsigned(bit))) continue;

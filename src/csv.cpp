@@ -39,8 +39,10 @@ std::string shown(std::string_view text) {
       out += "...";
       break;
     }
-    if (static_cast<unsigned char>(c) < 0x20) out += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
-    else out += c;
+    if (static_cast<unsigned char>(c) < 0x20)
+      out += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -129,7 +131,8 @@ Reader::Reader(std::istream& in, std::string file) : in_(in), file_(std::move(fi
     for (std::size_t i = 0; i < header_.size(); ++i) {
       if (header_[i].empty()) fail(line_no_, fmt::format("header column {} has no name", i + 1));
       for (std::size_t j = 0; j < i; ++j)
-        if (header_[j] == header_[i]) fail(line_no_, fmt::format("column '{}' appears twice in the header", header_[i]));
+        if (header_[j] == header_[i])
+          fail(line_no_, fmt::format("column '{}' appears twice in the header", header_[i]));
     }
     return;
   }
@@ -153,9 +156,11 @@ std::optional<std::size_t> Reader::find(std::string_view name) const {
   return std::nullopt;
 }
 
-std::size_t Reader::require(std::string_view name) const {
-  if (auto i = find(name)) return *i;
-  fail(header_line_, fmt::format("missing required column '{}'", name));
+std::vector<std::size_t> Reader::mean_columns() const {
+  std::vector<std::size_t> cols;
+  for (const char* name : {"t", "md"})
+    if (auto c = find(name)) cols.push_back(*c);
+  return cols;
 }
 
 bool Reader::next(Row& row) {
@@ -191,8 +196,6 @@ long long Reader::integer(const Row& row, std::size_t col) const {
     fail(row.line, fmt::format("column '{}': {} is not an integer", header_[col], shown(row.fields.at(col))));
   return value;
 }
-
-void Reader::fail(std::size_t line, const std::string& message) const { throw DataError(file_, line, message); }
 
 namespace {
 
@@ -231,8 +234,10 @@ void write_row(std::ostream& out, const std::vector<std::string>& fields) {
   line.clear();
   for (std::size_t i = 0; i < fields.size(); ++i) {
     if (i) line += ',';
-    if (needs_quotes(fields[i])) append_quoted(line, fields[i]);
-    else line += fields[i];
+    if (needs_quotes(fields[i]))
+      append_quoted(line, fields[i]);
+    else
+      line += fields[i];
   }
   line += '\n';
   out.write(line.data(), static_cast<std::streamsize>(line.size()));

@@ -10,12 +10,12 @@
 
 namespace plumb {
 
-FrameReader::FrameReader(csv::Reader& reader, const AxisMap& axes, std::size_t average, bool need_magnetic)
+FrameReader::FrameReader(RowSource& reader, const AxisMap& axes, std::size_t average, bool need_magnetic)
     : reader_(reader), average_(average) {
   if (average_ < 1) throw ParameterError("average", "the number of rows per frame must be at least 1");
   for (std::size_t k = 0; k < 3; ++k) {
     col_[k] = reader_.require(axes.channel[k].column);
-    sign_[k] = axes.channel[k].sign;
+    sign_[k] = axes.channel[k].sign * reader_.unit_factor(col_[k]);
   }
   int present = 0;
   for (std::size_t k = 3; k < 6; ++k)
@@ -33,15 +33,15 @@ FrameReader::FrameReader(csv::Reader& reader, const AxisMap& axes, std::size_t a
   if (has_b_)
     for (std::size_t k = 3; k < 6; ++k) {
       col_[k] = *reader_.find(axes.channel[k].column);
-      sign_[k] = axes.channel[k].sign;
+      sign_[k] = axes.channel[k].sign * reader_.unit_factor(col_[k]);
     }
   station_col_ = reader_.find("station");
   for (std::size_t k = 0; k < (has_b_ ? 6u : 3u); ++k) mean_cols_.push_back(col_[k]);
-  for (const char* name : {"t", "md"})
-    if (auto c = reader_.find(name)) mean_cols_.push_back(*c);
+  for (std::size_t c : reader_.mean_columns())
+    if (std::find(mean_cols_.begin(), mean_cols_.end(), c) == mean_cols_.end()) mean_cols_.push_back(c);
 }
 
-FrameReader::FrameReader(csv::Reader& reader, const AxisMap& axes, const AutoAverage& rule, bool need_magnetic)
+FrameReader::FrameReader(RowSource& reader, const AxisMap& axes, const AutoAverage& rule, bool need_magnetic)
     : FrameReader(reader, axes, rule.near_vertical, need_magnetic) {
   if (rule.inclined < 1 || rule.inclined > rule.near_vertical)
     throw ParameterError("average", "the rows per inclined frame must be between 1 and the rows near vertical");
@@ -55,10 +55,40 @@ bool FrameReader::read_row() {
   return have_pending_;
 }
 
+// Bits 0-5: the triad channels whose value is NULL; bit 6: a mean column's.
+unsigned FrameReader::null_mask(const csv::Row& row) const {
+  unsigned mask = 0;
+  for (std::size_t k = 0; k < (has_b_ ? 6u : 3u); ++k)
+    if (reader_.is_null(row, col_[k])) mask |= 1u << k;
+  for (std::size_t c : mean_cols_)
+    if (reader_.is_null(row, c)) mask |= 1u << 6;
+  return mask;
+}
+
 bool FrameReader::next(Frame& frame) {
   if (!have_pending_ && !read_row()) return false;
   frame.line = pending_.line;
   frame.count = 0;
+  frame.null_input = false;
+  frame.has_gravity = true;
+  if (const unsigned nulls = null_mask(pending_)) {
+    // A row with a NULL is a frame of its own, its fields as read.
+    frame.fields.swap(pending_.fields);
+    frame.count = 1;
+    frame.null_input = (nulls & 077u) != 0;
+    frame.has_gravity = (nulls & 07u) == 0;
+    csv::Row row{frame.fields, frame.line};
+    const auto value = [&](std::size_t k) { return sign_[k] * reader_.number(row, col_[k]); };
+    frame.G = frame.has_gravity ? Vec3<double>{value(0), value(1), value(2)} : Vec3<double>{0.0, 0.0, 0.0};
+    if (frame.has_gravity && !(norm(frame.G) > 0.0))
+      reader_.fail(frame.line, "gravity reading has zero length: no direction");
+    if (has_b_ && frame.has_gravity && (nulls & 070u) == 0)
+      frame.B = Vec3<double>{value(3), value(4), value(5)};
+    else
+      frame.B.reset();
+    read_row();
+    return true;
+  }
   std::vector<double> sum(mean_cols_.size(), 0.0);
   const std::string* station = nullptr;  // the first row's station (never an averaged column)
   std::array<double, 6> channel{};
@@ -77,7 +107,8 @@ bool FrameReader::next(Frame& frame) {
       if (rad_to_deg(inclination_rad(g)) < auto_->switch_inc_deg) target = auto_->near_vertical;
     }
     if (!read_row()) break;
-  } while (frame.count < target && (!station || pending_.fields[*station_col_] == *station));
+  } while (frame.count < target && (!station || pending_.fields[*station_col_] == *station) &&
+           null_mask(pending_) == 0);
 
   const double n = static_cast<double>(frame.count);
   for (std::size_t i = 0; i < mean_cols_.size(); ++i) {
@@ -97,7 +128,7 @@ bool FrameReader::next(Frame& frame) {
   return true;
 }
 
-std::vector<StationMean> read_station_means(csv::Reader& reader, const AxisMap& axes, bool need_magnetic,
+std::vector<StationMean> read_station_means(RowSource& reader, const AxisMap& axes, bool need_magnetic,
                                             std::size_t average, const std::vector<std::string>& constant_columns) {
   const std::size_t c_station = reader.require("station");
   std::vector<std::size_t> c_const;
@@ -133,7 +164,7 @@ std::vector<StationMean> read_station_means(csv::Reader& reader, const AxisMap& 
                                           label, constant_columns[i], row.fields[c_const[i]], m.constants[i], m.line));
     if (average > 0 && m.samples >= average) continue;
     for (std::size_t k = 0; k < n_channels; ++k)
-      sums[it->second][k] += axes.channel[k].sign * reader.number(row, col[k]);
+      sums[it->second][k] += axes.channel[k].sign * reader.unit_factor(col[k]) * reader.number(row, col[k]);
     ++m.samples;
   }
   if (out.empty()) reader.fail(reader.header_line(), "header only: the file has no data rows");

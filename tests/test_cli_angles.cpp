@@ -170,13 +170,16 @@ TEST(CliUsage, LibraryParametersAreNamedByTheirFlags) {
   EXPECT_EQ(r.err, "plumb: usage: --samples: expected a whole number >= 0, got '-2'\n");
 }
 
-TEST(CliAngles, LasInputIsRefusedPlainlyUntilItIsBuilt) {
+TEST(CliAngles, TruncatedLasIsRefusedWithFileAndLineAndNoOutput) {
   TempDir dir;
   const auto las = dir.write("run.LAS", "~VERSION INFORMATION\n VERS. 2.0 :\n");
-  const auto r = run_plumb({"angles", las});
+  const auto out = dir.file("out.las");
+  const auto r = run_plumb({"angles", las, "-o", out});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_EQ(r.err.rfind("plumb: error: " + las + ": LAS well logs are not read yet", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.rfind("plumb: error: " + las + ":", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line";
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(CliAngles, MissingInputFileIsADataError) {

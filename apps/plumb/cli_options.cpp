@@ -25,14 +25,6 @@ Vec3<double> parse_triple(const std::string& option, const std::string& text) {
   return {v[0], v[1], v[2]};
 }
 
-void refuse_las(const std::string& path) {
-  if (path.size() < 4) return;
-  std::string ext = path.substr(path.size() - 4);
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".las")
-    throw DataError(path, 0, "LAS well logs are not read yet (this plumb reads CSV only; docs/formats.md)");
-}
-
 CLI::Validator whole_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

@@ -19,11 +19,6 @@ Vec3<double> parse_triple(const std::string& option, const std::string& text);
 /// the library's (ParameterError, named by its flag).
 CLI::Validator whole_number();
 
-/// Refuses a LAS well log by its name (.las, any case) with a DataError
-/// saying so, instead of letting the CSV reader fail on its first line: LAS
-/// input is planned (docs/formats.md) but not built yet.
-void refuse_las(const std::string& path);
-
 /// Reads and validates a calibration table file (plumb::read_table_file).
 CalibrationTable load_table(const std::string& path);
 

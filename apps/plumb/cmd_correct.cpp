@@ -1,5 +1,5 @@
-// plumb correct TABLE.json IN.csv [--method spline|triangulation|linear|model] [--average N|auto]
-//   [--smooth M] [--axes MAP] [--extrapolate RULE] [--max-inc DEG] -o OUT
+// plumb correct TABLE.json IN.csv|IN.las [--method spline|triangulation|linear|model] [--average N|auto]
+//   [--smooth M] [--curves MAP] [--format las|csv] [--extrapolate RULE] [--max-inc DEG] -o OUT
 // Corrects toolface by the table and recomputes azimuth from it
 // (Corrector::correct_reading; docs/method.md, "6. Correction").
 #include <fmt/format.h>
@@ -12,20 +12,21 @@
 
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "log_io.hpp"
 #include "plumb/correction.hpp"
 #include "plumb/cross_validation.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/frames.hpp"
 #include "plumb/smoothing.hpp"
-#include "station_columns.hpp"
 
 namespace plumb::cli {
 
 namespace {
 struct CorrectOptions {
+  LogOptions log;
   // method empty: the table's recorded default
-  std::string table, input, output = "-", method, axes, extrapolate = "inverse_sine";
+  std::string table, method, extrapolate = "inverse_sine";
   std::string average = "1";  // a whole number, or "auto" (AutoAverage)
   std::size_t smooth = 1;
   std::optional<double> max_inc_deg;
@@ -42,46 +43,78 @@ std::optional<std::size_t> parse_average(const std::string& text) {
   return value;
 }
 
+// An output row waiting for its smoothed values (--smooth).
+struct PendingRow {
+  std::vector<std::string> fields;
+  LogValues values;
+};
+
 void run_correct(const CorrectOptions& o) {
   const CalibrationTable loaded = load_table(o.table);
   const InterpolationMethod method = o.method.empty() ? recorded_default_method(loaded) : parse_method(o.method);
   const CorrectorOptions copt{method, parse_extrapolation(o.extrapolate), o.max_inc_deg};
-  const AxisMap axes = AxisMap::parse(o.axes);
   const Corrector corrector(loaded, copt, o.table);
-  refuse_las(o.input);
-  csv::Input in(o.input);
-  csv::Reader reader(in.stream(), in.name());
+  LogInput in = open_log(o.log);
+  RowSource& rows = *in.rows;
   const std::optional<std::size_t> average = parse_average(o.average);
   const AutoAverage auto_rule;
-  FrameReader frames = average ? FrameReader(reader, axes, *average) : FrameReader(reader, axes, auto_rule);
+  FrameReader frames = average ? FrameReader(rows, in.axes, *average) : FrameReader(rows, in.axes, auto_rule);
   MovingCircularMean smoother(o.smooth, 2);  // tf_corr, azi_corr; ParameterError "smooth" unless odd >= 1
   const bool smoothing = o.smooth > 1;
   const bool with_count = !average || *average > 1;
-  const std::optional<std::size_t> station_col = reader.find("station");
-  csv::AtomicOutput out(o.output);
-  auto& os = out.stream();
-  write_preamble(os, reader, axes);
+  const std::optional<std::size_t> station_col = rows.find("station");
+  // With the model: the standard uncertainty of the corrected toolface that
+  // its parameters' covariance gives (it grows as 1 / sin(theta) below the
+  // lowest row, where the model extrapolates itself).
+  const bool with_sd = corrector.residual_model() != nullptr;
+  std::vector<LogColumn> inserted;
+  if (with_count) inserted.push_back({"n_avg", "NAVG", "", "raw rows averaged into the frame", {}});
+  std::vector<LogColumn> computed = station_columns(in.units);
+  computed.push_back({"tf_corr_deg", "TF_C", "deg", "toolface corrected by the calibration table", {}});
+  computed.push_back({"azi_corr_deg", "AZI_C", "deg", "azimuth from the corrected toolface (eq. 3)", {}});
+  computed.push_back(flags_column(""));
+  if (with_sd)
+    computed.push_back({"tf_corr_sd_deg", "TF_C_SD", "deg", "standard uncertainty of TF_C (residual-error model)", {}});
+  const std::size_t smooth_at = computed.size();
+  if (smoothing) {
+    computed.push_back({"tf_corr_smooth_deg",
+                        "TF_C_SM",
+                        "deg",
+                        fmt::format("TF_C, moving circular mean over {} frames", o.smooth),
+                        {}});
+    computed.push_back({"azi_corr_smooth_deg",
+                        "AZI_C_SM",
+                        "deg",
+                        fmt::format("AZI_C, moving circular mean over {} frames", o.smooth),
+                        {}});
+  }
+  csv::AtomicOutput out(o.log.output);
+  const auto writer = open_log_writer(o.log, in, out.stream(), inserted, computed, !with_count);
+  note_axes(in, *writer);
   const auto& table = corrector.table();
-  os << fmt::format("# plumb correct: table {} (sensor '{}', source sha256 {}), method {}, below the lowest row {}\n",
-                    o.table, table.sensor_id, table.source_sha256, method_name(method), o.extrapolate);
+  writer->note(
+      fmt::format("plumb correct: table {} (sensor '{}', source sha256 {}), method {}, below the lowest row {}",
+                  o.table, table.sensor_id, table.source_sha256, method_name(method), o.extrapolate));
   if (const ResidualModel* m = corrector.residual_model())
-    os << fmt::format(
-        "# model (docs/model.md): d0 = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}), {}; the residual added in {} of "
-        "{} rows; below the lowest row the model extrapolates itself\n",
+    writer->note(fmt::format(
+        "model (docs/model.md): d0 = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}), {}; the residual added in {} of "
+        "{} rows; below the lowest row the model extrapolates itself",
         m->d0[0], m->d0[1], m->sd(0), m->sd(1),
         m->tilt_fitted
             ? fmt::format("mu = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}) rad", m->mu[0], m->mu[1], m->sd(2), m->sd(3))
             : fmt::format("mu not fitted (Wald statistic {:.2f} < 5.99)", m->tilt_wald),
         std::count_if(m->rows.begin(), m->rows.end(), [](const ResidualModelRow& r) { return r.gate > 0; }),
-        m->rows.size());
+        m->rows.size()));
   if (table.limits) {
-    os << fmt::format("# dead zone below {:.4f} deg (eq. 7); correction meaningful from {} (eq. 9)\n",
-                      table.limits->inc_lim_deg,
-                      table.limits->inc_min_deg ? fmt::format("{:.4f} deg", *table.limits->inc_min_deg)
-                                                : std::string("- (") + table.limits->inc_min_note + ")");
+    writer->note(fmt::format("dead zone below {:.4f} deg (eq. 7); correction meaningful from {} (eq. 9)",
+                             table.limits->inc_lim_deg,
+                             table.limits->inc_min_deg ? fmt::format("{:.4f} deg", *table.limits->inc_min_deg)
+                                                       : std::string("- (") + table.limits->inc_min_note + ")"));
   } else {
-    os << "# no dead-zone bound is known: the table has no limits (run plumb limits); no row is flagged dead_zone\n";
-    std::cerr << "plumb: note: " << o.table << " has no limits: no dead-zone bound is known, rows are not flagged\n";
+    writer->note(
+        "no dead-zone bound is known: the table has no limits (run plumb limits); no row is flagged dead_zone");
+    in.messages.push_back("plumb: note: " + o.table +
+                          " has no limits: no dead-zone bound is known, rows are not flagged");
   }
   if (!average) {
     const std::string rule = fmt::format(
@@ -89,70 +122,76 @@ void run_correct(const CorrectOptions& o) {
         "there up (paper, \"Problem statement\": 100 points are advisable only at small theta, at theta >= 7 deg "
         "frames may come much more often; more than 50 points filter the high-frequency noise)",
         auto_rule.near_vertical, auto_rule.inclined, auto_rule.switch_inc_deg, auto_rule.inclined);
-    os << "# " << rule << "\n";
-    std::cerr << "plumb: note: " << rule << "\n";
+    writer->note(rule);
+    in.messages.push_back("plumb: note: " + rule);
   }
   if (smoothing)
-    os << fmt::format(
-        "# tf_corr_smooth_deg, azi_corr_smooth_deg: moving circular mean of tf_corr_deg, azi_corr_deg over {} "
-        "frames (centred, truncated at a change of station and at an empty value; paper, \"Problem statement\": "
-        "filter the corrected curves)\n",
-        o.smooth);
-  std::vector<std::string> header = reader.header();
-  if (with_count) header.push_back("n_avg");
-  header.insert(header.end(), station_column_names.begin(), station_column_names.end());
-  // With the model: the standard uncertainty of the corrected toolface that
-  // its parameters' covariance gives (it grows as 1 / sin(theta) below the
-  // lowest row, where the model extrapolates itself).
-  const bool with_sd = corrector.residual_model() != nullptr;
-  for (const char* c : {"tf_corr_deg", "azi_corr_deg", "flags"}) header.emplace_back(c);
-  if (with_sd) header.emplace_back("tf_corr_sd_deg");
-  if (smoothing)
-    for (const char* c : {"tf_corr_smooth_deg", "azi_corr_smooth_deg"}) header.emplace_back(c);
-  csv::write_row(os, header);
+    writer->note(fmt::format(
+        "tf_corr_smooth_deg, azi_corr_smooth_deg (LAS: TF_C_SM, AZI_C_SM): moving circular mean of the corrected "
+        "toolface and azimuth over {} frames (centred, truncated at a change of station and at an empty or NULL "
+        "value; paper, \"Problem statement\": filter the corrected curves)",
+        o.smooth));
   // With --smooth: rows wait (at most M / 2 + 1 of them) until their window is complete.
-  std::deque<std::vector<std::string>> pending;
+  std::deque<PendingRow> pending;
   std::vector<std::optional<double>> smoothed;
   const auto write_ready = [&] {
     while (smoother.pop(smoothed)) {
-      auto& fields = pending.front();
-      for (const auto& a : smoothed) fields.push_back(degrees_field(a));
-      csv::write_row(os, fields);
+      PendingRow& p = pending.front();
+      for (std::size_t i = 0; i < smoothed.size(); ++i) p.values.text[smooth_at + i] = degrees_field(smoothed[i]);
+      writer->row(p.fields, p.values);
       pending.pop_front();
     }
   };
+  MagnitudeCheck magnitudes;
   std::string last_station;
+  bool last_null = false;
+  LogValues values;
   Frame frame;
   std::size_t n_frames = 0;
   while (frames.next(frame)) {
-    const auto r = corrector.correct_reading(frame.G, frame.B);
-    if (!r) reader.fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
-    if (with_count) frame.fields.push_back(std::to_string(frame.count));
-    append_station_fields(frame.fields, r->angles);
-    frame.fields.push_back(degrees_field(r->tf_corr_rad));
-    frame.fields.push_back(degrees_field(r->azi_corr_rad));
-    frame.fields.push_back(correction_flag_words(r->flags));
-    if (with_sd) {
-      const bool corrected = r->flags & (unsigned(CorrectionFlag::corrected) | unsigned(CorrectionFlag::extrapolated));
-      const auto sd_deg = corrected ? corrector.correction_sd_deg(r->angles.inc_rad, *r->angles.tf_rad) : std::nullopt;
-      frame.fields.push_back(sd_deg ? csv::format_number(*sd_deg) : std::string());
+    values.text.clear();
+    values.flags = frame.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
+    std::optional<CorrectedReading> r;
+    if (frame.has_gravity) {
+      r = corrector.correct_reading(frame.G, frame.B);
+      if (!r) rows.fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
+      append_station_values(values.text, r->angles);
+      values.text.push_back(degrees_field(r->tf_corr_rad));
+      values.text.push_back(degrees_field(r->azi_corr_rad));
+      values.text.emplace_back();  // the flags column's place
+      values.flags |= r->flags;
+      if (with_sd) {
+        const bool corrected =
+            r->flags & (unsigned(CorrectionFlag::corrected) | unsigned(CorrectionFlag::extrapolated));
+        const auto sd_deg =
+            corrected ? corrector.correction_sd_deg(r->angles.inc_rad, *r->angles.tf_rad) : std::nullopt;
+        values.text.push_back(sd_deg ? csv::format_number(*sd_deg) : std::string());
+      }
+      magnitudes.add(frame, r->angles, in, *writer);
     }
+    values.text.resize(computed.size());  // a NULL gravity reading: nothing computed
+    if (with_count) frame.fields.push_back(std::to_string(frame.count));
     if (smoothing) {
       const bool new_station = station_col && (n_frames == 0 || frame.fields[*station_col] != last_station);
       if (station_col) last_station = frame.fields[*station_col];
-      const std::optional<double> angles[2] = {r->tf_corr_rad, r->azi_corr_rad};
-      smoother.push(angles, n_frames == 0 || new_station);
-      pending.push_back(frame.fields);
+      const std::optional<double> angles[2] = {r ? r->tf_corr_rad : std::nullopt, r ? r->azi_corr_rad : std::nullopt};
+      // A row with a NULL triad value is a segment of its own: the window never crosses it.
+      smoother.push(angles, n_frames == 0 || new_station || frame.null_input || last_null);
+      last_null = frame.null_input;
+      pending.push_back({frame.fields, values});
       write_ready();
     } else {
-      csv::write_row(os, frame.fields);
+      writer->row(frame.fields, values);
     }
     ++n_frames;
   }
   smoother.finish();
   write_ready();
-  if (n_frames == 0) reader.fail(reader.header_line(), "header only: the file has no data rows");
+  if (n_frames == 0) rows.fail(rows.header_line(), "header only: the file has no data rows");
+  magnitudes.finish(in, *writer);
+  writer->finish();
   out.commit();
+  print_messages(in);
 }
 }  // namespace
 
@@ -160,8 +199,7 @@ void add_correct(CLI::App& app) {
   auto o = std::make_shared<CorrectOptions>();
   auto* cmd = app.add_subcommand("correct", "Correct toolface by the table, then azimuth from it (eq. 3)");
   cmd->add_option("table", o->table, "table JSON from plumb calibrate")->required();
-  cmd->add_option("input", o->input, "samples CSV (gx,gy,gz; bx,by,bz for azimuth); - for stdin")->required();
-  cmd->add_option("-o,--output", o->output, "output CSV; - for stdout")->capture_default_str();
+  add_log_options(*cmd, o->log);
   cmd->add_option("--method", o->method,
                   "interpolation: spline (Hyman-limited Akima), triangulation, linear, or model (the residual-error "
                   "model's absolute correction, docs/model.md); default: the table's recorded default "
@@ -177,7 +215,6 @@ void add_correct(CLI::App& app) {
                   "or an empty value), added as tf_corr_smooth_deg, azi_corr_smooth_deg; 1: none")
       ->check(whole_number())
       ->capture_default_str();
-  cmd->add_option("--axes", o->axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row: inverse_sine, linear_log or hold")
       ->capture_default_str();
   cmd->add_option("--max-inc", o->max_inc_deg,
@@ -188,9 +225,11 @@ void add_correct(CLI::App& app) {
       "corrected).\n"
       "flags: corrected | extrapolated (below the lowest row) | passed_through (above the reference or --max-inc),\n"
       "plus dead_zone (below theta_lim, eq. 7) and below_min (below theta_min, eq. 9) when the table has limits,\n"
-      "vertical (no toolface) and no_magnetic (no azimuth).\n"
+      "vertical (no toolface), no_magnetic (no azimuth) and null_input (a NULL triad value in a LAS row).\n"
       "With --smooth M > 1 also tf_corr_smooth_deg,azi_corr_smooth_deg; with --average N > 1 or auto, n_avg (rows per "
-      "frame) after the input columns.");
+      "frame) after the input columns.\n"
+      "LAS output: the input's curves, NAVG, then INC,TF,AZI,GTOT,BTOT,DIP,TF_C,AZI_C,FLAG (TF_C_SD, TF_C_SM,\n"
+      "AZI_C_SM); FLAG is the sum of the bits listed in ~O (docs/logging.md).");
   cmd->callback([o] { run_correct(*o); });
 }
 

@@ -27,6 +27,8 @@ struct AxisSource {
 /// Channel order: gx, gy, gz, bx, by, bz.
 struct AxisMap {
   std::array<AxisSource, 6> channel{{{"gx", 1}, {"gy", 1}, {"gz", 1}, {"bx", 1}, {"by", 1}, {"bz", 1}}};
+  /// The channels the text form named (parse); the others have their default.
+  std::array<bool, 6> given{};
 
   static constexpr std::array<std::string_view, 6> names{"gx", "gy", "gz", "bx", "by", "bz"};
 

@@ -54,6 +54,7 @@ enum class CorrectionFlag : unsigned {
   below_min = 1u << 4,       ///< theta < theta_min (eq. 9): the correction is below the noise
   vertical = 1u << 5,        ///< no toolface at all: nothing to correct
   no_magnetic = 1u << 6,     ///< no magnetometer: no azimuth
+  null_input = 1u << 7,      ///< a triad value of the row is the log's NULL (LAS): what it needs is not computed
 };
 
 std::string correction_flag_words(unsigned flags);

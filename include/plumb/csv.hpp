@@ -25,13 +25,9 @@
 #include <string_view>
 #include <vector>
 
-namespace plumb::csv {
+#include "plumb/row_source.hpp"
 
-/// One data row: its fields (unquoted) and its 1-based line number.
-struct Row {
-  std::vector<std::string> fields;
-  std::size_t line = 0;
-};
+namespace plumb::csv {
 
 /// Parses one line into fields (RFC 4180 quoting, surrounding blanks of
 /// unquoted fields trimmed). nullopt when a quote is left open.
@@ -42,37 +38,34 @@ std::optional<std::vector<std::string>> split_line(std::string_view line);
 std::optional<double> parse_number(std::string_view text);
 
 /// Streaming reader of a samples CSV. Throws plumb::DataError.
-class Reader {
+class Reader final : public RowSource {
  public:
   /// `file` names the source in messages ("-" for standard input). Reads up
   /// to and including the header; an empty input is an error.
   Reader(std::istream& in, std::string file);
 
-  const std::string& file() const noexcept { return file_; }
-  const std::vector<std::string>& header() const noexcept { return header_; }
+  const std::string& file() const noexcept override { return file_; }
+  const std::vector<std::string>& header() const noexcept override { return header_; }
   /// Comment lines that stood before the header, without their '#'.
   const std::vector<std::string>& leading_comments() const noexcept { return comments_; }
-  std::size_t header_line() const noexcept { return header_line_; }
+  std::size_t header_line() const noexcept override { return header_line_; }
 
   /// Index of a column, if present (exact, case-sensitive name).
-  std::optional<std::size_t> find(std::string_view name) const;
-  /// Index of a column that must be present; DataError at the header line.
-  std::size_t require(std::string_view name) const;
+  std::optional<std::size_t> find(std::string_view name) const override;
 
   /// Next data row; false at the end of input. A row with a different number
   /// of fields than the header, or an open quote, is a DataError.
-  bool next(Row& row);
+  bool next(Row& row) override;
   /// Number of data rows returned so far.
   std::size_t rows_read() const noexcept { return rows_; }
 
   /// The value in column `col` of `row` as a finite number, or DataError
   /// naming file, line, column and the offending text.
-  double number(const Row& row, std::size_t col) const;
+  double number(const Row& row, std::size_t col) const override;
+  /// `t` and `md`, when present.
+  std::vector<std::size_t> mean_columns() const override;
   /// As number(), for a column that must hold an integer.
   long long integer(const Row& row, std::size_t col) const;
-
-  /// A DataError located at `line` of this file.
-  [[noreturn]] void fail(std::size_t line, const std::string& message) const;
 
  private:
   bool read_line(std::string& line);

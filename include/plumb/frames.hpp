@@ -1,13 +1,15 @@
-// plumb/frames.hpp - frames from a samples CSV: axis mapping and averaging
-// (the samples file of docs/formats.md).
+// plumb/frames.hpp - frames from a log (a samples CSV, docs/formats.md, or a
+// LAS well log, docs/logging.md): axis mapping and averaging.
 //
 // A frame is the mean of N consecutive raw samples (paper: N =
 // paper::samples_per_frame gives a frame every 1.6 s at
 // paper::sample_period_s). Averaging never crosses a change of the
 // `station` column; the last frame of a station may hold fewer than N rows and
-// says how many it holds. Triad columns and `t`, `md` are averaged
-// arithmetically; every other column (labels, set values, indices) takes the
-// value of the frame's first row, unchanged.
+// says how many it holds. Triad columns and the source's mean columns (a
+// CSV's `t`, `md`; a LAS file's index) are averaged arithmetically; every
+// other column (labels, set values) takes the value of the frame's first row,
+// unchanged. A row that holds the file's NULL mark in a triad or mean column
+// (LAS) is a frame of its own: averaging never crosses it.
 #pragma once
 
 #include <array>
@@ -20,6 +22,7 @@
 #include "plumb/axes.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/paper.hpp"
+#include "plumb/row_source.hpp"
 
 namespace plumb {
 
@@ -39,8 +42,10 @@ struct AutoAverage {
 };
 
 struct Frame {
-  Vec3<double> G;                   ///< mean accelerometer reading, tool frame, input units
-  std::optional<Vec3<double>> B;    ///< mean magnetometer reading, when the file has one
+  Vec3<double> G;                   ///< mean accelerometer reading, tool frame, input units (of gx)
+  std::optional<Vec3<double>> B;    ///< mean magnetometer reading, when the file has one (units of bx)
+  bool has_gravity = true;          ///< false when a gravity value is NULL: G is zero, nothing to compute
+  bool null_input = false;          ///< a triad value of the row is NULL (B absent if a magnetic one is)
   std::vector<std::string> fields;  ///< text of every input column for output
   std::size_t line = 0;             ///< line of the frame's first row
   std::size_t count = 0;            ///< raw rows averaged into this frame
@@ -52,10 +57,10 @@ class FrameReader {
   /// gravity columns of `axes` are required; the magnetic ones are used when
   /// all three are present (one or two of them alone is an error), and
   /// required when `need_magnetic`.
-  FrameReader(csv::Reader& reader, const AxisMap& axes, std::size_t average, bool need_magnetic = false);
+  FrameReader(RowSource& reader, const AxisMap& axes, std::size_t average, bool need_magnetic = false);
   /// Rows per frame by inclination (AutoAverage); ParameterError "average"
   /// unless 1 <= inclined <= near_vertical.
-  FrameReader(csv::Reader& reader, const AxisMap& axes, const AutoAverage& rule, bool need_magnetic = false);
+  FrameReader(RowSource& reader, const AxisMap& axes, const AutoAverage& rule, bool need_magnetic = false);
 
   bool has_magnetic() const noexcept { return has_b_; }
   /// Next frame; false at the end. DataError on bad rows. A zero-length
@@ -64,11 +69,12 @@ class FrameReader {
 
  private:
   bool read_row();
-  csv::Reader& reader_;
+  unsigned null_mask(const csv::Row& row) const;
+  RowSource& reader_;
   std::size_t average_;
   std::optional<AutoAverage> auto_;
   std::array<std::size_t, 6> col_{};
-  std::array<int, 6> sign_{};
+  std::array<double, 6> sign_{};  ///< the mapping's sign times the source's unit factor
   bool has_b_ = false;
   std::optional<std::size_t> station_col_;
   std::vector<std::size_t> mean_cols_;  ///< averaged columns (triads, t, md)
@@ -93,7 +99,7 @@ struct StationMean {
 /// otherwise). With `average` > 0 a station is the mean of its first `average`
 /// rows, and a station with fewer is refused. Stations come in order of first
 /// appearance; their rows need not be contiguous.
-std::vector<StationMean> read_station_means(csv::Reader& reader, const AxisMap& axes, bool need_magnetic,
+std::vector<StationMean> read_station_means(RowSource& reader, const AxisMap& axes, bool need_magnetic,
                                             std::size_t average, const std::vector<std::string>& constant_columns);
 
 }  // namespace plumb

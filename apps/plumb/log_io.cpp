@@ -1,0 +1,271 @@
+#include "log_io.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "plumb/correction.hpp"
+#include "plumb/error.hpp"
+
+namespace plumb::cli {
+
+void add_log_options(CLI::App& cmd, LogOptions& o) {
+  cmd.add_option("input", o.input, "samples CSV or LAS well log (gx,gy,gz required; bx,by,bz for azimuth); - for stdin")
+      ->required();
+  cmd.add_option("-o,--output", o.output, "output CSV or LAS; - for stdout")->capture_default_str();
+  cmd.add_option("--input-format", o.input_format,
+                 "las or csv (default: by the input's extension, .las or .csv; else by its content)")
+      ->check(CLI::IsMember({"las", "csv"}));
+  cmd.add_option("--format", o.format,
+                 "output format, las or csv (default: by the output's extension, else the input's)")
+      ->check(CLI::IsMember({"las", "csv"}));
+  cmd.add_option("--curves", o.curves,
+                 "which columns / LAS curves hold the triads, e.g. gx=ACCX,gy=ACCY,gz=ACCZ,bx=MAGX,by=MAGY,bz=MAGZ "
+                 "(a sign allowed: gx=-ACCY); LAS default: GX..BZ or the common vendor mnemonics (docs/logging.md)");
+  cmd.add_option("--axes", o.axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az (the same mapping as --curves)");
+  cmd.add_option("--suffix", o.suffix,
+                 "LAS output: append this to the mnemonic of every curve plumb writes (INC_PL with _PL), for an input "
+                 "that already holds curves of those names");
+}
+
+namespace {
+
+// A stream of `prefix` then what `rest` holds: standard input after the
+// lines read from it to tell its format.
+class PrefixedBuffer final : public std::streambuf {
+ public:
+  PrefixedBuffer(std::string prefix, std::streambuf& rest) : prefix_(std::move(prefix)), rest_(rest) {
+    setg(prefix_.data(), prefix_.data(), prefix_.data() + prefix_.size());
+  }
+
+ private:
+  int_type underflow() override {
+    const std::streamsize n = rest_.sgetn(block_.data(), static_cast<std::streamsize>(block_.size()));
+    if (n <= 0) return traits_type::eof();
+    setg(block_.data(), block_.data(), block_.data() + n);
+    return traits_type::to_int_type(block_[0]);
+  }
+  std::string prefix_;
+  std::streambuf& rest_;
+  std::array<char, 1 << 16> block_{};
+};
+
+LogFormat input_format(const LogOptions& o) {
+  if (!o.input_format.empty()) return parse_log_format(o.input_format);
+  if (o.input != "-")
+    if (const auto by_name = log_format_of_name(o.input)) return *by_name;
+  if (o.input == "-") return LogFormat::csv;  // decided by open_log from the first lines
+  std::ifstream f(o.input, std::ios::binary);
+  if (!f) throw DataError(o.input, 0, "cannot open for reading");
+  std::string head(4096, '\0');
+  f.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(f.gcount()));
+  return log_format_of_text(head);
+}
+
+std::string channel_note(const LogInput& in) {
+  const auto& header = in.rows->header();
+  std::string out;
+  for (std::size_t k = 0; k < 6; ++k) {
+    const auto col = in.rows->find(in.axes.channel[k].column);
+    if (!col) continue;
+    const auto* las = dynamic_cast<const LasRows*>(in.rows.get());
+    const std::string& unit = las->las().curves[*col].unit;
+    if (!out.empty()) out += ", ";
+    out += fmt::format("{}={}{} [{}]", AxisMap::names[k], in.axes.channel[k].sign < 0 ? "-" : "", header[*col],
+                       unit.empty() ? "no unit" : unit);
+  }
+  return out;
+}
+
+}  // namespace
+
+LogInput open_log(const LogOptions& o) {
+  if (!o.axes.empty() && !o.curves.empty())
+    throw UsageError("--curves and --axes are one mapping (channel=[-]column): give one of them");
+  LogInput in;
+  try {
+    in.axes = AxisMap::parse(o.curves.empty() ? o.axes : o.curves);
+  } catch (const ParameterError& e) {
+    if (o.curves.empty()) throw;
+    throw UsageError(fmt::format("--curves: {}", e.what()));
+  }
+  in.format = input_format(o);
+  std::istream* sniffed = nullptr;
+  if (o.input == "-" && o.input_format.empty()) {
+    // Read standard input up to its first line that is not blank or a
+    // comment; whichever reader reads it then reads those lines again.
+    std::string head, line;
+    while (std::getline(std::cin, line)) {
+      head += line;
+      head += '\n';
+      const auto first = line.find_first_not_of(" \t\r");
+      if (first != std::string::npos && line[first] != '#') break;
+    }
+    if (std::cin.bad()) throw DataError("-", 0, "read error");
+    in.format = log_format_of_text(head);
+    in.sniffed_buf = std::make_unique<PrefixedBuffer>(std::move(head), *std::cin.rdbuf());
+    in.sniffed = std::make_unique<std::istream>(in.sniffed_buf.get());
+    sniffed = in.sniffed.get();
+  }
+  if (in.format == LogFormat::csv) {
+    std::unique_ptr<csv::Reader> reader;
+    if (sniffed) {
+      reader = std::make_unique<csv::Reader>(*sniffed, "-");
+    } else {
+      in.csv_file = std::make_unique<csv::Input>(o.input);
+      reader = std::make_unique<csv::Reader>(in.csv_file->stream(), in.csv_file->name());
+    }
+    if (reader->header().size() == 1 && !reader->header()[0].empty() && reader->header()[0][0] == '~')
+      reader->fail(reader->header_line(), "this is a LAS file, not a CSV: give --input-format las");
+    in.rows = std::move(reader);
+    return in;
+  }
+  LasFile las;
+  if (sniffed) {
+    las = read_las(*sniffed, "-");
+  } else {
+    csv::Input file(o.input);
+    las = read_las(file.stream(), file.name());
+  }
+  for (const std::string& w : las.warnings) in.messages.push_back("plumb: warning: " + w);
+  auto rows = std::make_unique<LasRows>(std::move(las));
+  in.axes = resolve_las_curves(*rows, in.axes);
+  for (std::size_t k = 0; k < 3; ++k) {
+    if (rows->find(in.axes.channel[k].column)) continue;
+    std::string candidates, curves;
+    for (std::string_view m : default_curve_mnemonics[k])
+      candidates += (candidates.empty() ? "" : ", ") + std::string(m);
+    for (const std::string& c : rows->header()) curves += (curves.empty() ? "" : " ") + c;
+    rows->fail(rows->header_line(),
+               in.axes.given[k]
+                   ? fmt::format("no curve {} for {} in ~C (its curves: {})", in.axes.channel[k].column,
+                                 AxisMap::names[k], curves)
+                   : fmt::format("no curve for {} (none of {}): name it with --curves {}=MNEMONIC (the curves: {})",
+                                 AxisMap::names[k], candidates, AxisMap::names[k], curves));
+  }
+  in.units = rows->set_triads(in.axes);
+  in.rows = std::move(rows);
+  in.messages.push_back("plumb: note: " + in.rows->file() + ": " + channel_note(in));
+  if (!in.units.gravity)
+    in.messages.push_back("plumb: note: " + in.rows->file() +
+                          ": the accelerometer curves have no unit: GTOT is written in their unknown unit, unchecked");
+  return in;
+}
+
+LogFormat output_format(const LogOptions& o, LogFormat input) {
+  if (!o.format.empty()) return parse_log_format(o.format);
+  if (o.output != "-")
+    if (const auto by_name = log_format_of_name(o.output)) return *by_name;
+  return input;
+}
+
+std::unique_ptr<LogWriter> open_log_writer(const LogOptions& o, const LogInput& in, std::ostream& out,
+                                           std::vector<LogColumn> inserted, std::vector<LogColumn> computed,
+                                           bool same_rows) {
+  if (o.suffix.find_first_of(" \t.:\r\n") != std::string::npos)
+    throw UsageError(fmt::format("--suffix: '{}' cannot be part of a LAS mnemonic (no blank, '.' or ':')", o.suffix));
+  for (auto* columns : {&inserted, &computed})
+    for (LogColumn& c : *columns) c.mnemonic += o.suffix;
+  try {
+    return make_log_writer(output_format(o, in.format), out, *in.rows, std::move(inserted), std::move(computed),
+                           same_rows);
+  } catch (const DataError& e) {
+    if (e.message().find("already has a curve") == std::string::npos) throw;
+    throw DataError(
+        e.file(), e.line(),
+        e.message() + fmt::format("; or name plumb's curves apart with --suffix (e.g. --suffix _PL: INC_PL)"));
+  }
+}
+
+std::vector<LogColumn> station_columns(const LasRows::Units& units) {
+  return {{"inc_deg", "INC", "deg", "inclination (eq. 2)", {}},
+          {"tf_deg", "TF", "deg", "toolface, uncorrected (eq. 1)", {}},
+          {"azi_deg", "AZI", "deg", "azimuth from the uncorrected toolface (eq. 3)", {}},
+          {"gtotal", "GTOT", units.gravity_text, "|G|, total gravity", {}},
+          {"btotal", "BTOT", units.magnetic_text, "|B|, total magnetic field", {}},
+          {"dip_deg", "DIP", "deg", "magnetic dip", {}}};
+}
+
+LogColumn flags_column(const std::string& none) {
+  return {"flags",
+          "FLAG",
+          "",
+          "bits: 1 corrected, 2 extrapolated, 4 passed_through, 8 dead_zone, 16 below_min, 32 vertical, 64 "
+          "no_magnetic, 128 null_input",
+          [none](unsigned flags) {
+            std::string w = correction_flag_words(flags);
+            return w.empty() ? none : w;
+          },
+          {"FLAG: the sum of these bits (the words of the CSV output's flags column):",
+           "  1 corrected: inside the table, the toolface correction interpolated and applied",
+           "  2 extrapolated: below the table's lowest row, the correction extrapolated and applied",
+           "  4 passed_through: above the reference row (or --max-inc), the toolface unchanged",
+           "  8 dead_zone: below theta_lim (eq. 7), values present but not trustworthy",
+           "  16 below_min: below theta_min (eq. 9), the correction is below the noise",
+           "  32 vertical: no toolface at all (x = y = 0)", "  64 no_magnetic: no magnetometer reading, no azimuth",
+           "  128 null_input: a triad value of the row is NULL: what it needs is NULL too"}};
+}
+
+std::string degrees_field(const std::optional<double>& rad) {
+  return rad ? csv::format_number(rad_to_deg(*rad)) : std::string();
+}
+
+void append_station_values(std::vector<std::string>& text, const StationAngles<double>& s) {
+  text.push_back(csv::format_number(rad_to_deg(s.inc_rad)));
+  text.push_back(degrees_field(s.tf_rad));
+  text.push_back(degrees_field(s.azi_rad));
+  text.push_back(csv::format_number(s.g_total));
+  text.push_back(s.b_total ? csv::format_number(*s.b_total) : std::string());
+  text.push_back(degrees_field(s.dip_rad));
+}
+
+unsigned correction_bits(unsigned station_flags) {
+  unsigned out = 0;
+  if (station_flags & unsigned(StationFlag::vertical)) out |= unsigned(CorrectionFlag::vertical);
+  if (station_flags & unsigned(StationFlag::no_magnetic)) out |= unsigned(CorrectionFlag::no_magnetic);
+  return out;
+}
+
+void MagnitudeCheck::add(const Frame& frame, const StationAngles<double>& s, LogInput& in, LogWriter& out) {
+  if (done_ || frame.count != 1) return;  // a frame's mean has its rows' magnitude: the single rows suffice
+  g_.push_back(s.g_total);
+  if (s.b_total) b_.push_back(*s.b_total);
+  if (g_.size() == rows) finish(in, out);
+}
+
+void MagnitudeCheck::finish(LogInput& in, LogWriter& out) {
+  if (done_) return;
+  done_ = true;
+  if (in.format == LogFormat::las && !g_.empty()) {
+    const auto median = [](std::vector<double>& v) {
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      return v[v.size() / 2];
+    };
+    const double g = median(g_);
+    const std::optional<double> b = b_.empty() ? std::nullopt : std::optional<double>(median(b_));
+    if (const auto w = implausible_magnitudes(in.units, g, b)) {
+      in.messages.push_back("plumb: warning: " + in.rows->file() + ": " + *w);
+      out.note("warning: " + *w);
+    }
+  }
+  out.close_header();
+}
+
+void print_messages(const LogInput& in) {
+  for (const std::string& m : in.messages) std::cerr << m << '\n';
+}
+
+void note_axes(const LogInput& in, LogWriter& out) {
+  if (in.format == LogFormat::las) {
+    out.note("triads read from: " + channel_note(in));
+    return;
+  }
+  if (!in.axes.is_identity()) out.note("--axes " + in.axes.to_string());
+}
+
+}  // namespace plumb::cli

@@ -1,0 +1,92 @@
+// apps/plumb/log_io.hpp - the input and output logs of `angles` and
+// `correct`: CSV or LAS by --input-format / --format, the file's extension or
+// its content; the triad curves by --curves / --axes or the default
+// mnemonics; the notes and warnings printed on stderr (docs/logging.md).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "plumb/angles.hpp"
+#include "plumb/csv.hpp"
+#include "plumb/frames.hpp"
+#include "plumb/well_log.hpp"
+
+namespace plumb::cli {
+
+/// The options every log command shares.
+struct LogOptions {
+  std::string input, output = "-", input_format, format, axes, curves;
+  std::string suffix;  ///< appended to every LAS mnemonic plumb writes
+};
+
+/// Adds input, -o, --input-format, --format, --axes and --curves.
+void add_log_options(CLI::App& cmd, LogOptions& o);
+
+/// An opened input log: its rows (a csv::Reader or a LasRows), the triads'
+/// columns and their units.
+struct LogInput {
+  std::unique_ptr<csv::Input> csv_file;  ///< the CSV stream the reader reads
+  std::unique_ptr<RowSource> rows;
+  LogFormat format = LogFormat::csv;
+  AxisMap axes;
+  LasRows::Units units;  ///< LAS: the triads' units; CSV: none given
+  /// stderr lines ("plumb: note: ...", "plumb: warning: ...") printed by
+  /// print_messages() once the output is written: an error stays one line.
+  std::vector<std::string> messages;
+  std::unique_ptr<std::streambuf> sniffed_buf;  ///< standard input looked into (open_log)
+  std::unique_ptr<std::istream> sniffed;
+};
+
+/// Prints in.messages on stderr.
+void print_messages(const LogInput& in);
+
+/// Opens o.input; keeps the LAS reader's warnings and, for LAS, the curves
+/// used in `messages`. Standard input is LAS when its first line that is not
+/// blank or a comment starts with '~' (the lines read to see it are read
+/// again by the CSV reader).
+LogInput open_log(const LogOptions& o);
+
+/// The output's format: --format, else the output's extension, else the input's.
+LogFormat output_format(const LogOptions& o, LogFormat input);
+
+/// The writer of the output (make_log_writer), with --suffix applied to the
+/// mnemonics of `inserted` and `computed`; a clash with an input curve says
+/// to use --suffix.
+std::unique_ptr<LogWriter> open_log_writer(const LogOptions& o, const LogInput& in, std::ostream& out,
+                                           std::vector<LogColumn> inserted, std::vector<LogColumn> computed,
+                                           bool same_rows);
+
+/// inc_deg/INC .. dip_deg/DIP, with GTOT and BTOT in the triads' units.
+std::vector<LogColumn> station_columns(const LasRows::Units& units);
+/// A flags column: words in CSV (`none` when no bit is set), the number in LAS.
+LogColumn flags_column(const std::string& none);
+
+/// The six values of `s` (inc, tf, azi, |G|, |B|, dip) appended as text.
+void append_station_values(std::vector<std::string>& text, const StationAngles<double>& s);
+/// Degrees text of an optional angle in radians (empty when absent).
+std::string degrees_field(const std::optional<double>& rad);
+/// CorrectionFlag bits of StationFlag bits (vertical, no_magnetic).
+unsigned correction_bits(unsigned station_flags);
+
+/// Checks the magnitudes against the units (LAS only; implausible_magnitudes)
+/// on the first `rows` single-row frames (or all, when fewer), warns on
+/// stderr and in an output note, then closes the output's header.
+class MagnitudeCheck {
+ public:
+  static constexpr std::size_t rows = 1000;
+  void add(const Frame& frame, const StationAngles<double>& s, LogInput& in, LogWriter& out);
+  void finish(LogInput& in, LogWriter& out);
+
+ private:
+  std::vector<double> g_, b_;
+  bool done_ = false;
+};
+
+/// The notes a run writes: the axis mapping (when not the identity).
+void note_axes(const LogInput& in, LogWriter& out);
+
+}  // namespace plumb::cli
