@@ -190,3 +190,32 @@ TEST(CliAngles, MissingInputFileIsADataError) {
 
 }  // namespace
 }  // namespace plumb
+
+namespace plumb {
+namespace {
+
+// --average auto (the paper's advice, "Problem statement"): a frame first
+// averages 50 rows; when their mean is below 7 deg it goes on to 100. Rows
+// 1-150 lie at 1 deg, 151-270 at 10 deg: frames of 100 (1 deg), 100 (50 rows
+// at 1 deg decide), 50 (10 deg) and the last 20.
+TEST(CliAngles, AverageAutoTakesManyRowsNearVertical) {
+  TempDir dir;
+  std::string csv = "gx,gy,gz\n";
+  for (int i = 0; i < 270; ++i) {
+    const double inc = deg_to_rad(i < 150 ? 1.0 : 10.0);
+    csv += fmt::format("{},0,{}\n", std::sin(inc), std::cos(inc));
+  }
+  const auto r = run_plumb({"angles", dir.write("in.csv", csv), "--average", "auto"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Table t = parse(r.out);
+  ASSERT_EQ(t.rows.size(), 4u);
+  const double expected[] = {100, 100, 50, 20};
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(t.num(i, "n_avg"), expected[i]) << i;
+  EXPECT_NEAR(t.num(0, "inc_deg"), 1.0, 1e-12);
+  EXPECT_NEAR(t.num(2, "inc_deg"), 10.0, 1e-12);
+  EXPECT_NE(r.err.find("plumb: note: --average auto: 100 raw rows per frame"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("# --average auto: 100 raw rows per frame"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace plumb

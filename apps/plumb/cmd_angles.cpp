@@ -1,4 +1,4 @@
-// plumb angles IN.csv|IN.las [-o OUT] [--average N] [--curves MAP] [--format las|csv]
+// plumb angles IN.csv|IN.las [-o OUT] [--average N|auto] [--curves MAP] [--format las|csv]
 // Toolface, inclination, azimuth and the quality figures of every frame.
 #include <memory>
 #include <string>
@@ -15,19 +15,22 @@ namespace plumb::cli {
 namespace {
 struct AnglesOptions {
   LogOptions log;
-  std::size_t average = 1;
+  std::string average = "1";  // a whole number, or "auto" (AutoAverage)
 };
 
 void run_angles(const AnglesOptions& o) {
   LogInput in = open_log(o.log);
-  FrameReader frames(*in.rows, in.axes, o.average);
+  const std::optional<std::size_t> average = parse_average(o.average);
+  FrameReader frames = open_frames(*in.rows, in.axes, average);
+  const bool with_count = !average || *average > 1;
   csv::AtomicOutput out(o.log.output);
   std::vector<LogColumn> inserted;
-  if (o.average > 1) inserted.push_back({"n_avg", "NAVG", "", "raw rows averaged into the frame", {}});
+  if (with_count) inserted.push_back({"n_avg", "NAVG", "", "raw rows averaged into the frame", {}});
   std::vector<LogColumn> computed = station_columns(in.units);
   computed.push_back(flags_column("ok"));
-  const auto writer = open_log_writer(o.log, in, out.stream(), inserted, computed, o.average == 1);
+  const auto writer = open_log_writer(o.log, in, out.stream(), inserted, computed, !with_count);
   note_axes(in, *writer);
+  if (!average) note_auto_average(in, *writer);
   MagnitudeCheck magnitudes;
   LogValues values;
   Frame frame;
@@ -45,7 +48,7 @@ void run_angles(const AnglesOptions& o) {
       values.text.assign(computed.size(), std::string());
     }
     values.text.emplace_back();  // the flags column's place
-    if (o.average > 1) frame.fields.push_back(std::to_string(frame.count));
+    if (with_count) frame.fields.push_back(std::to_string(frame.count));
     writer->row(frame.fields, values);
     ++n_frames;
   }
@@ -61,12 +64,10 @@ void add_angles(CLI::App& app) {
   auto opts = std::make_shared<AnglesOptions>();
   auto* cmd = app.add_subcommand("angles", "Toolface, inclination, azimuth, |G|, |B| and dip of every frame");
   add_log_options(*cmd, opts->log);
-  cmd->add_option("--average", opts->average, "average N consecutive rows into one frame (never across a station)")
-      ->check(whole_number())
-      ->capture_default_str();
+  add_average_option(*cmd, opts->average);
   cmd->footer(
       "Output: the input columns, then inc_deg,tf_deg,azi_deg,gtotal,btotal,dip_deg,flags\n"
-      "(n_avg before them with --average); in LAS the curves INC,TF,AZI,GTOT,BTOT,DIP,FLAG (NAVG).\n"
+      "(n_avg before them with --average N > 1 or auto); in LAS the curves INC,TF,AZI,GTOT,BTOT,DIP,FLAG (NAVG).\n"
       "Angles in degrees; tf and azi in [0,360), inc in [0,180]. An empty value (LAS: NULL) is undefined;\n"
       "flags says why (vertical: no toolface; no_magnetic; null_input: a NULL triad value). docs/logging.md.");
   cmd->callback([opts] { run_angles(*opts); });

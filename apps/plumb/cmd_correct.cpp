@@ -32,17 +32,6 @@ struct CorrectOptions {
   std::optional<double> max_inc_deg;
 };
 
-// --average: "auto" (nullopt) or a whole number.
-std::optional<std::size_t> parse_average(const std::string& text) {
-  if (text == "auto") return std::nullopt;
-  std::size_t value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end)
-    throw UsageError(fmt::format("--average: expected a whole number >= 1 or 'auto', got '{}'", text));
-  return value;
-}
-
 // An output row waiting for its smoothed values (--smooth).
 struct PendingRow {
   std::vector<std::string> fields;
@@ -57,8 +46,7 @@ void run_correct(const CorrectOptions& o) {
   LogInput in = open_log(o.log);
   RowSource& rows = *in.rows;
   const std::optional<std::size_t> average = parse_average(o.average);
-  const AutoAverage auto_rule;
-  FrameReader frames = average ? FrameReader(rows, in.axes, *average) : FrameReader(rows, in.axes, auto_rule);
+  FrameReader frames = open_frames(rows, in.axes, average);
   MovingCircularMean smoother(o.smooth, 2);  // tf_corr, azi_corr; ParameterError "smooth" unless odd >= 1
   const bool smoothing = o.smooth > 1;
   const bool with_count = !average || *average > 1;
@@ -116,15 +104,7 @@ void run_correct(const CorrectOptions& o) {
     in.messages.push_back("plumb: note: " + o.table +
                           " has no limits: no dead-zone bound is known, rows are not flagged");
   }
-  if (!average) {
-    const std::string rule = fmt::format(
-        "--average auto: {} raw rows per frame where the mean of the first {} is below {} deg inclination, {} from "
-        "there up (paper, \"Problem statement\": 100 points are advisable only at small theta, at theta >= 7 deg "
-        "frames may come much more often; more than 50 points filter the high-frequency noise)",
-        auto_rule.near_vertical, auto_rule.inclined, auto_rule.switch_inc_deg, auto_rule.inclined);
-    writer->note(rule);
-    in.messages.push_back("plumb: note: " + rule);
-  }
+  if (!average) note_auto_average(in, *writer);
   if (smoothing)
     writer->note(fmt::format(
         "tf_corr_smooth_deg, azi_corr_smooth_deg (LAS: TF_C_SM, AZI_C_SM): moving circular mean of the corrected "
@@ -204,12 +184,7 @@ void add_correct(CLI::App& app) {
                   "interpolation: spline (Hyman-limited Akima), triangulation, linear, or model (the residual-error "
                   "model's absolute correction, docs/model.md); default: the table's recorded default "
                   "(calibrate's cross-validation), spline for a table without one");
-  cmd->add_option("--average", o->average,
-                  "average N consecutive rows into one frame (never across a station); auto: 100 below 7 deg "
-                  "inclination, 50 from 7 deg (the paper's advice; docs/method.md, section 6)")
-      ->check(
-          CLI::Validator([](std::string& text) { return text == "auto" ? std::string() : whole_number()(text); }, ""))
-      ->capture_default_str();
+  add_average_option(*cmd, o->average);
   cmd->add_option("--smooth", o->smooth,
                   "moving circular mean of tf_corr and azi_corr over M frames (odd; centred; never across a station "
                   "or an empty value), added as tf_corr_smooth_deg, azi_corr_smooth_deg; 1: none")

@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <fstream>
 #include <iostream>
 #include <sstream>
 
+#include "cli_options.hpp"
 #include "plumb/correction.hpp"
 #include "plumb/error.hpp"
 
@@ -180,6 +182,41 @@ std::unique_ptr<LogWriter> open_log_writer(const LogOptions& o, const LogInput& 
         e.file(), e.line(),
         e.message() + fmt::format("; or name plumb's curves apart with --suffix (e.g. --suffix _PL: INC_PL)"));
   }
+}
+
+void add_average_option(CLI::App& cmd, std::string& average) {
+  cmd.add_option("--average", average,
+                 "average N consecutive rows into one frame (never across a station or a LAS row with a NULL triad "
+                 "value); auto: 100 below 7 deg inclination, 50 from 7 deg (the paper's advice; docs/method.md, "
+                 "section 6)")
+      ->check(
+          CLI::Validator([](std::string& text) { return text == "auto" ? std::string() : whole_number()(text); }, ""))
+      ->capture_default_str();
+}
+
+std::optional<std::size_t> parse_average(const std::string& text) {
+  if (text == "auto") return std::nullopt;
+  std::size_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end)
+    throw UsageError(fmt::format("--average: expected a whole number >= 1 or 'auto', got '{}'", text));
+  return value;
+}
+
+FrameReader open_frames(RowSource& rows, const AxisMap& axes, std::optional<std::size_t> average) {
+  return average ? FrameReader(rows, axes, *average) : FrameReader(rows, axes, AutoAverage{});
+}
+
+void note_auto_average(LogInput& in, LogWriter& out) {
+  const AutoAverage rule;
+  const std::string text = fmt::format(
+      "--average auto: {} raw rows per frame where the mean of the first {} is below {} deg inclination, {} from "
+      "there up (paper, \"Problem statement\": 100 points are advisable only at small theta, at theta >= 7 deg "
+      "frames may come much more often; more than 50 points filter the high-frequency noise)",
+      rule.near_vertical, rule.inclined, rule.switch_inc_deg, rule.inclined);
+  out.note(text);
+  in.messages.push_back("plumb: note: " + text);
 }
 
 std::vector<LogColumn> station_columns(const LasRows::Units& units) {

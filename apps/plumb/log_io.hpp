@@ -50,6 +50,15 @@ void print_messages(const LogInput& in);
 /// again by the CSV reader).
 LogInput open_log(const LogOptions& o);
 
+/// Adds --average N|auto.
+void add_average_option(CLI::App& cmd, std::string& average);
+/// --average: "auto" (nullopt: AutoAverage) or a whole number.
+std::optional<std::size_t> parse_average(const std::string& text);
+/// Frames of `average` rows, or by AutoAverage when nullopt.
+FrameReader open_frames(RowSource& rows, const AxisMap& axes, std::optional<std::size_t> average);
+/// Notes the --average auto rule in the output and on stderr.
+void note_auto_average(LogInput& in, LogWriter& out);
+
 /// The output's format: --format, else the output's extension, else the input's.
 LogFormat output_format(const LogOptions& o, LogFormat input);
 
