@@ -43,7 +43,7 @@ void run_angles(const AnglesOptions& o) {
       if (!s) in.rows->fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
       append_station_values(values.text, *s);
       values.flags |= correction_bits(s->flags);
-      magnitudes.add(frame, *s, in, *writer);
+      magnitudes.add(*s, in, *writer);
     } else {
       values.text.assign(computed.size(), std::string());
     }

@@ -147,7 +147,7 @@ void run_correct(const CorrectOptions& o) {
             corrected ? corrector.correction_sd_deg(r->angles.inc_rad, *r->angles.tf_rad) : std::nullopt;
         values.text.push_back(sd_deg ? csv::format_number(*sd_deg) : std::string());
       }
-      magnitudes.add(frame, r->angles, in, *writer);
+      magnitudes.add(r->angles, in, *writer);
     }
     values.text.resize(computed.size());  // a NULL gravity reading: nothing computed
     if (with_count) frame.fields.push_back(std::to_string(frame.count));

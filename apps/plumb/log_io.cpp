@@ -268,8 +268,9 @@ unsigned correction_bits(unsigned station_flags) {
   return out;
 }
 
-void MagnitudeCheck::add(const Frame& frame, const StationAngles<double>& s, LogInput& in, LogWriter& out) {
-  if (done_ || frame.count != 1) return;  // a frame's mean has its rows' magnitude: the single rows suffice
+void MagnitudeCheck::add(const StationAngles<double>& s, LogInput& in, LogWriter& out) {
+  if (done_) return;
+  if (in.format != LogFormat::las) return finish(in, out);  // a CSV gives no unit: nothing to check
   g_.push_back(s.g_total);
   if (s.b_total) b_.push_back(*s.b_total);
   if (g_.size() == rows) finish(in, out);

@@ -82,12 +82,12 @@ std::string degrees_field(const std::optional<double>& rad);
 unsigned correction_bits(unsigned station_flags);
 
 /// Checks the magnitudes against the units (LAS only; implausible_magnitudes)
-/// on the first `rows` single-row frames (or all, when fewer), warns on
-/// stderr and in an output note, then closes the output's header.
+/// on the first `rows` frames (or all, when fewer), warns on stderr and in an
+/// output note, then closes the output's header (at once for a CSV input).
 class MagnitudeCheck {
  public:
   static constexpr std::size_t rows = 1000;
-  void add(const Frame& frame, const StationAngles<double>& s, LogInput& in, LogWriter& out);
+  void add(const StationAngles<double>& s, LogInput& in, LogWriter& out);
   void finish(LogInput& in, LogWriter& out);
 
  private:
