@@ -1181,6 +1181,42 @@ TEST_F(CliLas, WithoutAnOSectionTheNotesAndFlagBitsGetOne) {
   expect_correct_curves(out);
 }
 
+TEST_F(CliLas, WrappedAndLas12RunsGiveTheSameCurves) {
+  LasSpec w = *spec_;
+  w.wrap = true;
+  auto out = correct_las(w, "wrapped");
+  if (!out.curves.empty()) {
+    EXPECT_FALSE(out.wrapped) << "written one line per depth step";
+    for (std::size_t k = 0; k < spec_->curves.size(); ++k)
+      EXPECT_EQ(out.curves[k].text.strings(), spec_->curves[k].values) << spec_->curves[k].mnemonic;
+    expect_correct_curves(out);
+  }
+  // LAS 1.2: ~W items hold the description before the colon.
+  LasSpec old = *spec_;
+  old.well = {" WELL.              WELL : SYNTH-1", " COMP.           COMPANY : PLUMB TEST CO"};
+  std::string text = make_las(old).text;
+  text.replace(text.find("2.0 : CWLS"), 3, "1.2");
+  const std::string in = dir_->write("las12.las", text), path = dir_->file("las12_out.las");
+  const auto r = correct(in, path);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  out = read_las_path(path);
+  EXPECT_EQ(out.version, "2.0");
+  ASSERT_NE(out.well_item("WELL"), nullptr);
+  EXPECT_EQ(out.well_item("WELL")->value, "SYNTH-1");
+  EXPECT_EQ(out.well_item("COMP")->value, "PLUMB TEST CO");
+  expect_correct_curves(out);
+}
+
+TEST_F(CliLas, AFailedRunLeavesAnExistingOutputAsItWas) {
+  LasSpec s = *spec_;
+  curve(s, "ACCZ")->values[100] = "n/a";
+  const std::string in = dir_->write("na.las", make_las(s).text);
+  const std::string out = dir_->write("na_out.las", "the previous run\n");
+  const auto r = correct(in, out);
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(plumb::test::read_file(out), "the previous run\n");
+}
+
 TEST_F(CliLas, ReaderWarningsArePrintedWithFileAndLine) {
   LasSpec s = *spec_;
   s.stop = "99.9";
