@@ -106,48 +106,55 @@ std::size_t first_non_ascii(std::string_view s, std::size_t from) {
   return i;
 }
 
-// The file's bytes as UTF-8 text: a view of `bytes` when they are valid UTF-8
-// (after a BOM), else the text decoded into `decoded`.
-std::string_view decode(std::string_view bytes, std::string& decoded, const std::string& file) {
-  if (bytes.size() >= 2 && ((bytes[0] == '\xFF' && bytes[1] == '\xFE') || (bytes[0] == '\xFE' && bytes[1] == '\xFF'))) {
-    const bool le = bytes[0] == '\xFF';
-    if (bytes.size() % 2 != 0) throw DataError(file, 0, "UTF-16 file with an odd number of bytes (truncated?)");
-    std::string out;
-    out.reserve(bytes.size() / 2);
-    auto unit = [&](std::size_t i) {
-      const auto a = static_cast<unsigned char>(bytes[i]), b = static_cast<unsigned char>(bytes[i + 1]);
-      return static_cast<std::uint32_t>(le ? (a | (b << 8)) : ((a << 8) | b));
-    };
-    for (std::size_t i = 2; i < bytes.size(); i += 2) {
-      std::uint32_t cp = unit(i);
-      if (cp >= 0xD800 && cp <= 0xDBFF && i + 3 < bytes.size()) {
-        const std::uint32_t lo = unit(i + 2);
-        if (lo >= 0xDC00 && lo <= 0xDFFF) {
-          cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
-          i += 2;
-        } else {
-          throw DataError(file, 0, "UTF-16 file with an unpaired surrogate");
-        }
-      } else if (cp >= 0xD800 && cp <= 0xDFFF) {
+// UTF-16 bytes (after their byte-order mark, which says the byte order) as
+// UTF-8 text.
+std::string decode_utf16(std::string_view bytes, const std::string& file) {
+  const bool le = bytes[0] == '\xFF';
+  if (bytes.size() % 2 != 0) throw DataError(file, 0, "UTF-16 file with an odd number of bytes (truncated?)");
+  std::string out;
+  out.reserve(bytes.size() / 2);
+  auto unit = [&](std::size_t i) {
+    const auto a = static_cast<unsigned char>(bytes[i]), b = static_cast<unsigned char>(bytes[i + 1]);
+    return static_cast<std::uint32_t>(le ? (a | (b << 8)) : ((a << 8) | b));
+  };
+  for (std::size_t i = 2; i < bytes.size(); i += 2) {
+    std::uint32_t cp = unit(i);
+    if (cp >= 0xD800 && cp <= 0xDBFF && i + 3 < bytes.size()) {
+      const std::uint32_t lo = unit(i + 2);
+      if (lo >= 0xDC00 && lo <= 0xDFFF) {
+        cp = 0x10000 + ((cp - 0xD800) << 10) + (lo - 0xDC00);
+        i += 2;
+      } else {
         throw DataError(file, 0, "UTF-16 file with an unpaired surrogate");
       }
-      append_utf8(out, cp);
+    } else if (cp >= 0xD800 && cp <= 0xDFFF) {
+      throw DataError(file, 0, "UTF-16 file with an unpaired surrogate");
     }
-    decoded = std::move(out);
-    return decoded;
+    append_utf8(out, cp);
   }
-  std::size_t start = 0;
-  if (bytes.size() >= 3 && bytes.compare(0, 3, "\xEF\xBB\xBF") == 0) start = 3;
-  bool valid = true;  // valid UTF-8 (after a BOM) is the text as it is
-  for (std::size_t i = first_non_ascii(bytes, start); i < bytes.size() && valid; i = first_non_ascii(bytes, i)) {
+  return out;
+}
+
+bool is_utf16(std::string_view bytes) {
+  return bytes.size() >= 2 &&
+         ((bytes[0] == '\xFF' && bytes[1] == '\xFE') || (bytes[0] == '\xFE' && bytes[1] == '\xFF'));
+}
+
+// Appends `bytes` to `out` as UTF-8: as they are when they are valid UTF-8,
+// else each valid UTF-8 sequence as it is and every other byte taken as
+// CP1252. Byte by byte, so a file may be decoded in pieces cut at line ends.
+void append_decoded(std::string& out, std::string_view bytes) {
+  bool valid = true;  // valid UTF-8 is the text as it is
+  for (std::size_t i = first_non_ascii(bytes, 0); i < bytes.size() && valid; i = first_non_ascii(bytes, i)) {
     const std::size_t n = utf8_sequence(bytes, i);
     valid = n > 0;
     i += n;
   }
-  if (valid) return bytes.substr(start);
-  std::string out;
-  out.reserve(bytes.size() - start);
-  for (std::size_t i = start; i < bytes.size();) {
+  if (valid) {
+    out.append(bytes);
+    return;
+  }
+  for (std::size_t i = 0; i < bytes.size();) {
     const std::size_t ascii = first_non_ascii(bytes, i);  // a run of ASCII bytes is copied at once
     if (ascii > i) {
       out.append(bytes, i, ascii - i);
@@ -164,10 +171,7 @@ std::string_view decode(std::string_view bytes, std::string& decoded, const std:
       ++i;
     }
   }
-  decoded = std::move(out);
-  return decoded;
 }
-
 bool is_space(char c) { return c == ' ' || c == '\t'; }
 
 std::string_view trim(std::string_view s) {
@@ -181,26 +185,6 @@ char upper(char c) { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' +
 bool iequal(std::string_view a, std::string_view b) {
   return a.size() == b.size() &&
          std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) { return upper(x) == upper(y); });
-}
-
-// The header: the lines of `text` (views into it, without their ends) up to
-// and including the first section line "~A..." (or all lines when there is
-// none); `data` is set to the text after that line's end.
-std::vector<std::string_view> split_header(std::string_view text, std::string_view& data) {
-  std::vector<std::string_view> lines;
-  std::size_t begin = 0;
-  while (begin < text.size()) {
-    std::size_t i = begin;
-    while (i < text.size() && text[i] != '\n' && text[i] != '\r') ++i;
-    const std::string_view line = text.substr(begin, i - begin);
-    lines.push_back(line);
-    if (i < text.size() && text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
-    begin = std::min(i + 1, text.size());
-    const std::string_view head = trim(line);
-    if (head.size() > 1 && head[0] == '~' && upper(head[1]) == 'A') break;
-  }
-  data = text.substr(begin);
-  return lines;
 }
 
 // Character classes of the ~A scanner.
@@ -369,81 +353,150 @@ std::vector<std::optional<double>> LasFile::numbers(std::size_t index) const {
 
 namespace {
 
-// Reserves the curves' texts and the row lines for the ~A text `data`, from
-// samples of its first and its last lines (an index widens down a log:
-// 999.5 then 1000.0), each curve at the larger of its two shares, with 5 %
-// to spare: a million depth steps are then read without regrowing a buffer.
-void reserve_data(LasFile& las, std::string_view data) {
-  const std::size_t ncurves = las.curves.size();
-  constexpr std::size_t sample_bytes = std::size_t(1) << 16;
-  if (data.size() <= 4 * sample_bytes) return;  // small: the buffers grow as they must
-  std::vector<double> chars_per_byte(ncurves, 0.0);
-  double rows_per_byte = 0;
-  auto sample = [&](std::string_view s) {
-    std::vector<std::size_t> chars(ncurves, 0);
-    std::size_t values = 0;
-    for (std::size_t i = 0; i < s.size();) {
-      if (data_class(s[i]) != token_char) {
-        ++i;
-        continue;
-      }
-      const std::size_t b = i;
-      while (i < s.size() && data_class(s[i]) == token_char) ++i;
-      chars[values++ % ncurves] += i - b;
-    }
-    const double bytes = static_cast<double>(s.size());
-    rows_per_byte = std::max(rows_per_byte, static_cast<double>(values / ncurves) / bytes);
-    for (std::size_t k = 0; k < ncurves; ++k)
-      chars_per_byte[k] = std::max(chars_per_byte[k], static_cast<double>(chars[k]) / bytes);
-  };
-  sample(data.substr(0, sample_bytes));
-  std::string_view tail = data.substr(data.size() - sample_bytes);
-  const std::size_t line_start = tail.find_first_of("\r\n");  // the tail from a line's start
-  if (line_start != std::string_view::npos) sample(tail.substr(line_start));
-  const double bytes = 1.05 * static_cast<double>(data.size());
-  const auto rows = static_cast<std::size_t>(rows_per_byte * bytes) + 16;
-  for (std::size_t k = 0; k < ncurves; ++k)
-    las.curves[k].text.reserve(rows, static_cast<std::size_t>(chars_per_byte[k] * bytes) + 64);
-  las.row_lines.reserve(rows);
-  advise_huge_pages(las.row_lines.data(), rows * sizeof(std::size_t));
+constexpr std::size_t block_size = std::size_t(1) << 20;  // bytes read from the input at a time
+
+// The offset just past the last line end of `s` that is known to be whole:
+// the last LF, else the last CR that has a byte after it (a CR at the end
+// may be the first half of a CRLF); npos when there is none.
+std::size_t last_line_end(std::string_view s) {
+  const std::size_t lf = s.rfind('\n');
+  if (lf != std::string_view::npos) return lf + 1;
+  if (s.size() < 2) return std::string_view::npos;
+  const std::size_t cr = s.rfind('\r', s.size() - 2);
+  return cr == std::string_view::npos ? cr : cr + 1;
 }
+
+bool is_line_end(char c) { return c == '\n' || c == '\r'; }
 
 }  // namespace
 
-LasFile read_las(std::istream& in, const std::string& file) {
-  std::unique_ptr<char[]> raw;  // the file's bytes (not zero-filled before the read)
-  std::string streamed;         // or those of a stream that cannot seek
-  std::string_view bytes;
-  const std::istream::pos_type here = in.tellg();
-  if (here != std::istream::pos_type(-1) && in.seekg(0, std::ios::end)) {  // a file: one read
-    const std::streamoff size = in.tellg() - here;
-    in.seekg(here);
-    const auto n = static_cast<std::size_t>(std::max<std::streamoff>(size, 0));
-    raw = std::make_unique_for_overwrite<char[]>(std::max<std::size_t>(n, 1));
-    advise_huge_pages(raw.get(), n);
-    in.read(raw.get(), static_cast<std::streamsize>(n));
-    bytes = std::string_view(raw.get(), static_cast<std::size_t>(in.gcount()));
-  } else {
-    in.clear();
-    streamed.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    bytes = streamed;
+struct LasReader::Impl {
+  Impl(std::istream& stream, std::string name) : in(stream) { las.file = std::move(name); }
+
+  std::istream& in;
+  LasFile las;  // the header
+  // The input: `pending` holds bytes read and not yet decoded (the start of
+  // a line whose end is not read yet); `text` the decoded text from a line's
+  // start, read at `pos`. text ends at a line end, except at the input's end.
+  std::string pending;
+  bool input_end = false;
+  std::string text;
+  std::size_t pos = 0;
+  bool any_data = false;       // the data section holds a character
+  char last_data_char = '\n';  // its last character so far
+  std::size_t line = 0;        // 1-based number of the line at pos
+  std::size_t header_lines = 0;
+  // The index and the checks of STRT/STOP/STEP.
+  std::size_t rows = 0;
+  bool done = false;
+  double step_by = 0;  // STEP, 0: not checked
+  double first = 0, last = 0;
+  std::size_t off_step_line = 0;  // the first depth step whose step from the last is not STEP (0: none)
+  double off_step_by = 0;
+  std::vector<std::size_t> offsets;  // a wrapped depth step's values while the text is refilled
+
+  void read_block() {
+    const std::size_t old = pending.size();
+    pending.resize(old + block_size);
+    in.read(pending.data() + old, static_cast<std::streamsize>(block_size));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    pending.resize(old + got);
+    if (in.bad()) throw DataError(las.file, 0, "cannot read the file");
+    if (got < block_size) input_end = true;
   }
-  if (in.bad()) throw DataError(file, 0, "cannot read the file");
-  std::string decoded;
-  const std::string_view text = decode(bytes, decoded, file);
-  std::string_view data;  // the text after the ~A line
-  const std::vector<std::string_view> lines = split_header(text, data);
-  // The file's number of lines (for messages at its end).
-  auto total_lines = [&] {
-    std::size_t count = lines.size();
-    for (std::size_t i = 0; i < data.size(); ++i) {
-      if (data[i] == '\r' && i + 1 < data.size() && data[i + 1] == '\n') ++i;
-      if (data[i] == '\n' || data[i] == '\r' || i + 1 == data.size()) ++count;
+
+  // The input's first bytes: a byte-order mark, and a UTF-16 file decoded whole.
+  void start() {
+    read_block();
+    if (is_utf16(pending)) {
+      while (!input_end) read_block();
+      text = decode_utf16(pending, las.file);
+      pending.clear();
+      pending.shrink_to_fit();
+    } else if (std::string_view(pending).substr(0, 3) == "\xEF\xBB\xBF") {
+      pending.erase(0, 3);
     }
-    return count;
-  };
-  LasFile las;
-  las.file = file;
+  }
+
+  // Appends the input's next whole lines (or its rest) to `text`, decoded;
+  // false when nothing is left.
+  bool fill() {
+    for (;;) {
+      const std::size_t split = input_end ? pending.size() : last_line_end(pending);
+      if (split != std::string::npos && split > 0) {
+        append_decoded(text, std::string_view(pending).substr(0, split));
+        pending.erase(0, split);
+        return true;
+      }
+      if (input_end) return false;
+      read_block();
+    }
+  }
+
+  // The next line of the header (without its line end), or false at the end.
+  bool header_line(std::string& out) {
+    if (pos == text.size()) {
+      text.clear();
+      pos = 0;
+      if (!fill()) return false;
+    }
+    std::size_t i = pos;
+    while (i < text.size() && !is_line_end(text[i])) ++i;
+    out.assign(text, pos, i - pos);
+    if (i < text.size() && text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+    pos = std::min(i + 1, text.size());
+    return true;
+  }
+
+  // Notes what the text appended at `from` holds (for the count of lines).
+  void note_data(std::size_t from) {
+    if (text.size() > from) {
+      any_data = true;
+      last_data_char = text.back();
+    }
+  }
+
+  // The file's number of lines, counted to its end from pos (for a message
+  // at the end of the file).
+  std::size_t total_lines() {
+    std::size_t ends = 0;
+    note_data(pos);
+    for (;;) {
+      for (std::size_t i = pos; i < text.size(); ++i) {
+        if (text[i] == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
+        if (is_line_end(text[i])) ++ends;
+      }
+      text.clear();
+      pos = 0;
+      if (!fill()) break;
+      note_data(0);
+    }
+    return header_lines + ends + (any_data && !is_line_end(last_data_char) ? 1 : 0);
+  }
+
+  void read_header();
+  void finish();
+};
+
+void LasReader::Impl::read_header() {
+  start();
+  // The header's lines up to and including the first section line "~A..."
+  // (or all lines when there is none; or up to the first line that is not a
+  // blank, a comment or ~V: the file is refused there).
+  std::vector<std::string> held;
+  bool seen_first = false;
+  for (std::string l; header_line(l);) {
+    held.push_back(std::move(l));
+    const std::string_view head = trim(held.back());
+    if (head.empty() || head.front() == '#') continue;
+    const bool section_v = head.size() > 1 && head[0] == '~' && upper(head[1]) == 'V';
+    if (!seen_first && !section_v) break;
+    seen_first = true;
+    if (head.size() > 1 && head[0] == '~' && upper(head[1]) == 'A') break;
+  }
+  const std::vector<std::string_view> lines(held.begin(), held.end());
+  header_lines = lines.size();
+  const std::string& file = las.file;
   std::size_t n = 0;  // 0-based index of the current line
   auto blank_or_comment = [](std::string_view s) {
     s = trim(s);
@@ -452,8 +505,8 @@ LasFile read_las(std::istream& in, const std::string& file) {
   while (n < lines.size() && blank_or_comment(lines[n])) ++n;
   if (n == lines.size()) throw DataError(file, lines.empty() ? 0 : lines.size(), "empty file: no LAS sections");
   {
-    const std::string_view first = trim(lines[n]);
-    if (first.size() < 2 || first[0] != '~' || upper(first[1]) != 'V')
+    const std::string_view first_line = trim(lines[n]);
+    if (first_line.size() < 2 || first_line[0] != '~' || upper(first_line[1]) != 'V')
       throw DataError(file, n + 1, "not a LAS file: the first section must be ~V (version)");
   }
   bool have_data = false;
@@ -543,37 +596,119 @@ LasFile read_las(std::istream& in, const std::string& file) {
   if (!vers_checked) throw DataError(file, total_lines(), "truncated: the file ends after its ~V section");
   if (!las.section('W')) throw DataError(file, total_lines(), "the file has no ~W (well) section");
   if (!have_data) throw DataError(file, total_lines(), "the file has no ~A (data) section");
+  note_data(pos);
+  line = header_lines + 1;
+  const LasHeaderItem* step = las.well_item("STEP");
+  const std::optional<double> step_value = step ? parse_number(step->value) : std::nullopt;
+  step_by = step_value.value_or(0.0);
+}
 
-  // ~A: one depth step per line (WRAP NO) or spanning lines (WRAP YES),
-  // scanned in one pass over the text: values go straight into the curves.
-  const std::size_t ncurves = las.curves.size();
-  reserve_data(las, data);
-  std::size_t filled = 0;  // values of the current depth step so far
-  std::size_t row_start = 0;
-  std::size_t line = lines.size() + 1;  // 1-based number of the line at p
-  const char* p = data.data();
-  const char* const end = data.data() + data.size();
-  auto skip_blanks = [&] {
-    while (p < end && data_class(*p) == blank_char) ++p;
-  };
-  auto end_line = [&] {  // past the line end at p (CR, LF or CRLF), if any
-    while (p < end && data_class(*p) != end_char) ++p;
-    if (p < end) {
-      if (*p == '\r' && p + 1 < end && p[1] == '\n') ++p;
-      ++p;
-      ++line;
+// At the end of the data: STRT/STOP/STEP against the index values.
+void LasReader::Impl::finish() {
+  done = true;
+  text.clear();
+  text.shrink_to_fit();
+  pending.clear();
+  pending.shrink_to_fit();
+  if (rows == 0) return;
+  const std::string& file = las.file;
+  auto check = [&](const char* mnemonic, double actual, const char* what) {
+    const LasHeaderItem* item = las.well_item(mnemonic);
+    if (!item) {
+      las.warnings.push_back(fmt::format("{}: the ~W section has no {}", file, mnemonic));
+      return;
+    }
+    const std::optional<double> v = parse_number(item->value);
+    if (!v) {
+      las.warnings.push_back(fmt::format("{}:{}: {} '{}' is not a number", file, item->line, mnemonic, item->value));
+    } else if (!close(*v, actual)) {
+      las.warnings.push_back(fmt::format("{}:{}: {} is {} but the {} index value is {}", file, item->line, mnemonic,
+                                         item->value, what, fmt::format("{}", actual)));
     }
   };
-  while (p < end) {
+  check("STRT", first, "first");
+  check("STOP", last, "last");
+  if (off_step_line != 0) {
+    const LasHeaderItem* step = las.well_item("STEP");
+    las.warnings.push_back(fmt::format("{}:{}: STEP is {} but the index steps by {} at line {}", file, step->line,
+                                       step->value, off_step_by, off_step_line));
+  }
+}
+
+LasReader::LasReader(std::istream& in, std::string file) : impl_(std::make_unique<Impl>(in, std::move(file))) {
+  impl_->read_header();
+}
+LasReader::LasReader(LasReader&&) noexcept = default;
+LasReader& LasReader::operator=(LasReader&&) noexcept = default;
+LasReader::~LasReader() = default;
+
+const LasFile& LasReader::header() const noexcept { return impl_->las; }
+std::size_t LasReader::rows() const noexcept { return impl_->rows; }
+const std::vector<std::string>& LasReader::warnings() const noexcept { return impl_->las.warnings; }
+
+// ~A: one depth step per line (WRAP NO) or spanning lines (WRAP YES),
+// scanned line by line in a table-driven pass over the text: the values are
+// views of the text, which holds the current depth step's lines whole.
+bool LasReader::next(std::vector<std::string_view>& values, std::size_t& row_line) {
+  Impl& s = *impl_;
+  if (s.done) return false;
+  const std::string& file = s.las.file;
+  const std::size_t ncurves = s.las.curves.size();
+  values.resize(ncurves);
+  std::size_t filled = 0;  // values of the depth step so far
+  std::size_t row_start = 0;
+  for (;;) {
+    if (s.pos == s.text.size()) {
+      // The text is read: keep the depth step's values so far, read on.
+      const std::size_t keep = filled == 0 ? s.text.size() : static_cast<std::size_t>(values[0].data() - s.text.data());
+      s.offsets.resize(filled);
+      for (std::size_t k = 0; k < filled; ++k)
+        s.offsets[k] = static_cast<std::size_t>(values[k].data() - s.text.data()) - keep;
+      s.text.erase(0, keep);
+      s.pos = s.text.size();
+      const std::size_t from = s.text.size();
+      const bool more = s.fill();
+      s.note_data(from);
+      for (std::size_t k = 0; k < filled; ++k)
+        values[k] = std::string_view(s.text.data() + s.offsets[k], values[k].size());
+      if (!more) {
+        if (filled != 0) {
+          const std::size_t total = s.line - 1 + (s.any_data && !is_line_end(s.last_data_char) ? 1 : 0);
+          throw DataError(
+              file, total,
+              fmt::format("truncated: the depth step from line {} has {} of {} values", row_start, filled, ncurves));
+        }
+        s.finish();
+        return false;
+      }
+    }
+    const char* const base = s.text.data();
+    const char* p = base + s.pos;
+    const char* const end = base + s.text.size();
+    auto skip_blanks = [&] {
+      while (p < end && data_class(*p) == blank_char) ++p;
+    };
+    auto end_line = [&] {  // past the line end at p (CR, LF or CRLF), if any
+      while (p < end && data_class(*p) != end_char) ++p;
+      if (p < end) {
+        if (*p == '\r' && p + 1 < end && p[1] == '\n') ++p;
+        ++p;
+        ++s.line;
+      }
+      s.pos = static_cast<std::size_t>(p - base);
+    };
     skip_blanks();
-    if (p == end) break;
+    if (p == end) {
+      s.pos = s.text.size();
+      continue;
+    }
     if (data_class(*p) == end_char || *p == '#') {  // a blank line or a comment
       end_line();
       continue;
     }
-    if (*p == '~') throw DataError(file, line, "a section after the ~A (data) section, which must be last");
+    if (*p == '~') throw DataError(file, s.line, "a section after the ~A (data) section, which must be last");
     const std::size_t line_start = filled;
-    if (filled == 0) row_start = line;
+    if (filled == 0) row_start = s.line;
     while (p < end && data_class(*p) == token_char) {
       const char* const value = p;
       while (p < end && data_class(*p) == token_char) ++p;
@@ -583,78 +718,84 @@ LasFile read_las(std::istream& in, const std::string& file) {
           ++count;
           while (p < end && data_class(*p) == token_char) ++p;
         }
-        if (!las.wrapped)
-          throw DataError(file, line,
+        if (!s.las.wrapped)
+          throw DataError(file, s.line,
                           fmt::format("{} values on a data line; the ~C section defines {} curves", count, ncurves));
-        throw DataError(file, line,
+        throw DataError(file, s.line,
                         fmt::format("wrapped depth step (from line {}) does not add up: {} values, {} curves",
                                     row_start, line_start + count, ncurves));
       }
-      las.curves[filled++].text.push_back(std::string_view(value, static_cast<std::size_t>(p - value)));
+      values[filled++] = std::string_view(value, static_cast<std::size_t>(p - value));
       skip_blanks();
     }
-    if (!las.wrapped && filled != ncurves)
-      throw DataError(file, line,
+    if (!s.las.wrapped && filled != ncurves)
+      throw DataError(file, s.line,
                       fmt::format("{} values on a data line; the ~C section defines {} curves", filled, ncurves));
-    if (filled == ncurves) {
-      las.row_lines.push_back(row_start);
-      filled = 0;
-    }
     end_line();
+    if (filled == ncurves) break;
   }
-  if (filled != 0)
-    throw DataError(
-        file, total_lines(),
-        fmt::format("truncated: the depth step from line {} has {} of {} values", row_start, filled, ncurves));
-
-  // The index (first curve): numbers, never NULL; STRT/STOP/STEP against it.
-  const LasCurve& index = las.curves.front();
-  const LasHeaderItem* step = las.well_item("STEP");
-  const std::optional<double> step_value = step ? parse_number(step->value) : std::nullopt;
-  const double step_by = step_value.value_or(0.0);  // 0: not checked
-  double first = 0, last = 0;
-  std::optional<std::size_t> off_step;  // the first depth step whose step from the last is not STEP
-  double off_step_by = 0;
-  for (std::size_t r = 0; r < las.rows(); ++r) {
-    const std::optional<double> v = parse_number(index.text[r]);
-    if (!v)
-      throw DataError(file, las.row_lines[r],
-                      fmt::format("index {} value '{}' is not a number", index.mnemonic, index.text[r]));
-    if (las.null_value && *v == *las.null_value)
-      throw DataError(file, las.row_lines[r],
-                      fmt::format("index {} value '{}' is the NULL value: the depth step has no index", index.mnemonic,
-                                  index.text[r]));
-    if (r == 0) first = *v;
-    if (r > 0 && step_by != 0.0 && !off_step && !close(*v - last, step_by)) {
-      off_step = r;
-      off_step_by = *v - last;
-    }
-    last = *v;
+  // The index (first curve): a number, never NULL; its steps against STEP.
+  const std::string_view index = values[0];
+  const std::optional<double> v = parse_number(index);
+  if (!v)
+    throw DataError(file, row_start,
+                    fmt::format("index {} value '{}' is not a number", s.las.curves[0].mnemonic, index));
+  if (s.las.null_value && *v == *s.las.null_value)
+    throw DataError(file, row_start,
+                    fmt::format("index {} value '{}' is the NULL value: the depth step has no index",
+                                s.las.curves[0].mnemonic, index));
+  if (s.rows == 0) s.first = *v;
+  if (s.rows > 0 && s.step_by != 0.0 && s.off_step_line == 0 && !close(*v - s.last, s.step_by)) {
+    s.off_step_line = row_start;
+    s.off_step_by = *v - s.last;
   }
-  if (las.rows() > 0) {
-    auto check = [&](const char* mnemonic, double actual, const char* what) {
-      const LasHeaderItem* item = las.well_item(mnemonic);
-      if (!item) {
-        las.warnings.push_back(fmt::format("{}: the ~W section has no {}", file, mnemonic));
-        return;
-      }
-      const std::optional<double> v = parse_number(item->value);
-      if (!v) {
-        las.warnings.push_back(fmt::format("{}:{}: {} '{}' is not a number", file, item->line, mnemonic, item->value));
-      } else if (!close(*v, actual)) {
-        las.warnings.push_back(fmt::format("{}:{}: {} is {} but the {} index value is {}", file, item->line, mnemonic,
-                                           item->value, what, fmt::format("{}", actual)));
-      }
-    };
-    check("STRT", first, "first");
-    check("STOP", last, "last");
-    if (off_step)
-      las.warnings.push_back(fmt::format("{}:{}: STEP is {} but the index steps by {} at line {}", file, step->line,
-                                         step->value, off_step_by, las.row_lines[*off_step]));
-  }
-  return las;
+  s.last = *v;
+  ++s.rows;
+  row_line = row_start;
+  return true;
 }
 
+LasFile read_las(std::istream& in, const std::string& file) {
+  // The input's size when the stream tells it (a file), for the room the
+  // texts need.
+  std::optional<std::size_t> input_bytes;
+  const std::istream::pos_type here = in.tellg();
+  if (here != std::istream::pos_type(-1) && in.seekg(0, std::ios::end)) {
+    const std::streamoff size = in.tellg() - here;
+    in.seekg(here);
+    if (size > 0) input_bytes = static_cast<std::size_t>(size);
+  }
+  in.clear();
+  LasReader reader(in, file);
+  LasFile las = reader.header();
+  const std::size_t ncurves = las.curves.size();
+  constexpr std::size_t sample_rows = 4096;
+  std::vector<std::string_view> values;
+  std::size_t line = 0;
+  while (reader.next(values, line)) {
+    for (std::size_t k = 0; k < ncurves; ++k) las.curves[k].text.push_back(values[k]);
+    las.row_lines.push_back(line);
+    if (las.row_lines.size() == sample_rows && input_bytes) {
+      // Room for the whole file at the first depth steps' rate, with 10 % to
+      // spare (an index widens down a log: 999.5 then 1000.0): a million
+      // depth steps are then read without regrowing a buffer.
+      std::vector<std::size_t> chars(ncurves, 0);
+      std::size_t sample_bytes = 0;  // their length in the file: the values and a separator after each
+      for (std::size_t k = 0; k < ncurves; ++k) {
+        for (std::size_t r = 0; r < sample_rows; ++r) chars[k] += las.curves[k].text[r].size();
+        sample_bytes += chars[k] + sample_rows;
+      }
+      const double scale = 1.1 * static_cast<double>(*input_bytes) / static_cast<double>(sample_bytes);
+      const auto rows = static_cast<std::size_t>(scale * static_cast<double>(sample_rows)) + 16;
+      for (std::size_t k = 0; k < ncurves; ++k)
+        las.curves[k].text.reserve(rows, static_cast<std::size_t>(scale * static_cast<double>(chars[k])) + 64);
+      las.row_lines.reserve(rows);
+      advise_huge_pages(las.row_lines.data(), rows * sizeof(std::size_t));
+    }
+  }
+  las.warnings = reader.warnings();
+  return las;
+}
 void write_las(std::ostream& out, const LasFile& las, const std::vector<LasAppendedCurve>& appended) {
   const std::size_t rows = las.rows();
   auto bad_text = [](std::string_view s, bool allow_space) {

@@ -174,9 +174,46 @@ struct LasFile {
   std::vector<std::optional<double>> numbers(std::size_t index) const;
 };
 
-/// Reads a LAS 1.2 or 2.0 file (UTF-8 with or without BOM, bytes invalid in
-/// UTF-8 taken as CP1252, UTF-16 with BOM; CR, LF or CRLF line ends). Bad
-/// data throws DataError(file, line, ...); LAS 3.0 is refused.
+/// Reads a LAS 1.2 or 2.0 file depth step by depth step, holding only the
+/// header, a block of the input (about 1 MiB) and the current depth step:
+/// its memory does not grow with the file's length. The constructor reads
+/// and checks everything before the ~A data; next() then gives the depth
+/// steps in order. The input: UTF-8 with or without BOM, bytes invalid in
+/// UTF-8 taken as CP1252 (decoded block by block), UTF-16 with BOM (decoded
+/// whole at construction); CR, LF or CRLF line ends. Bad data throws
+/// DataError(file, line, ...) where it is met; LAS 3.0 is refused.
+class LasReader {
+ public:
+  /// Reads the header from the current position of `in` (which must outlive
+  /// the reader); `file` is the name errors give.
+  LasReader(std::istream& in, std::string file);
+  LasReader(LasReader&&) noexcept;
+  LasReader& operator=(LasReader&&) noexcept;
+  ~LasReader();
+
+  /// Sections, version, NULL, WRAP, the curves (their texts empty),
+  /// data_title; no rows (row_lines empty) and no warnings (warnings()).
+  const LasFile& header() const noexcept;
+  /// The next depth step: `values` its value texts, curve by curve, as
+  /// written (valid until the next call), `line` the 1-based line where it
+  /// starts. False at the end of the data. DataError on a bad depth step (a
+  /// wrong value count, a wrapped step that does not add up or is cut off, an
+  /// index value that is not a number or is NULL, a section after ~A).
+  bool next(std::vector<std::string_view>& values, std::size_t& line);
+  /// The depth steps read so far (all of them once next() returned false).
+  std::size_t rows() const noexcept;
+  /// STRT/STOP/STEP against the index values, each "FILE:LINE: message":
+  /// complete once next() has returned false.
+  const std::vector<std::string>& warnings() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Reads a whole LAS 1.2 or 2.0 file: a LasReader's header and every depth
+/// step it gives, the values kept as text (LasCurve::text), the warnings at
+/// the end.
 LasFile read_las(std::istream& in, const std::string& file);
 
 /// Writes `las` as LAS 2.0, WRAP NO, in UTF-8: its ~V ~W ~C ~P ~O lines as
