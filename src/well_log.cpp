@@ -132,20 +132,32 @@ std::optional<std::pair<std::size_t, bool>> integer_digits(std::string_view t) {
 }
 }  // namespace
 
-LasRows::LasRows(LasFile las) : las_(std::move(las)), factor_(las_.curves.size(), 1.0) {
-  for (const LasCurve& c : las_.curves) header_.push_back(c.mnemonic);
-  if (const LasSection* c = las_.section('C')) header_line_ = c->line;
+LasRows::LasRows(LasFile las) : las_(std::move(las)) { init(); }
+
+LasRows::LasRows(LasReader reader) : reader_(std::move(reader)) { init(); }
+
+void LasRows::init() {
+  const LasFile& las = this->las();
+  factor_.assign(las.curves.size(), 1.0);
+  for (const LasCurve& c : las.curves) header_.push_back(c.mnemonic);
+  if (const LasSection* c = las.section('C')) header_line_ = c->line;
   // The digit count of NULL's value as a plain decimal (-999.25: 3, negative);
   // from its text when it is one, else none (every value is then parsed).
-  if (las_.null_value && las_.null_text && std::abs(*las_.null_value) >= 1.0) {
-    const auto d = integer_digits(*las_.null_text);
-    if (d && las_number(*las_.null_text) == las_.null_value) null_digits_ = d;
+  if (las.null_value && las.null_text && std::abs(*las.null_value) >= 1.0) {
+    const auto d = integer_digits(*las.null_text);
+    if (d && las_number(*las.null_text) == las.null_value) null_digits_ = d;
   }
 }
 
-std::optional<std::size_t> LasRows::find(std::string_view mnemonic) const { return las_.find_curve(mnemonic); }
+std::optional<std::size_t> LasRows::find(std::string_view mnemonic) const { return las().find_curve(mnemonic); }
 
 bool LasRows::next(csv::Row& row) {
+  if (reader_) {
+    if (!reader_->next(values_, row.line)) return false;
+    row.fields.resize(values_.size());
+    for (std::size_t k = 0; k < values_.size(); ++k) row.fields[k].assign(values_[k]);
+    return true;
+  }
   if (next_row_ >= las_.rows()) return false;
   row.fields.resize(las_.curves.size());
   for (std::size_t k = 0; k < las_.curves.size(); ++k) row.fields[k].assign(las_.curves[k].text[next_row_]);
@@ -161,8 +173,8 @@ double LasRows::number(const csv::Row& row, std::size_t col) const {
 }
 
 bool LasRows::is_null_text(std::string_view text) const {
-  if (!las_.null_value) return false;
-  if (las_.null_text && text == *las_.null_text) return true;
+  if (!las().null_value) return false;
+  if (las().null_text && text == *las().null_text) return true;
   // A number can equal NULL only with as many integer digits and the same
   // sign: most values are told apart without parsing them.
   if (null_digits_) {
@@ -170,7 +182,7 @@ bool LasRows::is_null_text(std::string_view text) const {
     if (d && *d != *null_digits_) return false;
   }
   const auto v = las_number(text);
-  return v && *v == *las_.null_value;
+  return v && *v == *las().null_value;
 }
 
 bool LasRows::is_null(const csv::Row& row, std::size_t col) const { return is_null_text(row.fields[col]); }
@@ -178,7 +190,7 @@ bool LasRows::is_null(const csv::Row& row, std::size_t col) const { return is_nu
 double LasRows::unit_factor(std::size_t col) const { return factor_.at(col); }
 
 std::size_t LasRows::curve_line(std::size_t col) const {
-  const LasSection* c = las_.section('C');
+  const LasSection* c = las().section('C');
   if (!c) return 0;
   // The items of ~C are the curves, in order.
   return col < c->items.size() ? c->items[col].line : c->line;
@@ -194,7 +206,7 @@ LasRows::Units LasRows::set_triads(const AxisMap& axes) {
     std::array<std::optional<TriadUnit>, 3> unit;
     std::size_t empty = 0;
     for (std::size_t i = 0; i < 3; ++i) {
-      const LasCurve& c = las_.curves[*col[i]];
+      const LasCurve& c = las().curves[*col[i]];
       if (trim(c.unit).empty()) {
         ++empty;
         continue;
@@ -210,9 +222,9 @@ LasRows::Units LasRows::set_triads(const AxisMap& axes) {
       while (unit[i]) ++i;
       fail(curve_line(*col[i]),
            fmt::format("curve {} has no unit while the other curves of its triad have one: give its unit in ~C",
-                       las_.curves[*col[i]].mnemonic));
+                       las().curves[*col[i]].mnemonic));
     }
-    (magnetic ? units.magnetic_text : units.gravity_text) = las_.curves[*col[0]].unit;
+    (magnetic ? units.magnetic_text : units.gravity_text) = las().curves[*col[0]].unit;
     if (empty == 3) continue;
     (magnetic ? units.magnetic : units.gravity) = unit[0];
     for (std::size_t i = 0; i < 3; ++i) factor_[*col[i]] = unit[i]->to_si / unit[0]->to_si;
@@ -247,8 +259,11 @@ std::optional<std::string> implausible_magnitudes(const LasRows::Units& units, d
     const double g_in_unit = 9.80665 / units.gravity->to_si;
     const double ratio = median_g / g_in_unit;
     if (!(ratio > 0.5 && ratio < 2.0))
-      out = fmt::format("the median |G| is {:.6g} {}, {:.3g} times 1 g ({:.6g} {}): is the accelerometer's unit right?",
-                        median_g, units.gravity_text, ratio, g_in_unit, units.gravity_text);
+      out = fmt::format(
+          "the median |G| is {:.6g} {} where about {:.6g} {}{} is expected ({:.3g} times as much): is the "
+          "accelerometer's unit right?",
+          median_g, units.gravity_text, g_in_unit, units.gravity_text, units.gravity->name == "g" ? "" : " (1 g)",
+          ratio);
   }
   if (units.magnetic && median_b) {
     const double ut = *median_b * units.magnetic->to_si * 1e6;
@@ -374,7 +389,6 @@ class LasLogWriter final : public LogWriter {
       las_.null_value = in.null_value;
       las_.sections = in.sections;
       for (const LasCurve& c : in.curves) las_.curves.push_back({c.mnemonic, c.unit, c.api_code, c.description, {}});
-      input_rows_ = in.rows();
     } else {
       from_csv(source);
     }
@@ -468,13 +482,14 @@ class LasLogWriter final : public LogWriter {
 
   void write_end() override {
     if (streaming_) {
-      if (rows_ != input_rows_) throw std::logic_error("LasLogWriter: a streamed output must have the input's rows");
+      if (rows_ != las_in_->input_rows())
+        throw std::logic_error("LasLogWriter: a streamed output must have the input's rows");
       flush_buffer();
       out_.flush();
       return;
     }
     if (!las_in_) finish_csv_columns();
-    if (rows_ != input_rows_ || !las_in_) set_range();
+    if (!las_in_ || rows_ != las_in_->input_rows()) set_range();
     add_other_lines();
     las_.row_lines.assign(rows_, 0);
     write_las(out_, las_, {});
@@ -634,7 +649,6 @@ class LasLogWriter final : public LogWriter {
   std::string buf_;      ///< streamed rows, written in blocks of about 1 MiB
   std::size_t n_inserted_ = 0;
   std::size_t n_input_curves_ = 0;  ///< CSV input: curves made from its columns (index included)
-  std::size_t input_rows_ = 0;
   std::size_t rows_ = 0;
   LasFile las_;
   std::string null_text_;
