@@ -127,15 +127,15 @@ LogInput open_log(const LogOptions& o) {
     in.rows = std::move(reader);
     return in;
   }
-  LasFile las;
+  // The depth steps are read as the frames need them: the reader's warnings
+  // are known at the end (print_messages).
+  std::unique_ptr<LasRows> rows;
   if (sniffed) {
-    las = read_las(*sniffed, "-");
+    rows = std::make_unique<LasRows>(LasReader(*sniffed, "-"));
   } else {
-    csv::Input file(o.input);
-    las = read_las(file.stream(), file.name());
+    in.csv_file = std::make_unique<csv::Input>(o.input);
+    rows = std::make_unique<LasRows>(LasReader(in.csv_file->stream(), in.csv_file->name()));
   }
-  for (const std::string& w : las.warnings) in.messages.push_back("plumb: warning: " + w);
-  auto rows = std::make_unique<LasRows>(std::move(las));
   in.axes = resolve_las_curves(*rows, in.axes);
   for (std::size_t k = 0; k < 3; ++k) {
     if (rows->find(in.axes.channel[k].column)) continue;
@@ -295,6 +295,8 @@ void MagnitudeCheck::finish(LogInput& in, LogWriter& out) {
 }
 
 void print_messages(const LogInput& in) {
+  if (const auto* las = dynamic_cast<const LasRows*>(in.rows.get()))
+    for (const std::string& w : las->warnings()) std::cerr << "plumb: warning: " << w << '\n';
   for (const std::string& m : in.messages) std::cerr << m << '\n';
 }
 

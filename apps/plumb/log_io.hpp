@@ -29,7 +29,7 @@ void add_log_options(CLI::App& cmd, LogOptions& o);
 /// An opened input log: its rows (a csv::Reader or a LasRows), the triads'
 /// columns and their units.
 struct LogInput {
-  std::unique_ptr<csv::Input> csv_file;  ///< the CSV stream the reader reads
+  std::unique_ptr<csv::Input> csv_file;  ///< the file the reader reads (CSV or LAS)
   std::unique_ptr<RowSource> rows;
   LogFormat format = LogFormat::csv;
   AxisMap axes;
@@ -41,13 +41,13 @@ struct LogInput {
   std::unique_ptr<std::istream> sniffed;
 };
 
-/// Prints in.messages on stderr.
+/// Prints a LAS input's warnings (known once its rows are read), then
+/// in.messages, on stderr.
 void print_messages(const LogInput& in);
 
-/// Opens o.input; keeps the LAS reader's warnings and, for LAS, the curves
-/// used in `messages`. Standard input is LAS when its first line that is not
-/// blank or a comment starts with '~' (the lines read to see it are read
-/// again by the CSV reader).
+/// Opens o.input; keeps, for LAS, the curves used in `messages`. Standard
+/// input is LAS when its first line that is not blank or a comment starts
+/// with '~' (the lines read to see it are read again by the CSV reader).
 LogInput open_log(const LogOptions& o);
 
 /// Adds --average N|auto.

@@ -47,17 +47,22 @@ std::optional<TriadUnit> parse_triad_unit(std::string_view text, bool magnetic);
 /// mapping names the channel: the first is the channel's own name.
 extern const std::array<std::vector<std::string_view>, 6> default_curve_mnemonics;
 
-/// The rows of a LAS file (read_las) as a RowSource: columns are the curves
+/// The rows of a LAS file as a RowSource: columns are the curves
 /// (mnemonics, case-insensitive), a row is one depth step with its values as
 /// written, its line the step's first line in the file; a value equal to the
 /// file's NULL is_null(). unit_factor() brings the curves of a triad into its
-/// first channel's unit once set_triads() has checked their units.
+/// first channel's unit once set_triads() has checked their units. The rows
+/// come from a whole LasFile (read_las) or, one depth step at a time, from a
+/// LasReader (the memory then does not grow with the file's length).
 class LasRows final : public RowSource {
  public:
   explicit LasRows(LasFile las);
+  explicit LasRows(LasReader reader);
 
-  const LasFile& las() const noexcept { return las_; }
-  const std::string& file() const noexcept override { return las_.file; }
+  /// The file: its header; the curves' texts only of a LasFile (a
+  /// LasReader's header has none).
+  const LasFile& las() const noexcept { return reader_ ? reader_->header() : las_; }
+  const std::string& file() const noexcept override { return las().file; }
   const std::vector<std::string>& header() const noexcept override { return header_; }
   /// The ~C section's line.
   std::size_t header_line() const noexcept override { return header_line_; }
@@ -84,8 +89,18 @@ class LasRows final : public RowSource {
   };
   Units set_triads(const AxisMap& axes);
 
+  /// The input's depth steps: all of a LasFile's; of a LasReader's, those
+  /// read so far (all of them once next() has returned false).
+  std::size_t input_rows() const noexcept { return reader_ ? reader_->rows() : las_.rows(); }
+  /// The reader's warnings (STRT/STOP/STEP against the index): a LasReader's
+  /// are complete once next() has returned false.
+  const std::vector<std::string>& warnings() const noexcept { return reader_ ? reader_->warnings() : las_.warnings; }
+
  private:
+  void init();
   LasFile las_;
+  std::optional<LasReader> reader_;
+  std::vector<std::string_view> values_;  ///< the reader's current depth step
   std::vector<std::string> header_;
   std::size_t header_line_ = 0;
   std::size_t next_row_ = 0;
