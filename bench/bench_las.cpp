@@ -4,6 +4,9 @@
 //                       (next()), the six triad columns as numbers (number())
 //   BM_LasRead          read_las of the same samples as LAS 2.0 (WRAP NO),
 //                       then LasFile::numbers() for the six triad curves
+//   BM_LasStream        LasReader over the same LAS: every depth step
+//                       (next()), the six triad values parsed as numbers
+//                       (csv::parse_number, as BM_CsvRead), nothing kept
 //   BM_LasReadOnly      read_las alone (the curves kept as text)
 //   BM_LasNumbers       LasFile::numbers() alone for the six triad curves
 //   BM_LasWrite         write_las of the file read, with three appended
@@ -158,6 +161,26 @@ void BM_LasRead(benchmark::State& state) {
   set_counters(state, text.size());
 }
 BENCHMARK(BM_LasRead)->Unit(benchmark::kMillisecond);
+
+void BM_LasStream(benchmark::State& state) {
+  const std::string& text = inputs().las;
+  for (auto _ : state) {
+    ViewBuf buf(text);
+    std::istream in(&buf);
+    plumb::LasReader reader(in, "bench.las");
+    std::size_t cols[6];
+    for (int k = 0; k < 6; ++k) cols[k] = *reader.header().find_curve(kTriad[k]);
+    std::vector<std::string_view> values;
+    std::size_t line = 0;
+    double sum = 0;
+    while (reader.next(values, line))
+      for (std::size_t c : cols) sum += plumb::csv::parse_number(values[c]).value_or(0.0);
+    benchmark::DoNotOptimize(sum);
+    if (reader.rows() != kRows) state.SkipWithError("wrong row count");
+  }
+  set_counters(state, text.size());
+}
+BENCHMARK(BM_LasStream)->Unit(benchmark::kMillisecond);
 
 void BM_LasReadOnly(benchmark::State& state) {
   const std::string& text = inputs().las;
