@@ -302,7 +302,24 @@ AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
     return;
   }
   namespace fs = std::filesystem;
-  const fs::path target(path_);
+  fs::path target(path_);
+  std::error_code ec;
+  // A symbolic link is followed: the file it names is replaced, the link stays.
+  if (fs::is_symlink(fs::symlink_status(target, ec))) {
+    const fs::path resolved = fs::weakly_canonical(target, ec);
+    if (ec) throw DataError(path_, 0, "cannot follow the symbolic link: " + ec.message());
+    target = resolved;
+  }
+  final_path_ = target.string();
+  const fs::file_status st = fs::status(target, ec);
+  if (fs::exists(st) && fs::is_directory(st)) throw DataError(path_, 0, "is a directory");
+  if (fs::exists(st) && !fs::is_regular_file(st)) {
+    // A device or a pipe (/dev/null, /dev/full, a FIFO) is written in place, never
+    // replaced: the whole output is held and written at commit().
+    direct_ = true;
+    out_ = std::make_unique<std::ostringstream>();
+    return;
+  }
   std::random_device rd;
   const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
   temp_path_ = (dir / fmt::format(".{}.tmp{:08x}", target.filename().string(), rd())).string();
@@ -329,12 +346,24 @@ void AtomicOutput::commit() {
     committed_ = true;
     return;
   }
+  if (direct_) {
+    const auto& buffer = static_cast<std::ostringstream&>(*out_);
+    std::ofstream device(final_path_, std::ios::binary);
+    if (!device) throw DataError(path_, 0, "cannot open for writing");
+    const std::string_view text = buffer.view();
+    device.write(text.data(), static_cast<std::streamsize>(text.size()));
+    device.flush();
+    device.close();
+    if (!device) throw DataError(path_, 0, "write error (device full?)");
+    committed_ = true;
+    return;
+  }
   auto& file = static_cast<std::ofstream&>(*out_);
   file.flush();
   file.close();
   if (!file) throw DataError(path_, 0, "write error");
   std::error_code ec;
-  std::filesystem::rename(temp_path_, path_, ec);
+  std::filesystem::rename(temp_path_, final_path_, ec);
   if (ec) throw DataError(path_, 0, "cannot rename the finished output into place: " + ec.message());
   committed_ = true;
 }

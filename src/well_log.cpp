@@ -363,9 +363,25 @@ class CsvLogWriter final : public LogWriter {
 std::string las_mnemonic(std::string_view name) {
   std::string out(name);
   for (char& c : out)
-    if (c == ' ' || c == '\t' || c == '.' || c == ':') c = '_';
+    if (c == ' ' || c == '\t' || c == '.' || c == ':' || static_cast<unsigned char>(c) < 0x20) c = '_';
+  // A line starting with '~' starts a section, one starting with '#' is a comment.
+  if (!out.empty() && (out.front() == '~' || out.front() == '#')) out.front() = '_';
   return out;
 }
+
+// A line of free text for ~O: one line, and never read as a section ('~').
+std::string other_line(std::string_view text) {
+  std::string out(text);
+  for (char& c : out)
+    if (c == '\r' || c == '\n') c = ' ';
+  const auto first = out.find_first_not_of(" \t");
+  if (first != std::string::npos && out[first] == '~') out.insert(first, "# ");
+  return out;
+}
+
+// plumb's own NULL where the input's cannot serve.
+constexpr std::string_view own_null_text = "-999.25";
+constexpr double own_null_value = -999.25;
 
 std::string curve_line_text(std::string_view mnemonic, std::string_view unit, std::string_view description) {
   return fmt::format("{:<8}.{:<8} : {}", mnemonic, unit, description);
@@ -392,7 +408,7 @@ class LasLogWriter final : public LogWriter {
     } else {
       from_csv(source);
     }
-    null_text_ = las_.null_text.value_or("-999.25");
+    choose_null();
     LasSection* c_section = nullptr;
     for (LasSection& s : las_.sections)
       if (s.kind == 'C') c_section = &s;
@@ -428,8 +444,8 @@ class LasLogWriter final : public LogWriter {
       las_.sections.push_back({'O', "~Other information", 0, {}, {}});
       o = &las_.sections.back();
     }
-    for (const std::string& n : legend_) o->lines.push_back(n);
-    for (const std::string& n : notes_) o->lines.push_back(n);
+    for (const std::string& n : legend_) o->lines.push_back(other_line(n));
+    for (const std::string& n : notes_) o->lines.push_back(other_line(n));
   }
 
   void write_header() override {
@@ -443,7 +459,7 @@ class LasLogWriter final : public LogWriter {
     if (streaming_) {
       for (std::size_t i = 0; i < fields.size(); ++i) {
         if (i) buf_ += ' ';
-        buf_ += fields[i].empty() ? std::string_view(null_text_) : std::string_view(fields[i]);
+        buf_ += input_text(i, fields[i], values.line);
       }
       for (std::size_t i = 0; i < computed_.size(); ++i) {
         buf_ += ' ';
@@ -458,10 +474,9 @@ class LasLogWriter final : public LogWriter {
     }
     for (std::size_t i = 0; i < fields.size(); ++i) {
       if (!las_in_ && i < n_input_) {
-        csv_value(i, fields[i]);
+        csv_value(i, fields[i], values.line);
       } else {
-        las_.curves[curve_of_field(i)].text.push_back(fields[i].empty() ? std::string_view(null_text_)
-                                                                        : std::string_view(fields[i]));
+        las_.curves[curve_of_field(i)].text.push_back(input_text(i, fields[i], values.line));
       }
     }
     const std::size_t first = las_.curves.size() - computed_.size();
@@ -473,6 +488,58 @@ class LasLogWriter final : public LogWriter {
         t.push_back(values.text[i].empty() ? std::string_view(null_text_) : std::string_view(values.text[i]));
     }
     if (!las_in_ && index_kind_ == Index::generated) las_.curves[0].text.push_back(std::to_string(rows_));
+  }
+
+  // The output's NULL: the input's when no value plumb computes can equal it
+  // (it lies below -90: angles, magnitudes, FLAG, NAVG are >= 0, DIP >= -90),
+  // else plumb's own, -999.25, with the input's NULL values rewritten to it.
+  void choose_null() {
+    if (las_.null_value && *las_.null_value < -90.0) {
+      null_text_ = *las_.null_text;
+      return;
+    }
+    remap_null_ = true;
+    const bool had_null = las_.null_value.has_value();
+    const std::string old_text = las_.null_text.value_or("");
+    las_.null_text = std::string(own_null_text);
+    las_.null_value = own_null_value;
+    null_text_ = own_null_text;
+    if (!las_in_) return;  // a CSV has no NULL: plumb's is its own from the start
+    LasSection* w = nullptr;
+    for (LasSection& sec : las_.sections)
+      if (sec.kind == 'W') w = &sec;
+    if (!w) return;
+    bool replaced = false;
+    for (LasHeaderItem& item : w->items) {
+      if (!iequal(item.mnemonic, "NULL")) continue;
+      item.value = std::string(own_null_text);
+      w->lines[item.line_index] = fmt::format("NULL.     {} : {}", own_null_text, item.description);
+      replaced = true;
+    }
+    if (!replaced) w->lines.push_back(fmt::format("NULL.     {} : NULL VALUE", own_null_text));
+    notes_.push_back(
+        had_null ? fmt::format("NULL changed from {} to {}: {} is a value the curves plumb writes can take "
+                               "(an angle, a magnitude, FLAG 0); the input's NULL values are written as {}",
+                               old_text, own_null_text, old_text, own_null_text)
+                 : fmt::format("NULL {} added: the input declares no NULL, and the curves plumb writes need one "
+                               "where a value cannot be computed",
+                               own_null_text));
+  }
+
+  // An input value as the output writes it (NULL remapped; see choose_null).
+  std::string_view input_text(std::size_t i, const std::string& field, std::size_t line) const {
+    if (field.empty()) return null_text_;
+    if (!remap_null_ || !las_in_ || i >= n_input_) return field;
+    if (las_in_->is_null_text(field)) return null_text_;
+    if (las_number(field) == own_null_value)
+      throw DataError(las_.file, line,
+                      fmt::format("curve {}: the value {} would read back as the NULL value {} that the output must "
+                                  "declare ({}): give the file a NULL below -90 (e.g. NULL. -9999)",
+                                  las_.curves[i].mnemonic, field, own_null_text,
+                                  las_in_->las().null_text ? "the input's NULL " + *las_in_->las().null_text +
+                                                                 " is a value plumb's curves can take"
+                                                           : std::string("the input declares none")));
+    return field;
   }
 
   void flush_buffer() {
@@ -564,15 +631,16 @@ class LasLogWriter final : public LogWriter {
     if (const auto* csv = dynamic_cast<const csv::Reader*>(&source)) {
       LasSection o{'O', "~Other information", 0, {}, {}};
       o.lines.push_back(fmt::format("Written by plumb from the CSV file {}.", source.file()));
-      for (const auto& comment : csv->leading_comments()) o.lines.push_back(comment);
+      for (const auto& comment : csv->leading_comments()) o.lines.push_back(other_line(comment));
       las_.sections.push_back(o);
     }
   }
 
   // A CSV value: kept as text until finish_csv_columns() knows whether its
   // column is all numbers.
-  void csv_value(std::size_t i, const std::string& text) {
+  void csv_value(std::size_t i, const std::string& text, std::size_t line) {
     csv_texts_[i].push_back(text);
+    if (i == 0) csv_lines_.push_back(line);
     if (!text.empty() && csv_numeric_[i] && !las_number(text)) csv_numeric_[i] = false;
   }
 
@@ -581,8 +649,18 @@ class LasLogWriter final : public LogWriter {
       LasCurve& curve = las_.curves[csv_curve_[i]];
       const LasText& texts = csv_texts_[i];
       if (csv_numeric_[i]) {
-        for (std::size_t r = 0; r < texts.size(); ++r)
-          curve.text.push_back(texts[r].empty() ? std::string_view(null_text_) : texts[r]);
+        for (std::size_t r = 0; r < texts.size(); ++r) {
+          if (texts[r].empty()) {
+            curve.text.push_back(null_text_);
+            continue;
+          }
+          if (las_number(texts[r]) == own_null_value)
+            throw DataError(las_.file, csv_lines_[r],
+                            fmt::format("column '{}': the value {} is the NULL value of the LAS output and would read "
+                                        "back as no value",
+                                        csv_header_name(i), texts[r]));
+          curve.text.push_back(texts[r]);
+        }
         continue;
       }
       // A text column (a station label): codes 1, 2, ... in order of first
@@ -590,6 +668,10 @@ class LasLogWriter final : public LogWriter {
       std::map<std::string, std::size_t, std::less<>> codes;
       std::vector<std::string_view> order;
       for (std::size_t r = 0; r < texts.size(); ++r) {
+        if (texts[r].empty()) {  // no value: NULL, not a code
+          curve.text.push_back(null_text_);
+          continue;
+        }
         auto [it, inserted] = codes.try_emplace(std::string(texts[r]), codes.size() + 1);
         if (inserted) order.push_back(texts[r]);
         curve.text.push_back(std::to_string(it->second));
@@ -652,12 +734,14 @@ class LasLogWriter final : public LogWriter {
   std::size_t rows_ = 0;
   LasFile las_;
   std::string null_text_;
+  bool remap_null_ = false;  ///< the input's NULL cannot serve: plumb's own (choose_null)
   std::vector<LogColumn> computed_;
   std::vector<std::string> legend_;
   // CSV input
   Index index_kind_ = Index::generated;
   std::size_t index_column_ = 0;
   std::vector<std::string> csv_names_;
+  std::vector<std::size_t> csv_lines_;  ///< each row's line
   std::vector<std::size_t> csv_curve_;  ///< column -> curve
   std::vector<LasText> csv_texts_;
   std::vector<bool> csv_numeric_;

@@ -76,18 +76,47 @@ TEST(CliLasHostile, OutputThroughASymlinkKeepsTheLink) {
   EXPECT_TRUE(fs::is_symlink(link)) << "-o replaced the symbolic link by a regular file";
 }
 
-TEST(CliLasHostile, LasWithoutNullKeepsTheMeaningOfItsValues) {
-  // No NULL in ~W: -999.25 is a value. The output must not declare a NULL
-  // that turns the input's values into absent ones.
+TEST(CliLasHostile, OutputToADeviceWritesInPlaceAndAFullOneIsAnError) {
+  // -o /dev/full: the write fails (exit 1), and the device is not replaced by
+  // a regular file (as renaming a temporary file over it would do).
+  ASSERT_TRUE(fs::is_character_file("/dev/full"));
   TempDir dir;
+  const std::string in = dir.write("run.las", las_text(" NULL. -999.25 : NULL\n", kRows));
+  const auto r = run_plumb({"angles", in, "-o", "/dev/full"});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err.rfind("plumb: error: /dev/full: write error", 0), 0u) << r.err;
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/full"));
+}
+
+TEST(CliLasHostile, LasWithoutNullKeepsTheMeaningOfItsValues) {
+  // No NULL in ~W: -999.25 is a value. The output needs a NULL (for what it
+  // cannot compute) and declares -999.25 with a note; an input holding
+  // -999.25 as a value would read back as absent: refused at its line.
+  TempDir dir;
+  const std::string plain = dir.write("plain.las", las_text("", kRows));
+  const std::string out = dir.file("out.las");
+  ASSERT_EQ(run_plumb({"angles", plain, "-o", out}).exit_code, 0);
+  const std::string text = read_file(out);
+  EXPECT_NE(text.find("NULL.     -999.25 : NULL VALUE\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("NULL -999.25 added: the input declares no NULL"), std::string::npos) << text;
+  const CsvTable back = read_back(dir, out);
+  ASSERT_EQ(back.rows.size(), 5u);
+  EXPECT_EQ(back.rows[2][back.col("ACCX")], "0.31573616486931366");
+
   std::vector<std::string> rows = kRows;
   rows[2] = "1001.0 -999.25 1.1588468276555401 9.74670867331385 -13240.263 -2932.1520 48073.309 52.0";
   const std::string in = dir.write("run.las", las_text("", rows));
-  const std::string out = dir.file("out.las");
-  ASSERT_EQ(run_plumb({"angles", in, "-o", out}).exit_code, 0);
-  const CsvTable back = read_back(dir, out);
-  ASSERT_EQ(back.rows.size(), 5u);
-  EXPECT_EQ(back.rows[2][back.col("ACCX")], "-999.25");
+  const std::string out2 = dir.file("out2.las");
+  const auto r = run_plumb({"angles", in, "-o", out2});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_NE(
+      r.err.find(in + ":20: curve ACCX: the value -999.25 would read back as the NULL value -999.25 that the output "
+                      "must declare (the input declares none)"),
+      std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(out2));
 }
 
 TEST(CliLasHostile, NullZeroDoesNotMakeTheFlagsAbsent) {

@@ -38,6 +38,7 @@ void run_angles(const AnglesOptions& o) {
   while (frames.next(frame)) {
     values.text.clear();
     values.flags = frame.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
+    values.line = frame.line;
     if (frame.has_gravity) {
       const auto s = station_angles(frame.G, frame.B);
       if (!s) in.rows->fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero

@@ -131,6 +131,7 @@ void run_correct(const CorrectOptions& o) {
   while (frames.next(frame)) {
     values.text.clear();
     values.flags = frame.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
+    values.line = frame.line;
     std::optional<CorrectedReading> r;
     if (frame.has_gravity) {
       r = corrector.correct_reading(frame.G, frame.B);

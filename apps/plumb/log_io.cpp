@@ -124,6 +124,11 @@ LogInput open_log(const LogOptions& o) {
     }
     if (reader->header().size() == 1 && !reader->header()[0].empty() && reader->header()[0][0] == '~')
       reader->fail(reader->header_line(), "this is a LAS file, not a CSV: give --input-format las");
+    for (std::size_t k = 0; k < 6; ++k)
+      if (in.axes.given[k] && !reader->find(in.axes.channel[k].column))
+        reader->fail(reader->header_line(),
+                     fmt::format("no column '{}' for {} (named by {})", in.axes.channel[k].column, AxisMap::names[k],
+                                 o.curves.empty() ? "--axes" : "--curves"));
     in.rows = std::move(reader);
     return in;
   }
@@ -137,16 +142,18 @@ LogInput open_log(const LogOptions& o) {
     rows = std::make_unique<LasRows>(LasReader(in.csv_file->stream(), in.csv_file->name()));
   }
   in.axes = resolve_las_curves(*rows, in.axes);
-  for (std::size_t k = 0; k < 3; ++k) {
-    if (rows->find(in.axes.channel[k].column)) continue;
+  // Every gravity channel must have its curve, and a magnetometer channel
+  // named by the mapping too (a misspelt name must not drop the azimuth).
+  for (std::size_t k = 0; k < 6; ++k) {
+    if (rows->find(in.axes.channel[k].column) || (k >= 3 && !in.axes.given[k])) continue;
     std::string candidates, curves;
     for (std::string_view m : default_curve_mnemonics[k])
       candidates += (candidates.empty() ? "" : ", ") + std::string(m);
     for (const std::string& c : rows->header()) curves += (curves.empty() ? "" : " ") + c;
     rows->fail(rows->header_line(),
                in.axes.given[k]
-                   ? fmt::format("no curve {} for {} in ~C (its curves: {})", in.axes.channel[k].column,
-                                 AxisMap::names[k], curves)
+                   ? fmt::format("no curve {} for {} in ~C (named by {}; its curves: {})", in.axes.channel[k].column,
+                                 AxisMap::names[k], o.curves.empty() ? "--axes" : "--curves", curves)
                    : fmt::format("no curve for {} (none of {}): name it with --curves {}=MNEMONIC (the curves: {})",
                                  AxisMap::names[k], candidates, AxisMap::names[k], curves));
   }
@@ -156,6 +163,11 @@ LogInput open_log(const LogOptions& o) {
   if (!in.units.gravity)
     in.messages.push_back("plumb: note: " + in.rows->file() +
                           ": the accelerometer curves have no unit: GTOT is written in their unknown unit, unchecked");
+  const bool magnetic = in.rows->find(in.axes.channel[3].column) && in.rows->find(in.axes.channel[4].column) &&
+                        in.rows->find(in.axes.channel[5].column);
+  if (magnetic && !in.units.magnetic)
+    in.messages.push_back("plumb: note: " + in.rows->file() +
+                          ": the magnetometer curves have no unit: BTOT is written in their unknown unit, unchecked");
   return in;
 }
 
@@ -169,8 +181,10 @@ LogFormat output_format(const LogOptions& o, LogFormat input) {
 std::unique_ptr<LogWriter> open_log_writer(const LogOptions& o, const LogInput& in, std::ostream& out,
                                            std::vector<LogColumn> inserted, std::vector<LogColumn> computed,
                                            bool same_rows) {
-  if (o.suffix.find_first_of(" \t.:\r\n") != std::string::npos)
-    throw UsageError(fmt::format("--suffix: '{}' cannot be part of a LAS mnemonic (no blank, '.' or ':')", o.suffix));
+  if (o.suffix.find_first_of(" \t.:\r\n") != std::string::npos ||
+      std::any_of(o.suffix.begin(), o.suffix.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }))
+    throw UsageError(fmt::format(
+        "--suffix: '{}' cannot be part of a LAS mnemonic (no blank, '.', ':' or control character)", o.suffix));
   for (auto* columns : {&inserted, &computed})
     for (LogColumn& c : *columns) c.mnemonic += o.suffix;
   try {

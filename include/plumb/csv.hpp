@@ -122,7 +122,10 @@ class RowWriter {
 };
 
 /// An output that is written whole or not at all: a file appears complete or
-/// not at all, standard output gets all or nothing.
+/// not at all, standard output gets all or nothing. A symbolic link is
+/// followed (the file it names is replaced, the link stays); a device or a
+/// pipe (/dev/null, /dev/full) is written in place at commit(), never
+/// replaced, and a write error there (a full device) is a DataError.
 class AtomicOutput {
  public:
   /// `path` "-" means standard output. Opening a file output creates the
@@ -140,8 +143,10 @@ class AtomicOutput {
 
  private:
   std::string path_;
+  std::string final_path_;  ///< path_ with a symbolic link followed
   std::string temp_path_;
   std::unique_ptr<std::ostream> out_;
+  bool direct_ = false;  ///< a device or pipe: written in place at commit()
   bool committed_ = false;
 };
 

@@ -138,6 +138,7 @@ struct LogColumn {
 struct LogValues {
   std::vector<std::string> text;  ///< one per LogColumn; the flags column's is ignored
   unsigned flags = 0;
+  std::size_t line = 0;  ///< the input line of the row (for errors)
 };
 
 /// Writes an output log: the input's columns (their texts as the frame
@@ -185,7 +186,11 @@ class LogWriter {
 /// A LAS output from a CSV names its index DEPT (from `md`), TIME (from `t`)
 /// or INDEX (1, 2, ...), and writes a non-numeric column as codes with their
 /// table in ~O. A computed mnemonic that the input already holds is a
-/// DataError at its ~C line.
+/// DataError at its ~C line. The output's NULL is the input's when it lies
+/// below every value plumb computes (< -90); otherwise (no NULL, NULL 0, ...)
+/// it is -999.25, the input's NULL values are written as -999.25, a ~O line
+/// says so, and an input value equal to -999.25 is a DataError at its line
+/// (it would read back as NULL).
 std::unique_ptr<LogWriter> make_log_writer(LogFormat format, std::ostream& out, const RowSource& source,
                                            std::vector<LogColumn> inserted, std::vector<LogColumn> computed,
                                            bool same_rows);
