@@ -10,6 +10,7 @@
 #include <iostream>
 #include <iterator>
 #include <random>
+#include <set>
 
 #include "plumb/error.hpp"
 
@@ -128,11 +129,11 @@ Reader::Reader(std::istream& in, std::string file) : in_(in), file_(std::move(fi
     if (!fields) fail(line_no_, "unterminated quote in the header");
     header_ = std::move(*fields);
     header_line_ = line_no_;
+    std::set<std::string_view> seen;  // n log n: a header of 200,000 columns is no pathology
     for (std::size_t i = 0; i < header_.size(); ++i) {
       if (header_[i].empty()) fail(line_no_, fmt::format("header column {} has no name", i + 1));
-      for (std::size_t j = 0; j < i; ++j)
-        if (header_[j] == header_[i])
-          fail(line_no_, fmt::format("column '{}' appears twice in the header", header_[i]));
+      if (!seen.insert(header_[i]).second)
+        fail(line_no_, fmt::format("column '{}' appears twice in the header", header_[i]));
     }
     return;
   }

@@ -14,6 +14,7 @@
 #include <iterator>
 #include <memory>
 #include <ostream>
+#include <set>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -574,10 +575,14 @@ void LasReader::Impl::read_header() {
       section.items.push_back(std::move(item));
     }
     if (kind == 'C') {
+      // Duplicates by an upper-cased set: a file of 200,000 curves is checked in
+      // n log n, not n^2 comparisons.
+      std::set<std::string> seen;
       for (const LasHeaderItem& item : section.items) {
-        for (const LasCurve& c : las.curves)
-          if (iequal(c.mnemonic, item.mnemonic))
-            throw DataError(file, item.line, fmt::format("curve mnemonic {} defined twice in ~C", item.mnemonic));
+        std::string key = item.mnemonic;
+        for (char& ch : key) ch = upper(ch);
+        if (!seen.insert(std::move(key)).second)
+          throw DataError(file, item.line, fmt::format("curve mnemonic {} defined twice in ~C", item.mnemonic));
         las.curves.push_back({item.mnemonic, item.unit, item.value, item.description, LasText{}});
       }
       if (las.curves.empty()) throw DataError(file, section.line, "the ~C section defines no curve");

@@ -89,6 +89,39 @@ TEST(CliLasHostile, OutputToADeviceWritesInPlaceAndAFullOneIsAnError) {
   EXPECT_TRUE(fs::is_character_file("/dev/full"));
 }
 
+TEST(CliLasHostile, AnOutputThatIsTheInputIsRefused) {
+  TempDir dir;
+  const std::string text = las_text(" NULL. -999.25 : NULL\n", kRows);
+  const std::string in = dir.write("run.las", text);
+  const std::string link = dir.file("link.las");
+  fs::create_symlink(in, link);
+  for (const std::string& out : {in, link}) {
+    const auto r = run_plumb({"angles", in, "-o", out});
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err, "plumb: usage: -o " + out + " is the input: the output would replace the log it is made from\n");
+    EXPECT_EQ(read_file(in), text) << "the input is untouched";
+  }
+}
+
+TEST(CliLasHostile, TwoHundredThousandCurvesAreReadInLinearTime) {
+  // 200,000 curves: the duplicate check of ~C must not compare every pair
+  // (2e10 comparisons would take minutes; ctest's timeout stops it).
+  TempDir dir;
+  std::string text = "~V\n VERS. 2.0 :\n WRAP. NO :\n~W\n NULL. -999.25 :\n~C\n DEPT.M :\n";
+  std::string row = "1";
+  for (int i = 0; i < 200000; ++i) {
+    text += " C" + std::to_string(i) + ".g :\n";
+    row += i % 3 == 2 ? " 1" : " 0";
+  }
+  text += "~A\n" + row + "\n";
+  const std::string in = dir.write("wide.las", text);
+  const auto r = run_plumb({"angles", in, "--curves", "gx=C0,gy=C1,gz=C2", "--format", "csv", "-o", "-"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CsvTable t = parse_csv(r.out);
+  ASSERT_EQ(t.rows.size(), 1u);
+  EXPECT_EQ(t.rows[0][t.col("inc_deg")], "0") << "G = (0, 0, 1 g): vertical";
+}
+
 TEST(CliLasHostile, LasWithoutNullKeepsTheMeaningOfItsValues) {
   // No NULL in ~W: -999.25 is a value. The output needs a NULL (for what it
   // cannot compute) and declares -999.25 with a note; an input holding
