@@ -132,9 +132,12 @@ std::optional<std::pair<std::size_t, bool>> integer_digits(std::string_view t) {
 }
 }  // namespace
 
-LasRows::LasRows(LasFile las) : las_(std::move(las)) { init(); }
-
 LasRows::LasRows(LasReader reader) : reader_(std::move(reader)) { init(); }
+
+LasRows::LasRows(std::unique_ptr<std::istream> in, std::string file)
+    : owned_(std::move(in)), reader_(*owned_, std::move(file)) {
+  init();
+}
 
 void LasRows::init() {
   const LasFile& las = this->las();
@@ -152,17 +155,9 @@ void LasRows::init() {
 std::optional<std::size_t> LasRows::find(std::string_view mnemonic) const { return las().find_curve(mnemonic); }
 
 bool LasRows::next(csv::Row& row) {
-  if (reader_) {
-    if (!reader_->next(values_, row.line)) return false;
-    row.fields.resize(values_.size());
-    for (std::size_t k = 0; k < values_.size(); ++k) row.fields[k].assign(values_[k]);
-    return true;
-  }
-  if (next_row_ >= las_.rows()) return false;
-  row.fields.resize(las_.curves.size());
-  for (std::size_t k = 0; k < las_.curves.size(); ++k) row.fields[k].assign(las_.curves[k].text[next_row_]);
-  row.line = las_.row_lines[next_row_];
-  ++next_row_;
+  if (!reader_.next(values_, row.line)) return false;
+  row.fields.resize(values_.size());
+  for (std::size_t k = 0; k < values_.size(); ++k) row.fields[k].assign(values_[k]);
   return true;
 }
 

@@ -19,8 +19,7 @@ namespace plumb {
 namespace {
 
 LasRows las_rows(const std::string& text, const std::string& name = "t.las") {
-  std::istringstream in(text);
-  return LasRows(read_las(in, name));
+  return LasRows(std::make_unique<std::istringstream>(text), name);
 }
 
 // A LAS 2.0 log; `curves` lines of ~C (after DEPT), `rows` data lines.
@@ -199,14 +198,14 @@ TEST(FramesOverLas, ARowWithANullIsAFrameOfItsOwn) {
 
 TEST(LogWriter, LasFromLasKeepsEveryLineAndAppendsTheCurves) {
   const std::string input = las_text(" GX.G : x\n", "10 0.5\n11 -999.25\n12 0.25\n", " WELL. W-1 : well\n") + "";
-  LasRows rows = las_rows(input);
   for (bool same_rows : {true, false}) {
+    LasRows rows = las_rows(input);
     std::ostringstream out;
     auto w = make_log_writer(LogFormat::las, out, rows, {}, {{"inc_deg", "INC", "deg", "inclination"}}, same_rows);
     w->note("a note");
-    w->row({"10", "0.5"}, {{"1.5"}, 0});
-    w->row({"11", "-999.25"}, {{""}, 0});
-    w->row({"12", "0.25"}, {{"2"}, 0});
+    const std::string inc[] = {"1.5", "", "2"};  // the computed values of the three rows ("": none)
+    csv::Row row;
+    for (std::size_t i = 0; rows.next(row); ++i) w->row(row.fields, {{inc[i]}, 0, row.line});
     w->finish();
     const std::string text = out.str();
     EXPECT_NE(text.find(" WELL. W-1 : well\n"), std::string::npos) << text;
@@ -217,13 +216,17 @@ TEST(LogWriter, LasFromLasKeepsEveryLineAndAppendsTheCurves) {
     std::istringstream back(text);
     const LasFile again = read_las(back, "back.las");
     ASSERT_EQ(again.curves.size(), 3u);
-    EXPECT_EQ(again.curves[1].text, rows.las().curves[1].text) << "the input curve bit for bit";
+    std::istringstream original(input);
+    EXPECT_EQ(again.curves[1].text, read_las(original, "t.las").curves[1].text) << "the input curve bit for bit";
     EXPECT_EQ(again.numbers(2)[1], std::nullopt);
   }
 }
 
 TEST(LogWriter, LasOfAveragedFramesSetsItsRange) {
   LasRows rows = las_rows(las_text(" GX.G : x\n", "10 0.5\n11 0.5\n12 0.25\n"));
+  csv::Row row;
+  while (rows.next(row)) {
+  }  // the three input rows read; the two frames below are what averaging made of them
   std::ostringstream out;
   auto w = make_log_writer(LogFormat::las, out, rows, {{"n_avg", "NAVG", "", "rows"}}, {}, false);
   w->row({"10.5", "0.5", "2"}, {{}, 0});

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <istream>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -56,12 +57,13 @@ extern const std::array<std::vector<std::string_view>, 6> default_curve_mnemonic
 /// LasReader (the memory then does not grow with the file's length).
 class LasRows final : public RowSource {
  public:
-  explicit LasRows(LasFile las);
+  /// Reads the depth steps from `reader` (whose stream must outlive this).
   explicit LasRows(LasReader reader);
+  /// Reads the depth steps from `in`, which it keeps (an in-memory log).
+  LasRows(std::unique_ptr<std::istream> in, std::string file);
 
-  /// The file: its header; the curves' texts only of a LasFile (a
-  /// LasReader's header has none).
-  const LasFile& las() const noexcept { return reader_ ? reader_->header() : las_; }
+  /// The file's header (the curves without texts: the rows are streamed).
+  const LasFile& las() const noexcept { return reader_.header(); }
   const std::string& file() const noexcept override { return las().file; }
   const std::vector<std::string>& header() const noexcept override { return header_; }
   /// The ~C section's line.
@@ -89,21 +91,19 @@ class LasRows final : public RowSource {
   };
   Units set_triads(const AxisMap& axes);
 
-  /// The input's depth steps: all of a LasFile's; of a LasReader's, those
-  /// read so far (all of them once next() has returned false).
-  std::size_t input_rows() const noexcept { return reader_ ? reader_->rows() : las_.rows(); }
-  /// The reader's warnings (STRT/STOP/STEP against the index): a LasReader's
-  /// are complete once next() has returned false.
-  const std::vector<std::string>& warnings() const noexcept { return reader_ ? reader_->warnings() : las_.warnings; }
+  /// The depth steps read so far (all of them once next() has returned false).
+  std::size_t input_rows() const noexcept { return reader_.rows(); }
+  /// The reader's warnings (STRT/STOP/STEP against the index), complete once
+  /// next() has returned false.
+  const std::vector<std::string>& warnings() const noexcept { return reader_.warnings(); }
 
  private:
   void init();
-  LasFile las_;
-  std::optional<LasReader> reader_;
+  std::unique_ptr<std::istream> owned_;  ///< the stream of the second constructor
+  LasReader reader_;
   std::vector<std::string_view> values_;  ///< the reader's current depth step
   std::vector<std::string> header_;
   std::size_t header_line_ = 0;
-  std::size_t next_row_ = 0;
   std::vector<double> factor_;
   std::optional<std::pair<std::size_t, bool>> null_digits_;  ///< NULL's integer digits and sign
 };
