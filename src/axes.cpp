@@ -2,16 +2,13 @@
 
 #include <fmt/format.h>
 
+#include "ascii_text.hpp"
 #include "plumb/error.hpp"
 
 namespace plumb {
 
 namespace {
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
+constexpr auto trim = ascii::trim_blanks;
 }  // namespace
 
 AxisMap AxisMap::parse(std::string_view spec) {

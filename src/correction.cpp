@@ -58,17 +58,25 @@ const char* extrapolation_name(Extrapolation e) {
   return "?";
 }
 
+const std::array<CorrectionFlagInfo, 8> correction_flags{{
+    {CorrectionFlag::corrected, "corrected", "inside the table, the toolface correction interpolated and applied"},
+    {CorrectionFlag::extrapolated, "extrapolated",
+     "below the table's lowest row, the correction extrapolated and applied"},
+    {CorrectionFlag::passed_through, "passed_through",
+     "above the reference row (or --max-inc), the toolface unchanged"},
+    {CorrectionFlag::dead_zone, "dead_zone", "below theta_lim (eq. 7), values present but not trustworthy"},
+    {CorrectionFlag::below_min, "below_min", "below theta_min (eq. 9), the correction is below the noise"},
+    {CorrectionFlag::vertical, "vertical", "no toolface at all (x = y = 0)"},
+    {CorrectionFlag::no_magnetic, "no_magnetic", "no magnetometer reading, no azimuth"},
+    {CorrectionFlag::null_input, "null_input", "a triad value of the row is NULL: what it needs is NULL too"},
+}};
+
 std::string correction_flag_words(unsigned flags) {
-  static constexpr std::pair<CorrectionFlag, const char*> words[] = {
-      {CorrectionFlag::corrected, "corrected"},           {CorrectionFlag::extrapolated, "extrapolated"},
-      {CorrectionFlag::passed_through, "passed_through"}, {CorrectionFlag::dead_zone, "dead_zone"},
-      {CorrectionFlag::below_min, "below_min"},           {CorrectionFlag::vertical, "vertical"},
-      {CorrectionFlag::no_magnetic, "no_magnetic"},       {CorrectionFlag::null_input, "null_input"}};
   std::string out;
-  for (const auto& [bit, word] : words) {
-    if (!(flags & unsigned(bit))) continue;
+  for (const CorrectionFlagInfo& f : correction_flags) {
+    if (!(flags & unsigned(f.flag))) continue;
     if (!out.empty()) out += '|';
-    out += word;
+    out += f.word;
   }
   return out;
 }

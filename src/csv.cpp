@@ -12,19 +12,15 @@
 #include <random>
 #include <set>
 
+#include "ascii_text.hpp"
 #include "plumb/error.hpp"
 
 namespace plumb::csv {
 
 namespace {
 
-bool is_blank(char c) { return c == ' ' || c == '\t'; }
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-  return s;
-}
+using ascii::is_blank;
+constexpr auto trim = ascii::trim_blanks;
 
 bool is_comment_or_blank(std::string_view line) {
   const auto t = trim(line);

@@ -20,6 +20,7 @@
 #include <sys/mman.h>
 #endif
 
+#include "ascii_text.hpp"
 #include "plumb/error.hpp"
 
 namespace plumb {
@@ -173,7 +174,7 @@ void append_decoded(std::string& out, std::string_view bytes) {
     }
   }
 }
-bool is_space(char c) { return c == ' ' || c == '\t'; }
+constexpr auto is_space = ascii::is_blank;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && (is_space(s.front()) || s.front() == '\v' || s.front() == '\f')) s.remove_prefix(1);
@@ -181,12 +182,8 @@ std::string_view trim(std::string_view s) {
   return s;
 }
 
-char upper(char c) { return (c >= 'a' && c <= 'z') ? static_cast<char>(c - 'a' + 'A') : c; }
-
-bool iequal(std::string_view a, std::string_view b) {
-  return a.size() == b.size() &&
-         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) { return upper(x) == upper(y); });
-}
+using ascii::iequal;
+using ascii::upper;
 
 // Character classes of the ~A scanner.
 enum : unsigned char { token_char = 0, blank_char = 1, end_char = 2 };
@@ -312,6 +309,8 @@ void LasText::reserve(std::size_t values, std::size_t chars) {
 }
 
 void LasText::grow(std::size_t more) { reserve(ends_.size(), std::max(used() + more, 2 * chars_.size() + 64)); }
+
+std::optional<double> parse_las_number(std::string_view text) { return parse_number(text); }
 
 std::optional<std::size_t> LasFile::find_curve(std::string_view mnemonic) const {
   for (std::size_t i = 0; i < curves.size(); ++i)

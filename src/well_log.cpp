@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "ascii_text.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 
@@ -13,25 +14,9 @@ namespace plumb {
 
 namespace {
 
-char lower(char c) { return (c >= 'A' && c <= 'Z') ? static_cast<char>(c - 'A' + 'a') : c; }
-
-bool iequal(std::string_view a, std::string_view b) {
-  return a.size() == b.size() &&
-         std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) { return lower(x) == lower(y); });
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
-
-// A LAS value as a number: the CSV reader's strict decimal, with the leading
-// '+' some logging software writes.
-std::optional<double> las_number(std::string_view s) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  return csv::parse_number(s);
-}
+using ascii::iequal;
+using ascii::lower;
+constexpr auto trim = ascii::trim_blanks;
 
 }  // namespace
 
@@ -148,7 +133,7 @@ void LasRows::init() {
   // from its text when it is one, else none (every value is then parsed).
   if (las.null_value && las.null_text && std::abs(*las.null_value) >= 1.0) {
     const auto d = integer_digits(*las.null_text);
-    if (d && las_number(*las.null_text) == las.null_value) null_digits_ = d;
+    if (d && parse_las_number(*las.null_text) == las.null_value) null_digits_ = d;
   }
 }
 
@@ -163,7 +148,7 @@ bool LasRows::next(csv::Row& row) {
 
 double LasRows::number(const csv::Row& row, std::size_t col) const {
   const std::string& text = row.fields.at(col);
-  if (auto v = las_number(text)) return *v;
+  if (auto v = parse_las_number(text)) return *v;
   fail(row.line, fmt::format("curve {}: value '{}' is not a number (nor the NULL value)", header_[col], text));
 }
 
@@ -176,7 +161,7 @@ bool LasRows::is_null_text(std::string_view text) const {
     const auto d = integer_digits(text);
     if (d && *d != *null_digits_) return false;
   }
-  const auto v = las_number(text);
+  const auto v = parse_las_number(text);
   return v && *v == *las().null_value;
 }
 
@@ -526,7 +511,7 @@ class LasLogWriter final : public LogWriter {
     if (field.empty()) return null_text_;
     if (!remap_null_ || !las_in_ || i >= n_input_) return field;
     if (las_in_->is_null_text(field)) return null_text_;
-    if (las_number(field) == own_null_value)
+    if (parse_las_number(field) == own_null_value)
       throw DataError(las_.file, line,
                       fmt::format("curve {}: the value {} would read back as the NULL value {} that the output must "
                                   "declare ({}): give the file a NULL below -90 (e.g. NULL. -9999)",
@@ -636,7 +621,7 @@ class LasLogWriter final : public LogWriter {
   void csv_value(std::size_t i, const std::string& text, std::size_t line) {
     csv_texts_[i].push_back(text);
     if (i == 0) csv_lines_.push_back(line);
-    if (!text.empty() && csv_numeric_[i] && !las_number(text)) csv_numeric_[i] = false;
+    if (!text.empty() && csv_numeric_[i] && !parse_las_number(text)) csv_numeric_[i] = false;
   }
 
   void finish_csv_columns() {
@@ -649,7 +634,7 @@ class LasLogWriter final : public LogWriter {
             curve.text.push_back(null_text_);
             continue;
           }
-          if (las_number(texts[r]) == own_null_value)
+          if (parse_las_number(texts[r]) == own_null_value)
             throw DataError(las_.file, csv_lines_[r],
                             fmt::format("column '{}': the value {} is the NULL value of the LAS output and would read "
                                         "back as no value",
@@ -689,12 +674,12 @@ class LasLogWriter final : public LogWriter {
     const LasText& index = las_.curves[0].text;
     std::string step = "0";
     if (rows_ >= 2) {
-      const auto a = las_number(index[0]), b = las_number(index[1]), z = las_number(index.back());
+      const auto a = parse_las_number(index[0]), b = parse_las_number(index[1]), z = parse_las_number(index.back());
       if (a && b && z) {
         const double d = *b - *a;
         bool regular = d != 0.0;
         for (std::size_t r = 1; regular && r < rows_; ++r) {
-          const auto p = las_number(index[r - 1]), q = las_number(index[r]);
+          const auto p = parse_las_number(index[r - 1]), q = parse_las_number(index[r]);
           regular = p && q && std::abs((*q - *p) - d) <= 1e-9 * std::max(std::abs(d), 1.0);
         }
         if (regular) step = csv::format_number(d);

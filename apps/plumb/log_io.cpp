@@ -247,23 +247,22 @@ std::vector<LogColumn> station_columns(const LasRows::Units& units) {
 }
 
 LogColumn flags_column(const std::string& none) {
+  // The description and the ~O legend from the flags' own table.
+  std::string bits;
+  std::vector<std::string> legend{"FLAG: the sum of these bits (the words of the CSV output's flags column):"};
+  for (const CorrectionFlagInfo& f : correction_flags) {
+    bits += fmt::format("{}{} {}", bits.empty() ? "bits: " : ", ", unsigned(f.flag), f.word);
+    legend.push_back(fmt::format("  {} {}: {}", unsigned(f.flag), f.word, f.meaning));
+  }
   return {"flags",
           "FLAG",
           "",
-          "bits: 1 corrected, 2 extrapolated, 4 passed_through, 8 dead_zone, 16 below_min, 32 vertical, 64 "
-          "no_magnetic, 128 null_input",
+          bits,
           [none](unsigned flags) {
             std::string w = correction_flag_words(flags);
             return w.empty() ? none : w;
           },
-          {"FLAG: the sum of these bits (the words of the CSV output's flags column):",
-           "  1 corrected: inside the table, the toolface correction interpolated and applied",
-           "  2 extrapolated: below the table's lowest row, the correction extrapolated and applied",
-           "  4 passed_through: above the reference row (or --max-inc), the toolface unchanged",
-           "  8 dead_zone: below theta_lim (eq. 7), values present but not trustworthy",
-           "  16 below_min: below theta_min (eq. 9), the correction is below the noise",
-           "  32 vertical: no toolface at all (x = y = 0)", "  64 no_magnetic: no magnetometer reading, no azimuth",
-           "  128 null_input: a triad value of the row is NULL: what it needs is NULL too"}};
+          legend};
 }
 
 std::string degrees_field(const std::optional<double>& rad) {

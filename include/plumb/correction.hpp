@@ -18,6 +18,7 @@
 // (firmware/plumb_fw.h).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <optional>
 #include <string>
@@ -57,6 +58,16 @@ enum class CorrectionFlag : unsigned {
   null_input = 1u << 7,      ///< a triad value of the row is the log's NULL (LAS): what it needs is not computed
 };
 
+/// Each flag: its bit, its word (the CSV output's `flags`) and what it means
+/// (the LAS output's legend of FLAG), in bit order.
+struct CorrectionFlagInfo {
+  CorrectionFlag flag;
+  const char* word;
+  const char* meaning;
+};
+extern const std::array<CorrectionFlagInfo, 8> correction_flags;
+
+/// The words of the bits set in `flags`, joined by '|' ("" when none).
 std::string correction_flag_words(unsigned flags);
 
 struct CorrectorOptions {

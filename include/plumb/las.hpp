@@ -174,6 +174,10 @@ struct LasFile {
   std::vector<std::optional<double>> numbers(std::size_t index) const;
 };
 
+/// A LAS value as a number, as the reader reads every value: a decimal with
+/// an optional sign ('+' too) and exponent, finite; nullopt for anything else.
+std::optional<double> parse_las_number(std::string_view text);
+
 /// Reads a LAS 1.2 or 2.0 file depth step by depth step, holding only the
 /// header, a block of the input (about 1 MiB) and the current depth step:
 /// its memory does not grow with the file's length. The constructor reads
