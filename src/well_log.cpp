@@ -410,7 +410,6 @@ class LasLogWriter final : public LogWriter {
     for (const LogColumn& c : inserted) add(c);
     for (const LogColumn& c : computed) add(c);
     computed_ = std::move(computed);
-    n_inserted_ = inserted.size();
   }
 
   ~LasLogWriter() override = default;
@@ -709,7 +708,6 @@ class LasLogWriter final : public LogWriter {
   std::size_t n_input_;  ///< the input's columns
   bool streaming_;       ///< LAS input, every row kept: the header first, then row by row
   std::string buf_;      ///< streamed rows, written in blocks of about 1 MiB
-  std::size_t n_inserted_ = 0;
   std::size_t n_input_curves_ = 0;  ///< CSV input: curves made from its columns (index included)
   std::size_t rows_ = 0;
   LasFile las_;
