@@ -10,6 +10,7 @@ add_library(plumb
   digest.cpp
   error.cpp
   evaluation.cpp
+  frame_block.cpp
   frames.cpp
   hermite.cpp
   json_reader.cpp

@@ -43,7 +43,7 @@ void run_angles(const AnglesOptions& o) {
       const auto s = station_angles(frame.G, frame.B);
       if (!s) in.rows->fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
       append_station_values(values.text, *s);
-      values.flags |= correction_bits(s->flags);
+      values.flags |= correction_bits_of_station(s->flags);
       magnitudes.add(*s, in, *writer);
     } else {
       values.text.assign(computed.size(), std::string());

@@ -278,13 +278,6 @@ void append_station_values(std::vector<std::string>& text, const StationAngles<d
   text.push_back(degrees_field(s.dip_rad));
 }
 
-unsigned correction_bits(unsigned station_flags) {
-  unsigned out = 0;
-  if (station_flags & unsigned(StationFlag::vertical)) out |= unsigned(CorrectionFlag::vertical);
-  if (station_flags & unsigned(StationFlag::no_magnetic)) out |= unsigned(CorrectionFlag::no_magnetic);
-  return out;
-}
-
 void MagnitudeCheck::add(const StationAngles<double>& s, LogInput& in, LogWriter& out) {
   if (done_) return;
   if (in.format != LogFormat::las) return finish(in, out);  // a CSV gives no unit: nothing to check

@@ -78,8 +78,6 @@ LogColumn flags_column(const std::string& none);
 void append_station_values(std::vector<std::string>& text, const StationAngles<double>& s);
 /// Degrees text of an optional angle in radians (empty when absent).
 std::string degrees_field(const std::optional<double>& rad);
-/// CorrectionFlag bits of StationFlag bits (vertical, no_magnetic).
-unsigned correction_bits(unsigned station_flags);
 
 /// Checks the magnitudes against the units (LAS only; implausible_magnitudes)
 /// on the first `rows` frames (or all, when fewer), warns on stderr and in an

@@ -26,6 +26,7 @@
 
 #include "plumb/angles.hpp"
 #include "plumb/calibration_table.hpp"
+#include "plumb/frame_block.hpp"
 #include "plumb/node_grid.hpp"
 
 namespace plumb {
@@ -69,6 +70,9 @@ extern const std::array<CorrectionFlagInfo, 8> correction_flags;
 
 /// The words of the bits set in `flags`, joined by '|' ("" when none).
 std::string correction_flag_words(unsigned flags);
+
+/// The CorrectionFlag bits (vertical, no_magnetic) of StationFlag bits.
+unsigned correction_bits_of_station(unsigned station_flags);
 
 struct CorrectorOptions {
   InterpolationMethod method = InterpolationMethod::spline;
@@ -126,6 +130,11 @@ class Corrector {
   /// finite: such a reading has no direction (callers that read files refuse
   /// it earlier, with its line).
   std::optional<CorrectedReading> correct_reading(const Vec3<double>& G, const std::optional<Vec3<double>>& B) const;
+  /// correct_reading for every frame of `in`, into `out` (every array
+  /// resized to in.size(); tf_corr_sd_deg only with method model): the
+  /// raw angles as station_angles_block gives them, tf_corr, azi_corr and
+  /// the flags (plumb/frame_block.hpp). Never throws on data.
+  void correct_block(const TriadBlock& in, AnglesBlock& out) const;
   /// With method model: the standard uncertainty (deg) of the corrected
   /// toolface at a computed (theta, phi) from the model's parameter
   /// covariance (ResidualModel::toolface_sd_rad); empty for other methods or
