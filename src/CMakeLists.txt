@@ -2,11 +2,13 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/
 
 add_library(plumb
   axes.cpp
+  block_stream.cpp
   calibration_report.cpp
   calibration_table.cpp
   correction.cpp
   cross_validation.cpp
   csv.cpp
+  csv_blocks.cpp
   digest.cpp
   error.cpp
   evaluation.cpp
@@ -41,6 +43,11 @@ add_library(plumb::plumb ALIAS plumb)
 # OpenMP runtime) and sqrt without errno, so that they vectorize (docs/noise.md).
 set_source_files_properties(noise_model.cpp random.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd;-fno-math-errno>")
+# The block kernel of the angles and the correction (plumb/frame_block.hpp):
+# OpenMP SIMD loops, and no fused multiply-add, so that its |G|, |B|, unit
+# readings and g . f are the scalar path's bits (src/frame_block.cpp).
+set_source_files_properties(frame_block.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd;-fno-math-errno;-ffp-contract=off>")
 target_include_directories(plumb PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -164,19 +165,29 @@ bool Reader::next(Row& row) {
   std::string& line = line_;
   while (read_line(line)) {
     if (is_comment_or_blank(line)) continue;
-    if (!split_into(line, row.fields)) fail(line_no_, "unterminated quote or text after a closing quote");
-    if (row.fields.size() < header_.size())
-      fail(line_no_, fmt::format("row has {} fields, the header has {}: column '{}' is missing", row.fields.size(),
-                                 header_.size(), header_[row.fields.size()]));
-    if (row.fields.size() > header_.size())
-      fail(line_no_, fmt::format("row has {} fields, the header has {}: extra value {}", row.fields.size(),
-                                 header_.size(), shown(row.fields[header_.size()])));
+    if (!split_into(line, row.fields)) fail_quotes(line_no_);
+    if (row.fields.size() != header_.size())
+      fail_field_count(line_no_, row.fields.size(),
+                       row.fields.size() > header_.size() ? std::string_view(row.fields[header_.size()]) : "");
     row.line = line_no_;
     ++rows_;
     return true;
   }
   return false;
 }
+
+void Reader::fail_quotes(std::size_t line) const { fail(line, "unterminated quote or text after a closing quote"); }
+
+void Reader::fail_field_count(std::size_t line, std::size_t count, std::string_view extra) const {
+  if (count < header_.size())
+    fail(line, fmt::format("row has {} fields, the header has {}: column '{}' is missing", count, header_.size(),
+                           header_[count]));
+  fail(line, fmt::format("row has {} fields, the header has {}: extra value {}", count, header_.size(), shown(extra)));
+}
+
+bool is_comment_or_blank_line(std::string_view line) { return is_comment_or_blank(line); }
+
+bool split_fields(std::string_view line, std::vector<std::string>& fields) { return split_into(line, fields); }
 
 double Reader::number(const Row& row, std::size_t col) const {
   const std::string& text = row.fields.at(col);
@@ -224,6 +235,13 @@ std::string quote(std::string_view field) {
   return out;
 }
 
+void append_field(std::string& out, std::string_view field) {
+  if (needs_quotes(field))
+    append_quoted(out, field);
+  else
+    out += field;
+}
+
 void write_row(std::ostream& out, const std::vector<std::string>& fields) {
   // The row is assembled in a reused buffer and written at once: one stream
   // call per row instead of two per field.
@@ -246,7 +264,49 @@ std::string format_number(double value) { return fmt::to_string(value); }
 
 namespace {
 constexpr std::size_t row_writer_block = std::size_t(1) << 20;
+constexpr double pow10_table[max_fixed_decimals + 1] = {1e0, 1e1, 1e2, 1e3,  1e4,  1e5, 1e6,
+                                                        1e7, 1e8, 1e9, 1e10, 1e11, 1e12};
+constexpr long long ipow10_table[max_fixed_decimals + 1] = {
+    1,        10,        100,        1000,        10000,        100000,       1000000,
+    10000000, 100000000, 1000000000, 10000000000, 100000000000, 1000000000000};
 }  // namespace
+
+// Integer arithmetic instead of fmt's "{:.Nf}" (which takes the exact decimal
+// expansion of the double: several times slower, measured in
+// bench/bench_csv_io.cpp): the value scaled by 10^N is rounded once, then
+// written as integer digits with the point put in. Below 2^53 the scaled
+// value is an exact integer after rounding; beyond it fmt writes it.
+void append_fixed(std::string& out, double value, int decimals, double wrap) {
+  if (!std::isfinite(value)) return;
+  if (decimals < 0) decimals = 0;
+  if (decimals > max_fixed_decimals) decimals = max_fixed_decimals;
+  const double scaled = value * pow10_table[decimals];
+  if (!(std::fabs(scaled) < 9.0e15)) {
+    fmt::format_to(std::back_inserter(out), "{:.{}f}", value, decimals);
+    return;
+  }
+  long long q = std::llround(scaled);
+  if (wrap > 0 && double(q) == wrap * pow10_table[decimals]) q = 0;
+  if (q < 0) {
+    out += '-';
+    q = -q;
+  }
+  const long long unit = ipow10_table[decimals];
+  char buf[24];
+  auto* end = std::to_chars(buf, buf + sizeof buf, q / unit).ptr;
+  out.append(buf, end);
+  if (decimals == 0) return;
+  out += '.';
+  const long long frac = q % unit;
+  end = std::to_chars(buf, buf + sizeof buf, frac).ptr;
+  out.append(std::size_t(decimals) - std::size_t(end - buf), '0');
+  out.append(buf, end);
+}
+
+void append_significant(std::string& out, double value, int digits) {
+  if (!std::isfinite(value)) return;
+  fmt::format_to(std::back_inserter(out), "{:.{}g}", value, std::clamp(digits, 1, 17));
+}
 
 void RowWriter::separate() {
   if (row_started_) buf_ += ',';

@@ -1,5 +1,6 @@
 // plumb angles IN.csv|IN.las [-o OUT] [--average N|auto] [--curves MAP] [--format las|csv]
 // Toolface, inclination, azimuth and the quality figures of every frame.
+#include <cmath>
 #include <memory>
 #include <string>
 
@@ -31,24 +32,36 @@ void run_angles(const AnglesOptions& o) {
   const auto writer = open_log_writer(o.log, in, out.stream(), inserted, computed, !with_count);
   note_axes(in, *writer);
   if (!average) note_auto_average(in, *writer);
+  const FrameTextFormat format{o.log.digits, false, false};
+  const FlagWords words("ok");
+  if (block_path(o.log, in, average, 1)) {
+    const std::size_t n = write_csv_blocks(o.log, in, *writer, out.stream(), frames, nullptr, format, words);
+    if (n == 0) in.rows->fail(in.rows->header_line(), "header only: the file has no data rows");
+    out.commit();
+    print_messages(in);
+    return;
+  }
   MagnitudeCheck magnitudes;
   LogValues values;
   Frame frame;
+  TriadBlock block;
+  AnglesBlock results;
   std::size_t n_frames = 0;
   while (frames.next(frame)) {
     values.text.clear();
     values.flags = frame.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
     values.line = frame.line;
     if (frame.has_gravity) {
-      const auto s = station_angles(frame.G, frame.B);
-      if (!s) in.rows->fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
-      append_station_values(values.text, *s);
-      values.flags |= correction_bits_of_station(s->flags);
-      magnitudes.add(*s, in, *writer);
+      set_single_frame(block, frame);
+      station_angles_block(block, results);
+      if (std::isnan(results.inc_deg[0]))
+        in.rows->fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
+      append_frame_text(values.text, results, 0, format, words);
+      values.flags |= results.flags[0];
+      magnitudes.add(results.g_total[0], results.b_total[0], in, *writer);
     } else {
       values.text.assign(computed.size(), std::string());
     }
-    values.text.emplace_back();  // the flags column's place
     if (with_count) frame.fields.push_back(std::to_string(frame.count));
     writer->row(frame.fields, values);
     ++n_frames;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <deque>
 #include <iostream>
 #include <memory>
@@ -111,13 +112,23 @@ void run_correct(const CorrectOptions& o) {
         "toolface and azimuth over {} frames (centred, truncated at a change of station and at an empty or NULL "
         "value; paper, \"Problem statement\": filter the corrected curves)",
         o.smooth));
+  const FrameTextFormat format{o.log.digits, true, with_sd};
+  const FlagWords words("");
+  if (block_path(o.log, in, average, o.smooth)) {
+    const std::size_t n = write_csv_blocks(o.log, in, *writer, out.stream(), frames, &corrector, format, words);
+    if (n == 0) rows.fail(rows.header_line(), "header only: the file has no data rows");
+    out.commit();
+    print_messages(in);
+    return;
+  }
   // With --smooth: rows wait (at most M / 2 + 1 of them) until their window is complete.
   std::deque<PendingRow> pending;
   std::vector<std::optional<double>> smoothed;
   const auto write_ready = [&] {
     while (smoother.pop(smoothed)) {
       PendingRow& p = pending.front();
-      for (std::size_t i = 0; i < smoothed.size(); ++i) p.values.text[smooth_at + i] = degrees_field(smoothed[i]);
+      for (std::size_t i = 0; i < smoothed.size(); ++i)
+        p.values.text[smooth_at + i] = angle_field(smoothed[i], o.log.digits);
       writer->row(p.fields, p.values);
       pending.pop_front();
     }
@@ -127,37 +138,33 @@ void run_correct(const CorrectOptions& o) {
   bool last_null = false;
   LogValues values;
   Frame frame;
+  TriadBlock block;
+  AnglesBlock results;
   std::size_t n_frames = 0;
+  const auto rad = [](double deg) { return std::isnan(deg) ? std::nullopt : std::optional<double>(deg_to_rad(deg)); };
   while (frames.next(frame)) {
     values.text.clear();
     values.flags = frame.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
     values.line = frame.line;
-    std::optional<CorrectedReading> r;
+    std::optional<double> corrected[2];  // tf_corr, azi_corr, rad
     if (frame.has_gravity) {
-      r = corrector.correct_reading(frame.G, frame.B);
-      if (!r) rows.fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
-      append_station_values(values.text, r->angles);
-      values.text.push_back(degrees_field(r->tf_corr_rad));
-      values.text.push_back(degrees_field(r->azi_corr_rad));
-      values.text.emplace_back();  // the flags column's place
-      values.flags |= r->flags;
-      if (with_sd) {
-        const bool corrected =
-            r->flags & (unsigned(CorrectionFlag::corrected) | unsigned(CorrectionFlag::extrapolated));
-        const auto sd_deg =
-            corrected ? corrector.correction_sd_deg(r->angles.inc_rad, *r->angles.tf_rad) : std::nullopt;
-        values.text.push_back(sd_deg ? csv::format_number(*sd_deg) : std::string());
-      }
-      magnitudes.add(r->angles, in, *writer);
+      set_single_frame(block, frame);
+      corrector.correct_block(block, results);
+      if (std::isnan(results.inc_deg[0]))
+        rows.fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
+      append_frame_text(values.text, results, 0, format, words);
+      values.flags |= results.flags[0];
+      corrected[0] = rad(results.tf_corr_deg[0]);
+      corrected[1] = rad(results.azi_corr_deg[0]);
+      magnitudes.add(results.g_total[0], results.b_total[0], in, *writer);
     }
     values.text.resize(computed.size());  // a NULL gravity reading: nothing computed
     if (with_count) frame.fields.push_back(std::to_string(frame.count));
     if (smoothing) {
       const bool new_station = station_col && (n_frames == 0 || frame.fields[*station_col] != last_station);
       if (station_col) last_station = frame.fields[*station_col];
-      const std::optional<double> angles[2] = {r ? r->tf_corr_rad : std::nullopt, r ? r->azi_corr_rad : std::nullopt};
       // A row with a NULL triad value is a segment of its own: the window never crosses it.
-      smoother.push(angles, n_frames == 0 || new_station || frame.null_input || last_null);
+      smoother.push(corrected, n_frames == 0 || new_station || frame.null_input || last_null);
       last_null = frame.null_input;
       pending.push_back({frame.fields, values});
       write_ready();

@@ -5,13 +5,16 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "cli_options.hpp"
 #include "plumb/correction.hpp"
+#include "plumb/csv_blocks.hpp"
 #include "plumb/error.hpp"
 
 namespace plumb::cli {
@@ -30,6 +33,16 @@ void add_log_options(CLI::App& cmd, LogOptions& o) {
                  "which columns / LAS curves hold the triads, e.g. gx=ACCX,gy=ACCY,gz=ACCZ,bx=MAGX,by=MAGY,bz=MAGZ "
                  "(a sign allowed: gx=-ACCY); LAS default: GX..BZ or the common vendor mnemonics (docs/logging.md)");
   cmd.add_option("--axes", o.axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az (the same mapping as --curves)");
+  cmd.add_option("--digits", o.digits,
+                 fmt::format("decimals of the angles written (resolution 10^-D deg), 0 to {}; |G| and |B| have {} "
+                             "significant digits",
+                             csv::max_fixed_decimals, magnitude_digits))
+      ->check(CLI::Range(0, csv::max_fixed_decimals))
+      ->capture_default_str();
+  cmd.add_option("--threads", o.threads,
+                 "threads for a CSV read and written row by row (no --average, no --smooth); default: the "
+                 "machine's; the output is the same for any number")
+      ->check(CLI::Range(1u, 64u));
   cmd.add_option("--suffix", o.suffix,
                  "LAS output: append this to the mnemonic of every curve plumb writes (INC_PL with _PL), for an input "
                  "that already holds curves of those names");
@@ -119,9 +132,11 @@ LogInput open_log(const LogOptions& o) {
     std::unique_ptr<csv::Reader> reader;
     if (sniffed) {
       reader = std::make_unique<csv::Reader>(*sniffed, "-");
+      in.stream = sniffed;
     } else {
       in.csv_file = std::make_unique<csv::Input>(o.input);
       reader = std::make_unique<csv::Reader>(in.csv_file->stream(), in.csv_file->name());
+      in.stream = &in.csv_file->stream();
     }
     if (reader->header().size() == 1 && !reader->header()[0].empty() && reader->header()[0][0] == '~')
       reader->fail(reader->header_line(), "this is a LAS file, not a CSV: give --input-format las");
@@ -265,24 +280,63 @@ LogColumn flags_column(const std::string& none) {
           legend};
 }
 
-std::string degrees_field(const std::optional<double>& rad) {
-  return rad ? csv::format_number(rad_to_deg(*rad)) : std::string();
+std::string angle_field(const std::optional<double>& rad, int digits) {
+  std::string text;
+  if (rad) append_angle(text, rad_to_deg(*rad), digits, 360);
+  return text;
 }
 
-void append_station_values(std::vector<std::string>& text, const StationAngles<double>& s) {
-  text.push_back(csv::format_number(rad_to_deg(s.inc_rad)));
-  text.push_back(degrees_field(s.tf_rad));
-  text.push_back(degrees_field(s.azi_rad));
-  text.push_back(csv::format_number(s.g_total));
-  text.push_back(s.b_total ? csv::format_number(*s.b_total) : std::string());
-  text.push_back(degrees_field(s.dip_rad));
+void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std::size_t i,
+                       const FrameTextFormat& format, const FlagWords& words) {
+  thread_local std::string scratch;
+  emit_frame_text(b, i, format, words, scratch, [&text](std::string_view t) { text.emplace_back(t); });
 }
 
-void MagnitudeCheck::add(const StationAngles<double>& s, LogInput& in, LogWriter& out) {
+void set_single_frame(TriadBlock& block, const Frame& frame) {
+  block.clear();
+  block.gx.push_back(frame.G.x);
+  block.gy.push_back(frame.G.y);
+  block.gz.push_back(frame.G.z);
+  if (frame.B) {
+    block.bx.push_back(frame.B->x);
+    block.by.push_back(frame.B->y);
+    block.bz.push_back(frame.B->z);
+  }
+}
+
+unsigned thread_count(const LogOptions& o) {
+  if (o.threads > 0) return o.threads;
+  return std::clamp(std::thread::hardware_concurrency(), 1u, 64u);
+}
+
+bool block_path(const LogOptions& o, const LogInput& in, std::optional<std::size_t> average, std::size_t smooth) {
+  return in.format == LogFormat::csv && output_format(o, in.format) == LogFormat::csv && average && *average == 1 &&
+         smooth == 1;
+}
+
+std::size_t write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
+                             const FrameReader& frames, const Corrector* corrector, const FrameTextFormat& format,
+                             const FlagWords& words) {
+  writer.finish();  // the notes and the header, written
+  CsvBlockJob job;
+  job.reader = dynamic_cast<const csv::Reader*>(in.rows.get());
+  job.frames = &frames;
+  job.corrector = corrector;
+  job.format = format;
+  job.words = &words;
+  job.stream.threads = thread_count(o);
+  const std::string& name = o.output;
+  return correct_csv_blocks(*in.stream, job, [&out, &name](std::string_view text) {
+    out.write(text.data(), static_cast<std::streamsize>(text.size()));
+    if (!out) throw DataError(name, 0, "write error (device full?)");
+  });
+}
+
+void MagnitudeCheck::add(double g_total, double b_total, LogInput& in, LogWriter& out) {
   if (done_) return;
   if (in.format != LogFormat::las) return finish(in, out);  // a CSV gives no unit: nothing to check
-  g_.push_back(s.g_total);
-  if (s.b_total) b_.push_back(*s.b_total);
+  g_.push_back(g_total);
+  if (!std::isnan(b_total)) b_.push_back(b_total);
   if (g_.size() == rows) finish(in, out);
 }
 

@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "plumb/angles.hpp"
+#include "plumb/correction.hpp"
 #include "plumb/csv.hpp"
+#include "plumb/frame_text.hpp"
 #include "plumb/frames.hpp"
 #include "plumb/well_log.hpp"
 
@@ -20,10 +22,13 @@ namespace plumb::cli {
 /// The options every log command shares.
 struct LogOptions {
   std::string input, output = "-", input_format, format, axes, curves;
-  std::string suffix;  ///< appended to every LAS mnemonic plumb writes
+  std::string suffix;                 ///< appended to every LAS mnemonic plumb writes
+  int digits = default_angle_digits;  ///< --digits: decimals of the angles written
+  unsigned threads = 0;               ///< --threads; 0: the machine's hardware threads
 };
 
-/// Adds input, -o, --input-format, --format, --axes and --curves.
+/// Adds input, -o, --input-format, --format, --axes, --curves, --suffix,
+/// --digits and --threads.
 void add_log_options(CLI::App& cmd, LogOptions& o);
 
 /// An opened input log: its rows (a csv::Reader or a LasRows), the triads'
@@ -39,6 +44,7 @@ struct LogInput {
   std::vector<std::string> messages;
   std::unique_ptr<std::streambuf> sniffed_buf;  ///< standard input looked into (open_log)
   std::unique_ptr<std::istream> sniffed;
+  std::istream* stream = nullptr;  ///< what the rows are read from
 };
 
 /// Prints a LAS input's warnings (known once its rows are read), then
@@ -74,10 +80,25 @@ std::vector<LogColumn> station_columns(const LasRows::Units& units);
 /// A flags column: words in CSV (`none` when no bit is set), the number in LAS.
 LogColumn flags_column(const std::string& none);
 
-/// The six values of `s` (inc, tf, azi, |G|, |B|, dip) appended as text.
-void append_station_values(std::vector<std::string>& text, const StationAngles<double>& s);
-/// Degrees text of an optional angle in radians (empty when absent).
-std::string degrees_field(const std::optional<double>& rad);
+/// The computed columns' texts of frame i of `b` (emit_frame_text)
+/// appended to `text`, one per column (the flags' place holds their words).
+void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std::size_t i,
+                       const FrameTextFormat& format, const FlagWords& words);
+/// `block` holding one frame: its G and B (if any).
+void set_single_frame(TriadBlock& block, const Frame& frame);
+/// Text of an optional angle in radians, in [0, 360) deg (empty when absent).
+std::string angle_field(const std::optional<double>& rad, int digits);
+
+/// The number of threads --threads asks for (the machine's when not given).
+unsigned thread_count(const LogOptions& o);
+/// True when the rows go through correct_csv_blocks: a CSV in and out, one
+/// row per frame, nothing smoothed.
+bool block_path(const LogOptions& o, const LogInput& in, std::optional<std::size_t> average, std::size_t smooth);
+/// The rows of a CSV input through correct_csv_blocks after the writer's
+/// header (closed and written here); returns the number of rows.
+std::size_t write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
+                             const FrameReader& frames, const Corrector* corrector, const FrameTextFormat& format,
+                             const FlagWords& words);
 
 /// Checks the magnitudes against the units (LAS only; implausible_magnitudes)
 /// on the first `rows` frames (or all, when fewer), warns on stderr and in an
@@ -85,7 +106,8 @@ std::string degrees_field(const std::optional<double>& rad);
 class MagnitudeCheck {
  public:
   static constexpr std::size_t rows = 1000;
-  void add(const StationAngles<double>& s, LogInput& in, LogWriter& out);
+  /// |G| and |B| of a frame (|B| NaN when it has none).
+  void add(double g_total, double b_total, LogInput& in, LogWriter& out);
   void finish(LogInput& in, LogWriter& out);
 
  private:

@@ -33,6 +33,13 @@ namespace plumb::csv {
 /// unquoted fields trimmed). nullopt when a quote is left open.
 std::optional<std::vector<std::string>> split_line(std::string_view line);
 
+/// True for a line the reader skips: blank, or a '#' comment.
+bool is_comment_or_blank_line(std::string_view line);
+
+/// split_line into `fields`, reusing its strings; false when a quote is left
+/// open or text follows a closing quote.
+bool split_fields(std::string_view line, std::vector<std::string>& fields);
+
 /// Strict decimal number: optional sign, digits, optional exponent; finite.
 /// nullopt for anything else (empty, text, "nan", "inf", trailing junk).
 std::optional<double> parse_number(std::string_view text);
@@ -66,6 +73,11 @@ class Reader final : public RowSource {
   std::vector<std::size_t> mean_columns() const override;
   /// As number(), for a column that must hold an integer.
   long long integer(const Row& row, std::size_t col) const;
+  /// The DataError of a data line whose quotes do not close.
+  [[noreturn]] void fail_quotes(std::size_t line) const;
+  /// The DataError of a data line with `count` fields (not the header's
+  /// number); `extra`: the first field beyond the header's.
+  [[noreturn]] void fail_field_count(std::size_t line, std::size_t count, std::string_view extra) const;
 
  private:
   bool read_line(std::string& line);
@@ -83,11 +95,30 @@ class Reader final : public RowSource {
 /// or has leading or trailing blanks.
 std::string quote(std::string_view field);
 
+/// Appends `field` as quote() writes it.
+void append_field(std::string& out, std::string_view field);
+
 /// Writes fields joined by commas and ended by '\n'.
 void write_row(std::ostream& out, const std::vector<std::string>& fields);
 
 /// Shortest text that reads back as exactly the same double.
 std::string format_number(double value);
+
+/// The most decimals append_fixed takes: 1e-12 deg is near a double's own
+/// resolution at 360 deg (5.7e-14).
+inline constexpr int max_fixed_decimals = 12;
+
+/// Appends `value` in fixed notation with exactly `decimals` digits after
+/// the point (0 <= decimals <= max_fixed_decimals; 0: no point), rounded to
+/// the nearest (halves away from zero, of value * 10^decimals as a double).
+/// "-0" is never written: a value that rounds to zero is "0.000...". With
+/// `wrap` > 0, a value that rounds to `wrap` is written as 0 (an angle in
+/// [0, 360) that would read 360.000000). Not finite: nothing is appended.
+void append_fixed(std::string& out, double value, int decimals, double wrap = 0);
+
+/// Appends `value` with `digits` significant digits (1..17), the text of
+/// fmt's "{:.Ng}" (exponent form outside 1e-5 .. 10^digits).
+void append_significant(std::string& out, double value, int digits);
 
 /// Rows written field by field into a buffer that goes to `out` in blocks of
 /// about 1 MiB and at flush(). A field is text (quoted as quote() does), a

@@ -63,6 +63,14 @@ class FrameReader {
   FrameReader(RowSource& reader, const AxisMap& axes, const AutoAverage& rule, bool need_magnetic = false);
 
   bool has_magnetic() const noexcept { return has_b_; }
+  /// The columns of gx, gy, gz, bx, by, bz (the magnetometer's only when
+  /// has_magnetic()), as the mapping resolved them.
+  const std::array<std::size_t, 6>& triad_columns() const noexcept { return col_; }
+  /// Each channel's factor: the mapping's sign times the source's unit factor.
+  const std::array<double, 6>& triad_factors() const noexcept { return sign_; }
+  /// The columns parsed as numbers in every row: the triads and the source's
+  /// mean columns.
+  const std::vector<std::size_t>& number_columns() const noexcept { return mean_cols_; }
   /// Next frame; false at the end. DataError on bad rows. A zero-length
   /// gravity reading is refused here, with its line.
   bool next(Frame& frame);

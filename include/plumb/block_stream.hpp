@@ -1,0 +1,58 @@
+// plumb/block_stream.hpp - a text stream processed in blocks of whole lines
+// on several threads, the results written in input order.
+//
+// `plumb angles` and `plumb correct` read a samples CSV this way: the
+// reading thread cuts the input into blocks of about block_bytes that end at
+// a line end, the workers turn each block into its output text (parse,
+// compute, format), and the reading thread writes the outputs in the order of
+// the blocks. The output is the same bytes for any number of threads: each
+// block's output depends only on its own text and first line number. Memory
+// is bounded by the blocks in flight (2 per thread, plus one), not by the
+// length of the input.
+//
+// Written by hand on std::thread (oneTBB's parallel_pipeline does the same
+// with a serial-in-order filter): one loop of a fixed shape does not call for
+// a new dependency.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <istream>
+#include <string>
+#include <string_view>
+
+namespace plumb {
+
+struct BlockStreamOptions {
+  unsigned threads = 1;                            ///< workers; 1: all in the calling thread
+  std::size_t block_bytes = std::size_t(1) << 20;  ///< a block's size before it is cut at a line end
+};
+
+/// One block of the input: whole lines, each ended by '\n' except perhaps
+/// the input's last; `first_line` is the 1-based number of its first line in
+/// the whole input.
+struct TextBlock {
+  std::string_view text;
+  std::size_t first_line = 0;
+};
+
+/// Turns a block into its output text (appended to `out`, which is empty on
+/// entry). Called from several threads at once, for different blocks;
+/// `worker` (0 .. threads - 1) tells which thread, for per-thread scratch.
+/// What it throws is rethrown by process_blocks once the blocks before are
+/// written.
+using BlockProcessor = std::function<void(const TextBlock& block, unsigned worker, std::string& out)>;
+/// Receives the outputs, in input order.
+using BlockWriter = std::function<void(std::string_view text)>;
+
+/// Reads `in` to its end: the line after the lines already read, whose number
+/// is `first_line`; `file` names it in a read error (DataError). Each block
+/// goes through `process`, and its output to `write`, in input order. When
+/// `process` throws for a block, the blocks before it are written, no later
+/// one, and the exception is rethrown (a thrown DataError of the first bad
+/// line in input order is the one that surfaces). Returns the number of lines
+/// read.
+std::size_t process_blocks(std::istream& in, const std::string& file, std::size_t first_line,
+                           const BlockStreamOptions& options, const BlockProcessor& process, const BlockWriter& write);
+
+}  // namespace plumb

@@ -1,0 +1,174 @@
+#include "plumb/block_stream.hpp"
+
+#include <algorithm>
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "plumb/error.hpp"
+
+namespace plumb {
+
+namespace {
+
+// Cuts the input into blocks of whole lines. `carry_` holds what followed the
+// last line end of the previous read.
+class BlockCutter {
+ public:
+  BlockCutter(std::istream& in, const std::string& file, std::size_t first_line, std::size_t block_bytes)
+      : in_(in), file_(file), next_line_(first_line), block_bytes_(std::max<std::size_t>(block_bytes, 1)) {}
+
+  /// The next block into `text` (its storage reused), false at the end.
+  bool next(std::string& text, std::size_t& first_line) {
+    text.swap(carry_);
+    carry_.clear();
+    while (!eof_) {
+      const std::size_t old = text.size();
+      const std::size_t want = std::max(block_bytes_, old);  // a long line doubles the read
+      text.resize(old + want);
+      in_.read(text.data() + old, static_cast<std::streamsize>(want));
+      const auto got = static_cast<std::size_t>(in_.gcount());
+      text.resize(old + got);
+      if (in_.bad()) throw DataError(file_, next_line_, "read error");
+      if (got < want) eof_ = true;
+      // The carried text holds no line end: the last one is in what was just
+      // read. The block ends there, the rest waits for the next one; a line
+      // longer than a block reads on.
+      const std::size_t last = text.rfind('\n');
+      if (last != std::string::npos) {
+        carry_.assign(text, last + 1, std::string::npos);
+        text.resize(last + 1);
+        break;
+      }
+    }
+    if (text.empty()) return false;
+    first_line = next_line_;
+    next_line_ += static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+    if (text.back() != '\n') ++next_line_;  // the input's last line, without its end
+    return true;
+  }
+  std::size_t lines_read() const noexcept { return next_line_; }
+
+ private:
+  std::istream& in_;
+  const std::string& file_;
+  std::size_t next_line_;
+  std::size_t block_bytes_;
+  std::string carry_;
+  bool eof_ = false;
+};
+
+struct Slot {
+  std::string in, out;
+  std::size_t first_line = 0;
+  bool done = false;
+  std::exception_ptr error;
+};
+
+// The workers take slots from `queue` in order and mark them done; the
+// reading thread writes the oldest slot once it is done.
+class Pool {
+ public:
+  Pool(unsigned threads, const BlockProcessor& process) : process_(process) {
+    for (unsigned w = 0; w < threads; ++w) workers_.emplace_back([this, w] { run(w); });
+  }
+  ~Pool() {
+    {
+      std::lock_guard lock(mutex_);
+      stop_ = true;
+    }
+    work_ready_.notify_all();
+    for (auto& t : workers_) t.join();
+  }
+  void submit(Slot* s) {
+    {
+      std::lock_guard lock(mutex_);
+      queue_.push_back(s);
+    }
+    work_ready_.notify_one();
+  }
+  void wait(Slot* s) {
+    std::unique_lock lock(mutex_);
+    slot_done_.wait(lock, [s] { return s->done; });
+  }
+
+ private:
+  void run(unsigned worker) {
+    while (true) {
+      Slot* s = nullptr;
+      {
+        std::unique_lock lock(mutex_);
+        work_ready_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+        if (stop_) return;  // the end, or an error: what is queued is not needed
+        s = queue_.front();
+        queue_.pop_front();
+      }
+      try {
+        process_(TextBlock{s->in, s->first_line}, worker, s->out);
+      } catch (...) {
+        s->error = std::current_exception();
+      }
+      {
+        std::lock_guard lock(mutex_);
+        s->done = true;
+      }
+      slot_done_.notify_all();
+    }
+  }
+  const BlockProcessor& process_;
+  std::mutex mutex_;
+  std::condition_variable work_ready_, slot_done_;
+  std::deque<Slot*> queue_;
+  bool stop_ = false;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace
+
+std::size_t process_blocks(std::istream& in, const std::string& file, std::size_t first_line,
+                           const BlockStreamOptions& options, const BlockProcessor& process, const BlockWriter& write) {
+  BlockCutter cutter(in, file, first_line, options.block_bytes);
+  if (options.threads <= 1) {
+    Slot s;
+    while (cutter.next(s.in, s.first_line)) {
+      s.out.clear();
+      process(TextBlock{s.in, s.first_line}, 0, s.out);
+      write(s.out);
+    }
+    return cutter.lines_read() - first_line;
+  }
+  // Slots in flight: each worker busy with one and one waiting for it, plus
+  // the one being read.
+  const std::size_t n_slots = 2 * std::size_t(options.threads) + 1;
+  std::vector<Slot> slots(n_slots);
+  std::deque<Slot*> in_flight;  // in input order
+  std::vector<Slot*> free_slots;
+  for (auto& s : slots) free_slots.push_back(&s);
+  Pool pool(options.threads, process);
+  const auto write_oldest = [&] {
+    Slot* s = in_flight.front();
+    pool.wait(s);
+    in_flight.pop_front();
+    if (s->error) std::rethrow_exception(s->error);  // the pool's destructor lets the workers finish
+    write(s->out);
+    free_slots.push_back(s);
+  };
+  while (true) {
+    if (free_slots.empty()) write_oldest();
+    Slot* s = free_slots.back();
+    if (!cutter.next(s->in, s->first_line)) break;
+    free_slots.pop_back();
+    s->out.clear();
+    s->done = false;
+    s->error = nullptr;
+    in_flight.push_back(s);
+    pool.submit(s);
+  }
+  while (!in_flight.empty()) write_oldest();
+  return cutter.lines_read() - first_line;
+}
+
+}  // namespace plumb

@@ -1,0 +1,185 @@
+#include "plumb/csv_blocks.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ascii_text.hpp"
+#include "plumb/error.hpp"
+
+namespace plumb {
+
+namespace {
+
+// A data row of the block: where its text is, its line, and whether the
+// text can be copied as it is (no quote, no blank, no carriage return: the
+// fields need no quoting and no trimming).
+struct RowRef {
+  std::size_t begin = 0, length = 0, line = 0;
+  bool raw = false;
+};
+
+// One worker's storage, reused from block to block.
+struct Scratch {
+  std::vector<RowRef> rows;
+  TriadBlock triads;
+  AnglesBlock results;
+  std::vector<std::string_view> fields;
+  std::vector<std::string> owned;  // the fields of a line with quotes
+  std::vector<double> values;      // the number columns of a row
+  std::string text;
+};
+
+// The fields of a line without quotes: split at commas, blanks trimmed (as
+// csv::split_line does).
+void split_plain(std::string_view line, std::vector<std::string_view>& fields) {
+  fields.clear();
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
+    fields.push_back(ascii::trim_blanks(line.substr(start, end - start)));
+    if (comma == std::string_view::npos) return;
+    start = comma + 1;
+  }
+}
+
+class BlockJob {
+ public:
+  explicit BlockJob(const CsvBlockJob& job) : job_(job), scratch_(std::max(job.stream.threads, 1u)) {
+    const auto& number_cols = job.frames->number_columns();
+    const bool magnetic = job.frames->has_magnetic();
+    for (std::size_t k = 0; k < (magnetic ? 6u : 3u); ++k)
+      for (std::size_t j = 0; j < number_cols.size(); ++j)
+        if (number_cols[j] == job.frames->triad_columns()[k]) position_[k] = j;
+    magnetic_ = magnetic;
+  }
+
+  void operator()(const TextBlock& block, unsigned worker, std::string& out) {
+    Scratch& s = scratch_[worker];
+    std::exception_ptr pending;  // a bad row: the rows before it still go through the kernel first
+    read_rows(block, s, pending);
+    if (job_.corrector)
+      job_.corrector->correct_block(s.triads, s.results);
+    else
+      station_angles_block(s.triads, s.results);
+    for (std::size_t i = 0; i < s.rows.size(); ++i)
+      if (std::isnan(s.results.inc_deg[i]))  // G not finite once squared (|G| overflows)
+        job_.reader->fail(s.rows[i].line, "gravity reading is not finite: no direction");
+    if (pending) std::rethrow_exception(pending);
+    write_rows(block, s, out);
+  }
+
+ private:
+  void fields_of(std::string_view line, std::size_t line_no, Scratch& s) const {
+    if (line.find('"') == std::string_view::npos) {
+      split_plain(line, s.fields);
+      return;
+    }
+    if (!csv::split_fields(line, s.owned)) job_.reader->fail_quotes(line_no);
+    s.fields.assign(s.owned.begin(), s.owned.end());
+  }
+
+  void read_rows(const TextBlock& block, Scratch& s, std::exception_ptr& pending) const {
+    s.rows.clear();
+    s.triads.clear();
+    const std::string_view text = block.text;
+    const auto& number_cols = job_.frames->number_columns();
+    const auto& factor = job_.frames->triad_factors();
+    const std::size_t n_fields = job_.reader->header().size();
+    std::size_t line_no = block.first_line;
+    std::size_t pos = 0;
+    try {
+      for (; pos < text.size(); ++line_no) {
+        std::size_t end = text.find('\n', pos);
+        if (end == std::string_view::npos) end = text.size();
+        const std::size_t begin = pos;
+        pos = end + 1;
+        std::string_view line = text.substr(begin, end - begin);
+        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+        if (csv::is_comment_or_blank_line(line)) continue;
+        fields_of(line, line_no, s);
+        if (s.fields.size() != n_fields)
+          job_.reader->fail_field_count(line_no, s.fields.size(),
+                                        s.fields.size() > n_fields ? s.fields[n_fields] : std::string_view());
+        s.values.resize(number_cols.size());
+        for (std::size_t j = 0; j < number_cols.size(); ++j) {
+          const auto v = csv::parse_number(s.fields[number_cols[j]]);
+          if (!v) {  // the reader's own message
+            csv::Row row{std::vector<std::string>(s.fields.begin(), s.fields.end()), line_no};
+            job_.reader->number(row, number_cols[j]);
+          }
+          s.values[j] = *v;
+        }
+        const double g[3] = {factor[0] * s.values[position_[0]], factor[1] * s.values[position_[1]],
+                             factor[2] * s.values[position_[2]]};
+        if (!(norm(Vec3<double>{g[0], g[1], g[2]}) > 0.0))
+          job_.reader->fail(
+              line_no, fmt::format("gravity reading ({}, {}, {}) has zero length: no direction", g[0], g[1], g[2]));
+        s.triads.gx.push_back(g[0]);
+        s.triads.gy.push_back(g[1]);
+        s.triads.gz.push_back(g[2]);
+        if (magnetic_) {
+          s.triads.bx.push_back(factor[3] * s.values[position_[3]]);
+          s.triads.by.push_back(factor[4] * s.values[position_[4]]);
+          s.triads.bz.push_back(factor[5] * s.values[position_[5]]);
+        }
+        const bool raw = line.find_first_of("\" \t\r") == std::string_view::npos;
+        s.rows.push_back({std::size_t(line.data() - text.data()), line.size(), line_no, raw});
+      }
+    } catch (const DataError&) {
+      pending = std::current_exception();
+    }
+  }
+
+  void write_rows(const TextBlock& block, Scratch& s, std::string& out) const {
+    out.reserve(block.text.size() * 3);
+    for (std::size_t i = 0; i < s.rows.size(); ++i) {
+      const RowRef& r = s.rows[i];
+      const std::string_view line = block.text.substr(r.begin, r.length);
+      if (r.raw) {
+        out += line;
+      } else {
+        fields_of(line, r.line, s);
+        for (std::size_t f = 0; f < s.fields.size(); ++f) {
+          if (f) out += ',';
+          csv::append_field(out, s.fields[f]);
+        }
+      }
+      emit_frame_text(s.results, i, job_.format, *job_.words, s.text, [&out](std::string_view t) {
+        out += ',';
+        out += t;
+      });
+      out += '\n';
+    }
+  }
+
+  const CsvBlockJob& job_;
+  std::vector<Scratch> scratch_;
+  std::size_t position_[6] = {};
+  bool magnetic_ = false;
+};
+
+}  // namespace
+
+std::size_t correct_csv_blocks(std::istream& in, const CsvBlockJob& job, const BlockWriter& write) {
+  BlockJob processor(job);
+  std::size_t rows = 0;
+  const BlockProcessor process = [&](const TextBlock& block, unsigned worker, std::string& out) {
+    processor(block, worker, out);
+  };
+  const BlockWriter counted = [&](std::string_view text) {
+    rows += static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+    write(text);
+  };
+  process_blocks(in, job.reader->file(), job.reader->header_line() + 1, job.stream, process, counted);
+  return rows;
+}
+
+}  // namespace plumb
