@@ -184,3 +184,27 @@ plumb_test(test_cli_las test_cli_las.cpp SUITES CliLas)
 plumb_test(test_las_numbers test_las_numbers.cpp)
 plumb_test(test_cli_las_hostile test_cli_las_hostile.cpp)
 plumb_test(test_las_stream test_las_stream.cpp)
+# plumb correct --method linear against the NumPy script of the speed comparison
+# (bench/numpy_correct.py), run by a python3 that imports NumPy: the cache
+# variable PLUMB_PYTHON_NUMPY, else the first of python3 on PATH, /usr/bin/python3,
+# /usr/local/bin/python3 that does (the test skips, saying so, when none does).
+set(PLUMB_PYTHON_NUMPY "" CACHE FILEPATH "python3 with NumPy for test_numpy_reference (empty: search)")
+set(plumb_python_numpy "${PLUMB_PYTHON_NUMPY}")
+if(NOT plumb_python_numpy)
+  find_program(plumb_python3_on_path python3)
+  foreach(candidate ${plumb_python3_on_path} /usr/bin/python3 /usr/local/bin/python3)
+    if(EXISTS "${candidate}")
+      execute_process(COMMAND "${candidate}" -c "import numpy" RESULT_VARIABLE plumb_numpy_rc OUTPUT_QUIET ERROR_QUIET)
+      if(plumb_numpy_rc EQUAL 0)
+        set(plumb_python_numpy "${candidate}")
+        break()
+      endif()
+    endif()
+  endforeach()
+endif()
+if(NOT plumb_python_numpy)
+  message(STATUS "test_numpy_reference: no python3 with NumPy (Debian python3-numpy): its tests will skip")
+endif()
+plumb_test(test_numpy_reference test_numpy_reference.cpp SUITES NumpyReference)
+target_compile_definitions(test_numpy_reference PRIVATE PLUMB_PYTHON_NUMPY="${plumb_python_numpy}"
+                                                        PLUMB_NUMPY_CORRECT="${PROJECT_SOURCE_DIR}/bench/numpy_correct.py")
