@@ -48,6 +48,13 @@ set_source_files_properties(noise_model.cpp random.cpp PROPERTIES
 # readings and g . f are the scalar path's bits (src/frame_block.cpp).
 set_source_files_properties(frame_block.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd;-fno-math-errno;-ffp-contract=off>")
+# The block kernel of the angles and the correction (plumb/frame_block.hpp):
+# OpenMP SIMD loops, selects that may be computed on both sides
+# (-fno-trapping-math: no floating-point exception is ever tested), and no
+# fused multiply-add, so that its |G|, |B|, unit readings and g . f are the
+# scalar path's bits (src/frame_block.cpp).
+set_source_files_properties(frame_block.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd;-fno-math-errno;-fno-trapping-math;-ffp-contract=off>")
 target_include_directories(plumb PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>

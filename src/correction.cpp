@@ -3,9 +3,12 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <variant>
 
+#include "frame_kernel.hpp"
 #include "plumb/error.hpp"
 #include "plumb/linear_surface.hpp"
 #include "plumb/residual_model.hpp"
@@ -108,6 +111,7 @@ class ModelSurface {
     return {(e ? -rad_to_deg(*e) : 0.0) + r.value, r.region};
   }
   const ResidualModel& model() const noexcept { return model_; }
+  const SplineSurface& residual() const noexcept { return residual_; }
 
  private:
   ResidualModel model_;
@@ -214,6 +218,77 @@ std::optional<CorrectedReading> Corrector::correct_reading(const Vec3<double>& G
     r.azi_corr_rad = azimuth_rad(Vec3<double>{B->x / n, B->y / n, B->z / n}, *r.tf_corr_rad, s->inc_rad);
   }
   return r;
+}
+
+// The block form of correct_reading: pass 1 (the station angles and the
+// unit readings) and pass 3 (the corrected azimuth) are vector loops
+// (frame_block.cpp); between them, frame by frame, the table lookup, the
+// region's flag and phi_corr exactly as correct_reading decides them. The
+// method model's absolute correction and its uncertainty come from a vector
+// loop over the unit readings (frame_block.cpp), its residual from the
+// spline surface.
+void Corrector::correct_block(const TriadBlock& in, AnglesBlock& out) const {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::size_t n = in.size();
+  detail::FrameScratch& s = detail::frame_scratch();
+  detail::angles_kernel(in, out, &s);
+  out.tf_corr_deg.resize(n);
+  const ResidualModel* model = residual_model();
+  if (model) {
+    out.tf_corr_sd_deg.resize(n);
+    detail::model_kernel(*model, n, s, true);
+  } else {
+    out.tf_corr_sd_deg.clear();
+  }
+  const bool is_model = options_.method == InterpolationMethod::model;
+  const double max_inc_deg = options_.max_inc_deg ? *options_.max_inc_deg : std::numeric_limits<double>::infinity();
+  const bool has_limits = table_.limits.has_value();
+  const double lim_deg = has_limits ? table_.limits->inc_lim_deg : 0.0;
+  const double min_deg =
+      has_limits && table_.limits->inc_min_deg ? *table_.limits->inc_min_deg : -std::numeric_limits<double>::infinity();
+  // One loop per interpolator type (no dispatch per frame).
+  auto run = [&](const auto& interpolator) {
+    for (std::size_t i = 0; i < n; ++i) {
+      s.tf_corr_rad[i] = nan;
+      out.tf_corr_deg[i] = nan;
+      if (model) out.tf_corr_sd_deg[i] = nan;
+      unsigned& flags = out.flags[i];
+      if (!(out.g_total[i] == out.g_total[i]) || (flags & unsigned(CorrectionFlag::vertical))) continue;
+      const double inc_deg = out.inc_deg[i];
+      double dphi_deg = 0;
+      if (inc_deg > max_inc_deg) {
+        flags |= unsigned(CorrectionFlag::passed_through);
+      } else {
+        const Interpolated d = interpolator.evaluate(s.inc_rad[i], s.tf_rad[i]);
+        const double value = is_model ? d.value + s.model_dphi_deg[i] : d.value;
+        if (d.region == Region::inside || (d.region == Region::above && is_model)) {
+          dphi_deg = value;
+          flags |= unsigned(CorrectionFlag::corrected);
+        } else if (d.region == Region::below) {
+          dphi_deg = value;
+          flags |= unsigned(CorrectionFlag::extrapolated);
+        } else {
+          flags |= unsigned(CorrectionFlag::passed_through);
+        }
+        if (model && (flags & (unsigned(CorrectionFlag::corrected) | unsigned(CorrectionFlag::extrapolated))))
+          out.tf_corr_sd_deg[i] = s.model_sd_deg[i];
+      }
+      const double tf_corr = wrap_2pi(s.tf_rad[i] + deg_to_rad(dphi_deg));
+      s.tf_corr_rad[i] = tf_corr;
+      out.tf_corr_deg[i] = rad_to_deg(tf_corr);
+      if (inc_deg < lim_deg && has_limits) flags |= unsigned(CorrectionFlag::dead_zone);
+      if (inc_deg < min_deg) flags |= unsigned(CorrectionFlag::below_min);
+    }
+  };
+  std::visit(
+      [&](const auto& interpolator) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(interpolator)>, ModelSurface>)
+          run(interpolator.residual());  // the model's own part came from model_kernel
+        else
+          run(interpolator);
+      },
+      impl_->interpolator);
+  detail::corrected_azimuth_kernel(s, n, out);
 }
 
 }  // namespace plumb

@@ -44,6 +44,7 @@
 
 #include "plumb/error.hpp"
 #include "plumb/random.hpp"
+#include "vector_math.hpp"
 
 namespace plumb {
 
@@ -285,38 +286,10 @@ void circular_from_sums(const double* m, double n, double& rms, double& circ_sd)
   circ_sd = std::sqrt(std::max(-std::log1p(-2.0 * B + B * B + S * S), 0.0));
 }
 
-/// atan2(s, c) in (-pi, pi] for the wide points, branch-free: Cephes atan
-/// (Moshier 1989, atan.c: x + x^3 P(x^2)/Q(x^2), P of degree 4, Q of degree
-/// 5, relative error 1e-16 on |x| <= 0.66) after reducing min(|s|,|c|) /
-/// max(|s|,|c|) to |x| <= tan(pi/8) with atan a = pi/4 + atan((a-1)/(a+1)).
-/// tests/test_monte_carlo_paths.cpp holds the wide path that uses it to
-/// monte_carlo_point_reference (std::atan2) within 1e-9 relative.
-[[gnu::always_inline]] inline double atan2_full(double s, double c) {
-  const double ac = std::fabs(c), as = std::fabs(s);
-  const double hi = std::max(ac, as), lo = std::min(ac, as);
-  const bool reduce = lo > 0.41421356237309503 * hi;
-  const double num = reduce ? lo - hi : lo;
-  const double den0 = reduce ? lo + hi : hi;
-  const double x = num / (den0 > 0 ? den0 : 1.0);
-  const double z = x * x;
-  double p = -8.750608600031904122785e-1;
-  p = p * z - 1.615753718733365076637e1;
-  p = p * z - 7.500855792314704667340e1;
-  p = p * z - 1.228866684490136173410e2;
-  p = p * z - 6.485021904942025371773e1;
-  double q = z + 2.485846490142306297962e1;
-  q = q * z + 1.650270098316988542046e2;
-  q = q * z + 4.328810604912902668951e2;
-  q = q * z + 4.853903996359136964868e2;
-  q = q * z + 1.945506571482613964425e2;
-  const double t = x + x * z * p / q;
-  // pi/4 and pi/2 as a head and a tail (Cephes' MOREBITS) for a full-precision sum.
-  constexpr double pio4_hi = 0.78539816339744830962, pio4_lo = 3.061616997868382943065e-17;
-  double a = reduce ? pio4_hi + (t + pio4_lo) : t;               // atan(lo/hi), [0, pi/4]
-  a = as > ac ? (pi / 2 - a) + 6.123233995736765886130e-17 : a;  // atan(|s|/|c|), [0, pi/2]
-  a = c < 0 ? (pi - a) + 1.2246467991473531772e-16 : a;          // [0, pi]
-  return s < 0 ? -a : a;
-}
+// atan2(s, c) in (-pi, pi] for the wide points, branch-free (src/vector_math.hpp);
+// tests/test_monte_carlo_paths.cpp holds the wide path that uses it to
+// monte_carlo_point_reference (std::atan2) within 1e-9 relative.
+using vmath::atan2_full;
 
 inline double wrap_dev(double d) {  // d in (-2 pi, 2 pi) to (-pi, pi]
   d = d > pi ? d - 2 * pi : d;
@@ -382,12 +355,6 @@ template <bool MagNoise>
   r.sigma_azi_rad = std::sqrt(sq_az / dn);
   return r;
 }
-
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define PLUMB_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#else
-#define PLUMB_SIMD_CLONES
-#endif
 
 // The kernels compiled for AVX-512, AVX2 and the x86-64 baseline, picked at
 // load time (GCC function multiversioning). The version fixes the vector width

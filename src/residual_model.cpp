@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "model_transverse.hpp"
 #include "plumb/calibration_table.hpp"
 #include "plumb/error.hpp"
 #include "plumb/spline_surface.hpp"
@@ -18,22 +19,9 @@ namespace plumb {
 
 namespace {
 
-// (X, Y) = lambda (x, y) - delta(u_z) for a unit reading g: the transverse
-// part of the true gravity vector u in the model, whose toolface is
-// atan2(X, Y). The reading's length lambda (lost when the reading was
-// normalized) follows from |u| = 1, u = lambda g - (delta, 0), and
-// u_z = lambda z; three fixed-point passes reach rounding (each gains a
-// factor ~|mu|).
 std::array<double, 2> transverse_true(double d0x, double d0y, double mux, double muy, const Vec3<double>& g) {
-  double lambda = 1.0, dx = 0, dy = 0;
-  for (int pass = 0; pass < 3; ++pass) {
-    const double zm = lambda * g.z - 1.0;
-    dx = d0x + mux * zm;
-    dy = d0y + muy * zm;
-    const double gd = g.x * dx + g.y * dy;
-    lambda = gd + std::sqrt(gd * gd + 1.0 - dx * dx - dy * dy);
-  }
-  return {lambda * g.x - dx, lambda * g.y - dy};
+  const detail::Transverse t = detail::transverse_true(d0x, d0y, mux, muy, g.x, g.y, g.z);
+  return {t.X, t.Y};
 }
 
 }  // namespace

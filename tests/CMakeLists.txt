@@ -208,3 +208,4 @@ endif()
 plumb_test(test_numpy_reference test_numpy_reference.cpp SUITES NumpyReference)
 target_compile_definitions(test_numpy_reference PRIVATE PLUMB_PYTHON_NUMPY="${plumb_python_numpy}"
                                                         PLUMB_NUMPY_CORRECT="${PROJECT_SOURCE_DIR}/bench/numpy_correct.py")
+plumb_test(test_frame_block test_frame_block.cpp)

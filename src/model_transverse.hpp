@@ -1,0 +1,33 @@
+// Internal: the transverse part of the true gravity vector in the residual
+// model (docs/model.md), shared by its fit and scalar queries
+// (residual_model.cpp) and the block kernel (frame_block.cpp), where it runs
+// in vector lanes (plain arithmetic and sqrt).
+#pragma once
+
+#include <cmath>
+
+namespace plumb::detail {
+
+/// (X, Y) = lambda (x, y) - delta(u_z) for a unit reading (gx, gy, gz): the
+/// transverse part of the true gravity vector u in the model, whose toolface
+/// is atan2(X, Y), with delta(z) = d0 + mu (z - 1). The reading's length
+/// lambda (lost when the reading was normalized) follows from |u| = 1,
+/// u = lambda g - (delta, 0), and u_z = lambda z; three fixed-point passes
+/// reach rounding (each gains a factor ~|mu|).
+struct Transverse {
+  double X, Y;
+};
+[[gnu::always_inline]] inline Transverse transverse_true(double d0x, double d0y, double mux, double muy, double gx,
+                                                         double gy, double gz) {
+  double lambda = 1.0, dx = 0, dy = 0;
+  for (int pass = 0; pass < 3; ++pass) {
+    const double zm = lambda * gz - 1.0;
+    dx = d0x + mux * zm;
+    dy = d0y + muy * zm;
+    const double gd = gx * dx + gy * dy;
+    lambda = gd + std::sqrt(gd * gd + 1.0 - dx * dx - dy * dy);
+  }
+  return {lambda * gx - dx, lambda * gy - dy};
+}
+
+}  // namespace plumb::detail
