@@ -209,3 +209,8 @@ plumb_test(test_numpy_reference test_numpy_reference.cpp SUITES NumpyReference)
 target_compile_definitions(test_numpy_reference PRIVATE PLUMB_PYTHON_NUMPY="${plumb_python_numpy}"
                                                         PLUMB_NUMPY_CORRECT="${PROJECT_SOURCE_DIR}/bench/numpy_correct.py")
 plumb_test(test_frame_block test_frame_block.cpp)
+# plumb angles / correct, CSV to CSV on several threads (the block path):
+# four suites on one fixture (a table, 100,000 survey rows), side by side with ctest -j.
+plumb_test(test_cli_parallel test_cli_parallel.cpp SUITES CliParallelBytes CliParallelAwkward CliParallelDigits
+           CliParallelErrors)
+target_compile_definitions(test_cli_parallel PRIVATE PLUMB_EXE="$<TARGET_FILE:plumb_cli>")
