@@ -12,6 +12,8 @@
 //                      |B| by csv::append_significant (9 digits), commas, a
 //                      flag word and the line end, into one buffer
 //   BM_FormatFmt       the same text by fmt::format_to("{:.6f}" / "{:.9g}")
+//   BM_AppendFixed, BM_AppendSignificant  one angle / one |B| per call, to
+//                      split BM_FormatAngles (items_per_second: numbers)
 // The text: the file named by the environment variable PLUMB_SPEED_CSV
 // (bench/run_speed.sh passes its input, md + six triad columns), else 1,000,000
 // lines of the same shape made here with a fixed seed (md "%.2f", triads
@@ -250,12 +252,38 @@ void BM_FormatFmt(benchmark::State& state) {
   });
 }
 
+// One number per call, to split BM_FormatAngles: items_per_second is numbers.
+template <class Append>
+void format_numbers(benchmark::State& state, const std::vector<double>& x, Append&& append) {
+  std::string out;
+  out.reserve(1 << 21);
+  std::size_t n = 0;
+  for (auto _ : state) {
+    out.clear();
+    for (double v : x) append(out, v);
+    n += x.size();
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(std::int64_t(n));
+}
+
+void BM_AppendFixed(benchmark::State& state) {
+  format_numbers(state, values().angle[1],
+                 [](std::string& out, double v) { plumb::csv::append_fixed(out, v, 6, 360); });
+}
+
+void BM_AppendSignificant(benchmark::State& state) {
+  format_numbers(state, values().b, [](std::string& out, double v) { plumb::csv::append_significant(out, v, 9); });
+}
+
 BENCHMARK(BM_ReadFile)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FindLines)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ParseFromChars)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ParseNumber)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FormatAngles)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FormatFmt)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AppendFixed)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_AppendSignificant)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -4,7 +4,7 @@ side-by-side timing of bench/run_speed.sh (docs/performance.md, "Speed against a
 NumPy script") and as an independent implementation that tests/test_numpy_reference.cpp
 holds plumb to.
 
-    numpy_correct.py TABLE.json IN.csv -o OUT.csv [--extrapolate RULE] [--digits D]
+    numpy_correct.py TABLE.json IN.csv -o OUT.csv [--extrapolate RULE] [--digits D] [--timings]
 
 Reads a samples CSV (docs/formats.md: comment lines starting with '#', a header line
 naming the columns, gx,gy,gz required, bx,by,bz optional) and a calibration table
@@ -54,8 +54,8 @@ btotal outside [1e-4, 1e9), which fall back to '%.9g' per value.
 """
 import argparse
 import json
-import math
 import sys
+import time
 
 import numpy as np
 
@@ -357,12 +357,18 @@ def main():
     ap.add_argument("-o", "--output", required=True)
     ap.add_argument("--extrapolate", choices=("inverse_sine", "linear_log", "hold"), default="inverse_sine")
     ap.add_argument("--digits", type=int, default=6, choices=range(0, 13), metavar="D")
+    ap.add_argument("--timings", action="store_true", help="print the seconds of reading, computing, writing")
     args = ap.parse_args()
+    t0 = time.perf_counter()
     table = read_table(args.table)
     names, comments, x, buf, starts, lens = read_samples(args.input)
+    t1 = time.perf_counter()
     columns, flags = correct(x, table, args.extrapolate)
+    t2 = time.perf_counter()
     extra = [f"# numpy_correct.py: table {args.table}, method linear, below the lowest row {args.extrapolate}"]
     write_output(args.output, names, comments, extra, buf, starts, lens, columns, flags, args.digits)
+    if args.timings:
+        print(f"read {t1 - t0:.3f} compute {t2 - t1:.3f} write {time.perf_counter() - t2:.3f}", file=sys.stderr)
 
 
 if __name__ == "__main__":

@@ -13,7 +13,9 @@
 #   with NumPy (default: the first of python3, /usr/bin/python3 that imports
 #   it), DOC the file to write (docs/performance.md of this checkout; DOC=-
 #   prints the section instead), REPORT_ONLY=1 writes the section again from
-#   the last run's measurements in WORK_DIR.
+#   the last run's measurements in WORK_DIR, COMMIT what to call the plumb
+#   measured (default: the checkout's commit, "with uncommitted changes" when
+#   its tracked files differ from it).
 #
 # Generates once (kept in WORK_DIR while the plan is unchanged):
 #   survey.csv  plumb simulate survey --seed 1, FRAMES frames 1 cm apart
@@ -121,6 +123,12 @@ for ((r = 1; r <= runs; r++)); do
 done
 rm -f out.csv
 cut -d' ' -f1-3 /proc/loadavg >load_after.txt
+"$py" "$here/numpy_correct.py" table.json six.csv -o out.csv --timings 2>numpy_steps.txt  # where its time goes
+rm -f out.csv
+commit=${COMMIT:-$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)}
+[[ -n ${COMMIT:-} || -z $(git -C "$root" status --porcelain --untracked-files=no 2>/dev/null) ]] ||
+  commit="$commit with uncommitted changes"
+echo "$commit" >commit.txt
 
 # ---------------------------------------------------------- identity, memory
 : >checks.tsv  # what result
@@ -168,7 +176,7 @@ machine=$(lscpu | sed -n 's/^Model name: *//p' | head -1)
 cores=$(nproc)
 gcc_version=$(grep -m1 '^CMAKE_CXX_COMPILER:' "$build/CMakeCache.txt" | cut -d= -f2- || true)
 gcc_version=$("${gcc_version:-c++}" --version | head -1)
-commit=$(git -C "$root" rev-parse --short HEAD 2>/dev/null || echo unknown)
+commit=$(cat commit.txt)
 numpy_version=$("$py" -c "import numpy, platform; print(numpy.__version__, 'on Python', platform.python_version())")
 export RUNS=$runs FRAMES=$frames BYTES=$bytes BIG_SIZE=$big_size MACHINE=$machine CORES=$cores GCC="$gcc_version" \
   COMMIT=$commit NUMPY="$numpy_version" LOAD_BEFORE="$(cat load_before.txt)" LOAD_AFTER="$(cat load_after.txt)" THREADS="$threads" \
@@ -223,6 +231,10 @@ for name in times:
     w(f"| {row_label(name)} | {wall:.3f} ({lo:.3f} - {hi:.3f}) | {cpu:.3f} | {mb / wall:.0f} | "
       f"{np_wall / wall:.1f} | {np_cpu / cpu:.1f} | {rss:.0f} |")
 w("")
+steps = open("numpy_steps.txt").read().split()
+w(f"Where the NumPy script's time goes (one more run, `--timings`): reading {steps[1]} s (np.loadtxt and the "
+  f"line offsets), computing {steps[3]} s, writing {steps[5]} s.")
+w("")
 threads = E["THREADS"].split()
 if threads:
     w("Two threads against one (median wall time of `--threads 1` over `--threads 2`): " + ", ".join(
@@ -271,6 +283,13 @@ w(f"| the same with `csv::parse_number` | {rate('BM_ParseNumber'):.0f} | `BM_Par
 w(f"| formatting the computed columns | {fmt_rate:.0f} | `BM_FormatAngles`, csv::append_fixed / append_significant |")
 w(f"| the same with fmt | {rate('BM_FormatFmt'):.0f} | `BM_FormatFmt`, fmt::format_to |")
 w(f"| parse + format, one after the other | {serial:.0f} | 1 / (1 / parse + 1 / format) |")
+w("")
+def ns_per_item(name):
+    b = bench.get(name)
+    return 1e9 / b["items_per_second"] if b and "items_per_second" in b else float("nan")
+w(f"Per number: `csv::append_fixed` (6 decimals) {ns_per_item('BM_AppendFixed'):.0f} ns, `csv::append_significant` "
+  f"(9 digits) {ns_per_item('BM_AppendSignificant'):.0f} ns (`BM_AppendFixed`, `BM_AppendSignificant`); parsing "
+  f"{ns_per_item('BM_ParseFromChars') / 7:.0f} ns per field of the line (`BM_ParseFromChars` per line / 7).")
 w("")
 w(f"`plumb correct --method linear` on one thread: {plumb_mb_wall:.0f} MB/s by wall time, {plumb_mb_cpu:.0f} MB/s "
   f"by CPU time: {100 * plumb_mb_cpu / serial:.0f} % of the parse + format limit (the rest: the kernel, copying "
