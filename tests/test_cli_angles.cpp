@@ -36,7 +36,7 @@ TEST(CliAngles, ForwardModelFileRoundTripsThroughTheCommandLine) {
   }
   const auto in = dir.write("in.csv", text);
   const auto out = dir.file("out.csv");
-  const auto r = run_plumb({"angles", in, "-o", out});
+  const auto r = run_plumb({"angles", in, "-o", out, "--digits", "12"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out, "");
   const auto t = parse(test::read_file(out));
@@ -63,8 +63,8 @@ TEST(CliAngles, StdinToStdoutAndVerticalIsFlagged) {
   ASSERT_EQ(t.rows.size(), 2u);
   EXPECT_EQ(t.rows[0][t.col("tf_deg")], "");
   EXPECT_EQ(t.rows[0][t.col("flags")], "vertical|no_magnetic");
-  EXPECT_EQ(t.rows[1][t.col("inc_deg")], "90");
-  EXPECT_EQ(t.rows[1][t.col("tf_deg")], "90");
+  EXPECT_EQ(t.rows[1][t.col("inc_deg")], "90.000000");  // --digits 6 by default
+  EXPECT_EQ(t.rows[1][t.col("tf_deg")], "90.000000");
 }
 
 TEST(CliAngles, AverageNeverCrossesAStation) {

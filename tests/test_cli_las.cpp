@@ -333,10 +333,11 @@ class CliLas : public ::testing::Test {
     delete survey_;
     delete dir_;
   }
-  // correct TABLE IN -o OUT --max-inc 6 [--method spline] EXTRA...: above
-  // 6 deg the toolface passes through, so every correction flag occurs.
+  // correct TABLE IN -o OUT --max-inc 6 --digits 12 [--method spline]
+  // EXTRA...: above 6 deg the toolface passes through, so every correction
+  // flag occurs; angles to 1e-12 deg, for comparisons to 1e-9 deg.
   static Strings correct_args(const std::string& in, const std::string& out, const Strings& extra) {
-    Strings a{"correct", table_, in, "-o", out, "--max-inc", "6"};
+    Strings a{"correct", table_, in, "-o", out, "--max-inc", "6", "--digits", "12"};
     if (std::find(extra.begin(), extra.end(), "--method") == extra.end()) a.insert(a.end(), {"--method", "spline"});
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
@@ -361,8 +362,12 @@ class CliLas : public ::testing::Test {
                                     double b_scale = 1.0) {
     for (const auto& [m, c] : kAngleCurves) expect_same(las_curve(out, m), csv_column(*ref_correct_, c), m, tol);
     for (const auto& [m, c] : kCorrectedCurves) expect_same(las_curve(out, m), csv_column(*ref_correct_, c), m, tol);
-    expect_same(las_curve(out, "GTOT"), csv_column(*ref_correct_, "gtotal"), "GTOT", 1e-12, false, g_scale);
-    expect_same(las_curve(out, "BTOT"), csv_column(*ref_correct_, "btotal"), "BTOT", 1e-12, false, b_scale);
+    // |G| and |B| are written to 9 significant digits: the same text in the
+    // same unit, within 1e-8 relative once converted from another one.
+    expect_same(las_curve(out, "GTOT"), csv_column(*ref_correct_, "gtotal"), "GTOT", g_scale == 1.0 ? 1e-12 : 1e-8,
+                false, g_scale);
+    expect_same(las_curve(out, "BTOT"), csv_column(*ref_correct_, "btotal"), "BTOT", b_scale == 1.0 ? 1e-12 : 1e-8,
+                false, b_scale);
     expect_flags_match(out, *ref_correct_);
   }
 
@@ -449,8 +454,7 @@ TEST_F(CliLas, CorrectWithModelAndSmoothAddsTheirCurves) {
   const auto model = correct_las(*spec_, "model", {"--method", "model"}, &r);
   const auto model_csv = plumb::test::parse_csv(plumb::test::read_file([&] {
     const auto out = dir_->file("model_ref.csv");
-    EXPECT_EQ(run_plumb({"correct", table_, survey_csv_, "-o", out, "--method", "model", "--max-inc", "6"}).exit_code,
-              0);
+    EXPECT_EQ(run_plumb(correct_args(survey_csv_, out, {"--method", "model"})).exit_code, 0);
     return out;
   }()));
   auto a = appended_curves(model, in.curves.size());
@@ -495,7 +499,7 @@ TEST_F(CliLas, AnglesOfAnIdealSensorAreTheSimulatorsSetAngles) {
       run_plumb({"simulate", "survey", "--ideal", "--length", "20", "--inc-from", "0.5", "-o", csv_path}).exit_code, 0);
   const auto ideal = plumb::test::parse_csv(plumb::test::read_file(csv_path));
   const std::string in = dir_->write("ideal.las", make_las(survey_spec(ideal)).text);
-  const auto r = run_plumb({"angles", in, "-o", dir_->file("ideal_out.las")});
+  const auto r = run_plumb({"angles", in, "-o", dir_->file("ideal_out.las"), "--digits", "12"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto out = read_las_path(dir_->file("ideal_out.las"));
   expect_same(las_curve(out, "INC"), csv_column(ideal, "set_inc"), "INC vs set_inc", 1e-9);
@@ -994,7 +998,7 @@ TEST_F(CliLas, LasOnStandardInputIsRecognisedByItsContent) {
     EXPECT_EQ(t.header.front(), "DEPT");
     EXPECT_EQ(t.rows.size(), kRows);
   }
-  r = run_plumb({"correct", table_, "-", "--method", "spline", "--max-inc", "6"}, doc_->text);
+  r = run_plumb({"correct", table_, "-", "--method", "spline", "--max-inc", "6", "--digits", "12"}, doc_->text);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   if (r.exit_code == 0) expect_correct_curves(read_las_text(r.out, "stdout"));
   // Said explicitly, it reads.

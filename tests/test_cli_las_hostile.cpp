@@ -119,7 +119,7 @@ TEST(CliLasHostile, TwoHundredThousandCurvesAreReadInLinearTime) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const CsvTable t = parse_csv(r.out);
   ASSERT_EQ(t.rows.size(), 1u);
-  EXPECT_EQ(t.rows[0][t.col("inc_deg")], "0") << "G = (0, 0, 1 g): vertical";
+  EXPECT_EQ(t.rows[0][t.col("inc_deg")], "0.000000") << "G = (0, 0, 1 g): vertical";
 }
 
 TEST(CliLasHostile, LasWithoutNullKeepsTheMeaningOfItsValues) {

@@ -31,7 +31,7 @@ const auto parse = test::parse_csv;
 
 // `plumb angles` on FILE; every row's inc/tf/azi against set values.
 void expect_angles_equal_set(const std::string& file, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args{"angles", file};
+  std::vector<std::string> args{"angles", file, "--digits", "12"};
   args.insert(args.end(), extra.begin(), extra.end());
   const auto r = run_plumb(args);
   ASSERT_EQ(r.exit_code, 0) << r.err;
