@@ -192,15 +192,18 @@ std::string words_or(unsigned flags, const char* none) {
 
 // The reference of one row (axis mapping identity: gx..bz are the tool frame).
 Expected reference(const Doc& doc, const Strings& fields, const plumb::Corrector* corrector) {
-  double v[6];
+  // Without bx, by, bz: no magnetometer.
+  const bool magnetic = std::find(doc.header.begin(), doc.header.end(), "bx") != doc.header.end();
+  double v[6] = {};
   const char* names[] = {"gx", "gy", "gz", "bx", "by", "bz"};
-  for (int k = 0; k < 6; ++k) {
+  for (int k = 0; k < (magnetic ? 6 : 3); ++k) {
     const auto x = plumb::csv::parse_number(fields.at(doc.col(names[k])));
     if (!x) throw std::runtime_error("test: row with a bad number");
     v[k] = *x;
   }
   const plumb::Vec3<double> G{v[0], v[1], v[2]};
-  const std::optional<plumb::Vec3<double>> B = plumb::Vec3<double>{v[3], v[4], v[5]};
+  const std::optional<plumb::Vec3<double>> B =
+      magnetic ? std::optional<plumb::Vec3<double>>(plumb::Vec3<double>{v[3], v[4], v[5]}) : std::nullopt;
   Expected e;
   if (!corrector) {
     const auto s = plumb::station_angles(G, B);
@@ -724,6 +727,43 @@ TEST_F(CliParallelAwkward, FilesOfAMultipleOfABlockPlusOrMinusOneByte) {
   }
 }
 
+// The triads in any column order, and without a magnetometer.
+TEST_F(CliParallelAwkward, ColumnsInAnyOrderAndNoMagnetometer) {
+  for (const Strings& columns :
+       {Strings{"bz", "set_tf", "gx", "md", "by", "gy", "t", "bx", "gz"}, Strings{"gz", "t", "gy", "gx"}}) {
+    Doc d;
+    d.header = columns;
+    d.add_line(encode(d.header));
+    for (std::size_t i = 0; i < 10000; ++i) {
+      Strings f;
+      for (const std::string& c : columns) f.push_back(big_->rows[i][big_->col(c)]);
+      d.add_row(f, encode(f));
+    }
+    const std::string path = dir_->write(fmt::format("columns{}.csv", columns.size()), d.text);
+    expect_same_bytes_everywhere(d, path, Kind::angles, {7});
+    expect_same_bytes_everywhere(d, path, Kind::spline, {2});
+  }
+}
+
+// Finite triads whose squares overflow or underflow a double: the
+// reference (hypot) has their angles; every path must give them.
+TEST_F(CliParallelAwkward, TriadsOfExtremeMagnitude) {
+  Doc d;
+  d.header = {"gx", "gy", "gz", "bx", "by", "bz"};
+  d.add_line(encode(d.header));
+  for (const double scale : {1e200, 1e160, 1e-160, 1e-200, 1e-300}) {
+    const Eigen::Vector3d g = plumb::test::gravity_reading({3.0, 40.0, 120.0}, scale);
+    const Eigen::Vector3d b = plumb::test::magnetic_reading({3.0, 40.0, 120.0}, 60.0, scale);
+    const Strings f{num(g.x()), num(g.y()), num(g.z()), num(b.x()), num(b.y()), num(b.z())};
+    d.add_row(f, encode(f));
+  }
+  const std::string path = dir_->write("extreme.csv", d.text);
+  expect_same_bytes_everywhere(d, path, Kind::angles, {2});
+  TempDir out;
+  const Outcome las = plumb_run(args(Kind::angles, path, out.file("o.las")));
+  EXPECT_EQ(las.code, 0) << "the general path: " << las.err;
+}
+
 TEST_F(CliParallelAwkward, ASingleRow) {
   const std::string cases[] = {
       "gx,gy,gz\n0.1,0.2,9.7", "gx,gy,gz\r\n0.1,0.2,9.7\r\n",
@@ -776,6 +816,66 @@ TEST_F(CliParallelDigits, DigitsSetTheDecimalsOfEveryAngle) {
   ASSERT_EQ(plumb_run(args(Kind::spline, awkward_path_, out.file("default.csv"))).code, 0);
   ASSERT_EQ(plumb_run(args(Kind::spline, awkward_path_, out.file("six.csv"), {"--digits", "6"})).code, 0);
   EXPECT_TRUE(plumb::test::read_file(out.file("default.csv")) == plumb::test::read_file(out.file("six.csv")));
+}
+
+// The general path with a CSV output (--smooth 3, --average 2: one
+// thread, whatever --threads says) writes its angles as the block path does:
+// with --smooth the columns both have are the block path's text, the
+// smoothed angles have the decimals asked for and lie in [0, 360).
+TEST_F(CliParallelDigits, TheGeneralCsvPathWritesTheSameText) {
+  const Doc d = first_rows(3000);
+  const std::string in = dir_->write("general.csv", d.text);
+  for (int digits : {0, 3, 12}) {
+    SCOPED_TRACE(digits);
+    const Strings dig{"--digits", std::to_string(digits)};
+    TempDir out;
+    auto with = [&](Strings a, const Strings& b) {
+      a.insert(a.end(), b.begin(), b.end());
+      return a;
+    };
+    const Outcome block = plumb_run(args(Kind::spline, in, out.file("block.csv"), with(dig, {"--threads", "2"})));
+    ASSERT_EQ(block.code, 0) << block.err;
+    std::string first;
+    for (const char* threads : {"1", "2"}) {
+      const Outcome smooth =
+          plumb_run(args(Kind::spline, in, out.file("smooth.csv"), with(dig, {"--smooth", "3", "--threads", threads})));
+      ASSERT_EQ(smooth.code, 0) << smooth.err;
+      const std::string text = plumb::test::read_file(out.file("smooth.csv"));
+      if (first.empty()) first = text;
+      EXPECT_TRUE(text == first) << "--smooth 3: --threads " << threads << " differs from --threads 1";
+    }
+    const auto b = plumb::test::parse_csv(plumb::test::read_file(out.file("block.csv")));
+    const auto m = plumb::test::parse_csv(first);
+    ASSERT_EQ(m.rows.size(), b.rows.size());
+    std::size_t faults = 0;
+    for (std::size_t r = 0; r < b.rows.size(); ++r) {
+      for (const std::string& c : computed_columns(Kind::spline))
+        if (b.rows[r][b.col(c)] != m.rows[r][m.col(c)] && faults++ < 3)
+          ADD_FAILURE() << "row " << r << ", " << c << ": block path '" << b.rows[r][b.col(c)] << "', --smooth 3 '"
+                        << m.rows[r][m.col(c)] << "'";
+      for (const char* c : {"tf_corr_smooth_deg", "azi_corr_smooth_deg"}) {
+        const std::string& t = m.rows[r][m.col(c)];
+        if (t.empty()) continue;
+        // The reference is the value the text reads as: only its form is held here.
+        const std::string f = angle_fault(t, std::stod(t), digits, true);
+        if (!f.empty() && faults++ < 3) ADD_FAILURE() << "row " << r << ", " << c << ": " << f;
+      }
+    }
+    EXPECT_EQ(faults, 0u);
+    // --average 2: every angle with the decimals asked for.
+    const Outcome avg = plumb_run(args(Kind::angles, in, out.file("avg.csv"), with(dig, {"--average", "2"})));
+    ASSERT_EQ(avg.code, 0) << avg.err;
+    const auto a = plumb::test::parse_csv(plumb::test::read_file(out.file("avg.csv")));
+    ASSERT_EQ(a.rows.size(), (d.rows.size() + 1) / 2);
+    for (std::size_t r = 0; r < a.rows.size(); ++r)
+      for (const auto& [c, circular] : {std::pair{"inc_deg", false}, std::pair{"tf_deg", true},
+                                        std::pair{"azi_deg", true}, std::pair{"dip_deg", false}}) {
+        const std::string& t = a.rows[r][a.col(c)];
+        const std::string f = t.empty() ? "" : angle_fault(t, std::stod(t), digits, circular);
+        if (!f.empty() && faults++ < 3) ADD_FAILURE() << "--average 2: row " << r << ", " << c << ": " << f;
+      }
+    EXPECT_EQ(faults, 0u);
+  }
 }
 
 // --- 3. bad --digits and --threads -------------------------------------------------
@@ -861,11 +961,14 @@ TEST_F(CliParallelErrors, ABadLineInALaterBlockIsTheErrorWithItsLine) {
     const auto it = std::find(d.lines.begin(), d.lines.end(), line);
     return encode(d.rows[std::size_t(it - d.lines.begin())]);
   };
-  const auto zero_g = [&](std::size_t line) {
+  const auto zero_g_as = [&](std::size_t line, const char* x, const char* y, const char* z) {
     Strings f = d.rows[std::size_t(std::find(d.lines.begin(), d.lines.end(), line) - d.lines.begin())];
-    f[d.col("gx")] = f[d.col("gy")] = f[d.col("gz")] = "0";
+    f[d.col("gx")] = x;
+    f[d.col("gy")] = y;
+    f[d.col("gz")] = z;
     return encode(f);
   };
+  const auto zero_g = [&](std::size_t line) { return zero_g_as(line, "0", "0", "0"); };
   const std::size_t last = d.lines.back();
   const std::vector<BadLine> cases{
       {"abc in gx", {{L, edited(d, L, "gx", "abc")}}, L},
@@ -877,6 +980,7 @@ TEST_F(CliParallelErrors, ABadLineInALaterBlockIsTheErrorWithItsLine) {
       {"extra field", {{L, row_text(L) + ",extra"}}, L},
       {"open quote", {{L, row_text(L) + ",\"open"}}, L},
       {"zero gravity", {{L, zero_g(L)}}, L},
+      {"zero gravity written -0, 0.0, -0.0", {{L, zero_g_as(L, "-0", "0.0", "-0.0")}}, L},
       // Two bad lines: the first in input order, whatever the kind of each
       // and whether they share a block.
       {"zero gravity then a missing field in its block", {{L, zero_g(L)}, {L + 10, row_text(L + 10).substr(0, 20)}}, L},
@@ -960,6 +1064,27 @@ TEST_F(CliParallelErrors, AHeaderWithoutRowsIsTheGeneralPathsError) {
       EXPECT_EQ(r.err, oracle.err) << r.command;
     }
     EXPECT_EQ(plumb::test::list_dir(dir.path()), Strings{"in.csv"});
+  }
+}
+
+// A zero gravity reading through a mapping with signs: the general path's
+// message, whatever the signs of the zeros.
+TEST_F(CliParallelErrors, AZeroGravityThroughSignedAxesHasTheGeneralPathsMessage) {
+  for (const char* zero : {"0,0,0", "-0,0.0,-0.0"}) {
+    SCOPED_TRACE(zero);
+    TempDir dir;
+    const std::string in = dir.write("in.csv", fmt::format("gx,gy,gz\n0.1,0.2,9.7\n{}\n", zero));
+    const Strings axes{"--axes", "gx=-gx,gy=gy,gz=-gz"};
+    const Outcome oracle = plumb_run(args(Kind::angles, in, dir.file("x.las"), axes));
+    EXPECT_EQ(oracle.code, 1);
+    EXPECT_EQ(oracle.err.rfind("plumb: error: " + in + ":3: gravity reading (", 0), 0u) << oracle.err;
+    for (const char* threads : {"1", "2"}) {
+      Strings a = axes;
+      a.insert(a.end(), {"--threads", threads});
+      const Outcome r = plumb_run(args(Kind::angles, in, dir.file("out.csv"), a));
+      EXPECT_EQ(r.code, 1) << r.command;
+      EXPECT_EQ(r.err, oracle.err) << r.command;
+    }
   }
 }
 
