@@ -8,6 +8,11 @@
 //                                  correct` does per frame, without CSV
 //   BM_DphiOnly/METHOD             Corrector::dphi_deg alone (the table lookup)
 //                                  on precomputed (theta, phi)
+//   BM_AnglesBlock                 station_angles_block: BM_Angles on the
+//                                  whole set of frames as one block (vector loops)
+//   BM_CorrectBlock/METHOD         Corrector::correct_block: BM_AnglesCorrectAzimuth
+//                                  as one block (plumb/frame_block.hpp; with
+//                                  method model also tf_corr_sd_deg)
 //
 // The table is built in-process the way `plumb simulate stand` + `plumb
 // calibrate` build it: simulate_stand(default_sensor(), StandPlan{}, seed),
@@ -31,6 +36,7 @@
 #include "plumb/angles.hpp"
 #include "plumb/calibration_table.hpp"
 #include "plumb/correction.hpp"
+#include "plumb/frame_block.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/sensor.hpp"
 #include "plumb/simulate.hpp"
@@ -119,6 +125,8 @@ void BM_AnglesCorrectAzimuth(benchmark::State& state, plumb::InterpolationMethod
 }
 BENCHMARK_CAPTURE(BM_AnglesCorrectAzimuth, spline, plumb::InterpolationMethod::spline);
 BENCHMARK_CAPTURE(BM_AnglesCorrectAzimuth, triangulation, plumb::InterpolationMethod::triangulation);
+BENCHMARK_CAPTURE(BM_AnglesCorrectAzimuth, linear, plumb::InterpolationMethod::linear);
+BENCHMARK_CAPTURE(BM_AnglesCorrectAzimuth, model, plumb::InterpolationMethod::model);
 
 // The table lookup alone, on precomputed (theta, phi).
 void BM_DphiOnly(benchmark::State& state, plumb::InterpolationMethod method) {
@@ -138,6 +146,56 @@ void BM_DphiOnly(benchmark::State& state, plumb::InterpolationMethod method) {
 }
 BENCHMARK_CAPTURE(BM_DphiOnly, spline, plumb::InterpolationMethod::spline);
 BENCHMARK_CAPTURE(BM_DphiOnly, triangulation, plumb::InterpolationMethod::triangulation);
+BENCHMARK_CAPTURE(BM_DphiOnly, linear, plumb::InterpolationMethod::linear);
+BENCHMARK_CAPTURE(BM_DphiOnly, model, plumb::InterpolationMethod::model);
+
+// The frames as one structure-of-arrays block (a CSV block of `plumb
+// correct` holds about as many).
+const plumb::TriadBlock& frame_block() {
+  static const plumb::TriadBlock out = [] {
+    plumb::TriadBlock b;
+    for (const Reading& r : frames()) {
+      b.gx.push_back(r.g.x);
+      b.gy.push_back(r.g.y);
+      b.gz.push_back(r.g.z);
+      b.bx.push_back(r.b.x);
+      b.by.push_back(r.b.y);
+      b.bz.push_back(r.b.z);
+    }
+    return b;
+  }();
+  return out;
+}
+
+void BM_AnglesBlock(benchmark::State& state) {
+  const plumb::TriadBlock& in = frame_block();
+  plumb::AnglesBlock out;
+  for (auto _ : state) {
+    plumb::station_angles_block(in, out);
+    benchmark::DoNotOptimize(out.azi_deg.data());
+    benchmark::ClobberMemory();
+  }
+  set_frame_counters(state);
+}
+BENCHMARK(BM_AnglesBlock);
+
+void BM_CorrectBlock(benchmark::State& state, plumb::InterpolationMethod method) {
+  const plumb::Corrector corrector = make_corrector(method);
+  const plumb::TriadBlock& in = frame_block();
+  plumb::AnglesBlock out;
+  for (auto _ : state) {
+    corrector.correct_block(in, out);
+    benchmark::DoNotOptimize(out.azi_corr_deg.data());
+    benchmark::ClobberMemory();
+  }
+  for (double a : out.azi_corr_deg)
+    if (std::isnan(a)) throw std::logic_error("benchmark frame without a corrected azimuth");
+  set_frame_counters(state);
+}
+BENCHMARK_CAPTURE(BM_CorrectBlock, spline, plumb::InterpolationMethod::spline);
+BENCHMARK_CAPTURE(BM_CorrectBlock, triangulation, plumb::InterpolationMethod::triangulation);
+BENCHMARK_CAPTURE(BM_CorrectBlock, linear, plumb::InterpolationMethod::linear);
+BENCHMARK_CAPTURE(BM_CorrectBlock, model, plumb::InterpolationMethod::model);
 
 }  // namespace
 

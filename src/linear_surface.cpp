@@ -36,9 +36,11 @@ Interpolated LinearSurface::evaluate(double theta_rad, double phi_rad) const {
         const Point p = row_at(i, phi);
         return RowPoint{p.u, p.v};
       },
-      [this](std::size_t lo, const GridQuery& g) {
-        const Point a = row_at(lo, g.phi_rad);
-        const Point b = row_at(lo + 1, g.phi_rad);
+      [this](std::size_t lo, const GridQuery& g, std::size_t known_row, RowPoint known) {
+        // the row whose curve located the strip, again: w from its u (log_theta) or evaluated anew
+        const bool reuse = across_ == AcrossRows::log_theta;
+        const Point a = reuse && known_row == lo ? Point{known.u, known.u, known.v} : row_at(lo, g.phi_rad);
+        const Point b = reuse && known_row == lo + 1 ? Point{known.u, known.u, known.v} : row_at(lo + 1, g.phi_rad);
         const double w = across_ == AcrossRows::log_theta ? g.u : 1.0 / std::sin(g.theta_rad);
         return a.v + (w - a.w) / (b.w - a.w) * (b.v - a.v);
       });

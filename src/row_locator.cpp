@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
+#include <numbers>
 #include <stdexcept>
 
 #include "extrapolate_below.hpp"
@@ -34,6 +36,33 @@ RowLocator::RowLocator(const NodeGrid& grid, Extrapolation below)
                                            u_.begin() + static_cast<std::ptrdiff_t>((i + 1) * cols_));
     u_min_.push_back(*range.first);
     u_max_.push_back(*range.second);
+  }
+  // A lower bound of the last node at or below any toolface of the bucket:
+  // the nodes below the bucket's start less a margin far above the
+  // rounding of phi * kBucketsPerRad (piece() steps forward from it).
+  phi_pad_.reserve(rows_ * (cols_ + 1));
+  for (std::size_t i = 0; i < rows_; ++i) {
+    phi_pad_.insert(phi_pad_.end(), phi(i).begin(), phi(i).end());
+    phi_pad_.push_back(std::numeric_limits<double>::infinity());
+  }
+  h_.resize(rows_ * cols_);
+  inv_h_.resize(rows_ * cols_);
+  for (std::size_t i = 0; i < rows_; ++i) {
+    const auto p = phi(i);
+    for (std::size_t k = 0; k < cols_; ++k) {
+      const double h = k + 1 < cols_ ? p[k + 1] - p[k] : p[0] + 2.0 * std::numbers::pi - p[k];
+      h_[i * cols_ + k] = h;
+      inv_h_[i * cols_ + k] = 1.0 / h;
+    }
+  }
+  bucket_.resize(rows_ * kBuckets);
+  for (std::size_t i = 0; i < rows_; ++i) {
+    const auto p = phi(i);
+    for (std::size_t b = 0; b < kBuckets; ++b) {
+      const double start = double(b) / kBucketsPerRad - 1e-9;
+      bucket_[i * kBuckets + b] =
+          static_cast<std::ptrdiff_t>(std::upper_bound(p.begin(), p.end(), start) - p.begin()) - 1;
+    }
   }
 }
 

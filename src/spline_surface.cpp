@@ -48,7 +48,8 @@ RowPoint SplineSurface::row_at(std::size_t i, double phi) const noexcept {
 }
 
 // Inline: evaluate, below, is its one caller.
-inline double SplineSurface::across_rows(std::size_t lo, double u, double phi) const noexcept {
+inline double SplineSurface::across_rows(std::size_t lo, double u, double phi, std::size_t known_row,
+                                         RowPoint known) const noexcept {
   // The makima stencil of interval [k, k+1] is rows k-2..k+3 (hermite.hpp,
   // makima_slope_at): evaluate only those, clipped at the true ends.
   const std::size_t first = lo >= 2 ? lo - 2 : 0;
@@ -57,7 +58,7 @@ inline double SplineSurface::across_rows(std::size_t lo, double u, double phi) c
   std::array<double, 6> uu{};
   std::array<double, 6> vv{};
   for (std::size_t r = 0; r < m; ++r) {
-    const RowPoint pt = row_at(first + r, phi);
+    const RowPoint pt = first + r == known_row ? known : row_at(first + r, phi);
     uu[r] = pt.u;
     vv[r] = pt.v;
   }
@@ -72,7 +73,9 @@ Interpolated SplineSurface::evaluate(double theta_rad, double phi_rad) const {
   return rows_.evaluate(
       RowLocator::query("SplineSurface::evaluate", theta_rad, phi_rad),
       [this](std::size_t i, double phi) { return row_at(i, phi); },
-      [this](std::size_t lo, const GridQuery& q) { return across_rows(lo, q.u, q.phi_rad); });
+      [this](std::size_t lo, const GridQuery& q, std::size_t known_row, RowPoint known) {
+        return across_rows(lo, q.u, q.phi_rad, known_row, known);
+      });
 }
 
 }  // namespace plumb

@@ -132,7 +132,7 @@ Interpolated Triangulation::evaluate(double theta_rad, double phi_rad) const {
   return rows_.evaluate(
       RowLocator::query("Triangulation::evaluate", theta_rad, phi_rad),
       [this](std::size_t i, double phi) { return row_at(i, phi); },
-      [this](std::size_t lo, const GridQuery& q) { return in_strip(lo, q.u, q.phi_rad); });
+      [this](std::size_t lo, const GridQuery& q, std::size_t, RowPoint) { return in_strip(lo, q.u, q.phi_rad); });
 }
 
 }  // namespace plumb

@@ -55,6 +55,9 @@ struct GridQuery {
 /// The rows of a NodeGrid sorted by toolface, and the region rules.
 class RowLocator {
  public:
+  /// RowLocator::evaluate's `between`: no row curve known.
+  static constexpr std::size_t kNoRow = static_cast<std::size_t>(-1);
+
   /// Sorts every row by phi reduced to [0, 2 pi) and records its node
   /// u-range; `below` is the rule under the lowest row. Cannot fail on a
   /// validated NodeGrid.
@@ -71,19 +74,29 @@ class RowLocator {
   /// Roll position j (NodeGrid::node(i, j)) of row i's k-th node by phi.
   std::size_t position(std::size_t i, std::size_t k) const noexcept { return position_[i * cols_ + k]; }
 
-  /// The piece of row i that holds phi_rad in [0, 2 pi). No heap.
+  /// The piece of row i that holds phi_rad in [0, 2 pi). No heap. The node
+  /// below phi comes from a table of kBuckets equal toolface buckets per row
+  /// (a lower bound of it, set at construction) and at most a step or two
+  /// forward: the same piece as a binary search of the row, without its
+  /// unpredictable branches.
   RowPiece piece(std::size_t i, double phi_rad) const noexcept {
     constexpr double kTwoPi = 2.0 * std::numbers::pi;
     const double* p = phi_.data() + i * cols_;
-    const std::size_t last = cols_ - 1;
-    if (phi_rad < p[0] || phi_rad >= p[last]) {  // the piece across the seam
-      const double x = phi_rad < p[0] ? phi_rad + kTwoPi : phi_rad;
-      const double h = p[0] + kTwoPi - p[last];
-      return {last, 0, h, (x - p[last]) / h};
-    }
-    const std::size_t k = static_cast<std::size_t>(std::upper_bound(p, p + cols_, phi_rad) - p) - 1;
-    const double h = p[k + 1] - p[k];
-    return {k, k + 1, h, (phi_rad - p[k]) / h};
+    const double* pad = phi_pad_.data() + i * (cols_ + 1);  // row i's phi, then +inf
+    const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(cols_) - 1;
+    std::size_t b = static_cast<std::size_t>(phi_rad * kBucketsPerRad);
+    b = b < kBuckets ? b : kBuckets - 1;
+    std::ptrdiff_t k = bucket_[i * kBuckets + b];  // <= the last node with p[k] <= phi_rad (-1: none)
+    // two branch-free steps forward (enough where the nodes are more than a
+    // bucket apart), then any further ones (nodes closer than that)
+    k += pad[k + 1] <= phi_rad;
+    k += pad[k + 1] <= phi_rad;
+    while (pad[k + 1] <= phi_rad) ++k;
+    const bool seam = (k < 0) | (k == last);  // the piece across the seam
+    const auto k0 = static_cast<std::size_t>(seam ? last : k);
+    const std::size_t k1 = seam ? 0 : k0 + 1;
+    const double x = k < 0 ? phi_rad + kTwoPi : phi_rad;
+    return {k0, k1, h_[i * cols_ + k0], (x - p[k0]) * inv_h_[i * cols_ + k0]};
   }
 
   /// Row i's polyline at phi_rad in [0, 2 pi): u and v linear in phi on
@@ -116,7 +129,10 @@ class RowLocator {
   ///    u_lo(phi) <= q.u < u_(lo+1)(phi), Region::inside.
   /// row_at(i, phi) -> RowPoint is the method's row curve; it is evaluated for
   /// at most one row (the one whose node u-range holds q.u), plus the two
-  /// lowest below the table. between(lo, q) -> double fills the strip.
+  /// lowest below the table. between(lo, q, known_row, known) -> double
+  /// fills the strip; known = row_at(known_row, phi) when that row's curve
+  /// was evaluated to find the strip (known_row = kNoRow otherwise), so that
+  /// between need not evaluate it again.
   template <class RowAt, class Between>
   Interpolated evaluate(const GridQuery& q, RowAt&& row_at, Between&& between) const {
     const std::size_t n_rows = rows_;
@@ -135,10 +151,11 @@ class RowLocator {
       } else if (i == n_rows - 1) {
         return {p_i.v, q.u > p_i.u ? Region::above : Region::inside};
       }
+      return {between(lo, q, i, p_i), Region::inside};
     } else if (i == n_rows - 1) {
       return {row_at(i, q.phi_rad).v, Region::above};
     }
-    return {between(lo, q), Region::inside};
+    return {between(lo, q, kNoRow, RowPoint{0, 0}), Region::inside};
   }
 
  private:
@@ -152,6 +169,13 @@ class RowLocator {
   std::vector<double> phi_, u_, v_;    // rows_ * cols_, each row sorted by phi in [0, 2 pi)
   std::vector<std::size_t> position_;  // rows_ * cols_: sorted slot -> roll position j
   std::vector<double> u_min_, u_max_;  // each row's node u-range (its curve stays inside)
+  // piece(): per row and toolface bucket [b, b + 1) / kBucketsPerRad, the
+  // number of nodes below the bucket's start (less a margin) minus 1.
+  static constexpr std::size_t kBuckets = 256;
+  static constexpr double kBucketsPerRad = double(kBuckets) / (2.0 * std::numbers::pi);
+  std::vector<std::ptrdiff_t> bucket_;  // rows_ * kBuckets
+  std::vector<double> phi_pad_;         // rows_ * (cols_ + 1): row i's phi, then +inf (piece())
+  std::vector<double> h_, inv_h_;       // rows_ * cols_: piece k's length in phi (k = J - 1: across the seam), 1 / it
 };
 
 }  // namespace plumb

@@ -64,8 +64,9 @@ class SplineSurface {
 
  private:
   RowPoint row_at(std::size_t i, double phi) const noexcept;  // row i's splines, phi in [0, 2 pi)
-  // The across-row spline of rows lo-2..lo+3 at phi, on [u_lo(phi), u_(lo+1)(phi)], at u.
-  double across_rows(std::size_t lo, double u, double phi) const noexcept;
+  // The across-row spline of rows lo-2..lo+3 at phi, on [u_lo(phi), u_(lo+1)(phi)], at u;
+  // row known_row's point at phi is `known` (RowLocator::evaluate).
+  double across_rows(std::size_t lo, double u, double phi, std::size_t known_row, RowPoint known) const noexcept;
 
   SlopeLimit limit_;
   RowLocator rows_;  // rows sorted by phi, the below rule
