@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <type_traits>
 #include <variant>
@@ -273,7 +274,9 @@ void Corrector::correct_block(const TriadBlock& in, AnglesBlock& out) const {
         if (model && (flags & (unsigned(CorrectionFlag::corrected) | unsigned(CorrectionFlag::extrapolated))))
           out.tf_corr_sd_deg[i] = s.model_sd_deg[i];
       }
-      const double tf_corr = wrap_2pi(s.tf_rad[i] + deg_to_rad(dphi_deg));
+      // wrap_2pi, without its fmod where the sum is already in [0, 2 pi) (it returns it unchanged)
+      const double sum = s.tf_rad[i] + deg_to_rad(dphi_deg);
+      const double tf_corr = sum >= 0.0 && sum < 2.0 * std::numbers::pi ? sum : wrap_2pi(sum);
       s.tf_corr_rad[i] = tf_corr;
       out.tf_corr_deg[i] = rad_to_deg(tf_corr);
       if (inc_deg < lim_deg && has_limits) flags |= unsigned(CorrectionFlag::dead_zone);
