@@ -1,11 +1,13 @@
 #include "plumb/csv.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -353,9 +355,45 @@ void RowWriter::flush() {
   buf_.clear();
 }
 
+namespace {
+// A temporary file that has no name: created in TMPDIR (or /tmp) and
+// removed at once, so that nothing is left behind however the program ends;
+// the stream writes it and reads it back.
+std::unique_ptr<std::fstream> unnamed_spool(const std::string& for_path) {
+  const char* dir = std::getenv("TMPDIR");
+  std::string name = std::string(dir && *dir ? dir : "/tmp") + "/.plumb-output.XXXXXX";
+  const int fd = ::mkstemp(name.data());
+  if (fd < 0) throw DataError(for_path, 0, "cannot make a temporary file in " + name.substr(0, name.rfind('/')));
+  auto spool = std::make_unique<std::fstream>(name, std::ios::in | std::ios::out | std::ios::binary | std::ios::trunc);
+  ::unlink(name.c_str());
+  ::close(fd);
+  if (!*spool) throw DataError(for_path, 0, "cannot open a temporary file in " + name.substr(0, name.rfind('/')));
+  return spool;
+}
+
+// The spool's content, from its start, to `to`; false on a write error
+// there, DataError when the spool itself could not be written (TMPDIR full).
+bool copy_spool(std::fstream& spool, std::ostream& to, const std::string& for_path) {
+  if (!spool.flush()) throw DataError(for_path, 0, "write error in the temporary file (is TMPDIR full?)");
+  spool.seekg(0);
+  std::vector<char> block(std::size_t(1) << 20);
+  while (spool) {  // read() sets failbit at the end, with the last part read
+    spool.read(block.data(), static_cast<std::streamsize>(block.size()));
+    const std::streamsize n = spool.gcount();
+    if (n <= 0) break;
+    to.write(block.data(), n);
+    if (!to) return false;
+  }
+  to.flush();
+  return !spool.bad() && bool(to);
+}
+}  // namespace
+
+// Standard output and devices are written at commit() from a spool on disk:
+// all or nothing, with memory that does not grow with the output.
 AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
   if (path_ == "-") {
-    out_ = std::make_unique<std::ostringstream>();
+    out_ = unnamed_spool("-");
     return;
   }
   namespace fs = std::filesystem;
@@ -374,7 +412,7 @@ AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
     // A device or a pipe (/dev/null, /dev/full, a FIFO) is written in place, never
     // replaced: the whole output is held and written at commit().
     direct_ = true;
-    out_ = std::make_unique<std::ostringstream>();
+    out_ = unnamed_spool(path_);
     return;
   }
   std::random_device rd;
@@ -396,22 +434,17 @@ AtomicOutput::~AtomicOutput() {
 void AtomicOutput::commit() {
   if (committed_) return;
   if (path_ == "-") {
-    auto& buffer = static_cast<std::ostringstream&>(*out_);
-    std::cout << buffer.view();
-    std::cout.flush();
-    if (!std::cout) throw DataError("-", 0, "write error on standard output");
+    if (!copy_spool(static_cast<std::fstream&>(*out_), std::cout, path_))
+      throw DataError("-", 0, "write error on standard output");
     committed_ = true;
     return;
   }
   if (direct_) {
-    const auto& buffer = static_cast<std::ostringstream&>(*out_);
     std::ofstream device(final_path_, std::ios::binary);
     if (!device) throw DataError(path_, 0, "cannot open for writing");
-    const std::string_view text = buffer.view();
-    device.write(text.data(), static_cast<std::streamsize>(text.size()));
-    device.flush();
+    const bool ok = copy_spool(static_cast<std::fstream&>(*out_), device, path_);
     device.close();
-    if (!device) throw DataError(path_, 0, "write error (device full?)");
+    if (!ok || !device) throw DataError(path_, 0, "write error (device full?)");
     committed_ = true;
     return;
   }

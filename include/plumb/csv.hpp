@@ -12,7 +12,9 @@
 // per field, for outputs of millions of rows. Both quote as quote() does.
 // AtomicOutput writes into a temporary file beside the target and renames it
 // into place on commit(), so an output is whole or absent; "-" is standard
-// output, buffered until commit() for the same guarantee.
+// output, spooled into a temporary file without a name (in TMPDIR, removed
+// however the program ends) until commit(), for the same guarantee with a
+// memory that does not grow with the output.
 #pragma once
 
 #include <cstddef>
