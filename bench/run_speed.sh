@@ -77,14 +77,15 @@ if [[ ! -f table.json ]]; then
 fi
 rows=$(($(wc -l <six.csv) - 1))
 [[ $rows -eq $frames ]] || die "six.csv has $rows frames, expected $frames"
-bytes=$(stat -c %s six.csv)
+bytes=$(stat -L -c %s six.csv)
 big_bytes=$((big_mb * 1000000))
-if [[ ! -f big.csv || $(stat -c %s big.csv) -lt $big_bytes ]]; then
-  echo "run_speed: generating big.csv (>= $big_mb MB)" >&2
-  { head -1 six.csv
-    n=0; while ((n * (bytes - 22) < big_bytes)); do tail -n +2 six.csv; n=$((n + 1)); done; } >big.csv
+data_bytes=$((bytes - $(head -1 six.csv | wc -c)))
+copies=$(((big_bytes + data_bytes - 1) / data_bytes))
+if [[ ! -f big.csv || $(stat -L -c %s big.csv) -lt $big_bytes ]]; then
+  echo "run_speed: generating big.csv: the data lines of six.csv $copies times (>= $big_mb MB)" >&2
+  { head -1 six.csv; for ((k = 0; k < copies; k++)); do tail -n +2 six.csv; done; } >big.csv
 fi
-big_size=$(stat -c %s big.csv)
+big_size=$(stat -L -c %s big.csv)
 
 # ---------------------------------------------------------------- the commands
 threads=""
@@ -220,7 +221,7 @@ w(f"Input: `six.csv`, {frames:,} frames of md and the six triad columns (md to 0
   "(`plumb simulate stand --seed 1` + `plumb calibrate`). Every command writes a new CSV on the local disk; "
   f"{runs} rounds, each running every command once in turn. Medians of the {runs} runs; MB/s = 10^6 bytes of "
   "input per second of median wall time; \"x NumPy\" = the NumPy script's median over the command's, "
-  "measured in the same rounds.")
+  "measured in the same rounds (with two threads the CPU time is the sum over both, so its ratio is not a speed).")
 w("")
 w("| command | wall s, median (min - max) | CPU s, median | input MB/s (wall) | x NumPy, wall | x NumPy, CPU | peak RSS MB |")
 w("|---|---|---|---|---|---|---|")
@@ -301,7 +302,9 @@ w("Against the targets of this work:")
 w("")
 lin = [n for n in times if n.startswith("correct_linear")]
 best_ratio = max(np_wall / med(n, 0) for n in lin)
-w(f"- at least 10x the NumPy script end to end: {best_ratio:.1f}x (best thread count, wall) - {verdict(best_ratio >= 10)}")
+cpu_ratio = np_cpu / med(one, 1)
+w(f"- at least 10x the NumPy script end to end: {best_ratio:.1f}x (best thread count, wall; one thread by CPU time "
+  f"{cpu_ratio:.1f}x) - {verdict(best_ratio >= 10)}")
 w(f"- one core at least 100 MB/s of input: {plumb_mb_wall:.0f} MB/s wall, {plumb_mb_cpu:.0f} MB/s CPU - "
   f"{verdict(plumb_mb_wall >= 100)}")
 if threads:
