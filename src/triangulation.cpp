@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <numbers>
 
@@ -88,6 +89,26 @@ Triangulation::Triangulation(const NodeGrid& grid, TriangulationOptions options)
       upper_.push_back(u1);
     }
   }
+  // Per strip: buckets over the rungs' unrolled phi range, each with the last
+  // rung whose two vertices lie before the bucket's start (less a margin far
+  // above rounding); in_strip walks forward from it. The vertices' phi do
+  // not decrease along the rungs, so neither does the larger of the two.
+  buckets_.resize(n_rows - 1);
+  rung_start_.assign((n_rows - 1) * kStripBuckets, 0);
+  for (std::size_t s = 0; s + 1 < n_rows; ++s) {
+    const Vertex* low = lower_.data() + s * rung_count_;
+    const Vertex* up = upper_.data() + s * rung_count_;
+    const double phi0 = std::min(low[0].phi, up[0].phi);
+    const double phi1 = std::max(low[rung_count_ - 1].phi, up[rung_count_ - 1].phi);
+    buckets_[s] = {phi0, double(kStripBuckets) / (phi1 - phi0)};
+    for (std::size_t b = 0; b < kStripBuckets; ++b) {
+      const double start = phi0 + double(b) / buckets_[s].per_rad - 1e-9;
+      std::size_t a = 0;
+      for (std::size_t t = 0; t + 1 < rung_count_ - 1; ++t)
+        if (std::max(low[t].phi, up[t].phi) < start) a = t;
+      rung_start_[s * kStripBuckets + b] = a;
+    }
+  }
 }
 
 RowPoint Triangulation::row_at(std::size_t i, double phi) const noexcept { return rows_.polyline(i, phi); }
@@ -107,15 +128,15 @@ inline double Triangulation::in_strip(std::size_t lo, double u, double phi) cons
     q_phi += kTwoPi;
   else if (side(closing, q_phi) <= 0.0)
     q_phi -= kTwoPi;
-  std::size_t a = 0;
-  std::size_t b = closing;
-  while (b - a > 1) {
-    const std::size_t mid = (a + b) / 2;
-    if (side(mid, q_phi) <= 0.0)
-      a = mid;
-    else
-      b = mid;
-  }
+  // The rung a with side(a) <= 0 < side(a + 1): from the strip's bucket
+  // table (a rung wholly left of the bucket's start, so side <= 0 for any
+  // query of the bucket inside the strip), then forward.
+  const StripBuckets& sb = buckets_[lo];
+  double pos = (q_phi - sb.phi0) * sb.per_rad;
+  pos = pos > 0.0 ? pos : 0.0;
+  const std::size_t bucket = std::min(static_cast<std::size_t>(pos), kStripBuckets - 1);
+  std::size_t a = rung_start_[lo * kStripBuckets + bucket];
+  while (a + 1 < closing && side(a + 1, q_phi) <= 0.0) ++a;
   // Triangle between rungs a and a + 1 (counter-clockwise p0, p1, p2).
   const Vertex& p0 = low[a];
   const bool lower_advanced = low[a + 1].phi != low[a].phi;

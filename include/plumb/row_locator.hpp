@@ -138,8 +138,9 @@ class RowLocator {
     const std::size_t n_rows = rows_;
     // Rows whose node u-range starts at or below q.u: the row curves lie in
     // disjoint u-ranges increasing with the row.
-    const std::size_t n_at_or_below =
-        static_cast<std::size_t>(std::upper_bound(u_min_.begin(), u_min_.end(), q.u) - u_min_.begin());
+    // (A branch-free count: the upper bound of q.u in the sorted u_min_.)
+    std::size_t n_at_or_below = 0;
+    for (std::size_t r = 0; r < n_rows; ++r) n_at_or_below += u_min_[r] <= q.u;
     if (n_at_or_below == 0) return extrapolate(q, row_at(0, q.phi_rad), row_at(1, q.phi_rad));
     const std::size_t i = n_at_or_below - 1;  // u_min_[i] <= q.u
     std::size_t lo = i;

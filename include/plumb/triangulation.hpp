@@ -79,6 +79,14 @@ class Triangulation {
   RowLocator rows_;                    // rows sorted by phi, the below rule
   std::size_t rung_count_ = 0;         // rungs per strip: 2 J + 1 (the last = the first shifted by 2 pi)
   std::vector<Vertex> lower_, upper_;  // (rows - 1) * rung_count_: rung t of strip i
+  // in_strip's first guess: per strip, kStripBuckets equal buckets of
+  // unrolled phi from phi0, each with a rung left of every query in it.
+  struct StripBuckets {
+    double phi0, per_rad;
+  };
+  static constexpr std::size_t kStripBuckets = 64;
+  std::vector<StripBuckets> buckets_;    // rows - 1
+  std::vector<std::size_t> rung_start_;  // (rows - 1) * kStripBuckets
 };
 
 }  // namespace plumb
