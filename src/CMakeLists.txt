@@ -44,11 +44,6 @@ add_library(plumb::plumb ALIAS plumb)
 set_source_files_properties(noise_model.cpp random.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd;-fno-math-errno>")
 # The block kernel of the angles and the correction (plumb/frame_block.hpp):
-# OpenMP SIMD loops, and no fused multiply-add, so that its |G|, |B|, unit
-# readings and g . f are the scalar path's bits (src/frame_block.cpp).
-set_source_files_properties(frame_block.cpp PROPERTIES
-  COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd;-fno-math-errno;-ffp-contract=off>")
-# The block kernel of the angles and the correction (plumb/frame_block.hpp):
 # OpenMP SIMD loops, selects that may be computed on both sides
 # (-fno-trapping-math: no floating-point exception is ever tested), and no
 # fused multiply-add, so that its |G|, |B|, unit readings and g . f are the
