@@ -21,30 +21,34 @@ class BlockCutter {
   BlockCutter(std::istream& in, const std::string& file, std::size_t first_line, std::size_t block_bytes)
       : in_(in), file_(file), next_line_(first_line), block_bytes_(std::max<std::size_t>(block_bytes, 1)) {}
 
-  /// The next block into `text` (its storage reused), false at the end.
-  bool next(std::string& text, std::size_t& first_line) {
-    text.swap(carry_);
+  /// The next block into buf[0, used) (buf's storage reused: it grows,
+  /// never shrinks, so it is not cleared for every block), false at the end.
+  bool next(std::string& buf, std::size_t& used, std::size_t& first_line) {
+    used = carry_.size();
+    if (buf.size() < used + block_bytes_) buf.resize(used + block_bytes_);
+    carry_.copy(buf.data(), used);
     carry_.clear();
     while (!eof_) {
-      const std::size_t old = text.size();
-      const std::size_t want = std::max(block_bytes_, old);  // a long line doubles the read
-      text.resize(old + want);
-      in_.read(text.data() + old, static_cast<std::streamsize>(want));
+      if (buf.size() < used + block_bytes_) buf.resize(2 * buf.size());  // a line longer than a block reads on
+      const std::size_t want = buf.size() - used;
+      in_.read(buf.data() + used, static_cast<std::streamsize>(want));
       const auto got = static_cast<std::size_t>(in_.gcount());
-      text.resize(old + got);
       if (in_.bad()) throw DataError(file_, next_line_, "read error");
       if (got < want) eof_ = true;
+      const std::size_t old = used;
+      used += got;
       // The carried text holds no line end: the last one is in what was just
-      // read. The block ends there, the rest waits for the next one; a line
-      // longer than a block reads on.
-      const std::size_t last = text.rfind('\n');
-      if (last != std::string::npos) {
-        carry_.assign(text, last + 1, std::string::npos);
-        text.resize(last + 1);
+      // read. The block ends there, the rest waits for the next one.
+      const std::string_view fresh(buf.data() + old, got);
+      const std::size_t last = fresh.rfind('\n');
+      if (last != std::string_view::npos) {
+        carry_.assign(fresh.substr(last + 1));
+        used = old + last + 1;
         break;
       }
     }
-    if (text.empty()) return false;
+    if (used == 0) return false;
+    const std::string_view text(buf.data(), used);
     first_line = next_line_;
     next_line_ += static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
     if (text.back() != '\n') ++next_line_;  // the input's last line, without its end
@@ -63,6 +67,7 @@ class BlockCutter {
 
 struct Slot {
   std::string in, out;
+  std::size_t used = 0;  ///< the block: in[0, used)
   std::size_t first_line = 0;
   bool done = false;
   std::exception_ptr error;
@@ -107,7 +112,7 @@ class Pool {
         queue_.pop_front();
       }
       try {
-        process_(TextBlock{s->in, s->first_line}, worker, s->out);
+        process_(TextBlock{std::string_view(s->in.data(), s->used), s->first_line}, worker, s->out);
       } catch (...) {
         s->error = std::current_exception();
       }
@@ -133,9 +138,9 @@ std::size_t process_blocks(std::istream& in, const std::string& file, std::size_
   BlockCutter cutter(in, file, first_line, options.block_bytes);
   if (options.threads <= 1) {
     Slot s;
-    while (cutter.next(s.in, s.first_line)) {
+    while (cutter.next(s.in, s.used, s.first_line)) {
       s.out.clear();
-      process(TextBlock{s.in, s.first_line}, 0, s.out);
+      process(TextBlock{std::string_view(s.in.data(), s.used), s.first_line}, 0, s.out);
       write(s.out);
     }
     return cutter.lines_read() - first_line;
@@ -159,7 +164,7 @@ std::size_t process_blocks(std::istream& in, const std::string& file, std::size_
   while (true) {
     if (free_slots.empty()) write_oldest();
     Slot* s = free_slots.back();
-    if (!cutter.next(s->in, s->first_line)) break;
+    if (!cutter.next(s->in, s->used, s->first_line)) break;
     free_slots.pop_back();
     s->out.clear();
     s->done = false;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <exception>
@@ -33,7 +34,6 @@ struct Scratch {
   std::vector<std::string_view> fields;
   std::vector<std::string> owned;  // the fields of a line with quotes
   std::vector<double> values;      // the number columns of a row
-  std::string text;
 };
 
 // The fields of a line without quotes: split at commas, blanks trimmed (as
@@ -74,11 +74,14 @@ class BlockJob {
         job_.reader->fail(s.rows[i].line, "gravity reading is not finite: no direction");
     if (pending) std::rethrow_exception(pending);
     write_rows(block, s, out);
+    rows_ += s.rows.size();
   }
 
+  std::size_t rows() const noexcept { return rows_; }
+
  private:
-  void fields_of(std::string_view line, std::size_t line_no, Scratch& s) const {
-    if (line.find('"') == std::string_view::npos) {
+  void fields_of(std::string_view line, std::size_t line_no, bool quoted, Scratch& s) const {
+    if (!quoted) {
       split_plain(line, s.fields);
       return;
     }
@@ -104,7 +107,14 @@ class BlockJob {
         std::string_view line = text.substr(begin, end - begin);
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
         if (csv::is_comment_or_blank_line(line)) continue;
-        fields_of(line, line_no, s);
+        // One pass: a quote (the quoted reading), or a blank or carriage
+        // return (the fields are trimmed or quoted on output: not copied raw).
+        bool quoted = false, raw = true;
+        for (const char c : line) {
+          quoted |= c == '"';
+          raw &= c != '"' && c != ' ' && c != '\t' && c != '\r';
+        }
+        fields_of(line, line_no, quoted, s);
         if (s.fields.size() != n_fields)
           job_.reader->fail_field_count(line_no, s.fields.size(),
                                         s.fields.size() > n_fields ? s.fields[n_fields] : std::string_view());
@@ -115,7 +125,8 @@ class BlockJob {
             csv::Row row{std::vector<std::string>(s.fields.begin(), s.fields.end()), line_no};
             job_.reader->number(row, number_cols[j]);
           }
-          s.values[j] = *v;
+          // As FrameReader's mean of one row: 0.0 + v (a -0 read becomes +0).
+          s.values[j] = 0.0 + *v;
         }
         const double g[3] = {factor[0] * s.values[position_[0]], factor[1] * s.values[position_[1]],
                              factor[2] * s.values[position_[2]]};
@@ -130,7 +141,6 @@ class BlockJob {
           s.triads.by.push_back(factor[4] * s.values[position_[4]]);
           s.triads.bz.push_back(factor[5] * s.values[position_[5]]);
         }
-        const bool raw = line.find_first_of("\" \t\r") == std::string_view::npos;
         s.rows.push_back({std::size_t(line.data() - text.data()), line.size(), line_no, raw});
       }
     } catch (const DataError&) {
@@ -146,22 +156,27 @@ class BlockJob {
       if (r.raw) {
         out += line;
       } else {
-        fields_of(line, r.line, s);
+        fields_of(line, r.line, line.find('"') != std::string_view::npos, s);
         for (std::size_t f = 0; f < s.fields.size(); ++f) {
           if (f) out += ',';
           csv::append_field(out, s.fields[f]);
         }
       }
-      emit_frame_text(s.results, i, job_.format, *job_.words, s.text, [&out](std::string_view t) {
-        out += ',';
-        out += t;
-      });
+      struct Sink {
+        std::string& row;
+        std::string& field() {
+          row += ',';
+          return row;
+        }
+      } sink{out};
+      write_frame_text(s.results, i, job_.format, *job_.words, sink);
       out += '\n';
     }
   }
 
   const CsvBlockJob& job_;
   std::vector<Scratch> scratch_;
+  std::atomic<std::size_t> rows_{0};
   std::size_t position_[6] = {};
   bool magnetic_ = false;
 };
@@ -170,16 +185,11 @@ class BlockJob {
 
 std::size_t correct_csv_blocks(std::istream& in, const CsvBlockJob& job, const BlockWriter& write) {
   BlockJob processor(job);
-  std::size_t rows = 0;
   const BlockProcessor process = [&](const TextBlock& block, unsigned worker, std::string& out) {
     processor(block, worker, out);
   };
-  const BlockWriter counted = [&](std::string_view text) {
-    rows += static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
-    write(text);
-  };
-  process_blocks(in, job.reader->file(), job.reader->header_line() + 1, job.stream, process, counted);
-  return rows;
+  process_blocks(in, job.reader->file(), job.reader->header_line() + 1, job.stream, process, write);
+  return processor.rows();
 }
 
 }  // namespace plumb

@@ -288,8 +288,11 @@ std::string angle_field(const std::optional<double>& rad, int digits) {
 
 void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std::size_t i,
                        const FrameTextFormat& format, const FlagWords& words) {
-  thread_local std::string scratch;
-  emit_frame_text(b, i, format, words, scratch, [&text](std::string_view t) { text.emplace_back(t); });
+  struct Sink {
+    std::vector<std::string>& text;
+    std::string& field() { return text.emplace_back(); }
+  } sink{text};
+  write_frame_text(b, i, format, words, sink);
 }
 
 void set_single_frame(TriadBlock& block, const Frame& frame) {

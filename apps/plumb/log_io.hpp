@@ -80,7 +80,7 @@ std::vector<LogColumn> station_columns(const LasRows::Units& units);
 /// A flags column: words in CSV (`none` when no bit is set), the number in LAS.
 LogColumn flags_column(const std::string& none);
 
-/// The computed columns' texts of frame i of `b` (emit_frame_text)
+/// The computed columns' texts of frame i of `b` (write_frame_text)
 /// appended to `text`, one per column (the flags' place holds their words).
 void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std::size_t i,
                        const FrameTextFormat& format, const FlagWords& words);

@@ -55,22 +55,21 @@ inline void append_angle(std::string& out, double deg, int digits, double wrap) 
   if (!std::isnan(deg)) csv::append_fixed(out, deg, digits, wrap);
 }
 
-/// Calls emit(text) for each computed column of frame i of `b`, in the
+/// Writes the computed columns of frame i of `b` through `sink`, in the
 /// columns' order: inc_deg, tf_deg, azi_deg, gtotal, btotal, dip_deg, then
 /// (corrected) tf_corr_deg, azi_corr_deg, then the flags' words, then
-/// (with_sd) tf_corr_sd_deg. `scratch` holds each text while emit runs.
-template <class Emit>
-void emit_frame_text(const AnglesBlock& b, std::size_t i, const FrameTextFormat& f, const FlagWords& words,
-                     std::string& scratch, Emit&& emit) {
+/// (with_sd) tf_corr_sd_deg. sink.field() returns the string each column's
+/// text is appended to (a CSV row after its comma, or a new string of its
+/// own).
+template <class Sink>
+void write_frame_text(const AnglesBlock& b, std::size_t i, const FrameTextFormat& f, const FlagWords& words,
+                      Sink& sink) {
   const auto angle = [&](const std::vector<double>& v, double wrap) {
-    scratch.clear();
-    append_angle(scratch, v[i], f.digits, wrap);
-    emit(std::string_view(scratch));
+    append_angle(sink.field(), v[i], f.digits, wrap);
   };
   const auto magnitude = [&](const std::vector<double>& v) {
-    scratch.clear();
-    if (!std::isnan(v[i])) csv::append_significant(scratch, v[i], magnitude_digits);
-    emit(std::string_view(scratch));
+    std::string& out = sink.field();
+    if (!std::isnan(v[i])) csv::append_significant(out, v[i], magnitude_digits);
   };
   angle(b.inc_deg, 0);
   angle(b.tf_deg, 360);
@@ -82,7 +81,7 @@ void emit_frame_text(const AnglesBlock& b, std::size_t i, const FrameTextFormat&
     angle(b.tf_corr_deg, 360);
     angle(b.azi_corr_deg, 360);
   }
-  emit(words(b.flags[i]));
+  sink.field() += words(b.flags[i]);
   if (f.with_sd) angle(b.tf_corr_sd_deg, 0);
 }
 
