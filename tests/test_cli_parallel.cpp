@@ -818,6 +818,25 @@ TEST_F(CliParallelDigits, DigitsSetTheDecimalsOfEveryAngle) {
   EXPECT_TRUE(plumb::test::read_file(out.file("default.csv")) == plumb::test::read_file(out.file("six.csv")));
 }
 
+// Near vertical, below the table's lowest row (extrapolated by the inverse
+// sine rule, so dphi grows as 1 / sin(theta)): every method at 12 decimals
+// within 1e-9 deg of correct_reading.
+TEST_F(CliParallelDigits, NearVerticalRowsAtTwelveDecimals) {
+  Doc d;
+  d.header = {"gx", "gy", "gz", "bx", "by", "bz"};
+  d.add_line(encode(d.header));
+  for (const double inc : {1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1})
+    for (const double tf : {30.0, 200.0}) {
+      const plumb::test::Orientation o{inc, tf, 40.0};
+      const Eigen::Vector3d g = plumb::test::gravity_reading(o, 9.80665);
+      const Eigen::Vector3d b = plumb::test::magnetic_reading(o, 65.0, 50000.0);
+      const Strings f{num(g.x()), num(g.y()), num(g.z()), num(b.x()), num(b.y()), num(b.z())};
+      d.add_row(f, encode(f));
+    }
+  const std::string path = dir_->write("near_vertical.csv", d.text);
+  for (Kind k : kAllKinds) expect_same_bytes_everywhere(d, path, k, {2}, 12);
+}
+
 // The general path with a CSV output (--smooth 3, --average 2: one
 // thread, whatever --threads says) writes its angles as the block path does:
 // with --smooth the columns both have are the block path's text, the
