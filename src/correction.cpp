@@ -247,50 +247,62 @@ void Corrector::correct_block(const TriadBlock& in, AnglesBlock& out) const {
   const double lim_deg = has_limits ? table_.limits->inc_lim_deg : 0.0;
   const double min_deg =
       has_limits && table_.limits->inc_min_deg ? *table_.limits->inc_min_deg : -std::numeric_limits<double>::infinity();
-  // One loop per interpolator type (no dispatch per frame).
-  auto run = [&](const auto& interpolator) {
-    for (std::size_t i = 0; i < n; ++i) {
-      s.tf_corr_rad[i] = nan;
-      out.tf_corr_deg[i] = nan;
-      if (model) out.tf_corr_sd_deg[i] = nan;
-      unsigned& flags = out.flags[i];
-      if (!(out.g_total[i] == out.g_total[i]) || (flags & unsigned(CorrectionFlag::vertical))) continue;
-      const double inc_deg = out.inc_deg[i];
-      double dphi_deg = 0;
-      if (inc_deg > max_inc_deg) {
-        flags |= unsigned(CorrectionFlag::passed_through);
-      } else {
-        const Interpolated d = interpolator.evaluate(s.inc_rad[i], s.tf_rad[i]);
-        const double value = is_model ? d.value + s.model_dphi_deg[i] : d.value;
-        if (d.region == Region::inside || (d.region == Region::above && is_model)) {
-          dphi_deg = value;
-          flags |= unsigned(CorrectionFlag::corrected);
-        } else if (d.region == Region::below) {
-          dphi_deg = value;
-          flags |= unsigned(CorrectionFlag::extrapolated);
-        } else {
-          flags |= unsigned(CorrectionFlag::passed_through);
-        }
-        if (model && (flags & (unsigned(CorrectionFlag::corrected) | unsigned(CorrectionFlag::extrapolated))))
-          out.tf_corr_sd_deg[i] = s.model_sd_deg[i];
-      }
-      // wrap_2pi, without its fmod where the sum is already in [0, 2 pi) (it returns it unchanged)
-      const double sum = s.tf_rad[i] + deg_to_rad(dphi_deg);
-      const double tf_corr = sum >= 0.0 && sum < 2.0 * std::numbers::pi ? sum : wrap_2pi(sum);
-      s.tf_corr_rad[i] = tf_corr;
-      out.tf_corr_deg[i] = rad_to_deg(tf_corr);
-      if (inc_deg < lim_deg && has_limits) flags |= unsigned(CorrectionFlag::dead_zone);
-      if (inc_deg < min_deg) flags |= unsigned(CorrectionFlag::below_min);
-    }
-  };
+  // The frames that need the table, compacted; their lookups in one call per
+  // block (the spline surface's block form) or frame by frame, without a
+  // dispatch per frame; then the regions' flags and phi_corr.
+  std::size_t n_q = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.tf_corr_rad[i] = nan;
+    out.tf_corr_deg[i] = nan;
+    if (model) out.tf_corr_sd_deg[i] = nan;
+    const bool lookup = out.g_total[i] == out.g_total[i] && !(out.flags[i] & unsigned(CorrectionFlag::vertical)) &&
+                        !(out.inc_deg[i] > max_inc_deg);
+    s.q_theta_rad[n_q] = s.inc_rad[i];
+    s.q_phi_rad[n_q] = s.tf_rad[i];
+    n_q += lookup;
+  }
   std::visit(
       [&](const auto& interpolator) {
-        if constexpr (std::is_same_v<std::decay_t<decltype(interpolator)>, ModelSurface>)
-          run(interpolator.residual());  // the model's own part came from model_kernel
+        using T = std::decay_t<decltype(interpolator)>;
+        if constexpr (std::is_same_v<T, ModelSurface>)  // the model's own part came from model_kernel
+          interpolator.residual().evaluate_block(s.q_theta_rad.data(), s.q_phi_rad.data(), n_q, s.q_out.data());
+        else if constexpr (std::is_same_v<T, SplineSurface>)
+          interpolator.evaluate_block(s.q_theta_rad.data(), s.q_phi_rad.data(), n_q, s.q_out.data());
         else
-          run(interpolator);
+          for (std::size_t q = 0; q < n_q; ++q) s.q_out[q] = interpolator.evaluate(s.q_theta_rad[q], s.q_phi_rad[q]);
       },
       impl_->interpolator);
+  std::size_t q = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    unsigned& flags = out.flags[i];
+    if (!(out.g_total[i] == out.g_total[i]) || (flags & unsigned(CorrectionFlag::vertical))) continue;
+    const double inc_deg = out.inc_deg[i];
+    double dphi_deg = 0;
+    if (inc_deg > max_inc_deg) {
+      flags |= unsigned(CorrectionFlag::passed_through);
+    } else {
+      const Interpolated d = s.q_out[q++];
+      const double value = is_model ? d.value + s.model_dphi_deg[i] : d.value;
+      if (d.region == Region::inside || (d.region == Region::above && is_model)) {
+        dphi_deg = value;
+        flags |= unsigned(CorrectionFlag::corrected);
+      } else if (d.region == Region::below) {
+        dphi_deg = value;
+        flags |= unsigned(CorrectionFlag::extrapolated);
+      } else {
+        flags |= unsigned(CorrectionFlag::passed_through);
+      }
+      if (model && (flags & (unsigned(CorrectionFlag::corrected) | unsigned(CorrectionFlag::extrapolated))))
+        out.tf_corr_sd_deg[i] = s.model_sd_deg[i];
+    }
+    // wrap_2pi, without its fmod where the sum is already in [0, 2 pi) (it returns it unchanged)
+    const double sum = s.tf_rad[i] + deg_to_rad(dphi_deg);
+    const double tf_corr = sum >= 0.0 && sum < 2.0 * std::numbers::pi ? sum : wrap_2pi(sum);
+    s.tf_corr_rad[i] = tf_corr;
+    out.tf_corr_deg[i] = rad_to_deg(tf_corr);
+    if (inc_deg < lim_deg && has_limits) flags |= unsigned(CorrectionFlag::dead_zone);
+    if (inc_deg < min_deg) flags |= unsigned(CorrectionFlag::below_min);
+  }
   detail::corrected_azimuth_kernel(s, n, out);
 }
 

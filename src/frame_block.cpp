@@ -18,9 +18,11 @@
 // well conditioned (tests/test_frame_block.cpp holds them within 1e-9 deg).
 #include "plumb/frame_block.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <span>
 
 #include "frame_kernel.hpp"
 #include "model_transverse.hpp"
@@ -307,6 +309,69 @@ void model_base(PLUMB_MODEL_ARGS) { model_any(p, ux, uy, uz, dphi, sd, n, with_s
 #undef PLUMB_AZIMUTH_ARGS
 #undef PLUMB_MODEL_ARGS
 
+// SplineSurface's evaluate on the rows' points from the slab tables
+// (SplineSlabs): the row curves as one vector loop over the rows, in
+// SplineSurface::row_at's arithmetic; the region rules and the across-row
+// makima spline as SplineSurface::evaluate applies them (RowLocator::evaluate,
+// makima_piece_slopes on the six rows of the stencil, hermite_piece).
+[[gnu::always_inline]] inline void spline_any(const RowLocator& rows, const SplineSlabs& t, SlopeLimit limit,
+                                              const double* theta_rad, const double* phi_rad, std::size_t n,
+                                              Interpolated* out) {
+  using S = SplineSlabs;
+  const std::size_t lanes = t.lanes, n_rows = t.rows, n_buckets = t.bucket.size();
+  const double* breaks = t.breaks.data();
+  alignas(64) double row_u[S::kMaxRows];
+  alignas(64) double row_v[S::kMaxRows];
+  for (std::size_t q = 0; q < n; ++q) {
+    const GridQuery gq = RowLocator::query("SplineSurface::evaluate", theta_rad[q], phi_rad[q]);
+    const double phi = gq.phi_rad;
+    std::size_t b = static_cast<std::size_t>(phi * t.buckets_per_rad);
+    b = b < n_buckets ? b : n_buckets - 1;
+    std::size_t g = t.bucket[b];
+    while (breaks[g] <= phi) ++g;
+    const double* c = t.coef.data() + g * S::kFields * lanes;
+    for (std::size_t r0 = 0; r0 < lanes; r0 += S::kLanes) {
+#pragma omp simd
+      for (std::size_t r = r0; r < r0 + S::kLanes; ++r) {
+        const double h = c[S::h * lanes + r];
+        const double x = phi + c[S::off * lanes + r];
+        const double tt = (x - c[S::p0 * lanes + r]) * c[S::inv_h * lanes + r];
+        const double t2 = tt * tt;
+        const double t3 = t2 * tt;
+        const double h00 = 2.0 * t3 - 3.0 * t2 + 1.0;
+        const double h01 = 3.0 * t2 - 2.0 * t3;
+        const double h10 = h * (t3 - 2.0 * t2 + tt);
+        const double h11 = h * (t3 - t2);
+        row_u[r] = c[S::u0 * lanes + r] * h00 + c[S::u1 * lanes + r] * h01 +
+                   (c[S::su0 * lanes + r] * h10 + c[S::su1 * lanes + r] * h11);
+        row_v[r] = c[S::v0 * lanes + r] * h00 + c[S::v1 * lanes + r] * h01 +
+                   (c[S::sv0 * lanes + r] * h10 + c[S::sv1 * lanes + r] * h11);
+      }
+    }
+    out[q] = rows.evaluate(
+        gq,
+        [&](std::size_t i, double) {
+          return RowPoint{row_u[i], row_v[i]};
+        },
+        [&](std::size_t lo, const GridQuery& qq, std::size_t, RowPoint) {
+          const std::size_t first = lo >= 2 ? lo - 2 : 0;
+          const std::size_t last = std::min(n_rows - 1, lo + 3);
+          const std::size_t m = last - first + 1;
+          const PieceSlopes sl = makima_piece_slopes(std::span<const double>(row_u + first, m),
+                                                     std::span<const double>(row_v + first, m), lo - first, limit);
+          return hermite_piece(row_u[lo], row_u[lo + 1], row_v[lo], row_v[lo + 1], sl.left, sl.right, qq.u);
+        });
+  }
+}
+
+#define PLUMB_SPLINE_ARGS                                                                                 \
+  const RowLocator &rows, const SplineSlabs &t, SlopeLimit limit, const double *theta, const double *phi, \
+      std::size_t n, Interpolated *out
+PLUMB_TARGET_V4 void spline_v4(PLUMB_SPLINE_ARGS) { spline_any(rows, t, limit, theta, phi, n, out); }
+PLUMB_TARGET_V3 void spline_v3(PLUMB_SPLINE_ARGS) { spline_any(rows, t, limit, theta, phi, n, out); }
+void spline_base(PLUMB_SPLINE_ARGS) { spline_any(rows, t, limit, theta, phi, n, out); }
+#undef PLUMB_SPLINE_ARGS
+
 void resize_station(AnglesBlock& out, std::size_t n) {
   for (auto* v : {&out.inc_deg, &out.tf_deg, &out.azi_deg, &out.g_total, &out.b_total, &out.dip_deg}) v->resize(n);
   out.flags.resize(n);
@@ -318,6 +383,9 @@ void FrameScratch::resize(std::size_t n) {
   for (auto* v :
        {&ux, &uy, &uz, &h, &ct, &fx, &fy, &fz, &inc_rad, &tf_rad, &tf_corr_rad, &model_dphi_deg, &model_sd_deg})
     v->resize(n);
+  q_theta_rad.resize(n);
+  q_phi_rad.resize(n);
+  q_out.resize(n);
 }
 
 FrameScratch& frame_scratch() {
@@ -366,6 +434,12 @@ void model_kernel(const ResidualModel& m, std::size_t n, FrameScratch& s, bool w
    : level == 3 ? model_v3
                 : model_base)(p, s.ux.data(), s.uy.data(), s.uz.data(), s.model_dphi_deg.data(), s.model_sd_deg.data(),
                               n, with_sd);
+}
+
+void spline_block(const RowLocator& rows, const SplineSlabs& slabs, SlopeLimit limit, const double* theta_rad,
+                  const double* phi_rad, std::size_t n, Interpolated* out) {
+  const int level = vmath::simd_level();
+  (level == 4 ? spline_v4 : level == 3 ? spline_v3 : spline_base)(rows, slabs, limit, theta_rad, phi_rad, n, out);
 }
 
 void corrected_azimuth_kernel(const FrameScratch& s, std::size_t n, AnglesBlock& out) {

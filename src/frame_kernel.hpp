@@ -4,10 +4,14 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 #include "plumb/frame_block.hpp"
+#include "plumb/hermite.hpp"
+#include "plumb/node_grid.hpp"
 #include "plumb/residual_model.hpp"
+#include "plumb/row_locator.hpp"
 
 namespace plumb::detail {
 
@@ -20,6 +24,9 @@ struct FrameScratch {
   std::vector<double> inc_rad, tf_rad;
   std::vector<double> tf_corr_rad;  ///< set by the caller between the passes; NaN: none
   std::vector<double> model_dphi_deg, model_sd_deg;
+  // the table lookups of the block, compacted (correct_block): query, answer
+  std::vector<double> q_theta_rad, q_phi_rad;
+  std::vector<Interpolated> q_out;
   void resize(std::size_t n);
 };
 
@@ -42,5 +49,34 @@ void model_kernel(const ResidualModel& m, std::size_t n, FrameScratch& s, bool w
 /// (consistent eq. 3); NaN where tf_corr or B is undefined or the field's
 /// horizontal part vanishes. out.azi_corr_deg resized to n.
 void corrected_azimuth_kernel(const FrameScratch& s, std::size_t n, AnglesBlock& out);
+
+/// The spline surface's row curves by toolface slab, for its block form
+/// (SplineSurface::evaluate_block). The node toolfaces of all rows together,
+/// sorted, cut [0, 2 pi) into slabs in which every row's curve is one and the
+/// same Hermite piece; a slab stores, for each row (a vector lane), what
+/// SplineSurface's row curve reads for that piece: so every row is evaluated
+/// at a query phi by one vector loop over the rows, with the scalar form's
+/// arithmetic (the same bits), without a piece search per row.
+struct SplineSlabs {
+  static constexpr std::size_t kLanes = 8;     ///< rows per vector group
+  static constexpr std::size_t kMaxRows = 32;  ///< more rows: no slabs (frame by frame)
+  enum Field : std::size_t { off, p0, inv_h, h, u0, u1, su0, su1, v0, v1, sv0, sv1, kFields };
+  std::size_t rows = 0, lanes = 0;    ///< lanes: rows rounded up to a multiple of kLanes
+  std::vector<double> breaks;         ///< the distinct node toolfaces of all rows, increasing, then +inf
+  std::vector<std::uint32_t> bucket;  ///< per toolface bucket: a lower bound of its slab
+  double buckets_per_rad = 0;
+  /// Slab g (toolfaces in [breaks[g-1], breaks[g]); slab 0 below breaks[0]):
+  /// field f of row r at coef[(g * kFields + f) * lanes + r]: the piece's
+  /// offset added to phi (2 pi below the row's first node, else 0), its start
+  /// node's phi, 1 / its length, its length, u and v at its ends and their slopes.
+  std::vector<double> coef;
+};
+
+/// out[q] = the spline surface's value at (theta_rad[q], phi_rad[q]) for
+/// q < n: SplineSurface::evaluate's numbers (its row curves from `slabs`,
+/// its region rules from `rows`, across the rows a makima spline with
+/// `limit`). Throws std::domain_error as it does.
+void spline_block(const RowLocator& rows, const SplineSlabs& slabs, SlopeLimit limit, const double* theta_rad,
+                  const double* phi_rad, std::size_t n, Interpolated* out);
 
 }  // namespace plumb::detail

@@ -6,8 +6,11 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <numbers>
 #include <span>
+
+#include "frame_kernel.hpp"
 
 namespace plumb {
 
@@ -28,6 +31,71 @@ SplineSurface::SplineSurface(const NodeGrid& grid, SplineOptions options)
     su_.insert(su_.end(), u_spline.slopes().begin(), u_spline.slopes().end());
     sv_.insert(sv_.end(), value_spline.slopes().begin(), value_spline.slopes().end());
   }
+  if (rows_.row_count() <= detail::SplineSlabs::kMaxRows) slabs_ = build_slabs();
+}
+
+std::shared_ptr<const detail::SplineSlabs> SplineSurface::build_slabs() const {
+  using S = detail::SplineSlabs;
+  auto t = std::make_shared<S>();
+  const std::size_t n_rows = rows_.row_count(), n_cols = rows_.column_count();
+  t->rows = n_rows;
+  t->lanes = (n_rows + S::kLanes - 1) / S::kLanes * S::kLanes;
+  std::vector<double> breaks;
+  for (std::size_t i = 0; i < n_rows; ++i) breaks.insert(breaks.end(), rows_.phi(i).begin(), rows_.phi(i).end());
+  std::sort(breaks.begin(), breaks.end());
+  breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
+  const std::size_t n_slabs = breaks.size() + 1;
+  t->coef.resize(n_slabs * S::kFields * t->lanes);
+  for (std::size_t g = 0; g < n_slabs; ++g) {
+    double* c = t->coef.data() + g * S::kFields * t->lanes;
+    for (std::size_t r = 0; r < t->lanes; ++r) {
+      const std::size_t i = std::min(r, n_rows - 1);  // lanes past the last row repeat it (never read)
+      const auto p = rows_.phi(i);
+      // row i's piece in the slab: its last node at or below the slab's start (-1: none, below its first node)
+      const std::ptrdiff_t k =
+          g == 0 ? -1
+                 : static_cast<std::ptrdiff_t>(std::upper_bound(p.begin(), p.end(), breaks[g - 1]) - p.begin()) - 1;
+      const bool seam = k < 0 || static_cast<std::size_t>(k) == n_cols - 1;  // RowLocator::piece's rule
+      const std::size_t k0 = seam ? n_cols - 1 : static_cast<std::size_t>(k);
+      const std::size_t k1 = seam ? 0 : k0 + 1;
+      const auto set = [&](S::Field f, double value) { c[f * t->lanes + r] = value; };
+      set(S::off, k < 0 ? kTwoPi : 0.0);
+      set(S::p0, p[k0]);
+      set(S::inv_h, rows_.piece_inverse_length(i, k0));
+      set(S::h, rows_.piece_length(i, k0));
+      set(S::u0, rows_.u(i)[k0]);
+      set(S::u1, rows_.u(i)[k1]);
+      set(S::su0, su_[i * n_cols + k0]);
+      set(S::su1, su_[i * n_cols + k1]);
+      set(S::v0, rows_.v(i)[k0]);
+      set(S::v1, rows_.v(i)[k1]);
+      set(S::sv0, sv_[i * n_cols + k0]);
+      set(S::sv1, sv_[i * n_cols + k1]);
+    }
+  }
+  // the slab of phi is the number of breaks at or below it: a bucket holds a
+  // lower bound of it (the breaks below its start less a margin), the
+  // kernel steps forward from there
+  std::size_t n_buckets = 256;
+  while (n_buckets < 4 * n_slabs) n_buckets *= 2;
+  t->buckets_per_rad = double(n_buckets) / kTwoPi;
+  t->bucket.resize(n_buckets);
+  for (std::size_t b = 0; b < n_buckets; ++b) {
+    const double start = double(b) / t->buckets_per_rad - 1e-9;
+    t->bucket[b] = static_cast<std::uint32_t>(std::lower_bound(breaks.begin(), breaks.end(), start) - breaks.begin());
+  }
+  breaks.push_back(std::numeric_limits<double>::infinity());
+  t->breaks = std::move(breaks);
+  return t;
+}
+
+void SplineSurface::evaluate_block(const double* theta_rad, const double* phi_rad, std::size_t n,
+                                   Interpolated* out) const {
+  if (slabs_) {
+    detail::spline_block(rows_, *slabs_, limit_, theta_rad, phi_rad, n, out);
+    return;
+  }
+  for (std::size_t q = 0; q < n; ++q) out[q] = evaluate(theta_rad[q], phi_rad[q]);
 }
 
 RowPoint SplineSurface::row_at(std::size_t i, double phi) const noexcept {

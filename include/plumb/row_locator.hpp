@@ -73,6 +73,13 @@ class RowLocator {
   std::span<const double> v(std::size_t i) const noexcept { return {v_.data() + i * cols_, cols_}; }
   /// Roll position j (NodeGrid::node(i, j)) of row i's k-th node by phi.
   std::size_t position(std::size_t i, std::size_t k) const noexcept { return position_[i * cols_ + k]; }
+  /// Length in phi (rad) of row i's piece k (from its node k to the next;
+  /// k = J - 1: across the seam) and its inverse, as piece() uses them.
+  double piece_length(std::size_t i, std::size_t k) const noexcept { return h_[i * cols_ + k]; }
+  double piece_inverse_length(std::size_t i, std::size_t k) const noexcept { return inv_h_[i * cols_ + k]; }
+  /// Row i's node u-range (its curve stays inside it), as evaluate() uses it.
+  double u_min(std::size_t i) const noexcept { return u_min_[i]; }
+  double u_max(std::size_t i) const noexcept { return u_max_[i]; }
 
   /// The piece of row i that holds phi_rad in [0, 2 pi). No heap. The node
   /// below phi comes from a table of kBuckets equal toolface buckets per row

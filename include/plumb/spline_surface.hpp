@@ -31,6 +31,7 @@
 #pragma once
 
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "plumb/hermite.hpp"
@@ -38,6 +39,10 @@
 #include "plumb/row_locator.hpp"
 
 namespace plumb {
+
+namespace detail {
+struct SplineSlabs;  // the row curves by toolface slab (src/frame_kernel.hpp)
+}
 
 struct SplineOptions {
   /// Rule below the lowest row (the rows' splines give v_0, v_1 at phi).
@@ -60,10 +65,18 @@ class SplineSurface {
   /// > 0. No heap allocation.
   Interpolated evaluate(double theta_rad, double phi_rad) const;
 
+  /// out[q] = evaluate(theta_rad[q], phi_rad[q]) for q < n, the same
+  /// numbers, for many queries at once: every row's curve at a query phi is
+  /// one vector loop over the rows (tables by toolface slab, built at
+  /// construction for up to 32 rows; frame by frame beyond). Throws as
+  /// evaluate does, at the first bad query.
+  void evaluate_block(const double* theta_rad, const double* phi_rad, std::size_t n, Interpolated* out) const;
+
   std::size_t row_count() const noexcept { return rows_.row_count(); }
 
  private:
-  RowPoint row_at(std::size_t i, double phi) const noexcept;  // row i's splines, phi in [0, 2 pi)
+  std::shared_ptr<const detail::SplineSlabs> build_slabs() const;  // after su_, sv_
+  RowPoint row_at(std::size_t i, double phi) const noexcept;       // row i's splines, phi in [0, 2 pi)
   // The across-row spline of rows lo-2..lo+3 at phi, on [u_lo(phi), u_(lo+1)(phi)], at u;
   // row known_row's point at phi is `known` (RowLocator::evaluate).
   double across_rows(std::size_t lo, double u, double phi, std::size_t known_row, RowPoint known) const noexcept;
@@ -74,6 +87,7 @@ class SplineSurface {
   // locator's node order, row-major: both splines share the nodes, so one
   // piece search and one Hermite basis serve both.
   std::vector<double> su_, sv_;
+  std::shared_ptr<const detail::SplineSlabs> slabs_;  // null: more rows than the block form takes
 };
 
 }  // namespace plumb
