@@ -103,11 +103,9 @@ std::optional<double> parse_number(std::string_view text) {
   text = trim(text);
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
   if (text.empty()) return std::nullopt;
-  // from_chars would accept "inf", "nan" and hex floats in some modes; only
-  // plain decimal text is data here.
-  for (char c : text) {
-    if (!((c >= '0' && c <= '9') || c == '.' || c == '-' || c == 'e' || c == 'E' || c == '+')) return std::nullopt;
-  }
+  // Only plain decimal text is data: from_chars in the general format reads
+  // no hexadecimal, and "inf", "nan" (which it reads) are refused as not
+  // finite below.
   double value = 0.0;
   const auto* first = text.data();
   const auto* last = text.data() + text.size();
@@ -213,7 +211,8 @@ namespace {
 // per character).
 bool needs_quotes(std::string_view field) {
   if (field.empty()) return false;
-  if (is_blank(field.front()) || is_blank(field.back())) return true;
+  // A row whose first field began with '#' would read back as a comment.
+  if (is_blank(field.front()) || is_blank(field.back()) || field.front() == '#') return true;
   for (char c : field)
     if (c == ',' || c == '"' || c == '\r' || c == '\n') return true;
   return false;
@@ -273,41 +272,83 @@ constexpr long long ipow10_table[max_fixed_decimals + 1] = {
     10000000, 100000000, 1000000000, 10000000000, 100000000000, 1000000000000};
 }  // namespace
 
-// Integer arithmetic instead of fmt's "{:.Nf}" (which takes the exact decimal
-// expansion of the double: several times slower, measured in
-// bench/bench_csv_io.cpp): the value scaled by 10^N is rounded once, then
-// written as integer digits with the point put in. Below 2^53 the scaled
-// value is an exact integer after rounding; beyond it fmt writes it.
-void append_fixed(std::string& out, double value, int decimals, double wrap) {
-  if (!std::isfinite(value)) return;
-  if (decimals < 0) decimals = 0;
-  if (decimals > max_fixed_decimals) decimals = max_fixed_decimals;
-  const double scaled = value * pow10_table[decimals];
-  if (!(std::fabs(scaled) < 9.0e15)) {
-    fmt::format_to(std::back_inserter(out), "{:.{}f}", value, decimals);
-    return;
-  }
-  long long q = std::llround(scaled);
-  if (wrap > 0 && double(q) == wrap * pow10_table[decimals]) q = 0;
-  if (q < 0) {
-    out += '-';
-    q = -q;
-  }
+namespace {
+// a * s rounded to the nearest integer, of the exact product (not of the
+// double a * s): when the rounded product lands on a half, the product's
+// rounding error (exact, by an fma) decides; an exact half goes to the even
+// neighbour, as printf and fmt round. For |a * s| < 2^52.
+double round_product(double a, double s) {
+  const double p = a * s;
+  const double r = std::round(p);  // halves away from zero
+  if (std::fabs(r - p) != 0.5) return r;
+  const double err = std::fma(a, s, -p);
+  const double lo = std::floor(p);
+  if (err > 0) return lo + 1;
+  if (err < 0) return lo;
+  return std::fmod(lo, 2.0) == 0 ? lo : lo + 1;
+}
+
+// `q` >= 0 written with `decimals` digits after the point.
+void append_scaled(std::string& out, long long q, int decimals) {
   const long long unit = ipow10_table[decimals];
   char buf[24];
   auto* end = std::to_chars(buf, buf + sizeof buf, q / unit).ptr;
   out.append(buf, end);
   if (decimals == 0) return;
   out += '.';
-  const long long frac = q % unit;
-  end = std::to_chars(buf, buf + sizeof buf, frac).ptr;
+  end = std::to_chars(buf, buf + sizeof buf, q % unit).ptr;
   out.append(std::size_t(decimals) - std::size_t(end - buf), '0');
   out.append(buf, end);
 }
 
+constexpr double two_pow_52 = 4503599627370496.0;
+}  // namespace
+
+// Integer arithmetic instead of fmt's "{:.Nf}" (which takes the exact decimal
+// expansion of the double, several times slower: bench/bench_csv_io.cpp),
+// with the same text: the value scaled by 10^N is rounded once, exactly
+// (round_product), then written as integer digits with the point put in.
+void append_fixed(std::string& out, double value, int decimals, double wrap) {
+  if (!std::isfinite(value)) return;
+  decimals = std::clamp(decimals, 0, max_fixed_decimals);
+  const double scale = pow10_table[decimals];
+  if (!(std::fabs(value) * scale < two_pow_52)) {
+    fmt::format_to(std::back_inserter(out), "{:.{}f}", value, decimals);
+    return;
+  }
+  double q = round_product(value, scale);
+  if (wrap > 0 && q == wrap * scale) q = 0;
+  if (q < 0) out += '-';  // a value that rounds to 0 has no sign
+  append_scaled(out, static_cast<long long>(std::fabs(q)), decimals);
+}
+
+// fmt's "{:.Pg}" for the values |G| and |B| take (>= 1 in their units, below
+// 10^P), by the same exact rounding; fmt writes the others (below 1, the
+// exponent form, more than 12 digits).
 void append_significant(std::string& out, double value, int digits) {
   if (!std::isfinite(value)) return;
-  fmt::format_to(std::back_inserter(out), "{:.{}g}", value, std::clamp(digits, 1, 17));
+  digits = std::clamp(digits, 1, 17);
+  const double a = std::fabs(value);
+  if (digits <= max_fixed_decimals && a >= 1.0 && a < pow10_table[digits]) {
+    int x = 0;  // the decimal exponent: 10^x <= a < 10^(x+1)
+    while (x + 1 < digits && a >= pow10_table[x + 1]) ++x;
+    int decimals = digits - 1 - x;
+    double q = round_product(a, pow10_table[decimals]);
+    if (q >= pow10_table[digits]) {  // rounded up to the next power of ten
+      --decimals;
+      q = round_product(a, pow10_table[std::max(decimals, 0)]);
+    }
+    if (decimals >= 0) {
+      if (value < 0) out += '-';
+      append_scaled(out, static_cast<long long>(q), decimals);
+      if (decimals > 0) {  // %g drops the fraction's trailing zeros, and a point left alone
+        while (out.back() == '0') out.pop_back();
+        if (out.back() == '.') out.pop_back();
+      }
+      return;
+    }
+  }
+  fmt::format_to(std::back_inserter(out), "{:.{}g}", value, digits);
 }
 
 void RowWriter::separate() {

@@ -19,7 +19,7 @@ namespace plumb {
 namespace {
 
 // A data row of the block: where its text is, its line, and whether the
-// text can be copied as it is (no quote, no blank, no carriage return: the
+// text can be copied as it is (no quote, blank, carriage return or '#': the
 // fields need no quoting and no trimming).
 struct RowRef {
   std::size_t begin = 0, length = 0, line = 0;
@@ -107,12 +107,13 @@ class BlockJob {
         std::string_view line = text.substr(begin, end - begin);
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
         if (csv::is_comment_or_blank_line(line)) continue;
-        // One pass: a quote (the quoted reading), or a blank or carriage
-        // return (the fields are trimmed or quoted on output: not copied raw).
+        // One pass: a quote (the quoted reading), or a blank, carriage
+        // return or '#' (the fields are trimmed or quoted on output: not
+        // copied raw).
         bool quoted = false, raw = true;
         for (const char c : line) {
           quoted |= c == '"';
-          raw &= c != '"' && c != ' ' && c != '\t' && c != '\r';
+          raw &= c != '"' && c != ' ' && c != '\t' && c != '\r' && c != '#';
         }
         fields_of(line, line_no, quoted, s);
         if (s.fields.size() != n_fields)

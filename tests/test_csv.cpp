@@ -1,8 +1,12 @@
 // Samples CSV reading and writing (docs/formats.md), frames, axis mapping.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <limits>
+#include <random>
 #include <sstream>
+#include <tuple>
 
 #include "cli_runner.hpp"
 #include "parameter_error.hpp"
@@ -27,7 +31,8 @@ std::string message_of(const std::string& text) {
 }
 
 TEST(CsvReader, HeaderCommentsCrlfAndQuotes) {
-  std::istringstream in("# made by hand\r\n\r\nstation,gx,gy,gz,note\r\n# mid comment\r\nA, 1,2,3,\"x, \"\"y\"\"\"\r\n");
+  std::istringstream in(
+      "# made by hand\r\n\r\nstation,gx,gy,gz,note\r\n# mid comment\r\nA, 1,2,3,\"x, \"\"y\"\"\"\r\n");
   Reader r(in, "f.csv");
   EXPECT_EQ(r.header(), (std::vector<std::string>{"station", "gx", "gy", "gz", "note"}));
   EXPECT_EQ(r.leading_comments(), std::vector<std::string>{"made by hand"});
@@ -76,7 +81,8 @@ TEST(CsvReader, NanAndInfAreRefused) {
 }
 
 TEST(CsvReader, ShortRowIsRefused) {
-  EXPECT_EQ(message_of("gx,gy,gz\n1,2,3\n1,2\n"), "f.csv:3: row has 2 fields, the header has 3: column 'gz' is missing");
+  EXPECT_EQ(message_of("gx,gy,gz\n1,2,3\n1,2\n"),
+            "f.csv:3: row has 2 fields, the header has 3: column 'gz' is missing");
 }
 
 TEST(CsvReader, LongRowNamesTheExtraValue) {
@@ -239,6 +245,78 @@ TEST(AxisMap, ParseRejectsBadItemsWithTheirText) {
   test::expect_parameter_error(parse("gx=-"), "axes");
   EXPECT_TRUE(AxisMap::parse("").is_identity());
   EXPECT_EQ(AxisMap::parse("gx=-Ay").to_string(), "gx=-Ay,gy=gy,gz=gz,bx=bx,by=by,bz=bz");
+}
+
+// append_fixed and append_significant against fmt's own "{:.Nf}" and
+// "{:.Ng}" (exact decimal expansion of the double; the same text as printf):
+// random values over the ranges plumb writes, and the halves.
+TEST(CsvNumbers, AppendFixedIsFmtsFixedText) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> angle(-400.0, 400.0), exponent(-14.0, 3.0);
+  for (int i = 0; i < 200000; ++i) {
+    const int decimals = i % (max_fixed_decimals + 1);
+    double v = i % 3 == 0 ? angle(rng) : std::pow(10.0, exponent(rng)) * (i % 2 ? 1 : -1);
+    if (i % 7 == 0) v = std::round(v * std::pow(10.0, decimals) * 2.0) / (2.0 * std::pow(10.0, decimals));  // halves
+    std::string got;
+    append_fixed(got, v, decimals);
+    std::string want = fmt::format("{:.{}f}", v, decimals);
+    if (want.front() == '-' && want.find_first_not_of("-0.") == std::string::npos) want.erase(0, 1);  // no "-0"
+    ASSERT_EQ(got, want) << fmt::format("{:.17g} with {} decimals", v, decimals);
+  }
+  for (const auto& [v, d, want] :
+       std::vector<std::tuple<double, int, std::string>>{{0.5, 0, "0"},
+                                                         {1.5, 0, "2"},
+                                                         {2.5, 0, "2"},
+                                                         {0.125, 2, "0.12"},
+                                                         {0.375, 2, "0.38"},
+                                                         {-1e-9, 6, "0.000000"},
+                                                         {-0.0, 3, "0.000"},
+                                                         {359.9999996, 6, "360.000000"},
+                                                         {1e20, 2, "100000000000000000000.00"}}) {
+    std::string got;
+    append_fixed(got, v, d);
+    EXPECT_EQ(got, want) << v;
+  }
+  std::string wrapped;
+  append_fixed(wrapped, 359.9999996, 6, 360);
+  EXPECT_EQ(wrapped, "0.000000");
+  wrapped.clear();
+  append_fixed(wrapped, 359.999999, 6, 360);
+  EXPECT_EQ(wrapped, "359.999999");
+  std::string none;
+  append_fixed(none, std::numeric_limits<double>::quiet_NaN(), 6);
+  append_fixed(none, std::numeric_limits<double>::infinity(), 6);
+  EXPECT_EQ(none, "");
+}
+
+TEST(CsvNumbers, AppendSignificantIsFmtsGeneralText) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> exponent(-7.0, 13.0);
+  for (int i = 0; i < 200000; ++i) {
+    const int digits = 1 + i % 12;
+    double v = std::pow(10.0, exponent(rng)) * (i % 5 ? 1 : -1);
+    if (i % 7 == 0) v = std::round(v * 1e3) / 1e3;  // short decimals: trailing zeros dropped
+    std::string got;
+    append_significant(got, v, digits);
+    ASSERT_EQ(got, fmt::format("{:.{}g}", v, digits)) << fmt::format("{:.17g} to {} digits", v, digits);
+  }
+  for (const double v : {9.80665, 50000.0, 123456789.5, 123456788.5, 999999999.6, 1.0, 5.000000012e-5})
+    for (const int digits : {1, 2, 6, 9}) {
+      std::string got;
+      append_significant(got, v, digits);
+      EXPECT_EQ(got, fmt::format("{:.{}g}", v, digits)) << v << " to " << digits;
+    }
+}
+
+TEST(CsvNumbers, AFieldStartingWithAHashIsQuoted) {
+  // A row whose first field began with '#' would read back as a comment.
+  EXPECT_EQ(quote("#7"), "\"#7\"");
+  EXPECT_EQ(quote("a#7"), "a#7");
+  std::istringstream in("label,gx\n" + quote("#7") + ",1\n");
+  Reader r(in, "t.csv");
+  Row row;
+  ASSERT_TRUE(r.next(row));
+  EXPECT_EQ(row.fields[0], "#7");
 }
 
 }  // namespace

@@ -94,7 +94,8 @@ class Reader final : public RowSource {
 };
 
 /// Quotes a field for output when it contains a comma, quote, or line break,
-/// or has leading or trailing blanks.
+/// has leading or trailing blanks, or begins with '#' (a row's first field
+/// would make it a comment).
 std::string quote(std::string_view field);
 
 /// Appends `field` as quote() writes it.
@@ -111,15 +112,17 @@ std::string format_number(double value);
 inline constexpr int max_fixed_decimals = 12;
 
 /// Appends `value` in fixed notation with exactly `decimals` digits after
-/// the point (0 <= decimals <= max_fixed_decimals; 0: no point), rounded to
-/// the nearest (halves away from zero, of value * 10^decimals as a double).
-/// "-0" is never written: a value that rounds to zero is "0.000...". With
+/// the point (0 <= decimals <= max_fixed_decimals; 0: no point), correctly
+/// rounded: the text of fmt's "{:.Nf}" (and printf's "%.Nf"; an exact half
+/// to even), except that "-0" is never written: a value that rounds to zero
+/// is "0.000...". With
 /// `wrap` > 0, a value that rounds to `wrap` is written as 0 (an angle in
 /// [0, 360) that would read 360.000000). Not finite: nothing is appended.
 void append_fixed(std::string& out, double value, int decimals, double wrap = 0);
 
-/// Appends `value` with `digits` significant digits (1..17), the text of
-/// fmt's "{:.Ng}" (exponent form outside 1e-5 .. 10^digits).
+/// Appends `value` with `digits` significant digits (1..17): the text of
+/// fmt's "{:.Ng}" (printf's "%.Ng": trailing zeros dropped, the exponent form
+/// below 1e-4 and from 10^digits).
 void append_significant(std::string& out, double value, int digits);
 
 /// Rows written field by field into a buffer that goes to `out` in blocks of
