@@ -309,19 +309,47 @@ void model_base(PLUMB_MODEL_ARGS) { model_any(p, ux, uy, uz, dphi, sd, n, with_s
 #undef PLUMB_AZIMUTH_ARGS
 #undef PLUMB_MODEL_ARGS
 
+// makima_slope and hyman_limit (src/hermite.cpp), the same arithmetic, inline.
+[[gnu::always_inline]] inline double makima_slope_inline(double d_im2, double d_im1, double d_i, double d_ip1) {
+  const double w1 = std::fabs(d_ip1 - d_i) + std::fabs(d_ip1 + d_i) / 2.0;
+  const double w2 = std::fabs(d_im1 - d_im2) + std::fabs(d_im1 + d_im2) / 2.0;
+  const double w = w1 + w2;
+  return w == 0.0 ? 0.0 : (w1 * d_im1 + w2 * d_i) / w;
+}
+[[gnu::always_inline]] inline double hyman_limit_inline(double s, double d_left, double d_right) {
+  if (d_left > 0.0 && d_right > 0.0) return std::min(std::max(0.0, s), 3.0 * std::min(d_left, d_right));
+  if (d_left < 0.0 && d_right < 0.0) return std::max(std::min(0.0, s), 3.0 * std::max(d_left, d_right));
+  return 0.0;
+}
+
 // SplineSurface's evaluate on the rows' points from the slab tables
 // (SplineSlabs): the row curves as one vector loop over the rows, in
-// SplineSurface::row_at's arithmetic; the region rules and the across-row
-// makima spline as SplineSurface::evaluate applies them (RowLocator::evaluate,
-// makima_piece_slopes on the six rows of the stencil, hermite_piece).
+// SplineSurface::row_at's arithmetic; the region rules as
+// SplineSurface::evaluate applies them (RowLocator::evaluate); across the
+// rows the makima spline of makima_piece_slopes (plumb/hermite.hpp): the
+// secants of all the rows at once (those of the six-row stencil are the
+// same numbers, and so are Akima's end extrapolations, the stencil being
+// clipped only at the true ends), then the two slopes of the piece and
+// hermite_piece.
 [[gnu::always_inline]] inline void spline_any(const RowLocator& rows, const SplineSlabs& t, SlopeLimit limit,
                                               const double* theta_rad, const double* phi_rad, std::size_t n,
                                               Interpolated* out) {
   using S = SplineSlabs;
   const std::size_t lanes = t.lanes, n_rows = t.rows, n_buckets = t.bucket.size();
   const double* breaks = t.breaks.data();
-  alignas(64) double row_u[S::kMaxRows];
-  alignas(64) double row_v[S::kMaxRows];
+  // one lane more than the rows, so that the secants' loop reads r + 1 in bounds
+  alignas(64) double row_u[S::kMaxRows + S::kLanes] = {};
+  alignas(64) double row_v[S::kMaxRows + S::kLanes] = {};
+  alignas(64) double sec[S::kMaxRows + S::kLanes + 3] = {};  // sec[j + 2]: the secant j in [-2, R] across rows
+  double* d = sec + 2;
+  const auto nr = static_cast<std::ptrdiff_t>(n_rows);
+  const auto slope = [&](std::ptrdiff_t i) {
+    const double s = makima_slope_inline(d[i - 2], d[i - 1], d[i], d[i + 1]);
+    if (limit == SlopeLimit::none) return s;
+    if (i == 0) return hyman_limit_inline(s, d[0], d[0]);
+    if (i == nr - 1) return hyman_limit_inline(s, d[nr - 2], d[nr - 2]);
+    return hyman_limit_inline(s, d[i - 1], d[i]);
+  };
   for (std::size_t q = 0; q < n; ++q) {
     const GridQuery gq = RowLocator::query("SplineSurface::evaluate", theta_rad[q], phi_rad[q]);
     const double phi = gq.phi_rad;
@@ -354,12 +382,22 @@ void model_base(PLUMB_MODEL_ARGS) { model_any(p, ux, uy, uz, dphi, sd, n, with_s
           return RowPoint{row_u[i], row_v[i]};
         },
         [&](std::size_t lo, const GridQuery& qq, std::size_t, RowPoint) {
-          const std::size_t first = lo >= 2 ? lo - 2 : 0;
-          const std::size_t last = std::min(n_rows - 1, lo + 3);
-          const std::size_t m = last - first + 1;
-          const PieceSlopes sl = makima_piece_slopes(std::span<const double>(row_u + first, m),
-                                                     std::span<const double>(row_v + first, m), lo - first, limit);
-          return hermite_piece(row_u[lo], row_u[lo + 1], row_v[lo], row_v[lo + 1], sl.left, sl.right, qq.u);
+          for (std::size_t r0 = 0; r0 < lanes; r0 += S::kLanes) {
+#pragma omp simd
+            for (std::size_t r = r0; r < r0 + S::kLanes; ++r)
+              d[r] = (row_v[r + 1] - row_v[r]) / (row_u[r + 1] - row_u[r]);
+          }
+          if (nr == 2) {  // two rows: every secant is the one real secant (a line)
+            d[-2] = d[-1] = d[1] = d[2] = d[0];
+          } else {  // Akima's parabolic end extrapolation
+            d[-1] = 2.0 * d[0] - d[1];
+            d[-2] = 2.0 * (2.0 * d[0] - d[1]) - d[0];
+            const double d_nm1 = 2.0 * d[nr - 2] - d[nr - 3];
+            d[nr - 1] = d_nm1;
+            d[nr] = 2.0 * d_nm1 - d[nr - 2];
+          }
+          const auto k = static_cast<std::ptrdiff_t>(lo);
+          return hermite_piece(row_u[lo], row_u[lo + 1], row_v[lo], row_v[lo + 1], slope(k), slope(k + 1), qq.u);
         });
   }
 }

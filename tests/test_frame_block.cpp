@@ -21,11 +21,13 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <limits>
 #include <numbers>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -36,6 +38,7 @@
 #include "plumb/frame_block.hpp"
 #include "plumb/sensor.hpp"
 #include "plumb/simulate.hpp"
+#include "plumb/spline_surface.hpp"
 
 namespace plumb {
 namespace {
@@ -334,6 +337,91 @@ TEST(FrameBlock, FramesReachEveryFlag) {
   for (const CorrectionFlagInfo& f : correction_flags)
     if (f.flag != CorrectionFlag::null_input) EXPECT_TRUE(seen & unsigned(f.flag)) << f.word;
   EXPECT_EQ(invalid, 5u);  // |G| overflowing, zero, NaN, +inf, -inf
+}
+
+// SplineSurface::evaluate_block against evaluate, query by query: the same
+// bits and region. Grids of 2, 3, 7 rows (one vector group), 9 (two groups)
+// and 40 (beyond the slab tables: frame by frame), rows with the same
+// toolfaces as a neighbour (coinciding slab breaks) and a node at phi = 0;
+// queries at random, at every node, at every node toolface (the slab breaks)
+// and just below it, at phi = 0, -0, just under 2 pi and outside [0, 2 pi),
+// below the lowest row and above the top one.
+NodeGrid random_grid(std::size_t n_rows, std::size_t n_cols, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> jitter(-0.03, 0.03);
+  std::uniform_real_distribution<double> value(-2.0, 2.0);
+  std::vector<std::vector<GridNode>> rows(n_rows);
+  const double step = 2.0 * std::numbers::pi / double(n_cols);
+  for (std::size_t i = 0; i < n_rows; ++i) {
+    const double base = 0.003 * std::pow(1.15, double(i));
+    for (std::size_t j = 0; j < n_cols; ++j) {
+      double phi = step * (double(j) + 8.0 * jitter(rng));  // j = 0 may fall below 0: reduced by the grid
+      if (i == 0 && j == 0) phi = 0.0;
+      if (i % 3 == 2) phi = rows[i - 1][j].phi_rad;  // the same toolfaces as the row below
+      rows[i].push_back({base * (1.0 + jitter(rng)), phi, value(rng)});
+    }
+  }
+  return NodeGrid(std::move(rows));
+}
+
+TEST(SplineBlock, EvaluateBlockIsEvaluate) {
+  std::mt19937_64 rng(21);
+  std::vector<NodeGrid> grids;
+  grids.push_back(table_grid(stand_table()));
+  for (std::size_t r : {2, 3, 7, 9, 40}) grids.push_back(random_grid(r, r == 40 ? 5 : 12, rng));
+  for (const NodeGrid& grid : grids) {
+    double theta_lo = kInf, theta_hi = 0;
+    std::vector<double> theta, phi;
+    for (std::size_t i = 0; i < grid.row_count(); ++i)
+      for (const GridNode& nd : grid.row(i)) {
+        theta_lo = std::min(theta_lo, nd.theta_rad);
+        theta_hi = std::max(theta_hi, nd.theta_rad);
+      }
+    std::uniform_real_distribution<double> log_theta(std::log(theta_lo / 3.0), std::log(std::min(1.5, theta_hi * 2.0)));
+    std::uniform_real_distribution<double> any_phi(0.0, 2.0 * std::numbers::pi);
+    for (std::size_t i = 0; i < grid.row_count(); ++i)
+      for (const GridNode& nd : grid.row(i)) {
+        const double tf = wrap_2pi(nd.phi_rad);
+        for (double p : {tf, std::nextafter(tf, -1.0)}) {
+          theta.push_back(nd.theta_rad);  // the node itself, then beside it
+          phi.push_back(p);
+          theta.push_back(std::exp(log_theta(rng)));
+          phi.push_back(p);
+        }
+      }
+    for (double p : {0.0, -0.0, std::nextafter(2.0 * std::numbers::pi, 0.0), -1.0, 7.0, 100.0}) {
+      theta.push_back(std::exp(log_theta(rng)));
+      phi.push_back(p);
+    }
+    for (int k = 0; k < 20000; ++k) {
+      theta.push_back(std::exp(log_theta(rng)));
+      phi.push_back(any_phi(rng));
+    }
+    for (SlopeLimit limit : {SlopeLimit::hyman, SlopeLimit::none})
+      for (Extrapolation below : {Extrapolation::hold, Extrapolation::linear_log, Extrapolation::inverse_sine}) {
+        const SplineSurface surface(grid, SplineOptions{below, limit});
+        std::vector<Interpolated> block(theta.size());
+        surface.evaluate_block(theta.data(), phi.data(), theta.size(), block.data());
+        std::size_t regions[3] = {0, 0, 0}, differ = 0;
+        for (std::size_t q = 0; q < theta.size(); ++q) {
+          const Interpolated one = surface.evaluate(theta[q], phi[q]);
+          differ += std::memcmp(&one.value, &block[q].value, sizeof(double)) != 0 || one.region != block[q].region;
+          ++regions[static_cast<int>(one.region)];
+        }
+        EXPECT_EQ(differ, 0u) << grid.row_count() << " rows";
+        for (std::size_t r : regions) EXPECT_GT(r, 100u);  // inside, below and above all reached
+      }
+  }
+}
+
+TEST(SplineBlock, RefusesAsEvaluate) {
+  std::mt19937_64 rng(22);
+  const SplineSurface surface(random_grid(7, 12, rng));
+  const std::vector<double> theta{0.01, 0.0, 0.01}, phi{1.0, 1.0, kNan};
+  std::vector<Interpolated> out(3);
+  EXPECT_THROW(surface.evaluate_block(theta.data(), phi.data(), 3, out.data()), std::domain_error);
+  EXPECT_THROW(surface.evaluate_block(theta.data() + 2, phi.data() + 2, 1, out.data()), std::domain_error);
+  const std::vector<double> inf_theta{kInf};
+  EXPECT_THROW(surface.evaluate_block(inf_theta.data(), phi.data(), 1, out.data()), std::domain_error);
 }
 
 }  // namespace
