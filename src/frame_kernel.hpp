@@ -58,8 +58,9 @@ void corrected_azimuth_kernel(const FrameScratch& s, std::size_t n, AnglesBlock&
 /// at a query phi by one vector loop over the rows, with the scalar form's
 /// arithmetic (the same bits), without a piece search per row.
 struct SplineSlabs {
-  static constexpr std::size_t kLanes = 8;     ///< rows per vector group
-  static constexpr std::size_t kMaxRows = 32;  ///< more rows: no slabs (frame by frame)
+  static constexpr std::size_t kLanes = 8;                        ///< rows per vector group
+  static constexpr std::size_t kMaxRows = 32;                     ///< more rows: no slabs (frame by frame)
+  static constexpr std::size_t kMaxBytes = std::size_t(4) << 20;  ///< larger tables: no slabs
   enum Field : std::size_t { off, p0, inv_h, h, u0, u1, su0, su1, v0, v1, sv0, sv1, kFields };
   std::size_t rows = 0, lanes = 0;    ///< lanes: rows rounded up to a multiple of kLanes
   std::vector<double> breaks;         ///< the distinct node toolfaces of all rows, increasing, then +inf

@@ -45,6 +45,7 @@ std::shared_ptr<const detail::SplineSlabs> SplineSurface::build_slabs() const {
   std::sort(breaks.begin(), breaks.end());
   breaks.erase(std::unique(breaks.begin(), breaks.end()), breaks.end());
   const std::size_t n_slabs = breaks.size() + 1;
+  if (n_slabs * S::kFields * t->lanes * sizeof(double) > S::kMaxBytes) return nullptr;  // frame by frame
   t->coef.resize(n_slabs * S::kFields * t->lanes);
   for (std::size_t g = 0; g < n_slabs; ++g) {
     double* c = t->coef.data() + g * S::kFields * t->lanes;

@@ -30,6 +30,7 @@
 #include <stdexcept>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include "plumb/angles.hpp"
@@ -340,8 +341,9 @@ TEST(FrameBlock, FramesReachEveryFlag) {
 }
 
 // SplineSurface::evaluate_block against evaluate, query by query: the same
-// bits and region. Grids of 2, 3, 7 rows (one vector group), 9 (two groups)
-// and 40 (beyond the slab tables: frame by frame), rows with the same
+// bits and region. Grids of 2, 3, 7 rows (one vector group), 9 (two groups),
+// 40 rows and 20 x 300 nodes (beyond the slab tables' 32 rows and 4 MiB:
+// frame by frame), rows with the same
 // toolfaces as a neighbour (coinciding slab breaks) and a node at phi = 0;
 // queries at random, at every node, at every node toolface (the slab breaks)
 // and just below it, at phi = 0, -0, just under 2 pi and outside [0, 2 pi),
@@ -367,7 +369,8 @@ TEST(SplineBlock, EvaluateBlockIsEvaluate) {
   std::mt19937_64 rng(21);
   std::vector<NodeGrid> grids;
   grids.push_back(table_grid(stand_table()));
-  for (std::size_t r : {2, 3, 7, 9, 40}) grids.push_back(random_grid(r, r == 40 ? 5 : 12, rng));
+  const std::pair<std::size_t, std::size_t> shapes[] = {{2, 12}, {3, 12}, {7, 12}, {9, 12}, {40, 5}, {20, 300}};
+  for (const auto& [n_rows, n_cols] : shapes) grids.push_back(random_grid(n_rows, n_cols, rng));
   for (const NodeGrid& grid : grids) {
     double theta_lo = kInf, theta_hi = 0;
     std::vector<double> theta, phi;

@@ -68,7 +68,7 @@ class SplineSurface {
   /// out[q] = evaluate(theta_rad[q], phi_rad[q]) for q < n, the same
   /// numbers, for many queries at once: every row's curve at a query phi is
   /// one vector loop over the rows (tables by toolface slab, built at
-  /// construction for up to 32 rows; frame by frame beyond). Throws as
+  /// construction for up to 32 rows and 4 MiB; frame by frame beyond). Throws as
   /// evaluate does, at the first bad query.
   void evaluate_block(const double* theta_rad, const double* phi_rad, std::size_t n, Interpolated* out) const;
 
