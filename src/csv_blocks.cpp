@@ -107,15 +107,26 @@ class BlockJob {
         std::string_view line = text.substr(begin, end - begin);
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
         if (csv::is_comment_or_blank_line(line)) continue;
-        // One pass: a quote (the quoted reading), or a blank, carriage
-        // return or '#' (the fields are trimmed or quoted on output: not
-        // copied raw).
+        // One pass: the fields at the commas, and whether the line holds a
+        // quote (then the quoted reading), or a blank, carriage return or '#'
+        // (the fields are trimmed, or quoted on output: not copied raw).
         bool quoted = false, raw = true;
-        for (const char c : line) {
+        s.fields.clear();
+        std::size_t start = 0;
+        for (std::size_t i = 0; i < line.size(); ++i) {
+          const char c = line[i];
+          if (c == ',') {
+            s.fields.push_back(line.substr(start, i - start));
+            start = i + 1;
+          }
           quoted |= c == '"';
           raw &= c != '"' && c != ' ' && c != '\t' && c != '\r' && c != '#';
         }
-        fields_of(line, line_no, quoted, s);
+        s.fields.push_back(line.substr(start));
+        if (quoted)
+          fields_of(line, line_no, true, s);
+        else if (!raw)
+          for (auto& f : s.fields) f = ascii::trim_blanks(f);
         if (s.fields.size() != n_fields)
           job_.reader->fail_field_count(line_no, s.fields.size(),
                                         s.fields.size() > n_fields ? s.fields[n_fields] : std::string_view());
