@@ -103,6 +103,10 @@ done
 if [[ -n $threads ]]; then
   for t in $threads; do add "angles_t$t" "$plumb angles six.csv --threads $t -o out.csv"; done
   add pipe_linear_t2 "cat six.csv | $plumb correct table.json - --method linear --threads 2 -o out.csv"
+  # What the machine gives two threads at best: two independent one-thread
+  # runs side by side (no shared work at all); 2 x t1 / t_pair is the ceiling.
+  add pair_linear "$plumb correct table.json six.csv --method linear --threads 1 -o out.csv & \
+$plumb correct table.json six.csv --method linear --threads 1 -o out2.csv; wait"
 else
   add angles "$plumb angles six.csv -o out.csv"
   add pipe_linear "cat six.csv | $plumb correct table.json - --method linear -o out.csv"
@@ -116,13 +120,13 @@ cat six.csv >/dev/null  # into the page cache
 for ((r = 1; r <= runs; r++)); do
   echo "run_speed: round $r of $runs" >&2
   for i in "${!names[@]}"; do
-    rm -f out.csv
+    rm -f out.csv out2.csv
     /usr/bin/time -o time.txt -f "%e %U %S %M" sh -c "${cmds[$i]}" 2>/dev/null >/dev/null ||
       die "failed: ${cmds[$i]}"
     echo "${names[$i]} $r $(tail -1 time.txt)" >>times.tsv
   done
 done
-rm -f out.csv
+rm -f out.csv out2.csv
 cut -d' ' -f1-3 /proc/loadavg >load_after.txt
 "$py" "$here/numpy_correct.py" table.json six.csv -o out.csv --timings 2>numpy_steps.txt  # where its time goes
 rm -f out.csv
@@ -199,6 +203,8 @@ def med(name, k):
 def row_label(name):
     if name == "numpy":
         return "NumPy script (`bench/numpy_correct.py`, linear)"
+    if name == "pair_linear":
+        return "two `plumb correct --method linear --threads 1` at once, on the same input (the machine's ceiling)"
     if name.startswith("pipe_linear"):
         t = name[len("pipe_linear"):]
         return "`cat six.csv \\| plumb correct --method linear -`" + (f" --threads {t[2:]}" if t else "")
@@ -241,7 +247,10 @@ if threads:
     w("Two threads against one (median wall time of `--threads 1` over `--threads 2`): " + ", ".join(
         f"{m} {med(f'correct_{m}_t1', 0) / med(f'correct_{m}_t2', 0):.2f}x"
         for m in ("linear", "spline", "triangulation", "model")) +
-      f", angles {med('angles_t1', 0) / med('angles_t2', 0):.2f}x.")
+      f", angles {med('angles_t1', 0) / med('angles_t2', 0):.2f}x. Two independent one-thread runs at once (no "
+      "work shared, nothing to wait for) finish in "
+      f"{med('pair_linear', 0):.3f} s against {med('correct_linear_t1', 0):.3f} s for one: this machine gives two "
+      f"threads at most {2 * med('correct_linear_t1', 0) / med('pair_linear', 0):.2f}x one, whatever the program.")
 else:
     w("This plumb has no `--threads`: each plumb command ran with its default.")
 w("")
@@ -309,7 +318,9 @@ w(f"- one core at least 100 MB/s of input: {plumb_mb_wall:.0f} MB/s wall, {plumb
   f"{verdict(plumb_mb_wall >= 100)}")
 if threads:
     s = med("correct_linear_t1", 0) / med("correct_linear_t2", 0)
-    w(f"- two threads at least 1.7x one: {s:.2f}x (linear, wall) - {verdict(s >= 1.7)}")
+    ceiling = 2 * med("correct_linear_t1", 0) / med("pair_linear", 0)
+    w(f"- two threads at least 1.7x one: {s:.2f}x (linear, wall), against the machine's {ceiling:.2f}x for two "
+      f"independent runs - {verdict(s >= 1.7)}")
 peak = max(int(b[1]) for b in big) / 1024
 w(f"- peak RSS under 64 MB on a 1 GB input: {peak:.1f} MB - {verdict(peak < 64)}")
 if checks:

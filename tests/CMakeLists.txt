@@ -188,7 +188,8 @@ plumb_test(test_las_stream test_las_stream.cpp)
 # plumb correct --method linear against the NumPy script of the speed comparison
 # (bench/numpy_correct.py), run by a python3 that imports NumPy: the cache
 # variable PLUMB_PYTHON_NUMPY, else the first of python3 on PATH, /usr/bin/python3,
-# /usr/local/bin/python3 that does (the test skips, saying so, when none does).
+# /usr/local/bin/python3 that does; none is a configure error naming the package
+# (nothing is skipped silently).
 set(PLUMB_PYTHON_NUMPY "" CACHE FILEPATH "python3 with NumPy for test_numpy_reference (empty: search)")
 set(plumb_python_numpy "${PLUMB_PYTHON_NUMPY}")
 if(NOT plumb_python_numpy)
@@ -204,7 +205,8 @@ if(NOT plumb_python_numpy)
   endforeach()
 endif()
 if(NOT plumb_python_numpy)
-  message(STATUS "test_numpy_reference: no python3 with NumPy (Debian python3-numpy): its tests will skip")
+  message(FATAL_ERROR "PLUMB_BUILD_TESTS needs a python3 with NumPy for test_numpy_reference, which was not found: "
+                      "install Debian's python3-numpy (scripts/setup.sh --tests installs it), or set PLUMB_PYTHON_NUMPY")
 endif()
 plumb_test(test_numpy_reference test_numpy_reference.cpp SUITES NumpyReference)
 target_compile_definitions(test_numpy_reference PRIVATE PLUMB_PYTHON_NUMPY="${plumb_python_numpy}"

@@ -71,7 +71,7 @@ class NumpyReference : public ::testing::Test {
     dir_ = nullptr;
   }
   void SetUp() override {
-    if (!*kPython) GTEST_SKIP() << "no python3 with NumPy found at configure time (Debian python3-numpy)";
+    ASSERT_NE(*kPython, '\0') << "no python3 with NumPy at configure time (Debian python3-numpy)";
     ASSERT_NE(plumb_, nullptr);
     ASSERT_NE(numpy_, nullptr);
     ASSERT_EQ(plumb_->rows.size(), numpy_->rows.size());
