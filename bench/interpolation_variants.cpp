@@ -73,7 +73,7 @@ class Composed {
     return rows_
         .evaluate(
             RowLocator::query("Composed", theta_rad, phi_rad), [this](std::size_t i, double p) { return row_at(i, p); },
-            [this](std::size_t lo, const GridQuery& q) { return between(lo, q); })
+            [this](std::size_t lo, const GridQuery& q, std::size_t, RowPoint) { return between(lo, q); })
         .value;
   }
 

@@ -223,12 +223,16 @@ std::optional<CorrectedReading> Corrector::correct_reading(const Vec3<double>& G
 
 // The block form of correct_reading: pass 1 (the station angles and the
 // unit readings) and pass 3 (the corrected azimuth) are vector loops
-// (frame_block.cpp); between them, frame by frame, the table lookup, the
-// region's flag and phi_corr exactly as correct_reading decides them. The
-// method model's absolute correction and its uncertainty come from a vector
-// loop over the unit readings (frame_block.cpp), its residual from the
-// spline surface.
+// (frame_block.cpp); between them the table lookup of the frames that need
+// it (the spline surface's block form, or frame by frame), then the region's
+// flag and phi_corr exactly as correct_reading decides them. The method
+// model's absolute correction and its uncertainty come from a vector loop
+// over the unit readings (frame_block.cpp), its residual from the spline
+// surface's block form.
 void Corrector::correct_block(const TriadBlock& in, AnglesBlock& out) const {
+  // |dphi| above which phi_corr comes from correct_reading: the block's
+  // phi_corr differs from it by about |dphi| x 1e-15 (under 1e-12 deg here).
+  constexpr double kIllConditionedDphiDeg = 360.0;
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   const std::size_t n = in.size();
   detail::FrameScratch& s = detail::frame_scratch();
@@ -297,7 +301,14 @@ void Corrector::correct_block(const TriadBlock& in, AnglesBlock& out) const {
     }
     // wrap_2pi, without its fmod where the sum is already in [0, 2 pi) (it returns it unchanged)
     const double sum = s.tf_rad[i] + deg_to_rad(dphi_deg);
-    const double tf_corr = sum >= 0.0 && sum < 2.0 * std::numbers::pi ? sum : wrap_2pi(sum);
+    double tf_corr = sum >= 0.0 && sum < 2.0 * std::numbers::pi ? sum : wrap_2pi(sum);
+    if (std::fabs(dphi_deg) > kIllConditionedDphiDeg) {
+      // A correction of more than a turn (the 1 / sin(theta) rule far below
+      // the table) carries the few-ulp difference of the block's inclination
+      // times its size into phi_corr: this frame's from the scalar path.
+      const auto r = correct_reading(Vec3<double>{in.gx[i], in.gy[i], in.gz[i]}, std::nullopt);
+      if (r && r->tf_corr_rad) tf_corr = *r->tf_corr_rad;
+    }
     s.tf_corr_rad[i] = tf_corr;
     out.tf_corr_deg[i] = rad_to_deg(tf_corr);
     if (inc_deg < lim_deg && has_limits) flags |= unsigned(CorrectionFlag::dead_zone);

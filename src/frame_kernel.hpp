@@ -1,6 +1,7 @@
 // Internal: the vector loops of the block kernel (frame_block.cpp), shared
 // by station_angles_block and Corrector::correct_block (correction.cpp),
-// which runs the table lookup between them frame by frame.
+// which runs the table lookup between them, and the spline surface's block
+// form (SplineSurface::evaluate_block).
 #pragma once
 
 #include <cstddef>

@@ -84,7 +84,7 @@ std::vector<Frame> frames(std::size_t n_random, std::uint64_t seed) {
   const std::vector<double> scales{1e-300, 1e-150, 1e-10, 1e-3, 1.0, 9.81, 5e4, 1e10, 1e150, 1e300};
   std::vector<Frame> out;
   const Vec3<double> b0{0.3, -0.2, 0.9};
-  for (double inc : {0.0, 0.01, 0.1, 0.25, 1.0, 5.0, 16.0, 45.0, 90.0, 135.0, 179.99, 180.0})
+  for (double inc : {0.0, 1e-9, 1e-7, 3e-6, 1e-4, 0.01, 0.1, 0.25, 1.0, 5.0, 16.0, 45.0, 90.0, 135.0, 179.99, 180.0})
     for (double tf : {0.0, 90.0, 180.0, 270.0, 33.0})
       for (double s : scales) out.push_back({gravity(inc, tf, s), {b0.x * s, b0.y * s, b0.z * s}});
   // exact vertical, up and down, every scale; B along G
