@@ -69,15 +69,19 @@ struct Slot {
   std::string in, out;
   std::size_t used = 0;  ///< the block: in[0, used)
   std::size_t first_line = 0;
-  bool done = false;
+  std::size_t seq = 0;  ///< the block's place in the input
+  bool done = false;    ///< processed, and written or skipped
   std::exception_ptr error;
 };
 
-// The workers take slots from `queue` in order and mark them done; the
-// reading thread writes the oldest slot once it is done.
+// The workers take slots from `queue` in order, process them, and write
+// each one's output themselves when its turn comes (the block that comes
+// first in the input is written first): the output is written from the core
+// that made it, and the reading thread only reads. After a failed block
+// (its processing or its write threw) no later block is written.
 class Pool {
  public:
-  Pool(unsigned threads, const BlockProcessor& process) : process_(process) {
+  Pool(unsigned threads, const BlockProcessor& process, const BlockWriter& write) : process_(process), write_(write) {
     for (unsigned w = 0; w < threads; ++w) workers_.emplace_back([this, w] { run(w); });
   }
   ~Pool() {
@@ -86,6 +90,7 @@ class Pool {
       stop_ = true;
     }
     work_ready_.notify_all();
+    turn_.notify_all();
     for (auto& t : workers_) t.join();
   }
   void submit(Slot* s) {
@@ -116,17 +121,35 @@ class Pool {
       } catch (...) {
         s->error = std::current_exception();
       }
-      {
-        std::lock_guard lock(mutex_);
-        s->done = true;
+      std::unique_lock lock(mutex_);
+      // The block before this one is taken (blocks are taken in order) and
+      // will be written or skipped: the turn comes.
+      turn_.wait(lock, [this, s] { return stop_ || next_write_ == s->seq; });
+      if (stop_) return;
+      if (!failed_ && !s->error) {
+        lock.unlock();  // only the block whose turn it is writes
+        try {
+          write_(s->out);
+        } catch (...) {
+          s->error = std::current_exception();
+        }
+        lock.lock();
       }
+      if (s->error) failed_ = true;
+      ++next_write_;
+      s->done = true;
+      lock.unlock();
+      turn_.notify_all();
       slot_done_.notify_all();
     }
   }
   const BlockProcessor& process_;
+  const BlockWriter& write_;
   std::mutex mutex_;
-  std::condition_variable work_ready_, slot_done_;
+  std::condition_variable work_ready_, slot_done_, turn_;
   std::deque<Slot*> queue_;
+  std::size_t next_write_ = 0;
+  bool failed_ = false;
   bool stop_ = false;
   std::vector<std::thread> workers_;
 };
@@ -152,27 +175,31 @@ std::size_t process_blocks(std::istream& in, const std::string& file, std::size_
   std::deque<Slot*> in_flight;  // in input order
   std::vector<Slot*> free_slots;
   for (auto& s : slots) free_slots.push_back(&s);
-  Pool pool(options.threads, process);
-  const auto write_oldest = [&] {
+  Pool pool(options.threads, process, write);
+  // The oldest block once it is written (or skipped): its slot is free
+  // again; its error, the first in input order, is rethrown (the pool's
+  // destructor stops the workers; no later block is written).
+  const auto retire_oldest = [&] {
     Slot* s = in_flight.front();
     pool.wait(s);
     in_flight.pop_front();
-    if (s->error) std::rethrow_exception(s->error);  // the pool's destructor lets the workers finish
-    write(s->out);
+    if (s->error) std::rethrow_exception(s->error);
     free_slots.push_back(s);
   };
+  std::size_t seq = 0;
   while (true) {
-    if (free_slots.empty()) write_oldest();
+    if (free_slots.empty()) retire_oldest();
     Slot* s = free_slots.back();
     if (!cutter.next(s->in, s->used, s->first_line)) break;
     free_slots.pop_back();
     s->out.clear();
     s->done = false;
     s->error = nullptr;
+    s->seq = seq++;
     in_flight.push_back(s);
     pool.submit(s);
   }
-  while (!in_flight.empty()) write_oldest();
+  while (!in_flight.empty()) retire_oldest();
   return cutter.lines_read() - first_line;
 }
 

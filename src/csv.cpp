@@ -100,60 +100,10 @@ std::optional<std::vector<std::string>> split_line(std::string_view line) {
   return fields;
 }
 
-namespace {
-constexpr double exact_pow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                    1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
-// Clinger's fast path (1990; fast_float's first step): a decimal of at most
-// 15 significant digits m and a power of ten 10^e with |e| <= 22 are both
-// exact doubles, so m * 10^e or m / 10^-e is one correctly rounded
-// operation: the double from_chars gives. Anything else (more digits, a
-// larger exponent, any other text): nullopt, and from_chars decides.
-std::optional<double> parse_simple_decimal(std::string_view text) {
-  const char* p = text.data();
-  const char* const end = p + text.size();
-  const bool negative = *p == '-';
-  if (negative) ++p;
-  std::uint64_t m = 0;
-  int significant = 0, exponent = 0;
-  bool any_digit = false;
-  const auto digit = [&](char c, bool fraction) {
-    any_digit = true;
-    if (fraction) --exponent;
-    if (m == 0 && c == '0') return true;  // a leading zero
-    m = m * 10 + std::uint64_t(c - '0');
-    return ++significant <= 15;
-  };
-  for (; p < end && *p >= '0' && *p <= '9'; ++p)
-    if (!digit(*p, false)) return std::nullopt;
-  if (p < end && *p == '.')
-    for (++p; p < end && *p >= '0' && *p <= '9'; ++p)
-      if (!digit(*p, true)) return std::nullopt;
-  if (!any_digit) return std::nullopt;
-  if (p < end && (*p == 'e' || *p == 'E')) {
-    ++p;
-    const bool negative_exponent = p < end && *p == '-';
-    if (p < end && (*p == '-' || *p == '+')) ++p;
-    if (p == end) return std::nullopt;
-    int e = 0;
-    for (; p < end && *p >= '0' && *p <= '9'; ++p) {
-      e = e * 10 + (*p - '0');
-      if (e > 400) return std::nullopt;
-    }
-    exponent += negative_exponent ? -e : e;
-  }
-  if (p != end || exponent < -22 || exponent > 22) return std::nullopt;
-  double v = double(m);
-  v = exponent < 0 ? v / exact_pow10[-exponent] : v * exact_pow10[exponent];
-  return negative ? -v : v;
-}
-}  // namespace
-
 std::optional<double> parse_number(std::string_view text) {
   text = trim(text);
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
   if (text.empty()) return std::nullopt;
-  if (const auto v = parse_simple_decimal(text)) return v;
   // Only plain decimal text is data: from_chars in the general format reads
   // no hexadecimal, and "inf", "nan" (which it reads) are refused as not
   // finite below.

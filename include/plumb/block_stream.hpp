@@ -4,8 +4,8 @@
 // `plumb angles` and `plumb correct` read a samples CSV this way: the
 // reading thread cuts the input into blocks of about block_bytes that end at
 // a line end, the workers turn each block into its output text (parse,
-// compute, format), and the reading thread writes the outputs in the order of
-// the blocks. The output is the same bytes for any number of threads: each
+// compute, format) and write it when its turn comes, in the order of the
+// blocks. The output is the same bytes for any number of threads: each
 // block's output depends only on its own text and first line number. Memory
 // is bounded by the blocks in flight (2 per thread, plus one), not by the
 // length of the input.
@@ -42,7 +42,8 @@ struct TextBlock {
 /// What it throws is rethrown by process_blocks once the blocks before are
 /// written.
 using BlockProcessor = std::function<void(const TextBlock& block, unsigned worker, std::string& out)>;
-/// Receives the outputs, in input order.
+/// Receives the outputs, in input order, one call at a time (from the
+/// worker that made each one).
 using BlockWriter = std::function<void(std::string_view text)>;
 
 /// Reads `in` to its end: the line after the lines already read, whose number
