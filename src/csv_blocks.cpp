@@ -26,8 +26,10 @@ struct RowRef {
   bool raw = false;
 };
 
-// One worker's storage, reused from block to block.
-struct Scratch {
+// One worker's storage, reused from block to block. Aligned to a cache line
+// (64 bytes): the workers' vectors sit side by side, and a push_back on one
+// worker's must not invalidate the line another worker is reading.
+struct alignas(64) Scratch {
   std::vector<RowRef> rows;
   TriadBlock triads;
   AnglesBlock results;
