@@ -69,20 +69,24 @@ struct Slot {
   std::string in, out;
   std::size_t used = 0;  ///< the block: in[0, used)
   std::size_t first_line = 0;
-  std::size_t seq = 0;  ///< the block's place in the input
-  bool done = false;    ///< processed, and written or skipped
+  std::size_t seq = 0;     ///< the block's place in the input
+  bool processed = false;  ///< its output made (or its error caught)
+  bool done = false;       ///< written, or skipped after an error
   std::exception_ptr error;
 };
 
-// The workers take slots from `queue` in order, process them, and write
-// each one's output themselves when its turn comes (the block that comes
-// first in the input is written first): the output is written from the core
-// that made it, and the reading thread only reads. After a failed block
-// (its processing or its write threw) no later block is written.
+// `workers` threads take slots from the queue in input order and process
+// them; the reading thread helps (work_one) while it has no free slot, so
+// that N threads are busy, not N + 1. Whoever finishes the block whose turn
+// it is writes it, then every following block already processed: the output
+// goes out in input order from the core that made it, and no thread waits
+// for its turn. After a failed block (its processing or its write threw) no
+// later block is written.
 class Pool {
  public:
-  Pool(unsigned threads, const BlockProcessor& process, const BlockWriter& write) : process_(process), write_(write) {
-    for (unsigned w = 0; w < threads; ++w) workers_.emplace_back([this, w] { run(w); });
+  Pool(unsigned workers, std::size_t slots, const BlockProcessor& process, const BlockWriter& write)
+      : process_(process), write_(write), ring_(slots, nullptr) {
+    for (unsigned w = 0; w < workers; ++w) workers_.emplace_back([this, w] { run(w); });
   }
   ~Pool() {
     {
@@ -90,17 +94,39 @@ class Pool {
       stop_ = true;
     }
     work_ready_.notify_all();
-    turn_.notify_all();
     for (auto& t : workers_) t.join();
   }
-  void submit(Slot* s) {
+  /// Queues block `seq` in `s` (its text read; its state set here, under
+  /// the lock: a thread may look at a recycled slot through ring_).
+  void submit(Slot* s, std::size_t seq) {
     {
       std::lock_guard lock(mutex_);
+      s->seq = seq;
+      s->processed = s->done = false;
+      s->error = nullptr;
+      ring_[seq % ring_.size()] = s;
       queue_.push_back(s);
     }
     work_ready_.notify_one();
   }
-  void wait(Slot* s) {
+  /// Processes one queued block on the calling thread (as `worker`); false
+  /// when none is queued.
+  bool work_one(unsigned worker) {
+    Slot* s = nullptr;
+    {
+      std::lock_guard lock(mutex_);
+      if (queue_.empty() || stop_) return false;
+      s = queue_.front();
+      queue_.pop_front();
+    }
+    process_and_write(s, worker);
+    return true;
+  }
+  bool done(const Slot* s) {
+    std::lock_guard lock(mutex_);
+    return s->done;
+  }
+  void wait(const Slot* s) {
     std::unique_lock lock(mutex_);
     slot_done_.wait(lock, [s] { return s->done; });
   }
@@ -116,38 +142,44 @@ class Pool {
         s = queue_.front();
         queue_.pop_front();
       }
-      try {
-        process_(TextBlock{std::string_view(s->in.data(), s->used), s->first_line}, worker, s->out);
-      } catch (...) {
-        s->error = std::current_exception();
-      }
-      std::unique_lock lock(mutex_);
-      // The block before this one is taken (blocks are taken in order) and
-      // will be written or skipped: the turn comes.
-      turn_.wait(lock, [this, s] { return stop_ || next_write_ == s->seq; });
-      if (stop_) return;
-      if (!failed_ && !s->error) {
-        lock.unlock();  // only the block whose turn it is writes
+      process_and_write(s, worker);
+    }
+  }
+
+  void process_and_write(Slot* s, unsigned worker) {
+    try {
+      process_(TextBlock{std::string_view(s->in.data(), s->used), s->first_line}, worker, s->out);
+    } catch (...) {
+      s->error = std::current_exception();
+    }
+    std::unique_lock lock(mutex_);
+    s->processed = true;
+    // Not its turn: the thread writing the block before it writes it too.
+    for (Slot* cur = s; cur && cur->seq == next_write_ && cur->processed && !cur->done;) {
+      if (!failed_ && !cur->error) {
+        lock.unlock();  // only the thread that found the turn writes
         try {
-          write_(s->out);
+          write_(cur->out);
         } catch (...) {
-          s->error = std::current_exception();
+          cur->error = std::current_exception();
         }
         lock.lock();
       }
-      if (s->error) failed_ = true;
+      if (cur->error) failed_ = true;
+      cur->done = true;
       ++next_write_;
-      s->done = true;
-      lock.unlock();
-      turn_.notify_all();
-      slot_done_.notify_all();
+      cur = ring_[next_write_ % ring_.size()];
     }
+    lock.unlock();
+    slot_done_.notify_all();
   }
+
   const BlockProcessor& process_;
   const BlockWriter& write_;
   std::mutex mutex_;
-  std::condition_variable work_ready_, slot_done_, turn_;
+  std::condition_variable work_ready_, slot_done_;
   std::deque<Slot*> queue_;
+  std::vector<Slot*> ring_;  ///< the slot of block seq at seq % size, while in flight
   std::size_t next_write_ = 0;
   bool failed_ = false;
   bool stop_ = false;
@@ -168,19 +200,23 @@ std::size_t process_blocks(std::istream& in, const std::string& file, std::size_
     }
     return cutter.lines_read() - first_line;
   }
-  // Slots in flight: each worker busy with one and one waiting for it, plus
+  // Slots in flight: each thread busy with one and one waiting for it, plus
   // the one being read.
   const std::size_t n_slots = 2 * std::size_t(options.threads) + 1;
   std::vector<Slot> slots(n_slots);
   std::deque<Slot*> in_flight;  // in input order
   std::vector<Slot*> free_slots;
   for (auto& s : slots) free_slots.push_back(&s);
-  Pool pool(options.threads, process, write);
+  const unsigned helper = options.threads - 1;  // the reading thread's worker index
+  Pool pool(options.threads - 1, n_slots, process, write);
   // The oldest block once it is written (or skipped): its slot is free
   // again; its error, the first in input order, is rethrown (the pool's
-  // destructor stops the workers; no later block is written).
+  // destructor stops the workers; no later block is written). Until then the
+  // reading thread works on the queued blocks.
   const auto retire_oldest = [&] {
     Slot* s = in_flight.front();
+    while (!pool.done(s) && pool.work_one(helper)) {
+    }
     pool.wait(s);
     in_flight.pop_front();
     if (s->error) std::rethrow_exception(s->error);
@@ -193,11 +229,8 @@ std::size_t process_blocks(std::istream& in, const std::string& file, std::size_
     if (!cutter.next(s->in, s->used, s->first_line)) break;
     free_slots.pop_back();
     s->out.clear();
-    s->done = false;
-    s->error = nullptr;
-    s->seq = seq++;
     in_flight.push_back(s);
-    pool.submit(s);
+    pool.submit(s, seq++);
   }
   while (!in_flight.empty()) retire_oldest();
   return cutter.lines_read() - first_line;
