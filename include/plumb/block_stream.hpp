@@ -3,9 +3,11 @@
 //
 // `plumb angles` and `plumb correct` read a samples CSV this way: the
 // reading thread cuts the input into blocks of about block_bytes that end at
-// a line end, the workers turn each block into its output text (parse,
-// compute, format) and write it when its turn comes, in the order of the
-// blocks. The output is the same bytes for any number of threads: each
+// a line end; threads - 1 workers, and the reading thread while it waits for
+// a free block, turn each block into its output text (parse, compute,
+// format); whoever finishes the block whose turn it is writes it, and the
+// blocks after it that are done, so the outputs go out in the order of the
+// blocks and no thread waits for its turn. The output is the same bytes for any number of threads: each
 // block's output depends only on its own text and first line number. Memory
 // is bounded by the blocks in flight (2 per thread, plus one), not by the
 // length of the input.
