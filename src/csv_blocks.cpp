@@ -38,20 +38,6 @@ struct alignas(64) Scratch {
   std::vector<double> values;      // the number columns of a row
 };
 
-// The fields of a line without quotes: split at commas, blanks trimmed (as
-// csv::split_line does).
-void split_plain(std::string_view line, std::vector<std::string_view>& fields) {
-  fields.clear();
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t comma = line.find(',', start);
-    const std::size_t end = comma == std::string_view::npos ? line.size() : comma;
-    fields.push_back(ascii::trim_blanks(line.substr(start, end - start)));
-    if (comma == std::string_view::npos) return;
-    start = comma + 1;
-  }
-}
-
 class BlockJob {
  public:
   explicit BlockJob(const CsvBlockJob& job) : job_(job), scratch_(std::max(job.stream.threads, 1u)) {
@@ -82,13 +68,32 @@ class BlockJob {
   std::size_t rows() const noexcept { return rows_; }
 
  private:
-  void fields_of(std::string_view line, std::size_t line_no, bool quoted, Scratch& s) const {
-    if (!quoted) {
-      split_plain(line, s.fields);
-      return;
+  // The fields of `line` into s.fields, in one pass: split at the commas,
+  // and whether the line holds a quote (then csv::split_fields reads it), or
+  // a blank, carriage return or '#' (the fields are trimmed, as
+  // csv::split_line trims them, and quoted on output). Returns true when the
+  // line can be copied as it is (raw).
+  bool split(std::string_view line, std::size_t line_no, Scratch& s) const {
+    bool quoted = false, raw = true;
+    s.fields.clear();
+    std::size_t start = 0;
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const char c = line[i];
+      if (c == ',') {
+        s.fields.push_back(line.substr(start, i - start));
+        start = i + 1;
+      }
+      quoted |= c == '"';
+      raw &= c != '"' && c != ' ' && c != '\t' && c != '\r' && c != '#';
     }
-    if (!csv::split_fields(line, s.owned)) job_.reader->fail_quotes(line_no);
-    s.fields.assign(s.owned.begin(), s.owned.end());
+    s.fields.push_back(line.substr(start));
+    if (quoted) {
+      if (!csv::split_fields(line, s.owned)) job_.reader->fail_quotes(line_no);
+      s.fields.assign(s.owned.begin(), s.owned.end());
+    } else if (!raw) {
+      for (auto& f : s.fields) f = ascii::trim_blanks(f);
+    }
+    return raw;
   }
 
   void read_rows(const TextBlock& block, Scratch& s, std::exception_ptr& pending) const {
@@ -109,26 +114,7 @@ class BlockJob {
         std::string_view line = text.substr(begin, end - begin);
         if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
         if (csv::is_comment_or_blank_line(line)) continue;
-        // One pass: the fields at the commas, and whether the line holds a
-        // quote (then the quoted reading), or a blank, carriage return or '#'
-        // (the fields are trimmed, or quoted on output: not copied raw).
-        bool quoted = false, raw = true;
-        s.fields.clear();
-        std::size_t start = 0;
-        for (std::size_t i = 0; i < line.size(); ++i) {
-          const char c = line[i];
-          if (c == ',') {
-            s.fields.push_back(line.substr(start, i - start));
-            start = i + 1;
-          }
-          quoted |= c == '"';
-          raw &= c != '"' && c != ' ' && c != '\t' && c != '\r' && c != '#';
-        }
-        s.fields.push_back(line.substr(start));
-        if (quoted)
-          fields_of(line, line_no, true, s);
-        else if (!raw)
-          for (auto& f : s.fields) f = ascii::trim_blanks(f);
+        const bool raw = split(line, line_no, s);
         if (s.fields.size() != n_fields)
           job_.reader->fail_field_count(line_no, s.fields.size(),
                                         s.fields.size() > n_fields ? s.fields[n_fields] : std::string_view());
@@ -170,7 +156,7 @@ class BlockJob {
       if (r.raw) {
         out += line;
       } else {
-        fields_of(line, r.line, line.find('"') != std::string_view::npos, s);
+        split(line, r.line, s);
         for (std::size_t f = 0; f < s.fields.size(); ++f) {
           if (f) out += ',';
           csv::append_field(out, s.fields[f]);

@@ -1,6 +1,5 @@
 // plumb angles IN.csv|IN.las [-o OUT] [--average N|auto] [--curves MAP] [--format las|csv]
 // Toolface, inclination, azimuth and the quality figures of every frame.
-#include <cmath>
 #include <memory>
 #include <string>
 
@@ -35,8 +34,7 @@ void run_angles(const AnglesOptions& o) {
   const FrameTextFormat format{o.log.digits, false, false};
   const FlagWords words("ok");
   if (block_path(o.log, in, average, 1)) {
-    const std::size_t n = write_csv_blocks(o.log, in, *writer, out.stream(), frames, nullptr, format, words);
-    if (n == 0) in.rows->fail(in.rows->header_line(), "header only: the file has no data rows");
+    write_csv_blocks(o.log, in, *writer, out.stream(), frames, nullptr, format, words);
     out.commit();
     print_messages(in);
     return;
@@ -52,10 +50,7 @@ void run_angles(const AnglesOptions& o) {
     values.flags = frame.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
     values.line = frame.line;
     if (frame.has_gravity) {
-      set_single_frame(block, frame);
-      station_angles_block(block, results);
-      if (std::isnan(results.inc_deg[0]))
-        in.rows->fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
+      compute_frame(frame, nullptr, *in.rows, block, results);
       append_frame_text(values.text, results, 0, format, words);
       values.flags |= results.flags[0];
       magnitudes.add(results.g_total[0], results.b_total[0], in, *writer);

@@ -115,8 +115,7 @@ void run_correct(const CorrectOptions& o) {
   const FrameTextFormat format{o.log.digits, true, with_sd};
   const FlagWords words("");
   if (block_path(o.log, in, average, o.smooth)) {
-    const std::size_t n = write_csv_blocks(o.log, in, *writer, out.stream(), frames, &corrector, format, words);
-    if (n == 0) rows.fail(rows.header_line(), "header only: the file has no data rows");
+    write_csv_blocks(o.log, in, *writer, out.stream(), frames, &corrector, format, words);
     out.commit();
     print_messages(in);
     return;
@@ -148,10 +147,7 @@ void run_correct(const CorrectOptions& o) {
     values.line = frame.line;
     std::optional<double> corrected[2];  // tf_corr, azi_corr, rad
     if (frame.has_gravity) {
-      set_single_frame(block, frame);
-      corrector.correct_block(block, results);
-      if (std::isnan(results.inc_deg[0]))
-        rows.fail(frame.line, "gravity reading is not finite: no direction");  // FrameReader refused zero
+      compute_frame(frame, &corrector, rows, block, results);
       append_frame_text(values.text, results, 0, format, words);
       values.flags |= results.flags[0];
       corrected[0] = rad(results.tf_corr_deg[0]);

@@ -295,7 +295,8 @@ void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std
   write_frame_text(b, i, format, words, sink);
 }
 
-void set_single_frame(TriadBlock& block, const Frame& frame) {
+void compute_frame(const Frame& frame, const Corrector* corrector, const RowSource& rows, TriadBlock& block,
+                   AnglesBlock& results) {
   block.clear();
   block.gx.push_back(frame.G.x);
   block.gy.push_back(frame.G.y);
@@ -305,6 +306,12 @@ void set_single_frame(TriadBlock& block, const Frame& frame) {
     block.by.push_back(frame.B->y);
     block.bz.push_back(frame.B->z);
   }
+  if (corrector)
+    corrector->correct_block(block, results);
+  else
+    station_angles_block(block, results);
+  if (std::isnan(results.inc_deg[0]))  // FrameReader refused a zero G
+    rows.fail(frame.line, "gravity reading is not finite: no direction");
 }
 
 unsigned thread_count(const LogOptions& o) {
@@ -317,9 +324,9 @@ bool block_path(const LogOptions& o, const LogInput& in, std::optional<std::size
          smooth == 1;
 }
 
-std::size_t write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
-                             const FrameReader& frames, const Corrector* corrector, const FrameTextFormat& format,
-                             const FlagWords& words) {
+void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
+                      const FrameReader& frames, const Corrector* corrector, const FrameTextFormat& format,
+                      const FlagWords& words) {
   writer.finish();  // the notes and the header, written
   CsvBlockJob job;
   job.reader = dynamic_cast<const csv::Reader*>(in.rows.get());
@@ -329,10 +336,11 @@ std::size_t write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& write
   job.words = &words;
   job.stream.threads = thread_count(o);
   const std::string& name = o.output;
-  return correct_csv_blocks(*in.stream, job, [&out, &name](std::string_view text) {
+  const std::size_t rows = correct_csv_blocks(*in.stream, job, [&out, &name](std::string_view text) {
     out.write(text.data(), static_cast<std::streamsize>(text.size()));
     if (!out) throw DataError(name, 0, "write error (device full?)");
   });
+  if (rows == 0) in.rows->fail(in.rows->header_line(), "header only: the file has no data rows");
 }
 
 void MagnitudeCheck::add(double g_total, double b_total, LogInput& in, LogWriter& out) {

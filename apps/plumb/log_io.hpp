@@ -84,8 +84,11 @@ LogColumn flags_column(const std::string& none);
 /// appended to `text`, one per column (the flags' place holds their words).
 void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std::size_t i,
                        const FrameTextFormat& format, const FlagWords& words);
-/// `block` holding one frame: its G and B (if any).
-void set_single_frame(TriadBlock& block, const Frame& frame);
+/// The angles of `frame` (with a corrector, its correction too) in
+/// results[0]: the block kernel on a block of one, as the block path
+/// computes it. A G that is not finite is a DataError at the frame's line.
+void compute_frame(const Frame& frame, const Corrector* corrector, const RowSource& rows, TriadBlock& block,
+                   AnglesBlock& results);
 /// Text of an optional angle in radians, in [0, 360) deg (empty when absent).
 std::string angle_field(const std::optional<double>& rad, int digits);
 
@@ -95,10 +98,11 @@ unsigned thread_count(const LogOptions& o);
 /// row per frame, nothing smoothed.
 bool block_path(const LogOptions& o, const LogInput& in, std::optional<std::size_t> average, std::size_t smooth);
 /// The rows of a CSV input through correct_csv_blocks after the writer's
-/// header (closed and written here); returns the number of rows.
-std::size_t write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
-                             const FrameReader& frames, const Corrector* corrector, const FrameTextFormat& format,
-                             const FlagWords& words);
+/// header (closed and written here); a file without data rows is a
+/// DataError at its header line.
+void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
+                      const FrameReader& frames, const Corrector* corrector, const FrameTextFormat& format,
+                      const FlagWords& words);
 
 /// Checks the magnitudes against the units (LAS only; implausible_magnitudes)
 /// on the first `rows` frames (or all, when fewer), warns on stderr and in an
