@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -152,21 +153,35 @@ TEST(LasStream, ReadLasCollectsWhatTheReaderGives) {
   EXPECT_EQ(las.warnings.size(), 1u);
 }
 
+// Reads `text` depth step by depth step until the reader throws: the steps
+// read before, and the error (empty when none came).
+struct ReadToError {
+  std::size_t rows = 0;
+  std::optional<DataError> error;
+};
+ReadToError read_to_error(const std::string& text) {
+  std::istringstream in(text);
+  LasReader reader(in, "s.las");
+  std::vector<std::string_view> values;
+  std::size_t line = 0;
+  ReadToError r;
+  try {
+    while (reader.next(values, line)) ++r.rows;
+  } catch (const DataError& e) {
+    r.error = e;
+  }
+  return r;
+}
+
 TEST(LasStream, ATruncatedWrappedStepAtTheEndNamesTheLastLine) {
   Written w = write_log(60'000, "\n", 4, 0, false);
   w.text += "00999999\n 1";  // a depth step cut after two of its four values, no final line end
-  std::istringstream in(w.text);
-  LasReader reader(in, "s.las");
-  std::vector<std::string_view> values;
-  std::size_t line = 0, rows = 0;
-  try {
-    while (reader.next(values, line)) ++rows;
-    FAIL() << "a cut depth step";
-  } catch (const DataError& e) {
-    EXPECT_EQ(e.line(), w.line_count + 2) << "the file's last line";
-    EXPECT_EQ(e.message(), fmt::format("truncated: the depth step from line {} has 2 of 4 values", w.line_count + 1));
-  }
-  EXPECT_EQ(rows, w.rows.size()) << "every whole depth step before it";
+  const ReadToError r = read_to_error(w.text);
+  ASSERT_TRUE(r.error.has_value()) << "a cut depth step";
+  EXPECT_EQ(r.error->line(), w.line_count + 2) << "the file's last line";
+  EXPECT_EQ(r.error->message(),
+            fmt::format("truncated: the depth step from line {} has 2 of 4 values", w.line_count + 1));
+  EXPECT_EQ(r.rows, w.rows.size()) << "every whole depth step before it";
 }
 
 TEST(LasStream, AnIndexErrorIsMetWhereItIs) {
@@ -174,18 +189,11 @@ TEST(LasStream, AnIndexErrorIsMetWhereItIs) {
   const std::size_t at = w.text.find("\n00050000 ");  // the index of step 50000
   ASSERT_NE(at, std::string::npos);
   w.text.replace(at + 1, 8, "-999.250");  // NULL as the index
-  std::istringstream in(w.text);
-  LasReader reader(in, "s.las");
-  std::vector<std::string_view> values;
-  std::size_t line = 0, rows = 0;
-  try {
-    while (reader.next(values, line)) ++rows;
-    FAIL() << "an index that is NULL";
-  } catch (const DataError& e) {
-    EXPECT_EQ(e.line(), w.lines[50000]);
-    EXPECT_EQ(e.message(), "index DEPT value '-999.250' is the NULL value: the depth step has no index");
-  }
-  EXPECT_EQ(rows, 50000u);
+  const ReadToError r = read_to_error(w.text);
+  ASSERT_TRUE(r.error.has_value()) << "an index that is NULL";
+  EXPECT_EQ(r.error->line(), w.lines[50000]);
+  EXPECT_EQ(r.error->message(), "index DEPT value '-999.250' is the NULL value: the depth step has no index");
+  EXPECT_EQ(r.rows, 50000u);
 }
 
 }  // namespace
