@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "line_scan.hpp"
 #include "plumb/error.hpp"
 
 namespace plumb {
@@ -50,7 +51,7 @@ class BlockCutter {
     if (used == 0) return false;
     const std::string_view text(buf.data(), used);
     first_line = next_line_;
-    next_line_ += static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+    next_line_ += scan::count_line_ends(text.data(), text.size());
     if (text.back() != '\n') ++next_line_;  // the input's last line, without its end
     return true;
   }

@@ -4,17 +4,21 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <random>
 #include <set>
+#include <utility>
 
 #include "ascii_text.hpp"
 #include "plumb/error.hpp"
@@ -100,7 +104,41 @@ std::optional<std::vector<std::string>> split_line(std::string_view line) {
   return fields;
 }
 
+namespace {
+constexpr double pow10_table[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                  1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// The common form of a data value, [-]DIGITS[.DIGITS] with at most 15
+// digits, read exactly: its digits as an integer m < 10^15 < 2^53 and 10^k
+// (k <= 15) are exact doubles, so the one rounding of m / 10^k is the
+// correctly rounded value of the text, as from_chars gives it (Clinger's
+// fast path). False for any other text (parse_number then reads it by
+// from_chars). Written here because from_chars takes twice the
+// instructions for these texts (its general path handles exponents and long
+// mantissas).
+bool parse_plain_decimal(const char* p, const char* end, double& value) {
+  const bool negative = p < end && *p == '-';
+  p += negative;
+  std::uint64_t m = 0;
+  const char* digits = p;
+  for (; p < end && static_cast<unsigned char>(*p - '0') < 10; ++p) m = 10 * m + static_cast<unsigned>(*p - '0');
+  const auto whole = p - digits;
+  std::ptrdiff_t decimals = 0;
+  if (p < end && *p == '.') {
+    const char* first = ++p;
+    for (; p < end && static_cast<unsigned char>(*p - '0') < 10; ++p) m = 10 * m + static_cast<unsigned>(*p - '0');
+    decimals = p - first;
+    if (decimals == 0) return false;
+  }
+  if (p != end || whole == 0 || whole + decimals > 15) return false;
+  const double v = static_cast<double>(m) / pow10_table[decimals];
+  value = negative ? -v : v;
+  return true;
+}
+}  // namespace
+
 std::optional<double> parse_number(std::string_view text) {
+  if (double v; parse_plain_decimal(text.data(), text.data() + text.size(), v)) return v;
   text = trim(text);
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
   if (text.empty()) return std::nullopt;
@@ -266,21 +304,22 @@ std::string format_number(double value) { return fmt::to_string(value); }
 
 namespace {
 constexpr std::size_t row_writer_block = std::size_t(1) << 20;
-constexpr double pow10_table[max_fixed_decimals + 1] = {1e0, 1e1, 1e2, 1e3,  1e4,  1e5, 1e6,
-                                                        1e7, 1e8, 1e9, 1e10, 1e11, 1e12};
-constexpr long long ipow10_table[max_fixed_decimals + 1] = {
-    1,        10,        100,        1000,        10000,        100000,       1000000,
-    10000000, 100000000, 1000000000, 10000000000, 100000000000, 1000000000000};
 }  // namespace
 
 namespace {
+constexpr double two_pow_52 = 4503599627370496.0;
+
 // a * s rounded to the nearest integer, of the exact product (not of the
 // double a * s): when the rounded product lands on a half, the product's
 // rounding error (exact, by an fma) decides; an exact half goes to the even
 // neighbour, as printf and fmt round. For |a * s| < 2^52.
 double round_product(double a, double s) {
   const double p = a * s;
-  const double r = std::round(p);  // halves away from zero
+  // The nearest integer to p: p + 2^52 has no bits below 1 (|p| < 2^52), so
+  // the addition rounds it (the one instruction std::round is not without
+  // SSE4.1).
+  const double big = std::copysign(two_pow_52, p);
+  const double r = (p + big) - big;
   if (std::fabs(r - p) != 0.5) return r;
   const double err = std::fma(a, s, -p);
   const double lo = std::floor(p);
@@ -289,71 +328,114 @@ double round_product(double a, double s) {
   return std::fmod(lo, 2.0) == 0 ? lo : lo + 1;
 }
 
-// `q` >= 0 written with `decimals` digits after the point.
 constexpr char digit_pairs[201] =
     "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
     "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
     "8081828384858687888990919293949596979899";
 
-void append_scaled(std::string& out, long long q, int decimals) {
-  // Digits from the right, two at a time, into a local buffer, the point put
-  // in, one append (to_chars twice and a fill of zeros cost three appends).
-  char buf[40];
-  char* p = buf + sizeof buf;
-  auto u = static_cast<unsigned long long>(q);
-  int k = 0;
-  for (; k + 2 <= decimals; k += 2) {
+// The N digits of u < 10^N at p[0, N), two at a time from the right.
+template <int N, class U>
+void put_digits(char* p, U u) {
+  int k = N;
+  for (; k >= 2; k -= 2) {
     const auto pair = static_cast<unsigned>(u % 100) * 2;
     u /= 100;
-    *--p = digit_pairs[pair + 1];
-    *--p = digit_pairs[pair];
+    p[k - 1] = digit_pairs[pair + 1];
+    p[k - 2] = digit_pairs[pair];
   }
-  if (k < decimals) {
-    *--p = static_cast<char>('0' + u % 10);
-    u /= 10;
-  }
-  if (decimals > 0) *--p = '.';
-  while (u >= 100) {
-    const auto pair = static_cast<unsigned>(u % 100) * 2;
-    u /= 100;
-    *--p = digit_pairs[pair + 1];
-    *--p = digit_pairs[pair];
-  }
-  if (u >= 10) {
-    *--p = digit_pairs[u * 2 + 1];
-    *--p = digit_pairs[u * 2];
-  } else {
-    *--p = static_cast<char>('0' + u);
-  }
-  out.append(p, static_cast<std::size_t>(buf + sizeof buf - p));
+  if (k == 1) p[0] = static_cast<char>('0' + u);
 }
 
-constexpr double two_pow_52 = 4503599627370496.0;
+// The decimal digits of u (no leading zeros; "0" for 0) at p; returns
+// their end.
+char* put_integer(char* p, std::uint64_t u) {
+  if (u < 10) {
+    *p = static_cast<char>('0' + u);
+    return p + 1;
+  }
+  if (u < 100) {
+    std::memcpy(p, digit_pairs + 2 * u, 2);
+    return p + 2;
+  }
+  if (u < 1000) {
+    p[0] = static_cast<char>('0' + u / 100);
+    std::memcpy(p + 1, digit_pairs + 2 * (u % 100), 2);
+    return p + 3;
+  }
+  int n = 4;  // digits of u
+  for (std::uint64_t t = u / 10000; t; t /= 10) ++n;
+  char* q = p + n;
+  while (u >= 100) {
+    q -= 2;
+    std::memcpy(q, digit_pairs + 2 * (u % 100), 2);
+    u /= 100;
+  }
+  if (u >= 10)
+    std::memcpy(q - 2, digit_pairs + 2 * u, 2);
+  else
+    q[-1] = static_cast<char>('0' + u);
+  return p + n;
+}
+
+// `q` >= 0 written with D digits after the point: q / 10^D, the point, the
+// remainder with its leading zeros. D is a template argument so that the
+// divisions by 10^D and 100 are multiplications.
+template <int D>
+char* put_scaled_d(char* p, std::uint64_t q) {
+  if constexpr (D == 0) {
+    return put_integer(p, q);
+  } else {
+    constexpr std::uint64_t scale = [] {
+      std::uint64_t s = 1;
+      for (int k = 0; k < D; ++k) s *= 10;
+      return s;
+    }();
+    p = put_integer(p, q / scale);
+    *p++ = '.';
+    if constexpr (D <= 9)
+      put_digits<D>(p, static_cast<std::uint32_t>(q % scale));
+    else
+      put_digits<D>(p, q % scale);
+    return p + D;
+  }
+}
+
+using PutScaled = char* (*)(char*, std::uint64_t);
+template <int... D>
+constexpr std::array<PutScaled, sizeof...(D)> put_scaled_table(std::integer_sequence<int, D...>) {
+  return {&put_scaled_d<D>...};
+}
+constexpr auto put_scaled_by_decimals = put_scaled_table(std::make_integer_sequence<int, max_fixed_decimals + 1>{});
+
+// put_scaled_d for 0 <= decimals <= max_fixed_decimals.
+char* put_scaled(char* p, std::uint64_t q, int decimals) { return put_scaled_by_decimals[decimals](p, q); }
 }  // namespace
 
 // Integer arithmetic instead of fmt's "{:.Nf}" (which takes the exact decimal
 // expansion of the double, several times slower: bench/bench_csv_io.cpp),
 // with the same text: the value scaled by 10^N is rounded once, exactly
 // (round_product), then written as integer digits with the point put in.
-void append_fixed(std::string& out, double value, int decimals, double wrap) {
-  if (!std::isfinite(value)) return;
+char* write_fixed(char* p, double value, int decimals, double wrap) {
+  if (!std::isfinite(value)) return p;
   decimals = std::clamp(decimals, 0, max_fixed_decimals);
   const double scale = pow10_table[decimals];
-  if (!(std::fabs(value) * scale < two_pow_52)) {
-    fmt::format_to(std::back_inserter(out), "{:.{}f}", value, decimals);
-    return;
-  }
+  if (!(std::fabs(value) * scale < two_pow_52)) return fmt::format_to(p, "{:.{}f}", value, decimals);
   double q = round_product(value, scale);
   if (wrap > 0 && q == wrap * scale) q = 0;
-  if (q < 0) out += '-';  // a value that rounds to 0 has no sign
-  append_scaled(out, static_cast<long long>(std::fabs(q)), decimals);
+  if (q < 0) *p++ = '-';  // a value that rounds to 0 has no sign
+  return put_scaled(p, static_cast<std::uint64_t>(std::fabs(q)), decimals);
+}
+
+void append_fixed(std::string& out, double value, int decimals, double wrap) {
+  char buf[max_fixed_chars];
+  out.append(buf, write_fixed(buf, value, decimals, wrap));
 }
 
 // fmt's "{:.Pg}" for the values |G| and |B| take (>= 1 in their units, below
 // 10^P), by the same exact rounding; fmt writes the others (below 1, the
 // exponent form, more than 12 digits).
-void append_significant(std::string& out, double value, int digits) {
-  if (!std::isfinite(value)) return;
+char* write_significant(char* p, double value, int digits) {
+  if (!std::isfinite(value)) return p;
   digits = std::clamp(digits, 1, 17);
   const double a = std::fabs(value);
   if (digits <= max_fixed_decimals && a >= 1.0 && a < pow10_table[digits]) {
@@ -366,16 +448,21 @@ void append_significant(std::string& out, double value, int digits) {
       q = round_product(a, pow10_table[std::max(decimals, 0)]);
     }
     if (decimals >= 0) {
-      if (value < 0) out += '-';
-      append_scaled(out, static_cast<long long>(q), decimals);
+      if (value < 0) *p++ = '-';
+      p = put_scaled(p, static_cast<std::uint64_t>(q), decimals);
       if (decimals > 0) {  // %g drops the fraction's trailing zeros, and a point left alone
-        while (out.back() == '0') out.pop_back();
-        if (out.back() == '.') out.pop_back();
+        while (p[-1] == '0') --p;
+        if (p[-1] == '.') --p;
       }
-      return;
+      return p;
     }
   }
-  fmt::format_to(std::back_inserter(out), "{:.{}g}", value, digits);
+  return fmt::format_to(p, "{:.{}g}", value, digits);
+}
+
+void append_significant(std::string& out, double value, int digits) {
+  char buf[max_significant_chars];
+  out.append(buf, write_significant(buf, value, digits));
 }
 
 void RowWriter::separate() {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ascii_text.hpp"
+#include "line_scan.hpp"
 #include "plumb/error.hpp"
 
 namespace plumb {
@@ -34,8 +35,10 @@ struct alignas(64) Scratch {
   TriadBlock triads;
   AnglesBlock results;
   std::vector<std::string_view> fields;
-  std::vector<std::string> owned;  // the fields of a line with quotes
-  std::vector<double> values;      // the number columns of a row
+  std::vector<std::size_t> commas;  // a line's commas (scan::scan_line)
+  std::vector<std::string> owned;   // the fields of a line with quotes
+  std::string line;                 // the output fields of a line that is not copied as it is
+  std::vector<double> values;       // the number columns of a row
 };
 
 class BlockJob {
@@ -105,16 +108,29 @@ class BlockJob {
     const std::size_t n_fields = job_.reader->header().size();
     std::size_t line_no = block.first_line;
     std::size_t pos = 0;
+    // A line's commas: one more than a row of the header's fields has tells a
+    // line with too many.
+    const auto commas_kept = static_cast<unsigned>(n_fields);
+    s.commas.resize(n_fields);
     try {
       for (; pos < text.size(); ++line_no) {
-        std::size_t end = text.find('\n', pos);
-        if (end == std::string_view::npos) end = text.size();
-        const std::size_t begin = pos;
-        pos = end + 1;
-        std::string_view line = text.substr(begin, end - begin);
-        if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-        if (csv::is_comment_or_blank_line(line)) continue;
-        const bool raw = split(line, line_no, s);
+        const scan::Line l = scan::scan_line(text.data(), text.size(), pos, s.commas.data(), commas_kept);
+        const std::string_view line = text.substr(pos, l.length);
+        pos = l.next;
+        bool raw = true;
+        if (l.plain && l.commas + 1 == n_fields) {  // the fields are the text between the commas
+          if (line.empty()) continue;
+          s.fields.resize(n_fields);  // a line split by split() may have left another count
+          std::size_t start = 0;
+          for (std::size_t f = 0; f + 1 < n_fields; ++f) {
+            s.fields[f] = line.substr(start, s.commas[f] - start);
+            start = s.commas[f] + 1;
+          }
+          s.fields[n_fields - 1] = line.substr(start);
+        } else {
+          if (csv::is_comment_or_blank_line(line)) continue;
+          raw = split(line, line_no, s);
+        }
         if (s.fields.size() != n_fields)
           job_.reader->fail_field_count(line_no, s.fields.size(),
                                         s.fields.size() > n_fields ? s.fields[n_fields] : std::string_view());
@@ -148,30 +164,33 @@ class BlockJob {
     }
   }
 
+  // Each row's text is written straight into `out` (no string per field):
+  // `out` grows ahead of the rows by at least `room` (a row's most), its
+  // size cut to the text at the end.
   void write_rows(const TextBlock& block, Scratch& s, std::string& out) const {
-    out.reserve(block.text.size() * 3);
+    const std::size_t room = frame_csv_room(*job_.words) + 1;
+    std::size_t used = out.size();
     for (std::size_t i = 0; i < s.rows.size(); ++i) {
       const RowRef& r = s.rows[i];
-      const std::string_view line = block.text.substr(r.begin, r.length);
-      if (r.raw) {
-        out += line;
-      } else {
+      std::string_view line = block.text.substr(r.begin, r.length);
+      if (!r.raw) {  // the fields as csv::quote writes them
         split(line, r.line, s);
+        s.line.clear();
         for (std::size_t f = 0; f < s.fields.size(); ++f) {
-          if (f) out += ',';
-          csv::append_field(out, s.fields[f]);
+          if (f) s.line += ',';
+          csv::append_field(s.line, s.fields[f]);
         }
+        line = s.line;
       }
-      struct Sink {
-        std::string& row;
-        std::string& field() {
-          row += ',';
-          return row;
-        }
-      } sink{out};
-      write_frame_text(s.results, i, job_.format, *job_.words, sink);
-      out += '\n';
+      if (out.size() - used < line.size() + room)
+        out.resize(used + line.size() + room + (std::size_t(1) << 16));  // zeros written just ahead of the rows
+      char* p = out.data() + used;
+      std::memcpy(p, line.data(), line.size());
+      p = write_frame_csv(p + line.size(), s.results, i, job_.format, *job_.words);
+      *p++ = '\n';
+      used = static_cast<std::size_t>(p - out.data());
     }
+    out.resize(used);
   }
 
   const CsvBlockJob& job_;

@@ -111,18 +111,30 @@ std::string format_number(double value);
 /// resolution at 360 deg (5.7e-14).
 inline constexpr int max_fixed_decimals = 12;
 
-/// Appends `value` in fixed notation with exactly `decimals` digits after
-/// the point (0 <= decimals <= max_fixed_decimals; 0: no point), correctly
-/// rounded: the text of fmt's "{:.Nf}" (and printf's "%.Nf"; an exact half
-/// to even), except that "-0" is never written: a value that rounds to zero
-/// is "0.000...". With
-/// `wrap` > 0, a value that rounds to `wrap` is written as 0 (an angle in
-/// [0, 360) that would read 360.000000). Not finite: nothing is appended.
+/// The most characters write_fixed writes: a sign, the 309 digits of the
+/// largest double, the point and max_fixed_decimals decimals.
+inline constexpr std::size_t max_fixed_chars = 1 + 309 + 1 + max_fixed_decimals;
+/// The most characters write_significant writes ("-1.2345678901234567e-308").
+inline constexpr std::size_t max_significant_chars = 32;
+
+/// Writes `value` in fixed notation with exactly `decimals` digits after
+/// the point (0 <= decimals <= max_fixed_decimals; 0: no point) at `p`,
+/// which has room for max_fixed_chars; returns the end of the text.
+/// Correctly rounded: the text of fmt's "{:.Nf}" (and printf's "%.Nf"; an
+/// exact half to even), except that "-0" is never written: a value that
+/// rounds to zero is "0.000...". With `wrap` > 0, a value that rounds to
+/// `wrap` is written as 0 (an angle in [0, 360) that would read
+/// 360.000000). Not finite: nothing is written.
+char* write_fixed(char* p, double value, int decimals, double wrap = 0);
+/// Appends write_fixed's text.
 void append_fixed(std::string& out, double value, int decimals, double wrap = 0);
 
-/// Appends `value` with `digits` significant digits (1..17): the text of
+/// Writes `value` with `digits` significant digits (1..17) at `p`, which has
+/// room for max_significant_chars; returns the end of the text: the text of
 /// fmt's "{:.Ng}" (printf's "%.Ng": trailing zeros dropped, the exponent form
-/// below 1e-4 and from 10^digits).
+/// below 1e-4 and from 10^digits). Not finite: nothing is written.
+char* write_significant(char* p, double value, int digits);
+/// Appends write_significant's text.
 void append_significant(std::string& out, double value, int digits);
 
 /// Rows written field by field into a buffer that goes to `out` in blocks of
