@@ -65,6 +65,7 @@ plumb_test(test_simulate test_simulate.cpp)
 plumb_test(test_cli_simulate test_cli_simulate.cpp)
 plumb_test(test_csv test_csv.cpp)
 plumb_test(test_block_stream test_block_stream.cpp)
+target_include_directories(test_block_stream PRIVATE ${PROJECT_SOURCE_DIR}/src)  # line_scan.hpp
 plumb_test(test_cli_angles test_cli_angles.cpp)
 plumb_test(test_calibration_table test_calibration_table.cpp)
 plumb_test(test_formats test_formats.cpp)

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "line_scan.hpp"  // src/: the block path's scans
 #include "plumb/block_stream.hpp"
 #include "plumb/error.hpp"
 
@@ -177,6 +179,51 @@ TEST(BlockStream, AWriterErrorStopsTheRun) {
                               }),
                DataError);
   EXPECT_EQ(writes, 3u);
+}
+
+// The scans of the block path (src/line_scan.hpp) against the same found
+// byte by byte: each line's end, commas and whether it is plain, over
+// random lines of digits, commas and the bytes that make a line not plain,
+// at every offset of a text (the last lines end within 16 bytes of it).
+TEST(LineScan, LinesCommasAndPlainAsByteByByte) {
+  std::mt19937_64 rng(2);
+  const std::string alphabet = "0123456789.,,,-e\r\n\n \t\"#\x01\x7f\x80\xff$";
+  std::uniform_int_distribution<std::size_t> pick(0, alphabet.size() - 1), len(0, 80);
+  for (int round = 0; round < 300; ++round) {
+    std::string text;
+    const std::size_t n = len(rng) * 4;
+    for (std::size_t i = 0; i < n; ++i) text += alphabet[pick(rng)];
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+      std::size_t commas[8];
+      const scan::Line got = scan::scan_line(text.data(), text.size(), pos, commas, 8);
+      std::size_t end = text.find('\n', pos);
+      const std::size_t next = end == std::string::npos ? text.size() : end + 1;
+      if (end == std::string::npos) end = text.size();
+      std::string_view line(text.data() + pos, end - pos);
+      if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+      bool plain = true;
+      std::vector<std::size_t> want;
+      for (std::size_t i = 0; i < line.size(); ++i) {
+        const auto c = static_cast<unsigned char>(line[i]);
+        if (c == ',') want.push_back(i);
+        if (c < 0x24 || c > 0x7f) plain = false;
+      }
+      ASSERT_EQ(got.next, next) << pos;
+      ASSERT_EQ(got.length, line.size()) << pos;
+      ASSERT_EQ(got.plain, plain) << pos << ": '" << line << "'";
+      ASSERT_EQ(got.commas, want.size()) << pos;
+      for (std::size_t k = 0; k < std::min<std::size_t>(8, want.size()); ++k) ASSERT_EQ(commas[k], want[k]);
+      pos = next;
+    }
+    for (std::size_t from = 0; from <= text.size(); from += 7)
+      ASSERT_EQ(scan::count_line_ends(text.data() + from, text.size() - from),
+                std::size_t(std::count(text.begin() + std::ptrdiff_t(from), text.end(), '\n')));
+  }
+  // More than 255 rounds of 16 bytes (the counter of a byte lane).
+  std::string many(100000, '\n');
+  for (std::size_t i = 0; i < many.size(); i += 3) many[i] = 'x';
+  EXPECT_EQ(scan::count_line_ends(many.data(), many.size()), std::size_t(std::count(many.begin(), many.end(), '\n')));
 }
 
 }  // namespace

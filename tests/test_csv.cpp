@@ -2,8 +2,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <sstream>
@@ -288,6 +290,63 @@ TEST(CsvNumbers, AppendFixedIsFmtsFixedText) {
   append_fixed(none, std::numeric_limits<double>::quiet_NaN(), 6);
   append_fixed(none, std::numeric_limits<double>::infinity(), 6);
   EXPECT_EQ(none, "");
+}
+
+// parse_number reads the common form [-]DIGITS[.DIGITS] by a path of its
+// own (at most 15 digits); every text must give the double std::from_chars
+// gives (the correctly rounded value), and the forms outside that path must
+// be read or refused as before: random decimals of 1 to 20 digits with a
+// point anywhere, and the texts at the path's edges.
+TEST(CsvNumbers, ParseNumberIsFromCharsForPlainDecimals) {
+  const auto from_chars = [](std::string_view t) {
+    double v = 0;
+    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    EXPECT_TRUE(ec == std::errc() && ptr == t.data() + t.size()) << t;
+    return v;
+  };
+  std::mt19937_64 rng(11);
+  std::uniform_int_distribution<int> digit(0, 9), count(1, 20);
+  for (int i = 0; i < 200000; ++i) {
+    const int n = count(rng);
+    std::string t = i % 2 ? "-" : "";
+    for (int k = 0; k < n; ++k) t += static_cast<char>('0' + digit(rng));
+    if (n > 1 && i % 5) t.insert(t.size() - static_cast<std::size_t>(1 + i % (n - 1)), ".");
+    const auto got = parse_number(t);
+    ASSERT_TRUE(got) << t;
+    const double want = from_chars(t);
+    ASSERT_EQ(std::bit_cast<std::uint64_t>(*got), std::bit_cast<std::uint64_t>(want)) << t;
+  }
+  // 2^53 + 1 (16 digits, beyond the exact path) and the 15-digit largest.
+  EXPECT_EQ(*parse_number("9007199254740993"), 9007199254740992.0);
+  EXPECT_EQ(*parse_number("999999999999999"), 999999999999999.0);
+  EXPECT_EQ(*parse_number("0.1"), 0.1);
+  EXPECT_EQ(*parse_number("-0.3"), -0.3);
+  EXPECT_TRUE(std::signbit(*parse_number("-0.00")));
+  for (const char* t : {"1.", ".5", "+2", " 3", "4 ", "1e3", "-.5"}) {
+    const auto v = parse_number(t);
+    ASSERT_TRUE(v) << t;
+    std::string_view trimmed = t;
+    while (trimmed.front() == ' ' || trimmed.front() == '+') trimmed.remove_prefix(1);
+    while (trimmed.back() == ' ') trimmed.remove_suffix(1);
+    EXPECT_EQ(*v, from_chars(trimmed)) << t;
+  }
+  for (const char* t : {"", "-", ".", "1..2", "1.2.3", "--1", "1-", "0x10", "1,5", "nan", "inf", "1e999"})
+    EXPECT_FALSE(parse_number(t)) << "'" << t << "'";
+}
+
+// write_fixed's text fits max_fixed_chars for any double, and
+// write_significant's max_significant_chars.
+TEST(CsvNumbers, WrittenNumbersFitTheirRoom) {
+  const double big = std::numeric_limits<double>::max();
+  char buf[max_fixed_chars];
+  const char* end = write_fixed(buf, -big, max_fixed_decimals);
+  EXPECT_EQ(std::string(static_cast<const char*>(buf), end), fmt::format("{:.12f}", -big));
+  EXPECT_LE(std::size_t(end - buf), max_fixed_chars);
+  for (const double v : {-big, -std::numeric_limits<double>::denorm_min(), -1.2345678901234567e-308}) {
+    char sig[max_significant_chars];
+    const char* e = write_significant(sig, v, 17);
+    EXPECT_EQ(std::string(static_cast<const char*>(sig), e), fmt::format("{:.17g}", v));
+  }
 }
 
 TEST(CsvNumbers, AppendSignificantIsFmtsGeneralText) {
