@@ -13,6 +13,14 @@
 
 namespace plumb {
 
+void BlockText::grow(std::size_t n) {
+  const std::size_t capacity = std::max(2 * capacity_, size_ + n);
+  auto data = std::make_unique_for_overwrite<char[]>(capacity);
+  if (size_) std::memcpy(data.get(), data_.get(), size_);
+  data_ = std::move(data);
+  capacity_ = capacity;
+}
+
 namespace {
 
 // Cuts the input into blocks of whole lines. `carry_` holds what followed the
@@ -67,7 +75,8 @@ class BlockCutter {
 };
 
 struct Slot {
-  std::string in, out;
+  std::string in;
+  BlockText out;
   std::size_t used = 0;  ///< the block: in[0, used)
   std::size_t first_line = 0;
   std::size_t seq = 0;     ///< the block's place in the input
@@ -160,7 +169,7 @@ class Pool {
       if (!failed_ && !cur->error) {
         lock.unlock();  // only the thread that found the turn writes
         try {
-          write_(cur->out);
+          write_(cur->out.view());
         } catch (...) {
           cur->error = std::current_exception();
         }
@@ -197,7 +206,7 @@ std::size_t process_blocks(std::istream& in, const std::string& file, std::size_
     while (cutter.next(s.in, s.used, s.first_line)) {
       s.out.clear();
       process(TextBlock{std::string_view(s.in.data(), s.used), s.first_line}, 0, s.out);
-      write(s.out);
+      write(s.out.view());
     }
     return cutter.lines_read() - first_line;
   }

@@ -52,7 +52,7 @@ class BlockJob {
     magnetic_ = magnetic;
   }
 
-  void operator()(const TextBlock& block, unsigned worker, std::string& out) {
+  void operator()(const TextBlock& block, unsigned worker, BlockText& out) {
     Scratch& s = scratch_[worker];
     std::exception_ptr pending;  // a bad row: the rows before it still go through the kernel first
     read_rows(block, s, pending);
@@ -164,12 +164,10 @@ class BlockJob {
     }
   }
 
-  // Each row's text is written straight into `out` (no string per field):
-  // `out` grows ahead of the rows by at least `room` (a row's most), its
-  // size cut to the text at the end.
-  void write_rows(const TextBlock& block, Scratch& s, std::string& out) const {
+  // Each row's text is written straight into `out` (no string per field),
+  // in room for the row's most.
+  void write_rows(const TextBlock& block, Scratch& s, BlockText& out) const {
     const std::size_t room = frame_csv_room(*job_.words) + 1;
-    std::size_t used = out.size();
     for (std::size_t i = 0; i < s.rows.size(); ++i) {
       const RowRef& r = s.rows[i];
       std::string_view line = block.text.substr(r.begin, r.length);
@@ -182,15 +180,12 @@ class BlockJob {
         }
         line = s.line;
       }
-      if (out.size() - used < line.size() + room)
-        out.resize(used + line.size() + room + (std::size_t(1) << 16));  // zeros written just ahead of the rows
-      char* p = out.data() + used;
+      char* p = out.room(line.size() + room);
       std::memcpy(p, line.data(), line.size());
       p = write_frame_csv(p + line.size(), s.results, i, job_.format, *job_.words);
       *p++ = '\n';
-      used = static_cast<std::size_t>(p - out.data());
+      out.end_at(p);
     }
-    out.resize(used);
   }
 
   const CsvBlockJob& job_;
@@ -204,7 +199,7 @@ class BlockJob {
 
 std::size_t correct_csv_blocks(std::istream& in, const CsvBlockJob& job, const BlockWriter& write) {
   BlockJob processor(job);
-  const BlockProcessor process = [&](const TextBlock& block, unsigned worker, std::string& out) {
+  const BlockProcessor process = [&](const TextBlock& block, unsigned worker, BlockText& out) {
     processor(block, worker, out);
   };
   process_blocks(in, job.reader->file(), job.reader->header_line() + 1, job.stream, process, write);

@@ -29,13 +29,13 @@ std::string numbered_by_getline(const std::string& text, std::size_t first_line)
 }
 
 // The processor under test: the same numbering, from the block's own first line.
-void number_lines(const TextBlock& b, unsigned /*worker*/, std::string& out) {
+void number_lines(const TextBlock& b, unsigned /*worker*/, BlockText& out) {
   std::size_t n = b.first_line;
   std::size_t pos = 0;
   while (pos < b.text.size()) {
     std::size_t end = b.text.find('\n', pos);
     if (end == std::string_view::npos) end = b.text.size();
-    out += fmt::format("{}:{}\n", n++, b.text.substr(pos, end - pos));
+    out.append(fmt::format("{}:{}\n", n++, b.text.substr(pos, end - pos)));
     pos = end + 1;
   }
 }
@@ -101,7 +101,7 @@ TEST(BlockStream, EmptyInputGivesNoBlock) {
 }
 
 // A processor that fails on every block holding a line whose text is "bad".
-void fail_on_bad(const TextBlock& b, unsigned worker, std::string& out) {
+void fail_on_bad(const TextBlock& b, unsigned worker, BlockText& out) {
   std::size_t n = b.first_line;
   std::size_t pos = 0;
   while (pos < b.text.size()) {

@@ -18,8 +18,10 @@
 #pragma once
 
 #include <cstddef>
+#include <cstring>
 #include <functional>
 #include <istream>
+#include <memory>
 #include <string>
 #include <string_view>
 
@@ -38,12 +40,38 @@ struct TextBlock {
   std::size_t first_line = 0;
 };
 
+/// A block's output text, reused from block to block: it grows without
+/// filling its new bytes (they are written at once by whoever asked for
+/// room; a std::string would write zeros there first).
+class BlockText {
+ public:
+  /// Room for at least `n` bytes after the text; the pointer is valid until
+  /// the next call that grows it.
+  char* room(std::size_t n) {
+    if (capacity_ - size_ < n) grow(n);
+    return data_.get() + size_;
+  }
+  /// The text now ends at `end`, in the last room().
+  void end_at(const char* end) noexcept { size_ = static_cast<std::size_t>(end - data_.get()); }
+  void append(std::string_view text) {
+    std::memcpy(room(text.size()), text.data(), text.size());
+    size_ += text.size();
+  }
+  void clear() noexcept { size_ = 0; }
+  std::string_view view() const noexcept { return {data_.get(), size_}; }
+
+ private:
+  void grow(std::size_t n);
+  std::unique_ptr<char[]> data_;
+  std::size_t size_ = 0, capacity_ = 0;
+};
+
 /// Turns a block into its output text (appended to `out`, which is empty on
 /// entry). Called from several threads at once, for different blocks;
 /// `worker` (0 .. threads - 1) tells which thread, for per-thread scratch.
 /// What it throws is rethrown by process_blocks once the blocks before are
 /// written.
-using BlockProcessor = std::function<void(const TextBlock& block, unsigned worker, std::string& out)>;
+using BlockProcessor = std::function<void(const TextBlock& block, unsigned worker, BlockText& out)>;
 /// Receives the outputs, in input order, one call at a time (from the
 /// worker that made each one).
 using BlockWriter = std::function<void(std::string_view text)>;
