@@ -21,6 +21,7 @@
 #include <utility>
 
 #include "ascii_text.hpp"
+#include "plain_decimal.hpp"
 #include "plumb/error.hpp"
 
 namespace plumb::csv {
@@ -104,41 +105,8 @@ std::optional<std::vector<std::string>> split_line(std::string_view line) {
   return fields;
 }
 
-namespace {
-constexpr double pow10_table[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                  1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
-// The common form of a data value, [-]DIGITS[.DIGITS] with at most 15
-// digits, read exactly: its digits as an integer m < 10^15 < 2^53 and 10^k
-// (k <= 15) are exact doubles, so the one rounding of m / 10^k is the
-// correctly rounded value of the text, as from_chars gives it (Clinger's
-// fast path). False for any other text (parse_number then reads it by
-// from_chars). Written here because from_chars takes twice the
-// instructions for these texts (its general path handles exponents and long
-// mantissas).
-bool parse_plain_decimal(const char* p, const char* end, double& value) {
-  const bool negative = p < end && *p == '-';
-  p += negative;
-  std::uint64_t m = 0;
-  const char* digits = p;
-  for (; p < end && static_cast<unsigned char>(*p - '0') < 10; ++p) m = 10 * m + static_cast<unsigned>(*p - '0');
-  const auto whole = p - digits;
-  std::ptrdiff_t decimals = 0;
-  if (p < end && *p == '.') {
-    const char* first = ++p;
-    for (; p < end && static_cast<unsigned char>(*p - '0') < 10; ++p) m = 10 * m + static_cast<unsigned>(*p - '0');
-    decimals = p - first;
-    if (decimals == 0) return false;
-  }
-  if (p != end || whole == 0 || whole + decimals > 15) return false;
-  const double v = static_cast<double>(m) / pow10_table[decimals];
-  value = negative ? -v : v;
-  return true;
-}
-}  // namespace
-
 std::optional<double> parse_number(std::string_view text) {
-  if (double v; parse_plain_decimal(text.data(), text.data() + text.size(), v)) return v;
+  if (double v; decimal::read_plain(text, v)) return v;
   text = trim(text);
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
   if (text.empty()) return std::nullopt;
@@ -308,6 +276,8 @@ constexpr std::size_t row_writer_block = std::size_t(1) << 20;
 
 namespace {
 constexpr double two_pow_52 = 4503599627370496.0;
+constexpr double pow10_table[max_fixed_decimals + 1] = {1e0, 1e1, 1e2, 1e3,  1e4,  1e5, 1e6,
+                                                        1e7, 1e8, 1e9, 1e10, 1e11, 1e12};
 
 // a * s rounded to the nearest integer, of the exact product (not of the
 // double a * s): when the rounded product lands on a half, the product's

@@ -21,6 +21,7 @@
 #endif
 
 #include "ascii_text.hpp"
+#include "plain_decimal.hpp"
 #include "plumb/error.hpp"
 
 namespace plumb {
@@ -195,38 +196,9 @@ constexpr std::array<unsigned char, 256> data_classes = [] {
 }();
 unsigned char data_class(char c) { return data_classes[static_cast<unsigned char>(c)]; }
 
-constexpr std::array<double, 23> powers_of_ten = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
-                                                  1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
-                                                  1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-
-bool is_digit(char c) { return c >= '0' && c <= '9'; }
-
-// A plain decimal "123", "12.345" (digits, at most one '.' with a digit on
-// each side, at most 15 digits in all) as its digits m and the number of
-// them after the '.', or false for any other text.
-bool plain_decimal(std::string_view r, std::uint64_t& m, std::size_t& frac) {
-  const char* p = r.data();
-  const char* const e = p + r.size();
-  m = 0;
-  for (; p < e && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
-  std::size_t digits = static_cast<std::size_t>(p - r.data());
-  frac = 0;
-  if (digits == 0) return false;
-  if (p < e && *p == '.') {
-    const char* const frac_begin = ++p;
-    for (; p < e && is_digit(*p); ++p) m = 10 * m + static_cast<std::uint64_t>(*p - '0');
-    frac = static_cast<std::size_t>(p - frac_begin);
-    if (frac == 0) return false;
-    digits += frac;
-  }
-  return p == e && digits <= 15;
-}
-
 // The number a LAS value stands for: what std::from_chars reads (after an
 // optional '+'), finite. The common case of a log, a plain decimal "-12.345"
-// of at most 15 digits, is read directly: its digits as an integer m (exact,
-// m < 2^53) divided by 10^k (exact for k <= 22) is one correctly rounded
-// division, the double nearest the decimal, as from_chars gives it.
+// of at most 15 digits, is read directly (decimal::read_plain).
 [[gnu::noinline]] std::optional<double> parse_other_number(std::string_view s) {
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -236,13 +208,7 @@ bool plain_decimal(std::string_view r, std::uint64_t& m, std::size_t& frac) {
 
 inline std::optional<double> parse_number(std::string_view s) {
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  const bool negative = !s.empty() && s.front() == '-';
-  std::uint64_t m = 0;
-  std::size_t frac = 0;
-  if (plain_decimal(s.substr(negative), m, frac)) {  // a sign without a branch: the sign bit set or not
-    const double v = static_cast<double>(m) / powers_of_ten[frac];
-    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) | (std::uint64_t(negative) << 63));
-  }
+  if (double v; decimal::read_plain(s, v)) return v;
   return parse_other_number(s);
 }
 

@@ -5,7 +5,7 @@
 // This is the fast form of the frame-by-frame path (csv::Reader,
 // FrameReader, LogWriter) for one frame per row: the same rows are refused
 // with the same messages, and every output row has the same bytes as that
-// path writes for it (tests/test_csv_blocks.cpp holds the two to each
+// path writes for it (tests/test_cli_parallel.cpp holds the two to each
 // other). Each row: the input fields as read (a line without quotes or blanks
 // is copied as it is, the others are written as csv::quote writes their
 // fields), then the computed columns (plumb/frame_text.hpp).
