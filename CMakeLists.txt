@@ -42,8 +42,8 @@ set(plumb_needs_cli OFF)  # the tests run the plumb tool
 if(PLUMB_BUILD_APPS OR PLUMB_BUILD_TESTS)
   set(plumb_needs_cli ON)
 endif()
-set(plumb_needs_firmware OFF)  # the tests hold the firmware corrector to the library
-if(PLUMB_BUILD_FIRMWARE OR PLUMB_BUILD_FIRMWARE_CROSS OR PLUMB_BUILD_TESTS)
+set(plumb_needs_firmware OFF)  # the tests hold the firmware corrector to the library; plumb export builds its tables
+if(PLUMB_BUILD_FIRMWARE OR PLUMB_BUILD_FIRMWARE_CROSS OR plumb_needs_cli)
   set(plumb_needs_firmware ON)
 endif()
 

@@ -28,6 +28,6 @@ target_compile_options(plumb_cli PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -W
 # combined sources (a known GCC 12 false positive): off for GCC 12 only.
 target_compile_options(plumb_cli PRIVATE
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_GREATER_EQUAL:$<CXX_COMPILER_VERSION>,12>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>)
-# cmd_export.cpp reads the firmware maxima from firmware/plumb_fw.h (constants only).
-target_include_directories(plumb_cli PRIVATE ${PROJECT_SOURCE_DIR}/firmware)
-target_link_libraries(plumb_cli PRIVATE plumb::plumb CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+# cmd_export.cpp builds the firmware's tables with the host side of the
+# firmware corrector (firmware/plumb_fw_build.h, in plumb_fw).
+target_link_libraries(plumb_cli PRIVATE plumb::plumb plumb_fw CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

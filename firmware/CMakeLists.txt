@@ -21,7 +21,7 @@
 #    that the linked image holds no allocator or stdio and prints the code size
 #    and the stack use per function.
 
-add_library(plumb_fw STATIC plumb_fw.c)
+add_library(plumb_fw STATIC plumb_fw.c plumb_fw_build.c)
 add_library(plumb::plumb_fw ALIAS plumb_fw)
 set_target_properties(plumb_fw PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(plumb_fw PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
@@ -37,6 +37,8 @@ if(PLUMB_FW_LIBM)
   target_link_libraries(plumb_fw PUBLIC ${PLUMB_FW_LIBM})
 endif()
 set(PLUMB_FW_ALLOWED_SYMBOLS "atan2f;sqrtf;sinf;cosf;logf;expf;fmodf;memcpy;memset")
+# The corrector alone (what runs on the target) needs only these.
+set(PLUMB_FW_TARGET_SYMBOLS "atan2f;sqrtf;sinf;cosf;logf;expf;fmodf;memset")
 
 if(PLUMB_BUILD_TESTS)
   add_test(NAME firmware_symbols
@@ -95,7 +97,7 @@ add_custom_command(OUTPUT ${arm_object}
   COMMAND ${arm_compile} -fstack-usage -c ${CMAKE_CURRENT_SOURCE_DIR}/plumb_fw.c -o ${arm_object}
   BYPRODUCTS ${arm_dir}/plumb_fw.su
   DEPENDS plumb_fw.c plumb_fw.h
-  COMMENT "Cortex-M4F: plumb_fw.o"
+  COMMENT "Cortex-M4F: plumb_fw.o (the corrector; the table's build stays on the host)"
   VERBATIM)
 # A linked image: the probe's one table in .bss, init + correct, libm from
 # newlib, --gc-sections; no start files, so only what the corrector pulls in.

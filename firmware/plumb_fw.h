@@ -1,24 +1,28 @@
 /* plumb_fw.h - freestanding firmware corrector of toolface and azimuth near
  * vertical (docs/firmware.md): the angle kernel (paper eq. 1-2 and the
- * consistent form of eq. 3, docs/conventions.md) and the triangulation
- * interpolator of the calibration table (docs/interpolation.md), in C99 and
- * single precision, for a Cortex-M4F class microcontroller.
+ * consistent form of eq. 3, docs/conventions.md) and the correction by a
+ * table prepared on the host, in C99 and single precision, for a Cortex-M4F
+ * class microcontroller.
  *
- * It is a port of plumb::Triangulation (src/triangulation.cpp) and
- * plumb::Corrector with InterpolationMethod::triangulation
- * (src/correction.cpp): the same triangulation of the node grid, the same
- * regions, the same extrapolation rules below the lowest row, the same flags
- * (bit for bit the values of plumb::CorrectionFlag). tests/test_firmware.cpp
- * holds it to the library on random near-vertical orientations; the accuracy
- * against the library (double) is stated there and in docs/firmware.md.
+ * Two kinds of table, both written by `plumb export --format c-header` as a
+ * `static const plumb_fw_table` with its arrays (flash, nothing copied):
+ *  - PLUMB_FW_TRIANGULATION: the stand nodes with their triangulation
+ *    (plumb::Triangulation, src/triangulation.cpp; docs/interpolation.md),
+ *    built and validated on the host (plumb_fw_build.h);
+ *  - PLUMB_FW_GRID: the library's spline surface (plumb::SplineSurface)
+ *    resampled on a regular grid in u = ln(theta) and phi, interpolated
+ *    bilinearly; below the grid the table's rule below the lowest row
+ *    continues it from the grid's two lowest lines.
+ * Every field of a table is covered by its CRC-32, which plumb_fw_check
+ * verifies once at start-up: the corrector trusts a checked table and
+ * validates nothing per frame except the reading.
  *
- * No heap, no stdio, no exceptions, no recursion, no static state: every table
- * lives in a caller-owned plumb_fw_table of fixed size. Dependencies: <stdint.h>,
- * <stddef.h> and the libm float functions atan2f, sqrtf, sinf, cosf, logf,
- * expf, fmodf. The firmware build (firmware/CMakeLists.txt) checks all of this
- * on the object file's symbols (test firmware_symbols).
+ * No heap, no stdio, no exceptions, no recursion, no static state.
+ * Dependencies: <stdint.h>, <stddef.h> and the libm float functions atan2f,
+ * sqrtf, sinf, cosf, logf, expf, fmodf (firmware/CMakeLists.txt checks the
+ * object's symbols: test firmware_symbols).
  *
- * Units: degrees in and out (as in the table files), radians inside.
+ * Units: degrees in and out, radians inside.
  */
 #ifndef PLUMB_FW_H
 #define PLUMB_FW_H
@@ -30,11 +34,13 @@
 extern "C" {
 #endif
 
-/* Largest table: rows (stand inclinations) and roll positions per row. */
-#define PLUMB_FW_MAX_ROWS 16
-#define PLUMB_FW_MAX_COLS 36
-/* Rungs per strip between two rows: 2 J + 1 (the last is the first shifted by 2 pi). */
-#define PLUMB_FW_MAX_RUNGS (2 * PLUMB_FW_MAX_COLS + 1)
+/* Layout version of plumb_fw_table; the exported header's tables carry it
+ * and plumb_fw_check refuses any other. */
+#define PLUMB_FW_SCHEMA 2u
+
+/* plumb_fw_table.method */
+#define PLUMB_FW_TRIANGULATION 1u
+#define PLUMB_FW_GRID 2u
 
 /* Result flags: the values of plumb::CorrectionFlag (include/plumb/correction.hpp). */
 #define PLUMB_FW_CORRECTED (1u << 0)      /* inside the table: dphi interpolated and applied */
@@ -45,23 +51,23 @@ extern "C" {
 #define PLUMB_FW_VERTICAL (1u << 5)       /* x = y = 0: no toolface, no azimuth, nothing corrected */
 #define PLUMB_FW_NO_MAGNETIC (1u << 6)    /* no (or a zero or non-finite) magnetometer reading: no azimuth */
 /* Firmware only (the library leaves the azimuth field empty instead): the
- * horizontal component of the field vanishes in eq. (3) (a = b = 0), so the
- * azimuths are undefined. */
+ * horizontal component of the field vanishes in eq. (3) (a = b = 0). */
 #define PLUMB_FW_NO_AZIMUTH (1u << 16)
 
-/* Return codes. plumb_fw_init sets t->error_row / t->error_col (0-based row
- * and position as given, or -1) to the offending node where one is to blame. */
+/* Return codes. */
 #define PLUMB_FW_OK 0
-#define PLUMB_FW_E_ARGUMENT (-1)     /* a required pointer is NULL */
-#define PLUMB_FW_E_SIZE (-2)         /* rows not in [2, PLUMB_FW_MAX_ROWS] or cols not in [3, PLUMB_FW_MAX_COLS] */
-#define PLUMB_FW_E_NOT_FINITE (-3)   /* a node's inc_deg, tf_deg or dphi_deg is NaN or infinite */
-#define PLUMB_FW_E_INC_RANGE (-4)    /* a node's inc_deg is not in (0, 90) */
-#define PLUMB_FW_E_TF_RANGE (-5)     /* a node's tf_deg is not in [0, 360] */
-#define PLUMB_FW_E_DUPLICATE_TF (-6) /* two nodes of a row have the same toolface (error_col: the later one) */
-#define PLUMB_FW_E_ROW_ORDER (-7)    /* rows not ordered by inclination with disjoint ranges (error_row: the upper) */
-#define PLUMB_FW_E_FOLDED (-8)       /* a triangle between rows error_row, error_row + 1 is folded or degenerate */
-#define PLUMB_FW_E_OPTIONS (-9)      /* an options field is out of range (limits negative or not finite, bad rule) */
-#define PLUMB_FW_E_READING (-10)     /* plumb_fw_correct: g has zero length or is not finite */
+#define PLUMB_FW_E_ARGUMENT (-1)   /* a required pointer is NULL (or, plumb_fw_interpolate, theta/phi bad) */
+#define PLUMB_FW_E_SIZE (-2)       /* rows or cols outside what the method allows */
+#define PLUMB_FW_E_READING (-10)   /* plumb_fw_correct: g has zero length or is not finite */
+#define PLUMB_FW_E_SCHEMA (-11)    /* plumb_fw_check: schema is not PLUMB_FW_SCHEMA or method unknown */
+#define PLUMB_FW_E_CHECKSUM (-12)  /* plumb_fw_check: the CRC-32 does not match the table's contents */
+/* -3 .. -9: the host-side build's refusals (plumb_fw_build.h). */
+
+/* Largest rows and cols of any table plumb_fw_check accepts. */
+#define PLUMB_FW_MAX_LINES 4096
+/* Largest triangulation: stand rows and roll positions per row. */
+#define PLUMB_FW_MAX_ROWS 16
+#define PLUMB_FW_MAX_COLS 36
 
 /* Rule below the lowest row (plumb::Extrapolation, docs/interpolation.md). */
 typedef enum plumb_fw_below {
@@ -75,48 +81,73 @@ typedef enum plumb_fw_below {
 #define PLUMB_FW_HAS_INC_MIN (1u << 1)
 #define PLUMB_FW_HAS_MAX_INC (1u << 2)
 
-/* Options of the correction; a zero-initialised struct (or NULL) is the
- * default: no limits known, inverse_sine below, pass through above the top row. */
+/* Options of the correction; a zero-initialised struct is the default: no
+ * limits known, inverse_sine below, pass through above the top row. */
 typedef struct plumb_fw_options {
-  unsigned has;         /* PLUMB_FW_HAS_* bits: which of the three bounds below are given */
+  uint32_t has;         /* PLUMB_FW_HAS_* bits: which of the three bounds below are given */
   float inc_lim_deg;    /* dead-zone bound theta_lim (eq. 7), deg, finite >= 0 */
   float inc_min_deg;    /* applicability bound theta_min (eq. 9), deg, finite >= 0 */
   float max_inc_deg;    /* pass phi through above this inclination, deg, finite > 0 */
-  plumb_fw_below below; /* rule below the lowest row */
+  uint32_t below;       /* plumb_fw_below: rule below the lowest row */
 } plumb_fw_options;
 
-/* The table with its triangulation, built by plumb_fw_init. Opaque to the
- * caller except error_row / error_col; sizeof is fixed (docs/firmware.md). */
+/* A prepared table (docs/firmware.md, "Table layout"). rows x cols and the
+ * arrays by method; pointers a method does not use are NULL.
+ *  triangulation (R = rows stand rows, J = cols roll positions):
+ *    phi_rad[R (J+1)]  row i's node toolfaces, sorted, in [0, 2 pi), then
+ *                  the first again plus 2 pi
+ *    u[R (J+1)]    ln(theta_rad) of the same nodes
+ *    v[R (J+1)]    dphi_deg of the same nodes
+ *    rungs[(R-1) (2J+1) 8]  strip s (rows s, s+1), rung r: its lower end
+ *                  (phi unrolled, u, v), its upper end, then dv/dphi and
+ *                  dv/du of the plane of the triangle between rungs r and
+ *                  r+1 (0 for the closing rung 2J)
+ *  grid (rows lines in u from u_first by u_step, cols columns in phi every
+ *  2 pi / cols from 0):
+ *    v[rows cols]  dphi_deg at (u_first + k u_step, m 2 pi / cols), line k
+ *                  at [k cols, k cols + cols)
+ *    u_range[2 cols]  the library's region bounds at column m: the lowest
+ *                  row's u at every column, then the top row's u
+ * crc32: CRC-32 (ISO-HDLC: reflected polynomial 0xEDB88320, initial value
+ * and final xor 0xFFFFFFFF; the CRC of zlib, PNG, Ethernet) over, in this
+ * order, the eleven 4-byte scalars schema, method, rows, cols, u_first,
+ * u_step, options.has, .inc_lim_deg, .inc_min_deg, .max_inc_deg, .below, then
+ * the arrays phi_rad, u, v, u_range, rungs that the method uses, every value
+ * as its 4 bytes in little-endian order (the in-memory order of a
+ * little-endian core: a big-endian one fails the check). */
 typedef struct plumb_fw_table {
-  int rows;                                             /* R */
-  int cols;                                             /* J */
-  float phi_rad[PLUMB_FW_MAX_ROWS * PLUMB_FW_MAX_COLS]; /* row i at [i J, i J + J): sorted, [0, 2 pi) */
-  float u[PLUMB_FW_MAX_ROWS * PLUMB_FW_MAX_COLS];       /* ln(theta_rad) of the same nodes */
-  float v[PLUMB_FW_MAX_ROWS * PLUMB_FW_MAX_COLS];       /* dphi_deg of the same nodes */
-  float u_min[PLUMB_FW_MAX_ROWS];                       /* each row's u-range */
-  float u_max[PLUMB_FW_MAX_ROWS];
-  /* Rung t of strip s (rows s, s + 1): unrolled node indices of its lower and
-   * upper end, in [-1, 2 J]; node idx is (idx mod J), its phi shifted by
-   * 2 pi floor(idx / J). */
-  int8_t rung_lower[(PLUMB_FW_MAX_ROWS - 1) * PLUMB_FW_MAX_RUNGS];
-  int8_t rung_upper[(PLUMB_FW_MAX_ROWS - 1) * PLUMB_FW_MAX_RUNGS];
+  uint32_t schema; /* PLUMB_FW_SCHEMA */
+  uint32_t method; /* PLUMB_FW_TRIANGULATION or PLUMB_FW_GRID */
+  int32_t rows;
+  int32_t cols;
+  float u_first; /* grid only (else 0) */
+  float u_step;  /* grid only (else 0) */
   plumb_fw_options options;
-  int error_row; /* after a failed init: the row to blame (0-based), or -1 */
-  int error_col; /* after a failed init: the position (column as given, 0-based), or -1 */
+  const float* phi_rad; /* triangulation only */
+  const float* u;       /* triangulation only */
+  const float* v;
+  const float* u_range; /* grid only */
+  const float* rungs;   /* triangulation only */
+  uint32_t crc32;
 } plumb_fw_table;
 
-/* Validates the table and builds its triangulation into *t.
- * inc_deg, tf_deg, dphi_deg: rows x cols, row-major (row i = stand
- * inclination i, ascending; column j = roll position j, the same at every
- * row), as in the table JSON and the header written by
- * `plumb export --format c-header`. inc_deg in (0, 90), tf_deg in [0, 360],
- * dphi_deg finite. options may be NULL (defaults). Checks, in this order:
- * pointers, sizes, options, every node (finite, ranges), toolfaces distinct in
- * each row, rows ordered with disjoint inclination ranges, no folded triangle
- * (the checks of plumb::NodeGrid and plumb::Triangulation).
- * Returns PLUMB_FW_OK or a PLUMB_FW_E_* code; *t is unusable after an error. */
-int plumb_fw_init(plumb_fw_table* t, const float* inc_deg, const float* tf_deg, const float* dphi_deg, int rows,
-                  int cols, const plumb_fw_options* options);
+/* Values per rung of a triangulation strip: lower end (phi, u, v), upper end
+ * (phi, u, v), the plane's slopes dv/dphi, dv/du of the triangle after it. */
+#define PLUMB_FW_RUNG_FLOATS 8
+
+/* CRC-32 (ISO-HDLC, see above) of n bytes continuing from crc (0 to start):
+ * plumb_fw_crc32(0, "123456789", 9) is 0xCBF43926. Bitwise, no table. */
+uint32_t plumb_fw_crc32(uint32_t crc, const void* bytes, size_t n);
+
+/* The CRC-32 of a table's contents as described above (not reading crc32). */
+uint32_t plumb_fw_table_crc32(const plumb_fw_table* t);
+
+/* Start-up check of a prepared table: PLUMB_FW_OK, PLUMB_FW_E_ARGUMENT (NULL
+ * table or a needed array NULL), PLUMB_FW_E_SCHEMA (another layout or
+ * method), PLUMB_FW_E_SIZE (rows, cols out of range) or PLUMB_FW_E_CHECKSUM.
+ * Call it once; plumb_fw_correct and plumb_fw_interpolate take a checked
+ * table only. */
+int plumb_fw_check(const plumb_fw_table* t);
 
 /* Regions of plumb_fw_interpolate (plumb::Region). */
 #define PLUMB_FW_INSIDE 0
@@ -141,18 +172,16 @@ typedef struct plumb_fw_result {
   float azi_corr_deg; /* consistent eq. (3) with tf_corr, [0, 360) */
   float g_total;      /* |G| before normalisation, input units */
   float b_total;      /* |B| before normalisation, input units (0 with NO_MAGNETIC) */
-  unsigned flags;     /* PLUMB_FW_* flag bits */
+  uint32_t flags;     /* PLUMB_FW_* flag bits */
 } plumb_fw_result;
 
-/* Angles, correction and corrected azimuth of one (averaged) reading.
- * g: accelerometer x, y, z in the tool frame (docs/conventions.md), any units; b:
- * magnetometer, any units, or NULL. Returns PLUMB_FW_OK, PLUMB_FW_E_ARGUMENT
- * (NULL t, g or out) or PLUMB_FW_E_READING (g zero or not finite; *out is then
- * zeroed). */
+/* Angles, correction and corrected azimuth of one (averaged) reading with a
+ * checked table. g: accelerometer x, y, z in the tool frame
+ * (docs/conventions.md), any units; b: magnetometer, any units, or NULL.
+ * Returns PLUMB_FW_OK, PLUMB_FW_E_ARGUMENT (NULL t, g or out) or
+ * PLUMB_FW_E_READING (g zero or not finite, or so large that its squared
+ * length overflows a float; *out is then zeroed). */
 int plumb_fw_correct(const plumb_fw_table* t, const float g[3], const float b[3], plumb_fw_result* out);
-
-/* Short name of a return code, e.g. "PLUMB_FW_E_FOLDED" (a string literal). */
-const char* plumb_fw_error_name(int code);
 
 #ifdef __cplusplus
 }

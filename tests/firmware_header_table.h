@@ -9,17 +9,11 @@
 extern "C" {
 #endif
 
-int fw_header_rows(void);
-int fw_header_cols(void);
-const float* fw_header_inc_deg(void);
-const float* fw_header_tf_deg(void);
-const float* fw_header_dphi_deg(void);
+const plumb_fw_table* fw_header_triangulation(void);
+const plumb_fw_table* fw_header_grid(void);
 const char* fw_header_sensor_id(void);
-const char* fw_header_source_sha256(void);
-/* plumb_fw_init on the header's arrays with its limits. */
-int fw_header_init(plumb_fw_table* t);
-/* PLUMB_FW_HAS_* bits of the limits the header defines, and their values. */
-unsigned fw_header_limits(float* inc_lim_deg, float* inc_min_deg);
+const char* fw_header_table_sha256(void);
+int fw_header_schema_version(void);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,263 @@
+/* plumb_fw_build.c - see plumb_fw_build.h. A port, in float, of the
+ * construction of plumb::NodeGrid (src/node_grid.cpp) and
+ * plumb::Triangulation (src/triangulation.cpp): the same checks, the same
+ * triangulation (the two sorted periodic rows of a strip zipped by toolface,
+ * ties to the lower row), written as the vertices of every rung so that the
+ * target rebuilds nothing. Runs on the host (plumb export, the tests). */
+#include "plumb_fw_build.h"
+
+#include <math.h>
+
+#define PLUMB_FW_PI 3.14159265358979323846f
+#define PLUMB_FW_TWO_PI (2.0f * PLUMB_FW_PI)
+
+static int finite_f(float x) { return (x - x) == 0.0f; }
+
+static float deg_to_rad_f(float deg) { return deg * (PLUMB_FW_PI / 180.0f); }
+
+/* plumb::wrap_2pi: [0, 2 pi). */
+static float wrap_2pi_f(float a) {
+  float r = fmodf(a, PLUMB_FW_TWO_PI);
+  if (r < 0.0f) r += PLUMB_FW_TWO_PI;
+  if (r >= PLUMB_FW_TWO_PI) r = 0.0f;
+  return r;
+}
+
+/* Toolface of a node (tf_deg in [0, 360], checked) in [0, 2 pi): 360 is 0. */
+static float node_phi_rad(float tf_deg) {
+  return wrap_2pi_f(deg_to_rad_f(tf_deg >= 360.0f ? tf_deg - 360.0f : tf_deg));
+}
+
+/* Node idx of row i in the unrolled plane (idx may be < 0 or >= J): phi, u, v into out. */
+static void vertex_at(const plumb_fw_build* b, int row, int idx, float out[3]) {
+  const int j = b->table.cols;
+  const int base = ((idx % j) + j) % j;
+  const int wraps = (idx - base) / j;
+  const int at = row * (j + 1) + base;
+  out[0] = b->phi_rad[at] + (float)wraps * PLUMB_FW_TWO_PI;
+  out[1] = b->u[at];
+  out[2] = b->v[at];
+}
+
+static float orient(const float* a, const float* b, const float* c) {
+  return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+}
+
+static int fail(plumb_fw_build* b, int code, int row, int col) {
+  b->error_row = row;
+  b->error_col = col;
+  return code;
+}
+
+int plumb_fw_check_options(const plumb_fw_options* o) {
+  if ((o->has & ~(PLUMB_FW_HAS_INC_LIM | PLUMB_FW_HAS_INC_MIN | PLUMB_FW_HAS_MAX_INC)) != 0u) return PLUMB_FW_E_OPTIONS;
+  if ((o->has & PLUMB_FW_HAS_INC_LIM) && !(finite_f(o->inc_lim_deg) && o->inc_lim_deg >= 0.0f))
+    return PLUMB_FW_E_OPTIONS;
+  if ((o->has & PLUMB_FW_HAS_INC_MIN) && !(finite_f(o->inc_min_deg) && o->inc_min_deg >= 0.0f))
+    return PLUMB_FW_E_OPTIONS;
+  if ((o->has & PLUMB_FW_HAS_MAX_INC) && !(finite_f(o->max_inc_deg) && o->max_inc_deg > 0.0f))
+    return PLUMB_FW_E_OPTIONS;
+  if (o->below != PLUMB_FW_BELOW_INVERSE_SINE && o->below != PLUMB_FW_BELOW_LINEAR_LOG &&
+      o->below != PLUMB_FW_BELOW_HOLD)
+    return PLUMB_FW_E_OPTIONS;
+  return PLUMB_FW_OK;
+}
+
+void plumb_fw_seal(plumb_fw_table* t) {
+  t->schema = PLUMB_FW_SCHEMA;
+  t->crc32 = plumb_fw_table_crc32(t);
+}
+
+int plumb_fw_build_triangulation(plumb_fw_build* b, const float* inc_deg, const float* tf_deg, const float* dphi_deg,
+                                 int rows, int cols, const plumb_fw_options* options) {
+  int i, j, k, s;
+  int order[PLUMB_FW_MAX_COLS];
+  plumb_fw_table* t;
+  if (!b) return PLUMB_FW_E_ARGUMENT;
+  t = &b->table;
+  b->error_row = -1;
+  b->error_col = -1;
+  if (!inc_deg || !tf_deg || !dphi_deg) return PLUMB_FW_E_ARGUMENT;
+  if (rows < 2 || rows > PLUMB_FW_MAX_ROWS || cols < 3 || cols > PLUMB_FW_MAX_COLS) return PLUMB_FW_E_SIZE;
+  t->schema = PLUMB_FW_SCHEMA;
+  t->method = PLUMB_FW_TRIANGULATION;
+  t->rows = rows;
+  t->cols = cols;
+  t->u_first = 0.0f;
+  t->u_step = 0.0f;
+  t->phi_rad = b->phi_rad;
+  t->u = b->u;
+  t->v = b->v;
+  t->u_range = NULL;
+  t->rungs = b->rungs;
+  t->options.has = 0u;
+  t->options.inc_lim_deg = 0.0f;
+  t->options.inc_min_deg = 0.0f;
+  t->options.max_inc_deg = 0.0f;
+  t->options.below = PLUMB_FW_BELOW_INVERSE_SINE;
+  if (options) {
+    if (plumb_fw_check_options(options) != PLUMB_FW_OK) return PLUMB_FW_E_OPTIONS;
+    t->options = *options;
+  }
+
+  /* Nodes: the checks of plumb::NodeGrid, in float. */
+  for (i = 0; i < rows; ++i) {
+    for (j = 0; j < cols; ++j) {
+      const int at = i * cols + j;
+      if (!(finite_f(inc_deg[at]) && finite_f(tf_deg[at]) && finite_f(dphi_deg[at])))
+        return fail(b, PLUMB_FW_E_NOT_FINITE, i, j);
+      if (!(inc_deg[at] > 0.0f && inc_deg[at] < 90.0f)) return fail(b, PLUMB_FW_E_INC_RANGE, i, j);
+      if (!(tf_deg[at] >= 0.0f && tf_deg[at] <= 360.0f)) return fail(b, PLUMB_FW_E_TF_RANGE, i, j);
+    }
+  }
+  for (i = 0; i + 1 < rows; ++i) {
+    float hi = inc_deg[i * cols], lo_next = inc_deg[(i + 1) * cols];
+    for (j = 1; j < cols; ++j) {
+      if (inc_deg[i * cols + j] > hi) hi = inc_deg[i * cols + j];
+      if (inc_deg[(i + 1) * cols + j] < lo_next) lo_next = inc_deg[(i + 1) * cols + j];
+    }
+    if (!(hi < lo_next)) return fail(b, PLUMB_FW_E_ROW_ORDER, i + 1, -1);
+  }
+
+  /* Each row sorted by phi in [0, 2 pi) (insertion sort: J <= 36). */
+  for (i = 0; i < rows; ++i) {
+    float phi_of[PLUMB_FW_MAX_COLS];
+    for (j = 0; j < cols; ++j) {
+      phi_of[j] = node_phi_rad(tf_deg[i * cols + j]);
+      order[j] = j;
+    }
+    for (j = 1; j < cols; ++j) {
+      const int o = order[j];
+      k = j - 1;
+      while (k >= 0 && phi_of[order[k]] > phi_of[o]) {
+        order[k + 1] = order[k];
+        --k;
+      }
+      order[k + 1] = o;
+    }
+    for (k = 0; k < cols; ++k) {
+      const int at = i * cols + order[k];
+      if (k > 0 && phi_of[order[k]] == phi_of[order[k - 1]])
+        return fail(b, PLUMB_FW_E_DUPLICATE_TF, i, order[k] > order[k - 1] ? order[k] : order[k - 1]);
+      b->phi_rad[i * (cols + 1) + k] = phi_of[order[k]];
+      b->u[i * (cols + 1) + k] = logf(deg_to_rad_f(inc_deg[at]));
+      b->v[i * (cols + 1) + k] = dphi_deg[at];
+    }
+    /* The first and the last node are neighbours across 0/360 too. */
+    if (!(b->phi_rad[i * (cols + 1)] + PLUMB_FW_TWO_PI > b->phi_rad[i * (cols + 1) + cols - 1]))
+      return fail(b, PLUMB_FW_E_DUPLICATE_TF, i, order[0] > order[cols - 1] ? order[0] : order[cols - 1]);
+    /* The row's closing node: the first again, 2 pi on. */
+    b->phi_rad[i * (cols + 1) + cols] = b->phi_rad[i * (cols + 1)] + PLUMB_FW_TWO_PI;
+    b->u[i * (cols + 1) + cols] = b->u[i * (cols + 1)];
+    b->v[i * (cols + 1) + cols] = b->v[i * (cols + 1)];
+  }
+
+  /* Strips: zip the two sorted periodic rows (Triangulation's constructor). */
+  for (s = 0; s + 1 < rows; ++s) {
+    const int a_row = s, b_row = s + 1;
+    const float phi_a0 = b->phi_rad[a_row * (cols + 1)];
+    float* rung = b->rungs + s * (2 * cols + 1) * PLUMB_FW_RUNG_FLOATS;
+    int m0 = -1, m, ka = 0, mb;
+    for (m = 0; m < cols; ++m)
+      if (b->phi_rad[b_row * (cols + 1) + m] < phi_a0) m0 = m;
+    mb = m0;
+    vertex_at(b, a_row, ka, rung);
+    vertex_at(b, b_row, mb, rung + 3);
+    rung += PLUMB_FW_RUNG_FLOATS;
+    while (ka < cols || mb < m0 + cols) {
+      int advance_lower;
+      float l0[3], u0[3], l1[3], u1[3], next_a[3], next_b[3];
+      if (ka == cols) {
+        advance_lower = 0;
+      } else if (mb == m0 + cols) {
+        advance_lower = 1;
+      } else {
+        vertex_at(b, a_row, ka + 1, next_a);
+        vertex_at(b, b_row, mb + 1, next_b);
+        advance_lower = next_a[0] <= next_b[0]; /* ties: lower */
+      }
+      vertex_at(b, a_row, ka, l0);
+      vertex_at(b, b_row, mb, u0);
+      if (advance_lower)
+        ++ka;
+      else
+        ++mb;
+      vertex_at(b, a_row, ka, l1);
+      vertex_at(b, b_row, mb, u1);
+      /* Counter-clockwise triangle: (l0, l1, u0) or (l0, u1, u0). */
+      if (!((advance_lower ? orient(l0, l1, u0) : orient(l0, u1, u0)) > 0.0f)) {
+        /* The third node, as given (column j), for the caller's message. */
+        const int third_row = advance_lower ? a_row : b_row;
+        const int third_idx = advance_lower ? ka : mb;
+        const int base = ((third_idx % cols) + cols) % cols;
+        const float phi3 = b->phi_rad[third_row * (cols + 1) + base];
+        int col = -1;
+        for (j = 0; j < cols; ++j)
+          if (node_phi_rad(tf_deg[third_row * cols + j]) == phi3) col = j;
+        return fail(b, PLUMB_FW_E_FOLDED, a_row, col);
+      }
+      for (k = 0; k < 3; ++k) {
+        rung[k] = l1[k];
+        rung[3 + k] = u1[k];
+      }
+      rung += PLUMB_FW_RUNG_FLOATS;
+    }
+    /* The plane of each triangle (rung r, rung r + 1), from rung r's lower
+     * end p0: v = v0 + a (phi - phi0) + c (u - u0), solved in double. */
+    rung = b->rungs + s * (2 * cols + 1) * PLUMB_FW_RUNG_FLOATS;
+    for (k = 0; k < 2 * cols + 1; ++k, rung += PLUMB_FW_RUNG_FLOATS) {
+      const float* p0 = rung;
+      const float* p1 = rung + PLUMB_FW_RUNG_FLOATS;
+      const float* p2 = rung + 3;
+      double d1[3], d2[3], det;
+      int c;
+      if (k == 2 * cols) { /* the closing rung: no triangle after it */
+        rung[6] = rung[7] = 0.0f;
+        break;
+      }
+      if (p1[0] == p0[0]) p1 += 3; /* the lower end stayed: the upper advanced */
+      for (c = 0; c < 3; ++c) {
+        d1[c] = (double)p1[c] - (double)p0[c];
+        d2[c] = (double)p2[c] - (double)p0[c];
+      }
+      det = d1[0] * d2[1] - d1[1] * d2[0];
+      rung[6] = (float)((d1[2] * d2[1] - d1[1] * d2[2]) / det);
+      rung[7] = (float)((d1[0] * d2[2] - d1[2] * d2[0]) / det);
+    }
+  }
+  plumb_fw_seal(t);
+  return PLUMB_FW_OK;
+}
+
+const char* plumb_fw_error_name(int code) {
+  switch (code) {
+    case PLUMB_FW_OK:
+      return "PLUMB_FW_OK";
+    case PLUMB_FW_E_ARGUMENT:
+      return "PLUMB_FW_E_ARGUMENT";
+    case PLUMB_FW_E_SIZE:
+      return "PLUMB_FW_E_SIZE";
+    case PLUMB_FW_E_NOT_FINITE:
+      return "PLUMB_FW_E_NOT_FINITE";
+    case PLUMB_FW_E_INC_RANGE:
+      return "PLUMB_FW_E_INC_RANGE";
+    case PLUMB_FW_E_TF_RANGE:
+      return "PLUMB_FW_E_TF_RANGE";
+    case PLUMB_FW_E_DUPLICATE_TF:
+      return "PLUMB_FW_E_DUPLICATE_TF";
+    case PLUMB_FW_E_ROW_ORDER:
+      return "PLUMB_FW_E_ROW_ORDER";
+    case PLUMB_FW_E_FOLDED:
+      return "PLUMB_FW_E_FOLDED";
+    case PLUMB_FW_E_OPTIONS:
+      return "PLUMB_FW_E_OPTIONS";
+    case PLUMB_FW_E_READING:
+      return "PLUMB_FW_E_READING";
+    case PLUMB_FW_E_SCHEMA:
+      return "PLUMB_FW_E_SCHEMA";
+    case PLUMB_FW_E_CHECKSUM:
+      return "PLUMB_FW_E_CHECKSUM";
+    default:
+      return "PLUMB_FW_E_UNKNOWN";
+  }
+}
