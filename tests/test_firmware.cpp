@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -28,7 +29,9 @@
 #include "plumb/node_grid.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/triangulation.hpp"
+#include "plumb/digest.hpp"
 #include "plumb_fw.h"
+#include "plumb_fw_build.h"
 
 namespace {
 
@@ -132,13 +135,14 @@ LibraryResult library_result(const plumb::Corrector& corrector, const plumb::Vec
 
 struct Worst {
   double tf = 0, azi = 0, tf_corr = 0, azi_corr = 0, inc = 0;
-  std::size_t n = 0, corrected = 0, extrapolated = 0, passed = 0, dead = 0;
+  std::size_t n = 0, flag_mismatch = 0, corrected = 0, extrapolated = 0, passed = 0, dead = 0;
 };
 
 // n random near-vertical orientations (theta log-uniform in [0.02, 25] deg:
 // below the lowest row, inside, above the reference row), arbitrary scales,
 // readings rounded to float and given to both.
-Worst compare_on_random_orientations(const plumb_fw_table& fw, const plumb::Corrector& lib, int n, std::uint32_t seed) {
+Worst compare_on_random_orientations(const plumb_fw_table& fw, const plumb::Corrector& lib, int n, std::uint32_t seed,
+                                    bool exact_flags = true) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> log_inc(std::log(0.02), std::log(25.0)), angle(0.0, 360.0), dip(-75.0, 75.0),
       scale(0.5, 2.0);
@@ -153,7 +157,9 @@ Worst compare_on_random_orientations(const plumb_fw_table& fw, const plumb::Corr
         library_result(lib, {double(gf[0]), double(gf[1]), double(gf[2])}, plumb::Vec3<double>{bf[0], bf[1], bf[2]});
     plumb_fw_result got{};
     EXPECT_EQ(plumb_fw_correct(&fw, gf, bf, &got), PLUMB_FW_OK);
-    EXPECT_EQ(got.flags, want.flags) << "inc " << o.inc_deg << " tf " << o.tf_deg << ": firmware "
+    const unsigned region_bits = PLUMB_FW_CORRECTED | PLUMB_FW_EXTRAPOLATED | PLUMB_FW_PASSED_THROUGH;
+    if (exact_flags || (got.flags & ~region_bits) != (want.flags & ~region_bits))
+      EXPECT_EQ(got.flags, want.flags) << "inc " << o.inc_deg << " tf " << o.tf_deg << ": firmware "
                                      << plumb::correction_flag_words(got.flags) << ", library "
                                      << plumb::correction_flag_words(want.flags);
     w.inc = std::max(w.inc, std::abs(got.inc_deg - want.inc_deg));
@@ -162,6 +168,7 @@ Worst compare_on_random_orientations(const plumb_fw_table& fw, const plumb::Corr
     w.tf_corr = std::max(w.tf_corr, angle_diff_deg(got.tf_corr_deg, want.tf_corr_deg));
     w.azi_corr = std::max(w.azi_corr, angle_diff_deg(got.azi_corr_deg, want.azi_corr_deg));
     ++w.n;
+    if (got.flags != want.flags) ++w.flag_mismatch;
     if (got.flags & PLUMB_FW_CORRECTED) ++w.corrected;
     if (got.flags & PLUMB_FW_EXTRAPOLATED) ++w.extrapolated;
     if (got.flags & PLUMB_FW_PASSED_THROUGH) ++w.passed;
@@ -170,12 +177,12 @@ Worst compare_on_random_orientations(const plumb_fw_table& fw, const plumb::Corr
   return w;
 }
 
-void expect_within(const Worst& w, const std::string& what) {
+void expect_within(const Worst& w, const std::string& what, double tolerance_deg = kFloatAgreementDeg) {
   EXPECT_LT(w.inc, kFloatAgreementDeg) << what;
   EXPECT_LT(w.tf, kFloatAgreementDeg) << what;
   EXPECT_LT(w.azi, kFloatAgreementDeg) << what;
-  EXPECT_LT(w.tf_corr, kFloatAgreementDeg) << what;
-  EXPECT_LT(w.azi_corr, kFloatAgreementDeg) << what;
+  EXPECT_LT(w.tf_corr, tolerance_deg) << what;
+  EXPECT_LT(w.azi_corr, tolerance_deg) << what;
   // Every case was visited.
   EXPECT_GT(w.corrected, w.n / 10) << what;
   EXPECT_GT(w.extrapolated, w.n / 20) << what;
@@ -183,8 +190,8 @@ void expect_within(const Worst& w, const std::string& what) {
   EXPECT_GT(w.dead, 0u) << what;
   std::printf(
       "%s: %zu orientations (%zu corrected, %zu extrapolated, %zu passed through, %zu dead zone); "
-      "worst firmware - library, deg: inc %.2e tf %.2e azi %.2e tf_corr %.2e azi_corr %.2e\n",
-      what.c_str(), w.n, w.corrected, w.extrapolated, w.passed, w.dead, w.inc, w.tf, w.azi, w.tf_corr, w.azi_corr);
+      "worst firmware - library, deg: inc %.2e tf %.2e azi %.2e tf_corr %.2e azi_corr %.2e; flags differ: %zu\n",
+      what.c_str(), w.n, w.corrected, w.extrapolated, w.passed, w.dead, w.inc, w.tf, w.azi, w.tf_corr, w.azi_corr, w.flag_mismatch);
 }
 
 class FirmwareOnStandTables : public ::testing::Test {
@@ -212,11 +219,11 @@ TEST_F(FirmwareOnStandTables, SameAnswersAsTheLibraryOnRandomNearVerticalOrienta
     const auto& table = (*tables_)[k];
     const FloatTable f = float_table(table);
     const plumb_fw_options o = options_of(table);
-    plumb_fw_table fw;
-    ASSERT_EQ(plumb_fw_init(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, &o), PLUMB_FW_OK);
+    plumb_fw_build fw;
+    ASSERT_EQ(plumb_fw_build_triangulation(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, &o), PLUMB_FW_OK);
     const plumb::Corrector lib(
         table, {plumb::InterpolationMethod::triangulation, plumb::Extrapolation::inverse_sine, {}}, "table.json");
-    expect_within(compare_on_random_orientations(fw, lib, 4000, 100 + static_cast<std::uint32_t>(k)),
+    expect_within(compare_on_random_orientations(fw.table, lib, 4000, 100 + static_cast<std::uint32_t>(k)),
                   table.sensor_id + " (" + std::to_string(f.rows) + " x " + std::to_string(f.cols) + ")");
   }
 }
@@ -241,18 +248,25 @@ TEST_F(FirmwareOnStandTables, InterpolationMatchesTheLibraryForEveryRuleBelowThe
   for (const auto& [fw_rule, lib_rule] : rules) {
     plumb_fw_options o{};
     o.below = fw_rule;
-    plumb_fw_table fw;
-    ASSERT_EQ(plumb_fw_init(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, &o), PLUMB_FW_OK);
+    plumb_fw_build fw;
+    ASSERT_EQ(plumb_fw_build_triangulation(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, &o), PLUMB_FW_OK);
     const plumb::Triangulation lib(grid, {lib_rule});
     double worst = 0;
     int regions[3] = {0, 0, 0};
     for (double inc_deg = 0.03; inc_deg < 25.0; inc_deg *= 1.07)
       for (double tf_deg = -180.0; tf_deg < 540.0; tf_deg += 3.7) {  // phi outside [0, 360) too
-        const float theta = float(plumb::deg_to_rad(inc_deg)), phi = float(plumb::deg_to_rad(tf_deg));
-        float value = 0;
-        int region = -1;
-        ASSERT_EQ(plumb_fw_interpolate(&fw, theta, phi, &value, &region), PLUMB_FW_OK);
-        const plumb::Interpolated want = lib.evaluate(double(theta), double(phi));
+        // The reading of (theta, phi) (eq. 1-2 inverted), through plumb_fw_correct.
+        const double theta_q = plumb::deg_to_rad(inc_deg), phi_q = plumb::deg_to_rad(tf_deg);
+        const float g[3] = {float(std::sin(theta_q) * std::sin(phi_q)), float(std::sin(theta_q) * std::cos(phi_q)),
+                            float(std::cos(theta_q))};
+        plumb_fw_result r{};
+        ASSERT_EQ(plumb_fw_correct(&fw.table, g, nullptr, &r), PLUMB_FW_OK);
+        const int region = (r.flags & PLUMB_FW_CORRECTED)      ? PLUMB_FW_INSIDE
+                           : (r.flags & PLUMB_FW_EXTRAPOLATED) ? PLUMB_FW_BELOW
+                                                               : PLUMB_FW_ABOVE;
+        const float value = r.dphi_deg;  // 0 above: the top row is the reference, dphi 0
+        const plumb::Interpolated want =
+            lib.evaluate(plumb::deg_to_rad(double(r.inc_deg)), plumb::deg_to_rad(double(r.tf_deg)));
         ASSERT_EQ(region, int(want.region)) << inc_deg << " " << tf_deg;
         ++regions[region];
         worst = std::max(worst, std::abs(double(value) - want.value));
@@ -271,18 +285,18 @@ TEST_F(FirmwareOnStandTables, UserUpperBoundPassesThroughAsTheLibrary) {
   plumb_fw_options o = options_of(table);
   o.has |= PLUMB_FW_HAS_MAX_INC;
   o.max_inc_deg = 6.0f;
-  plumb_fw_table fw;
-  ASSERT_EQ(plumb_fw_init(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, &o), PLUMB_FW_OK);
+  plumb_fw_build fw;
+  ASSERT_EQ(plumb_fw_build_triangulation(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, &o), PLUMB_FW_OK);
   const plumb::Corrector lib(
       table, {plumb::InterpolationMethod::triangulation, plumb::Extrapolation::inverse_sine, 6.0}, "table.json");
-  expect_within(compare_on_random_orientations(fw, lib, 2000, 7), "max_inc_deg 6");
+  expect_within(compare_on_random_orientations(fw.table, lib, 2000, 7), "max_inc_deg 6");
 }
 
 TEST_F(FirmwareOnStandTables, RawAnglesMatchTheForwardModel) {
   const auto& table = tables_->front();
   const FloatTable f = float_table(table);
-  plumb_fw_table fw;
-  ASSERT_EQ(plumb_fw_init(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, nullptr), PLUMB_FW_OK);
+  plumb_fw_build fw;
+  ASSERT_EQ(plumb_fw_build_triangulation(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, nullptr), PLUMB_FW_OK);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> inc(1.0, 179.0), angle(0.0, 360.0);
   for (int k = 0; k < 10000; ++k) {
@@ -292,7 +306,7 @@ TEST_F(FirmwareOnStandTables, RawAnglesMatchTheForwardModel) {
     const float gf[3] = {float(g.x()), float(g.y()), float(g.z())};
     const float bf[3] = {float(b.x()), float(b.y()), float(b.z())};
     plumb_fw_result r{};
-    ASSERT_EQ(plumb_fw_correct(&fw, gf, bf, &r), PLUMB_FW_OK);
+    ASSERT_EQ(plumb_fw_correct(&fw.table, gf, bf, &r), PLUMB_FW_OK);
     EXPECT_NEAR(r.inc_deg, o.inc_deg, kFloatTruthDeg);
     EXPECT_LT(angle_diff_deg(r.tf_deg, o.tf_deg), kFloatTruthDeg) << o.inc_deg << " " << o.tf_deg;
     EXPECT_LT(angle_diff_deg(r.azi_deg, o.azi_deg), kFloatTruthDeg) << o.inc_deg << " " << o.azi_deg;
@@ -306,8 +320,8 @@ TEST_F(FirmwareOnStandTables, VerticalAndNonMagneticReadingsAreFlaggedAsTheLibra
   const auto& table = tables_->front();
   const FloatTable f = float_table(table);
   const plumb_fw_options o = options_of(table);
-  plumb_fw_table fw;
-  ASSERT_EQ(plumb_fw_init(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, &o), PLUMB_FW_OK);
+  plumb_fw_build fw;
+  ASSERT_EQ(plumb_fw_build_triangulation(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, &o), PLUMB_FW_OK);
   const plumb::Corrector lib(table, {plumb::InterpolationMethod::triangulation, plumb::Extrapolation::inverse_sine, {}},
                              "table.json");
   const float vertical[3] = {0.0f, 0.0f, 9.81f};
@@ -315,72 +329,131 @@ TEST_F(FirmwareOnStandTables, VerticalAndNonMagneticReadingsAreFlaggedAsTheLibra
   const float field[3] = {0.3f, 0.1f, 0.8f};
   const float zero[3] = {0.0f, 0.0f, 0.0f};
   plumb_fw_result r{};
-  ASSERT_EQ(plumb_fw_correct(&fw, vertical, field, &r), PLUMB_FW_OK);
+  ASSERT_EQ(plumb_fw_correct(&fw.table, vertical, field, &r), PLUMB_FW_OK);
   EXPECT_EQ(r.flags, library_result(lib, {0, 0, 9.81}, plumb::Vec3<double>{0.3, 0.1, 0.8}).flags);
   EXPECT_EQ(r.flags, PLUMB_FW_VERTICAL);
   EXPECT_EQ(r.inc_deg, 0.0f);
-  ASSERT_EQ(plumb_fw_correct(&fw, tilted, nullptr, &r), PLUMB_FW_OK);
+  ASSERT_EQ(plumb_fw_correct(&fw.table, tilted, nullptr, &r), PLUMB_FW_OK);
   EXPECT_EQ(r.flags, library_result(lib, {0.01, 0.02, 1.0}, std::nullopt).flags);
   EXPECT_TRUE(r.flags & PLUMB_FW_NO_MAGNETIC);
   EXPECT_TRUE(r.flags & PLUMB_FW_CORRECTED);
-  ASSERT_EQ(plumb_fw_correct(&fw, tilted, zero, &r), PLUMB_FW_OK);  // a zero field is no magnetometer
+  ASSERT_EQ(plumb_fw_correct(&fw.table, tilted, zero, &r), PLUMB_FW_OK);  // a zero field is no magnetometer
   EXPECT_EQ(r.flags, library_result(lib, {0.01, 0.02, 1.0}, plumb::Vec3<double>{0, 0, 0}).flags);
-  ASSERT_EQ(plumb_fw_correct(&fw, vertical, nullptr, &r), PLUMB_FW_OK);
+  ASSERT_EQ(plumb_fw_correct(&fw.table, vertical, nullptr, &r), PLUMB_FW_OK);
   EXPECT_EQ(r.flags, PLUMB_FW_VERTICAL | PLUMB_FW_NO_MAGNETIC);
 }
 
 TEST_F(FirmwareOnStandTables, ReadingsWithoutADirectionAreRefused) {
   const FloatTable f = float_table(tables_->front());
-  plumb_fw_table fw;
-  ASSERT_EQ(plumb_fw_init(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, nullptr), PLUMB_FW_OK);
+  plumb_fw_build fw;
+  ASSERT_EQ(plumb_fw_build_triangulation(&fw, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, nullptr), PLUMB_FW_OK);
   const float zero[3] = {0.0f, 0.0f, 0.0f};
   const float nan_g[3] = {0.0f, std::numeric_limits<float>::quiet_NaN(), 1.0f};
   const float inf_g[3] = {std::numeric_limits<float>::infinity(), 0.0f, 1.0f};
   plumb_fw_result r{};
-  EXPECT_EQ(plumb_fw_correct(&fw, zero, nullptr, &r), PLUMB_FW_E_READING);
-  EXPECT_EQ(plumb_fw_correct(&fw, nan_g, nullptr, &r), PLUMB_FW_E_READING);
-  EXPECT_EQ(plumb_fw_correct(&fw, inf_g, nullptr, &r), PLUMB_FW_E_READING);
+  EXPECT_EQ(plumb_fw_correct(&fw.table, zero, nullptr, &r), PLUMB_FW_E_READING);
+  EXPECT_EQ(plumb_fw_correct(&fw.table, nan_g, nullptr, &r), PLUMB_FW_E_READING);
+  EXPECT_EQ(plumb_fw_correct(&fw.table, inf_g, nullptr, &r), PLUMB_FW_E_READING);
   EXPECT_EQ(plumb_fw_correct(nullptr, zero, nullptr, &r), PLUMB_FW_E_ARGUMENT);
-  EXPECT_EQ(plumb_fw_correct(&fw, zero, nullptr, nullptr), PLUMB_FW_E_ARGUMENT);
-  float v = 0;
-  int region = 0;
-  EXPECT_EQ(plumb_fw_interpolate(&fw, 0.0f, 1.0f, &v, &region), PLUMB_FW_E_ARGUMENT);  // vertical: no toolface
-  EXPECT_EQ(plumb_fw_interpolate(&fw, 0.01f, std::numeric_limits<float>::infinity(), &v, &region), PLUMB_FW_E_ARGUMENT);
+  EXPECT_EQ(plumb_fw_correct(&fw.table, zero, nullptr, nullptr), PLUMB_FW_E_ARGUMENT);
 }
 
 // --- The exported header, generated at build time by plumb export. ---
 
-TEST(FirmwareHeader, ExportedHeaderHoldsTheTableExactlyInFloat) {
-  const auto table = plumb::table_from_json(plumb::test::read_file(PLUMB_FW_TABLE_JSON), PLUMB_FW_TABLE_JSON);
-  ASSERT_EQ(fw_header_rows(), int(table.rows.size()));
-  ASSERT_EQ(fw_header_cols(), int(table.rows.front().nodes.size()));
-  const int cols = fw_header_cols();
-  for (int i = 0; i < fw_header_rows(); ++i)
-    for (int j = 0; j < cols; ++j) {
-      const auto& n = table.rows[i].nodes[j];
-      EXPECT_EQ(fw_header_inc_deg()[i * cols + j], float(n.inc_deg)) << i << " " << j;
-      EXPECT_EQ(fw_header_tf_deg()[i * cols + j], float(n.tf_deg)) << i << " " << j;
-      EXPECT_EQ(fw_header_dphi_deg()[i * cols + j], float(n.dphi_deg)) << i << " " << j;
-    }
-  float lim = 0, min = 0;
-  const unsigned has = fw_header_limits(&lim, &min);
-  ASSERT_TRUE(table.limits);
-  ASSERT_TRUE(table.limits->inc_min_deg);
-  EXPECT_EQ(has, PLUMB_FW_HAS_INC_LIM | PLUMB_FW_HAS_INC_MIN);
-  EXPECT_EQ(lim, float(table.limits->inc_lim_deg));
-  EXPECT_EQ(min, float(*table.limits->inc_min_deg));
-  // The sensor id holds quotes, a comment end and '?' (tests/CMakeLists.txt).
-  EXPECT_EQ(std::string(fw_header_sensor_id()), table.sensor_id);
-  EXPECT_EQ(std::string(fw_header_source_sha256()), table.source_sha256);
+// The published check value of CRC-32/ISO-HDLC (the CRC of zlib and PNG):
+// CRC("123456789") = 0xCBF43926 (Williams, "A painless guide to CRC error
+// detection algorithms", and the CRC RevEng catalogue).
+TEST(FirmwareChecksum, Crc32MatchesThePublishedCheckValue) {
+  EXPECT_EQ(plumb_fw_crc32(0u, "123456789", 9), 0xCBF43926u);
+  EXPECT_EQ(plumb_fw_crc32(plumb_fw_crc32(0u, "1234", 4), "56789", 5), 0xCBF43926u);  // continues
+  EXPECT_EQ(plumb_fw_crc32(0u, "", 0), 0u);
 }
 
-TEST(FirmwareHeader, ExportedHeaderFedToInitCorrectsAsTheLibrary) {
-  const auto table = plumb::table_from_json(plumb::test::read_file(PLUMB_FW_TABLE_JSON), PLUMB_FW_TABLE_JSON);
-  plumb_fw_table fw;
-  ASSERT_EQ(fw_header_init(&fw), PLUMB_FW_OK);
+plumb::CalibrationTable header_source_table() {
+  return plumb::table_from_json(plumb::test::read_file(PLUMB_FW_TABLE_JSON), PLUMB_FW_TABLE_JSON);
+}
+
+TEST(FirmwareHeader, CarriesTheTablesIdentityAndBothTablesPassTheCheck) {
+  const auto table = header_source_table();
+  // The sensor id holds quotes, a comment end and '?' (tests/CMakeLists.txt).
+  EXPECT_EQ(std::string(fw_header_sensor_id()), table.sensor_id);
+  EXPECT_EQ(std::string(fw_header_table_sha256()), plumb::sha256_hex(plumb::test::read_file(PLUMB_FW_TABLE_JSON)));
+  EXPECT_EQ(fw_header_schema_version(), plumb::CalibrationTable::schema_version);
+  EXPECT_EQ(plumb_fw_check(fw_header_triangulation()), PLUMB_FW_OK);
+  EXPECT_EQ(plumb_fw_check(fw_header_grid()), PLUMB_FW_OK);
+  EXPECT_EQ(plumb_fw_check(nullptr), PLUMB_FW_E_ARGUMENT);
+}
+
+// The header's triangulation is, value for value, what the firmware's host
+// build makes of the table JSON's nodes rounded to float.
+TEST(FirmwareHeader, TriangulationIsTheBuildOfTheTableInFloat) {
+  const auto table = header_source_table();
+  const FloatTable f = float_table(table);
+  const plumb_fw_options o = options_of(table);
+  plumb_fw_build b;
+  ASSERT_EQ(plumb_fw_build_triangulation(&b, f.inc.data(), f.tf.data(), f.dphi.data(), f.rows, f.cols, &o),
+            PLUMB_FW_OK);
+  const plumb_fw_table& h = *fw_header_triangulation();
+  ASSERT_EQ(h.rows, f.rows);
+  ASSERT_EQ(h.cols, f.cols);
+  EXPECT_EQ(h.crc32, b.table.crc32);
+  const std::size_t nodes = std::size_t(f.rows * (f.cols + 1));
+  const std::size_t rungs = std::size_t((f.rows - 1) * (2 * f.cols + 1) * PLUMB_FW_RUNG_FLOATS);
+  for (std::size_t k = 0; k < nodes; ++k) {
+    EXPECT_EQ(h.phi_rad[k], b.phi_rad[k]) << k;
+    EXPECT_EQ(h.u[k], b.u[k]) << k;
+    EXPECT_EQ(h.v[k], b.v[k]) << k;
+  }
+  for (std::size_t k = 0; k < rungs; ++k) EXPECT_EQ(h.rungs[k], b.rungs[k]) << k;
+  EXPECT_EQ(h.options.has, PLUMB_FW_HAS_INC_LIM | PLUMB_FW_HAS_INC_MIN);
+  EXPECT_EQ(h.options.inc_lim_deg, float(table.limits->inc_lim_deg));
+}
+
+// One flipped bit anywhere, a wrong schema or a wrong size is refused.
+TEST(FirmwareHeader, CheckRefusesADamagedTable) {
+  const plumb_fw_table& h = *fw_header_grid();
+  std::vector<float> v(h.v, h.v + std::size_t(h.rows) * std::size_t(h.cols));
+  plumb_fw_table t = h;
+  t.v = v.data();
+  ASSERT_EQ(plumb_fw_check(&t), PLUMB_FW_OK);
+  std::uint32_t bits;
+  std::memcpy(&bits, &v[v.size() / 3], 4);
+  bits ^= 1u << 7;
+  std::memcpy(&v[v.size() / 3], &bits, 4);
+  EXPECT_EQ(plumb_fw_check(&t), PLUMB_FW_E_CHECKSUM);
+  t = h;
+  t.options.inc_lim_deg += 0.01f;
+  EXPECT_EQ(plumb_fw_check(&t), PLUMB_FW_E_CHECKSUM);
+  t = h;
+  t.schema = PLUMB_FW_SCHEMA + 1;
+  EXPECT_EQ(plumb_fw_check(&t), PLUMB_FW_E_SCHEMA);
+  t = h;
+  t.method = 7;
+  EXPECT_EQ(plumb_fw_check(&t), PLUMB_FW_E_SCHEMA);
+  t = h;
+  t.rows = 1;
+  EXPECT_EQ(plumb_fw_check(&t), PLUMB_FW_E_SIZE);
+}
+
+TEST(FirmwareHeader, TriangulationCorrectsAsTheLibrary) {
+  const auto table = header_source_table();
   const plumb::Corrector lib(table, {plumb::InterpolationMethod::triangulation, plumb::Extrapolation::inverse_sine, {}},
                              PLUMB_FW_TABLE_JSON);
-  expect_within(compare_on_random_orientations(fw, lib, 4000, 3), "exported header");
+  expect_within(compare_on_random_orientations(*fw_header_triangulation(), lib, 4000, 3), "header triangulation");
+}
+
+// The grid against the library's spline surface: within 1e-3 deg (the
+// grid's resampling error plus float), over random orientations below,
+// inside and above the table. The region flags may differ only right at a
+// region's bound (the grid holds the bounds at its columns, linear in
+// between; dphi is continuous there).
+TEST(FirmwareHeader, GridCorrectsAsTheLibrarysSplineWithin1e3Deg) {
+  const auto table = header_source_table();
+  const plumb::Corrector lib(table, {plumb::InterpolationMethod::spline, plumb::Extrapolation::inverse_sine, {}},
+                             PLUMB_FW_TABLE_JSON);
+  const Worst w = compare_on_random_orientations(*fw_header_grid(), lib, 20000, 4, false);
+  expect_within(w, "header grid (spline)", 1e-3);
+  EXPECT_LT(w.flag_mismatch, w.n / 200);
 }
 
 TEST(FirmwareExport, RefusesATableLargerThanTheFirmwareHolds) {
@@ -414,8 +487,8 @@ TEST(FirmwareExport, PrefixNamesTheArraysAndMacros) {
   const auto r = run_plumb({"export", PLUMB_FW_TABLE_JSON, "--format", "c-header", "--prefix", "tool7", "-o", "-"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* s : {"#ifndef TOOL7_H", "#define TOOL7_ROWS 7", "#define TOOL7_COLS 12",
-                        "#define TOOL7_INC_LIM_DEG ", "static const float tool7_inc_deg[TOOL7_ROWS * TOOL7_COLS] = {",
-                        "static const float tool7_dphi_deg[TOOL7_ROWS * TOOL7_COLS] = {"})
+                        "#define TOOL7_SENSOR_ID ", "static const plumb_fw_table tool7_triangulation = {",
+                        "static const plumb_fw_table tool7_grid = {", "static const float tool7_grid_v["})
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
@@ -426,8 +499,8 @@ struct SmallTable {
   std::vector<float> inc{0.25f, 0.26f, 0.24f, 0.25f, 1.0f, 1.01f, 0.99f, 1.0f, 4.0f, 4.0f, 4.0f, 4.0f};
   std::vector<float> tf{0, 90, 180, 270, 2, 91, 181, 272, 3, 93, 183, 273};
   std::vector<float> dphi{-3, -2, -1, -2, -1, -0.5f, -0.2f, -0.4f, 0, 0, 0, 0};
-  int init(plumb_fw_table& t, int rows = 3, int cols = 4, const plumb_fw_options* o = nullptr) {
-    return plumb_fw_init(&t, inc.data(), tf.data(), dphi.data(), rows, cols, o);
+  int init(plumb_fw_build& t, int rows = 3, int cols = 4, const plumb_fw_options* o = nullptr) {
+    return plumb_fw_build_triangulation(&t, inc.data(), tf.data(), dphi.data(), rows, cols, o);
   }
   // The library's verdict on the same nodes (true: accepted).
   bool library_accepts(int rows = 3, int cols = 4) const {
@@ -447,7 +520,7 @@ struct SmallTable {
 
 TEST(FirmwareInit, AcceptsAValidSmallTable) {
   SmallTable s;
-  plumb_fw_table t;
+  plumb_fw_build t;
   EXPECT_EQ(s.init(t), PLUMB_FW_OK);
   EXPECT_TRUE(s.library_accepts());
   EXPECT_EQ(t.error_row, -1);
@@ -456,20 +529,20 @@ TEST(FirmwareInit, AcceptsAValidSmallTable) {
 
 TEST(FirmwareInit, NullPointersAreArgumentErrors) {
   SmallTable s;
-  plumb_fw_table t;
-  EXPECT_EQ(plumb_fw_init(nullptr, s.inc.data(), s.tf.data(), s.dphi.data(), 3, 4, nullptr), PLUMB_FW_E_ARGUMENT);
-  EXPECT_EQ(plumb_fw_init(&t, nullptr, s.tf.data(), s.dphi.data(), 3, 4, nullptr), PLUMB_FW_E_ARGUMENT);
-  EXPECT_EQ(plumb_fw_init(&t, s.inc.data(), nullptr, s.dphi.data(), 3, 4, nullptr), PLUMB_FW_E_ARGUMENT);
-  EXPECT_EQ(plumb_fw_init(&t, s.inc.data(), s.tf.data(), nullptr, 3, 4, nullptr), PLUMB_FW_E_ARGUMENT);
+  plumb_fw_build t;
+  EXPECT_EQ(plumb_fw_build_triangulation(nullptr, s.inc.data(), s.tf.data(), s.dphi.data(), 3, 4, nullptr), PLUMB_FW_E_ARGUMENT);
+  EXPECT_EQ(plumb_fw_build_triangulation(&t, nullptr, s.tf.data(), s.dphi.data(), 3, 4, nullptr), PLUMB_FW_E_ARGUMENT);
+  EXPECT_EQ(plumb_fw_build_triangulation(&t, s.inc.data(), nullptr, s.dphi.data(), 3, 4, nullptr), PLUMB_FW_E_ARGUMENT);
+  EXPECT_EQ(plumb_fw_build_triangulation(&t, s.inc.data(), s.tf.data(), nullptr, 3, 4, nullptr), PLUMB_FW_E_ARGUMENT);
 }
 
 TEST(FirmwareInit, SizesOutsideTheFixedArraysAreRefused) {
   std::vector<float> big(PLUMB_FW_MAX_ROWS * (PLUMB_FW_MAX_COLS + 1) + 1, 1.0f);
-  plumb_fw_table t;
-  EXPECT_EQ(plumb_fw_init(&t, big.data(), big.data(), big.data(), 1, 4, nullptr), PLUMB_FW_E_SIZE);
-  EXPECT_EQ(plumb_fw_init(&t, big.data(), big.data(), big.data(), 3, 2, nullptr), PLUMB_FW_E_SIZE);
-  EXPECT_EQ(plumb_fw_init(&t, big.data(), big.data(), big.data(), PLUMB_FW_MAX_ROWS + 1, 4, nullptr), PLUMB_FW_E_SIZE);
-  EXPECT_EQ(plumb_fw_init(&t, big.data(), big.data(), big.data(), 3, PLUMB_FW_MAX_COLS + 1, nullptr), PLUMB_FW_E_SIZE);
+  plumb_fw_build t;
+  EXPECT_EQ(plumb_fw_build_triangulation(&t, big.data(), big.data(), big.data(), 1, 4, nullptr), PLUMB_FW_E_SIZE);
+  EXPECT_EQ(plumb_fw_build_triangulation(&t, big.data(), big.data(), big.data(), 3, 2, nullptr), PLUMB_FW_E_SIZE);
+  EXPECT_EQ(plumb_fw_build_triangulation(&t, big.data(), big.data(), big.data(), PLUMB_FW_MAX_ROWS + 1, 4, nullptr), PLUMB_FW_E_SIZE);
+  EXPECT_EQ(plumb_fw_build_triangulation(&t, big.data(), big.data(), big.data(), 3, PLUMB_FW_MAX_COLS + 1, nullptr), PLUMB_FW_E_SIZE);
 }
 
 TEST(FirmwareInit, NonFiniteNodeIsRefusedWithItsRowAndColumn) {
@@ -477,7 +550,7 @@ TEST(FirmwareInit, NonFiniteNodeIsRefusedWithItsRowAndColumn) {
     for (const float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity()}) {
       SmallTable s;
       (s.*field)[1 * 4 + 2] = bad;
-      plumb_fw_table t;
+      plumb_fw_build t;
       EXPECT_EQ(s.init(t), PLUMB_FW_E_NOT_FINITE);
       EXPECT_EQ(t.error_row, 1);
       EXPECT_EQ(t.error_col, 2);
@@ -490,7 +563,7 @@ TEST(FirmwareInit, InclinationOutsideZeroToNinetyIsRefused) {
   for (const float bad : {0.0f, -0.1f, 90.0f, 120.0f}) {
     SmallTable s;
     s.inc[2 * 4 + 3] = bad;
-    plumb_fw_table t;
+    plumb_fw_build t;
     EXPECT_EQ(s.init(t), PLUMB_FW_E_INC_RANGE) << bad;
     EXPECT_EQ(t.error_row, 2);
     EXPECT_EQ(t.error_col, 3);
@@ -502,7 +575,7 @@ TEST(FirmwareInit, ToolfaceOutsideTheCircleIsRefused) {
   for (const float bad : {-0.5f, 360.5f}) {
     SmallTable s;
     s.tf[0] = bad;
-    plumb_fw_table t;
+    plumb_fw_build t;
     EXPECT_EQ(s.init(t), PLUMB_FW_E_TF_RANGE) << bad;
     EXPECT_EQ(t.error_row, 0);
     EXPECT_EQ(t.error_col, 0);
@@ -512,7 +585,7 @@ TEST(FirmwareInit, ToolfaceOutsideTheCircleIsRefused) {
 TEST(FirmwareInit, DuplicateToolfaceInARowIsRefused) {
   SmallTable s;
   s.tf[1 * 4 + 3] = s.tf[1 * 4 + 1];
-  plumb_fw_table t;
+  plumb_fw_build t;
   EXPECT_EQ(s.init(t), PLUMB_FW_E_DUPLICATE_TF);
   EXPECT_EQ(t.error_row, 1);
   EXPECT_EQ(t.error_col, 3);
@@ -526,7 +599,7 @@ TEST(FirmwareInit, DuplicateToolfaceInARowIsRefused) {
 TEST(FirmwareInit, RowsWithOverlappingInclinationsAreRefused) {
   SmallTable s;
   s.inc[1 * 4 + 2] = 0.255f;  // row 1 dips below row 0's largest (0.26)
-  plumb_fw_table t;
+  plumb_fw_build t;
   EXPECT_EQ(s.init(t), PLUMB_FW_E_ROW_ORDER);
   EXPECT_EQ(t.error_row, 1);
   EXPECT_FALSE(s.library_accepts());
@@ -541,7 +614,7 @@ TEST(FirmwareInit, FoldedStripIsRefusedWithItsLowerRow) {
            float(std::exp(-0.99) * k), float(std::exp(-0.5) * k), float(std::exp(-0.5) * k)};
   s.tf = {0.0f, float(2.0 * k), float(4.0 * k), float(1.0 * k), float(1.1 * k), float(4.5 * k)};
   s.dphi = {0, 0, 0, 0, 0, 0};
-  plumb_fw_table t;
+  plumb_fw_build t;
   EXPECT_EQ(s.init(t, 2, 3), PLUMB_FW_E_FOLDED);
   EXPECT_EQ(t.error_row, 0);
   EXPECT_GE(t.error_col, 0);
@@ -550,7 +623,7 @@ TEST(FirmwareInit, FoldedStripIsRefusedWithItsLowerRow) {
 
 TEST(FirmwareInit, BadOptionsAreRefused) {
   SmallTable s;
-  plumb_fw_table t;
+  plumb_fw_build t;
   plumb_fw_options o{};
   o.has = PLUMB_FW_HAS_INC_LIM;
   o.inc_lim_deg = -0.1f;
