@@ -26,8 +26,9 @@ add_library(plumb::plumb_fw ALIAS plumb_fw)
 set_target_properties(plumb_fw PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(plumb_fw PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>)
 set(PLUMB_FW_C_FLAGS -ffreestanding -Wall -Wextra -Werror -pedantic -Wconversion -Wdouble-promotion -Wshadow -Wvla)
-# Bytes per function frame, at every build type: plumb_fw_init is the largest
-# (448 at -O2 on x86-64 and at -Os on Cortex-M4F, 576 at -O0).
+# Bytes per function frame, at every build type: the host build
+# plumb_fw_build_triangulation is the largest; on the target plumb_fw_correct
+# (136 bytes at -Os on Cortex-M4F).
 set(PLUMB_FW_STACK_LIMIT 1024)
 target_compile_options(plumb_fw PRIVATE $<$<C_COMPILER_ID:GNU,Clang>:${PLUMB_FW_C_FLAGS}>
                                         $<$<C_COMPILER_ID:GNU>:-Wstack-usage=${PLUMB_FW_STACK_LIMIT}>)
@@ -36,7 +37,8 @@ find_library(PLUMB_FW_LIBM m)
 if(PLUMB_FW_LIBM)
   target_link_libraries(plumb_fw PUBLIC ${PLUMB_FW_LIBM})
 endif()
-set(PLUMB_FW_ALLOWED_SYMBOLS "atan2f;sqrtf;sinf;cosf;logf;expf;fmodf;memcpy;memset")
+# (and, between the archive's two members, the corrector's own plumb_fw_table_crc32)
+set(PLUMB_FW_ALLOWED_SYMBOLS "atan2f;sqrtf;sinf;cosf;logf;expf;fmodf;memcpy;memset;plumb_fw_table_crc32")
 # The corrector alone (what runs on the target) needs only these.
 set(PLUMB_FW_TARGET_SYMBOLS "atan2f;sqrtf;sinf;cosf;logf;expf;fmodf;memset")
 
@@ -118,7 +120,7 @@ add_custom_target(plumb_fw_cortex_m4f ALL DEPENDS ${arm_object} ${arm_image})
 if(PLUMB_BUILD_TESTS)
   add_test(NAME firmware_cortex_m4f
     COMMAND ${CMAKE_COMMAND} -DARM_NM=${PLUMB_ARM_NM} -DARM_SIZE=${PLUMB_ARM_SIZE} -DOBJECT=${arm_object}
-      -DIMAGE=${arm_image} -DSTACK_USAGE=${arm_dir}/plumb_fw.su "-DALLOWED=${PLUMB_FW_ALLOWED_SYMBOLS}"
+      -DIMAGE=${arm_image} -DSTACK_USAGE=${arm_dir}/plumb_fw.su "-DALLOWED=${PLUMB_FW_TARGET_SYMBOLS}"
       -DCHECK=${CMAKE_CURRENT_SOURCE_DIR}/check/check_symbols.cmake
       -P ${CMAKE_CURRENT_SOURCE_DIR}/check/check_cortex_m4f.cmake)
 endif()

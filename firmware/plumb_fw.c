@@ -99,7 +99,9 @@ typedef struct row_point {
 
 /* The abscissa in which a rule below the lowest row is linear: u itself
  * (linear_log) or q = 1 / sin(theta) (inverse_sine: v = a + c q). */
-static float below_abscissa(uint32_t rule, float u) { return rule == PLUMB_FW_BELOW_LINEAR_LOG ? u : 1.0f / sinf(expf(u)); }
+static float below_abscissa(uint32_t rule, float u) {
+  return rule == PLUMB_FW_BELOW_LINEAR_LOG ? u : 1.0f / sinf(expf(u));
+}
 
 /* detail::extrapolate_below: the line through both points in the rule's
  * abscissa (hold: v0); every rule returns v0 at u = u0. */
@@ -165,7 +167,7 @@ static float triangulation(const plumb_fw_table* t, float u, float phi, int* reg
   strip = t->rungs + lo * rungs * PLUMB_FW_RUNG_FLOATS;
   /* side(rung) <= 0: the query is right of (or on) the rung, at larger phi.
    * Place the query in the strip's unrolled turn [rung 0, rung 2J). */
-#define PLUMB_FW_SIDE(r) orient(strip + (r) * PLUMB_FW_RUNG_FLOATS, strip + (r) * PLUMB_FW_RUNG_FLOATS + 3, q_phi, u)
+#define PLUMB_FW_SIDE(r) orient(strip + (r)*PLUMB_FW_RUNG_FLOATS, strip + (r)*PLUMB_FW_RUNG_FLOATS + 3, q_phi, u)
   if (PLUMB_FW_SIDE(0) > 0.0f)
     q_phi += PLUMB_FW_TWO_PI;
   else if (PLUMB_FW_SIDE(closing) <= 0.0f)
@@ -206,8 +208,9 @@ static float grid(const plumb_fw_table* t, float u, float phi, int* region) {
   if (c.m >= j) c.m = j - 1;
   c.m1 = c.m + 1 == j ? 0 : c.m + 1;
   c.f = x - (float)c.m;
-  *region = u < lerp_col(t->u_range, c) ? PLUMB_FW_BELOW : u > lerp_col(t->u_range + j, c) ? PLUMB_FW_ABOVE
-                                                                                            : PLUMB_FW_INSIDE;
+  *region = u < lerp_col(t->u_range, c)       ? PLUMB_FW_BELOW
+            : u > lerp_col(t->u_range + j, c) ? PLUMB_FW_ABOVE
+                                              : PLUMB_FW_INSIDE;
   if (y < 0.0f) {
     row_point p0, p1;
     p0.u = t->u_first;

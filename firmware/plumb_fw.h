@@ -56,11 +56,11 @@ extern "C" {
 
 /* Return codes. */
 #define PLUMB_FW_OK 0
-#define PLUMB_FW_E_ARGUMENT (-1)   /* a required pointer is NULL (or, plumb_fw_interpolate, theta/phi bad) */
-#define PLUMB_FW_E_SIZE (-2)       /* rows or cols outside what the method allows */
-#define PLUMB_FW_E_READING (-10)   /* plumb_fw_correct: g has zero length or is not finite */
-#define PLUMB_FW_E_SCHEMA (-11)    /* plumb_fw_check: schema is not PLUMB_FW_SCHEMA or method unknown */
-#define PLUMB_FW_E_CHECKSUM (-12)  /* plumb_fw_check: the CRC-32 does not match the table's contents */
+#define PLUMB_FW_E_ARGUMENT (-1)  /* a required pointer is NULL */
+#define PLUMB_FW_E_SIZE (-2)      /* rows or cols outside what the method allows */
+#define PLUMB_FW_E_READING (-10)  /* plumb_fw_correct: g has zero length or is not finite */
+#define PLUMB_FW_E_SCHEMA (-11)   /* plumb_fw_check: schema is not PLUMB_FW_SCHEMA or method unknown */
+#define PLUMB_FW_E_CHECKSUM (-12) /* plumb_fw_check: the CRC-32 does not match the table's contents */
 /* -3 .. -9: the host-side build's refusals (plumb_fw_build.h). */
 
 /* Largest rows and cols of any table plumb_fw_check accepts. */
@@ -84,11 +84,11 @@ typedef enum plumb_fw_below {
 /* Options of the correction; a zero-initialised struct is the default: no
  * limits known, inverse_sine below, pass through above the top row. */
 typedef struct plumb_fw_options {
-  uint32_t has;         /* PLUMB_FW_HAS_* bits: which of the three bounds below are given */
-  float inc_lim_deg;    /* dead-zone bound theta_lim (eq. 7), deg, finite >= 0 */
-  float inc_min_deg;    /* applicability bound theta_min (eq. 9), deg, finite >= 0 */
-  float max_inc_deg;    /* pass phi through above this inclination, deg, finite > 0 */
-  uint32_t below;       /* plumb_fw_below: rule below the lowest row */
+  uint32_t has;      /* PLUMB_FW_HAS_* bits: which of the three bounds below are given */
+  float inc_lim_deg; /* dead-zone bound theta_lim (eq. 7), deg, finite >= 0 */
+  float inc_min_deg; /* applicability bound theta_min (eq. 9), deg, finite >= 0 */
+  float max_inc_deg; /* pass phi through above this inclination, deg, finite > 0 */
+  uint32_t below;    /* plumb_fw_below: rule below the lowest row */
 } plumb_fw_options;
 
 /* A prepared table (docs/firmware.md, "Table layout"). rows x cols and the
@@ -145,21 +145,13 @@ uint32_t plumb_fw_table_crc32(const plumb_fw_table* t);
 /* Start-up check of a prepared table: PLUMB_FW_OK, PLUMB_FW_E_ARGUMENT (NULL
  * table or a needed array NULL), PLUMB_FW_E_SCHEMA (another layout or
  * method), PLUMB_FW_E_SIZE (rows, cols out of range) or PLUMB_FW_E_CHECKSUM.
- * Call it once; plumb_fw_correct and plumb_fw_interpolate take a checked
- * table only. */
+ * Call it once; plumb_fw_correct takes a checked table only. */
 int plumb_fw_check(const plumb_fw_table* t);
 
-/* Regions of plumb_fw_interpolate (plumb::Region). */
+/* Regions of the interpolation (plumb::Region); internal, reported as flags. */
 #define PLUMB_FW_INSIDE 0
 #define PLUMB_FW_BELOW 1
 #define PLUMB_FW_ABOVE 2
-
-/* The table's dphi (deg) at inclination theta_rad (finite, > 0) and toolface
- * phi_rad (finite, any value: reduced mod 2 pi); *region = PLUMB_FW_INSIDE,
- * _BELOW (extrapolated by options.below) or _ABOVE (the top row's value).
- * Returns PLUMB_FW_OK, or PLUMB_FW_E_ARGUMENT for NULL pointers or theta/phi
- * out of range. */
-int plumb_fw_interpolate(const plumb_fw_table* t, float theta_rad, float phi_rad, float* dphi_deg, int* region);
 
 /* One station's result. Angles in deg. Fields that do not apply (flags
  * VERTICAL, NO_MAGNETIC, NO_AZIMUTH) are 0: read the flags first. */

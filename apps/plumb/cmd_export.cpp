@@ -175,7 +175,8 @@ std::string c_header(const CalibrationTable& t, const std::string& table_path, c
   h += fmt::format("#define {}_TABLE_SCHEMA_VERSION {}\n", macro, CalibrationTable::schema_version);
   h += fmt::format("#define {}_SOURCE_SHA256 {}\n", macro, string_literal(t.source_sha256));
   h += fmt::format("#define {}_PLUMB_VERSION {}\n", macro, string_literal(version_string));
-  h += fmt::format("#define {}_ROWS {}\n#define {}_COLS {}\n", macro, t.rows.size(), macro, t.rows.front().nodes.size());
+  h +=
+      fmt::format("#define {}_ROWS {}\n#define {}_COLS {}\n", macro, t.rows.size(), macro, t.rows.front().nodes.size());
   auto array = [&](const std::string& name, const char* what, const float* a, std::size_t n, std::size_t per_line) {
     h += fmt::format("\n/* {} */\nstatic const float {}_{}[{}] = {{\n", what, prefix, name, n);
     for (std::size_t i = 0; i < n; i += per_line) {
@@ -209,8 +210,8 @@ std::string c_header(const CalibrationTable& t, const std::string& table_path, c
         PLUMB_FW_RUNG_FLOATS);
   table("triangulation", tri, (p + "tri_phi_rad").c_str(), (p + "tri_u").c_str(), (p + "tri_v").c_str(), "NULL",
         (p + "tri_rungs").c_str());
-  array("grid_v", "grid: the spline surface's dphi, deg, line by line (u), column by column (toolface)",
-        grid.v.data(), grid.v.size(), std::size_t(grid.cols));
+  array("grid_v", "grid: the spline surface's dphi, deg, line by line (u), column by column (toolface)", grid.v.data(),
+        grid.v.size(), std::size_t(grid.cols));
   array("grid_bounds", "grid: per column the lowest row's u, then the top row's u (the regions)", grid.bounds.data(),
         grid.bounds.size(), std::size_t(grid.cols));
   table("grid", grid_table, "NULL", "NULL", (p + "grid_v").c_str(), (p + "grid_bounds").c_str(), "NULL");
@@ -237,7 +238,8 @@ void run_export(const ExportOptions& o) {
   // then the firmware's build of the same triangulation in float.
   (void)Corrector(table, CorrectorOptions{InterpolationMethod::triangulation, Extrapolation::inverse_sine, {}},
                   o.table);
-  const Corrector spline(table, CorrectorOptions{InterpolationMethod::spline, Extrapolation::inverse_sine, {}}, o.table);
+  const Corrector spline(table, CorrectorOptions{InterpolationMethod::spline, Extrapolation::inverse_sine, {}},
+                         o.table);
   plumb_fw_options options{};
   options.below = PLUMB_FW_BELOW_INVERSE_SINE;
   if (table.limits) {
@@ -256,8 +258,8 @@ void run_export(const ExportOptions& o) {
       dphi.push_back(static_cast<float>(n.dphi_deg));
     }
   auto build = std::make_unique<plumb_fw_build>();
-  const int rc = plumb_fw_build_triangulation(build.get(), inc.data(), tf.data(), dphi.data(), int(rows), int(cols),
-                                              &options);
+  const int rc =
+      plumb_fw_build_triangulation(build.get(), inc.data(), tf.data(), dphi.data(), int(rows), int(cols), &options);
   if (rc != PLUMB_FW_OK)
     throw DataError(o.table, 0,
                     fmt::format("the firmware's triangulation refuses the table in float ({}, row {}, position {})",
