@@ -76,6 +76,10 @@ if(NOT PLUMB_ARM_NM OR NOT PLUMB_ARM_SIZE)
                       "${PLUMB_ARM_GCC}: ${arm_packages}")
 endif()
 set(arm_flags -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard -Os -ffunction-sections -fdata-sections)
+# The on-target test (tests/CMakeLists.txt, firmware_qemu) builds its image with the same.
+set(PLUMB_FW_ARM_FLAGS ${arm_flags} CACHE INTERNAL "Cortex-M4F flags of the firmware cross-build")
+set(PLUMB_FW_ARM_C_FLAGS ${PLUMB_FW_C_FLAGS} -std=c99 -Wstack-usage=${PLUMB_FW_STACK_LIMIT} CACHE INTERNAL
+    "warnings of the firmware cross-build")
 set(arm_dir ${CMAKE_CURRENT_BINARY_DIR}/cortex_m4f)
 file(MAKE_DIRECTORY ${arm_dir})
 if(NOT PLUMB_ARM_GCC_NEWLIB_CHECKED STREQUAL PLUMB_ARM_GCC)  # once per compiler

@@ -111,6 +111,48 @@ plumb_test(test_firmware test_firmware.cpp SUITES FirmwareOnStandTables)
 target_link_libraries(test_firmware PRIVATE firmware_header_table plumb::plumb_fw)
 target_compile_definitions(test_firmware PRIVATE PLUMB_FW_TABLE_JSON="${fw_table_dir}/table.json")
 
+# The corrector on an emulated Cortex-M4F (QEMU's mps2-an386): a bare-metal
+# image (firmware/qemu/: vector table, start-up, linker script, semihosting
+# output) with the exported header; test_firmware_qemu runs it and compares
+# every result with the library and the host build. A second image, run
+# with QEMU's instruction trace, gives the instructions per frame.
+if(PLUMB_BUILD_FIRMWARE_CROSS)
+  find_program(PLUMB_QEMU_ARM qemu-system-arm)
+  if(NOT PLUMB_QEMU_ARM)
+    message(FATAL_ERROR "PLUMB_BUILD_FIRMWARE_CROSS runs the corrector on an emulated Cortex-M4 and needs "
+                        "qemu-system-arm, which was not found: install Debian's qemu-system-arm "
+                        "(scripts/setup.sh --tests installs it)")
+  endif()
+  set(qemu_dir ${CMAKE_CURRENT_BINARY_DIR}/firmware_qemu)
+  set(qemu_src ${PROJECT_SOURCE_DIR}/firmware/qemu)
+  set(qemu_compile ${PLUMB_ARM_GCC} ${PLUMB_FW_ARM_FLAGS} -std=c99 -Wall -Wextra -Werror)
+  set(qemu_link ${PLUMB_ARM_GCC} ${PLUMB_FW_ARM_FLAGS} -nostartfiles -Wl,--gc-sections -T ${qemu_src}/mps2_an386.ld)
+  add_custom_command(OUTPUT ${qemu_dir}/image.elf ${qemu_dir}/timing.elf
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${qemu_dir}
+    COMMAND ${PLUMB_ARM_GCC} ${PLUMB_FW_ARM_C_FLAGS} ${PLUMB_FW_ARM_FLAGS} -c ${PROJECT_SOURCE_DIR}/firmware/plumb_fw.c
+      -o ${qemu_dir}/plumb_fw.o
+    COMMAND ${qemu_compile} -I${qemu_src} -c ${qemu_src}/startup.c -o ${qemu_dir}/startup.o
+    COMMAND ${qemu_compile} -I${PROJECT_SOURCE_DIR}/firmware -I${fw_table_dir} -c ${qemu_src}/harness.c
+      -o ${qemu_dir}/harness.o
+    COMMAND ${qemu_compile} -DPLUMB_FW_HARNESS_TIMING -I${PROJECT_SOURCE_DIR}/firmware -I${fw_table_dir}
+      -c ${qemu_src}/harness.c -o ${qemu_dir}/harness_timing.o
+    COMMAND ${qemu_link} ${qemu_dir}/startup.o ${qemu_dir}/harness.o ${qemu_dir}/plumb_fw.o -lm -lc
+      -o ${qemu_dir}/image.elf
+    COMMAND ${qemu_link} ${qemu_dir}/startup.o ${qemu_dir}/harness_timing.o ${qemu_dir}/plumb_fw.o -lm -lc
+      -o ${qemu_dir}/timing.elf
+    DEPENDS ${qemu_src}/startup.c ${qemu_src}/harness.c ${qemu_src}/harness.h ${qemu_src}/mps2_an386.ld
+      ${PROJECT_SOURCE_DIR}/firmware/plumb_fw.c ${PROJECT_SOURCE_DIR}/firmware/plumb_fw.h ${fw_table_dir}/plumb_table.h
+    COMMENT "Cortex-M4F: the on-target test images for QEMU mps2-an386"
+    VERBATIM)
+  add_custom_target(firmware_qemu_images ALL DEPENDS ${qemu_dir}/image.elf ${qemu_dir}/timing.elf)
+  plumb_test(test_firmware_qemu test_firmware_qemu.cpp SUITES FirmwareOnQemu)
+  add_dependencies(test_firmware_qemu firmware_qemu_images)
+  target_link_libraries(test_firmware_qemu PRIVATE firmware_header_table plumb::plumb_fw)
+  target_compile_definitions(test_firmware_qemu PRIVATE PLUMB_FW_TABLE_JSON="${fw_table_dir}/table.json"
+    PLUMB_QEMU_ARM="${PLUMB_QEMU_ARM}" PLUMB_QEMU_IMAGE="${qemu_dir}/image.elf"
+    PLUMB_QEMU_TIMING_IMAGE="${qemu_dir}/timing.elf" PLUMB_ARM_NM="${PLUMB_ARM_NM}")
+endif()
+
 # The installed package is consumable with find_package(plumb), without
 # Eigen, Boost or nlohmann-json (tests/install/run_install_test.cmake).
 if(PLUMB_INSTALL)

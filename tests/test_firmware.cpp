@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "cli_runner.hpp"
+#include "firmware_grid_bounds.hpp"
 #include "firmware_header_table.h"
 #include "forward_model.hpp"
 #include "plumb/angles.hpp"
@@ -450,23 +451,17 @@ TEST(FirmwareHeader, TriangulationCorrectsAsTheLibrary) {
 }
 
 // The grid against the library's spline surface, by inclination band, on a
-// dense grid of toolfaces (across 0/360) through plumb_fw_correct. Measured
-// with the default grid (3 deg x 0.04 in ln theta; docs/firmware.md): the
-// resampling error, not float, dominates; the bounds below are the measured
-// worst with about 1.5x margin. Below the lowest node (0.26 deg) the rule's
-// 1 / sin(theta) growth amplifies the grid's toolface interpolation error.
-// The 1e-3 deg target is NOT met by this grid anywhere (1.1e-3 deg at 5-16
-// deg): a finer grid or a better scheme is still to be done.
+// dense grid of toolfaces (across 0/360) through plumb_fw_correct, with the
+// bounds of tests/firmware_grid_bounds.hpp (the 1e-3 deg target holds from
+// 5 deg up; below, the resampling error of the default grid dominates).
 TEST(FirmwareHeader, GridCorrectsAsTheLibrarysSplineWithinItsMeasuredBounds) {
   const auto table = header_source_table();
   const plumb::Corrector lib(table, {plumb::InterpolationMethod::spline, plumb::Extrapolation::inverse_sine, {}},
                              PLUMB_FW_TABLE_JSON);
-  const struct {
-    double inc_lo, inc_hi, bound_deg;
-  } bands[] = {{0.02, 0.1, 0.5}, {0.1, 0.3, 0.075}, {0.3, 2.0, 0.026}, {2.0, 5.0, 3.3e-3}, {5.0, 15.9, 1.7e-3}};
-  for (const auto& band : bands) {
+  for (const auto& band : plumb::test::kGridBands) {
+    const double inc_hi = std::min(band.inc_hi_deg, 25.0);
     double worst = 0;
-    for (double inc = band.inc_lo; inc < band.inc_hi; inc *= 1.05)
+    for (double inc = band.inc_lo_deg; inc < inc_hi; inc *= 1.05)
       for (double tf = -0.5; tf < 360.0; tf += 0.37) {
         const double th = plumb::deg_to_rad(inc), ph = plumb::deg_to_rad(tf);
         const float g[3] = {float(std::sin(th) * std::sin(ph)), float(std::sin(th) * std::cos(ph)),
@@ -476,9 +471,9 @@ TEST(FirmwareHeader, GridCorrectsAsTheLibrarysSplineWithinItsMeasuredBounds) {
         const auto want = library_result(lib, {double(g[0]), double(g[1]), double(g[2])}, std::nullopt);
         worst = std::max(worst, angle_diff_deg(r.tf_corr_deg, want.tf_corr_deg));
       }
-    EXPECT_LT(worst, band.bound_deg) << band.inc_lo << " to " << band.inc_hi << " deg";
-    std::printf("grid vs spline, inc %.2f to %.2f deg: worst |tf_corr firmware - library| %.2e deg\n", band.inc_lo,
-                band.inc_hi, worst);
+    EXPECT_LT(worst, band.bound_deg) << band.inc_lo_deg << " to " << inc_hi << " deg";
+    std::printf("grid vs spline, inc %.2f to %.2f deg: worst |tf_corr firmware - library| %.2e deg\n", band.inc_lo_deg,
+                inc_hi, worst);
   }
 }
 

@@ -36,7 +36,7 @@ namespace {
 struct ExportOptions {
   std::string table, format, output, prefix = "plumb_table";
   double grid_u_step = 0.04;  // ln(theta) step of the grid's lines
-  int grid_cols = 120;        // toolface columns of the grid (every 3 deg)
+  int grid_cols = 360;        // toolface columns of the grid (every 1 deg)
 };
 
 // C float literal that reads back as exactly `value` rounded to float: %.9g
