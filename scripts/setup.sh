@@ -6,8 +6,8 @@
 #              make, the libraries, gnuplot (the report's figures)
 #   --tests    also what ./scripts/dev test builds and runs: GoogleTest and
 #              Google Benchmark (PLUMB_BUILD_TESTS, PLUMB_BUILD_BENCHMARKS),
-#              the Cortex-M4F cross compiler with newlib
-#              (PLUMB_BUILD_FIRMWARE_CROSS), Chromium with fonts (the
+#              the Cortex-M4F cross compiler with newlib and QEMU to run
+#              its image (PLUMB_BUILD_FIRMWARE_CROSS), Chromium with fonts (the
 #              report's browser tests); and for the benchmark scripts in
 #              bench/: hyperfine, /usr/bin/time, Python 3 with NumPy
 set -euo pipefail
@@ -15,8 +15,8 @@ set -euo pipefail
 packages=(g++ cmake make pkg-config libeigen3-dev libboost-dev libcli11-dev nlohmann-json3-dev libfmt-dev libssl-dev
           gnuplot-nox)
 if [[ "${1:-}" == "--tests" ]]; then
-  packages+=(googletest libgtest-dev libbenchmark-dev gcc-arm-none-eabi libnewlib-arm-none-eabi chromium
-             fonts-liberation hyperfine time python3 python3-numpy)
+  packages+=(googletest libgtest-dev libbenchmark-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
+             chromium fonts-liberation hyperfine time python3 python3-numpy)
 elif [[ -n "${1:-}" ]]; then
   echo "usage: scripts/setup.sh [--tests]" >&2
   exit 2
