@@ -118,7 +118,7 @@ target_compile_definitions(test_firmware PRIVATE PLUMB_FW_TABLE_JSON="${fw_table
 # with QEMU's instruction trace, gives the instructions per frame.
 if(PLUMB_BUILD_FIRMWARE_CROSS)
   find_program(PLUMB_QEMU_ARM qemu-system-arm)
-  if(NOT PLUMB_QEMU_ARM)
+  if(NOT PLUMB_QEMU_ARM OR NOT EXISTS "${PLUMB_QEMU_ARM}")
     message(FATAL_ERROR "PLUMB_BUILD_FIRMWARE_CROSS runs the corrector on an emulated Cortex-M4 and needs "
                         "qemu-system-arm, which was not found: install Debian's qemu-system-arm "
                         "(scripts/setup.sh --tests installs it)")
@@ -213,6 +213,10 @@ plumb_configure_test(tests_without_gtest EXPECT_ERROR "PLUMB_BUILD_TESTS needs G
                      -DPLUMB_BUILD_TESTS=ON -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON)
 plumb_configure_test(cross_without_compiler EXPECT_ERROR "PLUMB_BUILD_FIRMWARE_CROSS needs arm-none-eabi-gcc.*gcc-arm-none-eabi"
                      -DPLUMB_BUILD_FIRMWARE_CROSS=ON -DPLUMB_ARM_GCC=/nonexistent/arm-none-eabi-gcc)
+if(PLUMB_BUILD_FIRMWARE_CROSS)  # the cross compiler is there; QEMU is not
+  plumb_configure_test(cross_without_qemu EXPECT_ERROR "needs qemu-system-arm.*Debian's qemu-system-arm"
+                       -DPLUMB_BUILD_TESTS=ON -DPLUMB_BUILD_FIRMWARE_CROSS=ON -DPLUMB_QEMU_ARM=/nonexistent/qemu-system-arm)
+endif()
 plumb_test(test_evaluation test_evaluation.cpp)
 # The LAS reader and writer over the real LAS files in ../shared/data/las
 # (lasio's test files, MIT: read in place, never copied here).

@@ -504,6 +504,24 @@ TEST(FirmwareExport, UnknownFormatAndBadPrefixAreUsageErrors) {
   EXPECT_NE(b.err.find("'9x' is not a C identifier"), std::string::npos) << b.err;
 }
 
+TEST(FirmwareExport, GridOptionsOutOfRangeAreUsageErrors) {
+  const auto a = run_plumb({"export", PLUMB_FW_TABLE_JSON, "--format", "c-header", "--grid-cols", "4", "-o", "-"});
+  EXPECT_EQ(a.exit_code, 2);
+  EXPECT_NE(a.err.find("--grid-cols: 4 is not in [8, 1440]"), std::string::npos) << a.err;
+  const auto b = run_plumb({"export", PLUMB_FW_TABLE_JSON, "--format", "c-header", "--grid-u-step", "0", "-o", "-"});
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.err.find("--grid-u-step: 0 is not in [0.001, 1]"), std::string::npos) << b.err;
+  EXPECT_TRUE(a.out.empty() && b.out.empty());
+}
+
+TEST(FirmwareExport, GridOptionsSetTheGrid) {
+  const auto r = run_plumb(
+      {"export", PLUMB_FW_TABLE_JSON, "--format", "c-header", "--grid-cols", "72", "--grid-u-step", "0.08", "-o", "-"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("x 72 toolface columns"), std::string::npos);
+  EXPECT_NE(r.out.find("step 0.0799999982"), std::string::npos);
+}
+
 TEST(FirmwareExport, PrefixNamesTheArraysAndMacros) {
   const auto r = run_plumb({"export", PLUMB_FW_TABLE_JSON, "--format", "c-header", "--prefix", "tool7", "-o", "-"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
