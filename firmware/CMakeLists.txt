@@ -1,8 +1,10 @@
 # firmware/CMakeLists.txt - the freestanding firmware corrector (docs/firmware.md).
 # Added by the top-level CMakeLists.txt when PLUMB_BUILD_FIRMWARE,
-# PLUMB_BUILD_FIRMWARE_CROSS or PLUMB_BUILD_TESTS is ON: the test suite holds
-# the firmware to the library (tests/test_firmware.cpp), so the host library
-# is always built with the tests.
+# PLUMB_BUILD_FIRMWARE_CROSS or the plumb tool is built: plumb export builds
+# the tables with the host side (plumb_fw_build.c), and the test suite holds
+# the firmware to the library (tests/test_firmware.cpp). The host library
+# plumb_fw holds both plumb_fw.c (the corrector, all a target links) and
+# plumb_fw_build.c; the cross-build compiles plumb_fw.c alone.
 #
 # What the build proves, rather than a comment:
 #  * plumb_fw compiles as C99 -ffreestanding -pedantic with every warning an
@@ -18,8 +20,10 @@
 #    cross-compiles for a Cortex-M4F with hard float (target
 #    plumb_fw_cortex_m4f), and a size probe links against newlib's libm; test
 #    firmware_cortex_m4f applies the same symbol check to the object, requires
-#    that the linked image holds no allocator or stdio and prints the code size
-#    and the stack use per function.
+#    that the linked image holds no allocator or stdio and that the corrector's
+#    text is at most 2048 bytes, and prints the code size and the stack use per
+#    function. The on-target run under QEMU is in tests/CMakeLists.txt
+#    (test_firmware_qemu).
 
 add_library(plumb_fw STATIC plumb_fw.c plumb_fw_build.c)
 add_library(plumb::plumb_fw ALIAS plumb_fw)

@@ -1,12 +1,14 @@
 // The freestanding firmware corrector (firmware/plumb_fw.h) against the
-// library it ports: plumb_fw_correct against plumb::Corrector::correct_reading
-// with InterpolationMethod::triangulation (the same answers as the library,
-// to float rounding; docs/firmware.md).
+// library it ports, on the host: plumb_fw_correct against
+// plumb::Corrector::correct_reading with InterpolationMethod::triangulation
+// (the same answers as the library, to float rounding) and, for the exported
+// grid, with InterpolationMethod::spline (within its measured bounds;
+// docs/firmware.md). The same on an emulated Cortex-M4F: test_firmware_qemu.
 // Tables come from the virtual stand through the CLI, as a user makes them
 // (plumb simulate stand, plumb calibrate with limits); orientations from the
 // rotation-matrix forward model (tests/forward_model.hpp). The exported C
 // header (plumb export --format c-header), written at build time and compiled
-// as C99 (firmware_header_table.c), is fed to plumb_fw_init.
+// as C99 (firmware_header_table.c), holds the tables plumb_fw_check accepts.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -531,7 +533,7 @@ TEST(FirmwareExport, PrefixNamesTheArraysAndMacros) {
     EXPECT_NE(r.out.find(s), std::string::npos) << s;
 }
 
-// --- plumb_fw_init refuses what plumb::NodeGrid / plumb::Triangulation refuse. ---
+// --- plumb_fw_build_triangulation refuses what plumb::NodeGrid / plumb::Triangulation refuse. ---
 
 struct SmallTable {
   // 3 rows x 4 positions near 0.25, 1, 4 deg, toolfaces every 90 deg.
