@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <sstream>
 #include <array>
 #include <cmath>
 #include <map>
@@ -138,13 +139,17 @@ StandSpreads read_stand_spreads(std::istream& input, const std::string& name) {
 
 CalibrationReportData load_calibration_report_data(const CalibrationReportFiles& files) {
   CalibrationReportData d;
-  d.table = read_table_file(files.table_path);
+  TableFile table = read_table_file(files.table_path, TableReadOptions{files.accept_edited_table});
+  d.table = std::move(table.table);
+  d.table_warning = std::move(table.warning);
   d.table_file = files.table_path;
   d.noise = read_noise_file(files.noise_path);
   d.noise_file = files.noise_path;
   {
-    csv::Input stand(files.stand_path);
-    d.stand = read_stand_spreads(stand.stream(), stand.name());
+    const std::string bytes = csv::read_whole(files.stand_path);
+    check_table_source(d.table, files.table_path, files.stand_path, bytes);
+    std::istringstream stand(bytes);
+    d.stand = read_stand_spreads(stand, files.stand_path);
   }
   {
     csv::Input check(files.check_path);
@@ -942,6 +947,8 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
       options.method ? "as asked"
                      : (table.default_method ? "the table's recorded default" : "spline: the table records no default"),
       extrapolation_name(options.below))});
+  if (!table.accepted_edit.empty())
+    table_sec.blocks.push_back(report::Paragraph{"Warning: " + table.accepted_edit + "."});
   table_sec.blocks.push_back(pmax_figure(table, curves));
   table_sec.blocks.push_back(error_surface_figure(table, corrector, method));
   table_sec.blocks.push_back(limits_table(table.limits));

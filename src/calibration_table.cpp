@@ -8,9 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "canonical_json.hpp"
 #include "json_reader.hpp"
 #include "plumb/correction.hpp"
 #include "plumb/csv.hpp"
+#include "plumb/digest.hpp"
 #include "plumb/error.hpp"
 #include "plumb/frames.hpp"
 #include "plumb/simulate.hpp"
@@ -127,6 +129,9 @@ CalibrationTable build_table(const std::vector<StandPosition>& positions, const 
   table.reference_tilt = ref.tilt;
   table.reference_inc_deg = ref.inc_deg;
   table.created_by = fmt::format("plumb {}", version_string);
+  double g_sum = 0;
+  for (const auto& p : positions) g_sum += norm(p.g_mean);
+  table.stand_g_total = g_sum / static_cast<double>(positions.size());
   for (std::size_t i = 0; i + 1 < tilts.size(); ++i)
     if (!(tilts[i].inc_deg < tilts[i + 1].inc_deg))
       fail(tilts[i + 1].at.front().p->line, fmt::format("tilts {} and {} have the same mean inclination {:.4f} deg",
@@ -249,6 +254,10 @@ std::string table_to_json(const CalibrationTable& t) {
   if (t.limits) j["limits"] = limits_to_json(*t.limits);
   if (t.model) j["model"] = model_to_json(*t.model);
   if (t.default_method) j["default_method"] = default_method_to_json(*t.default_method);
+  if (t.stand_g_total) j["made"]["stand_g_total"] = *t.stand_g_total;
+  if (!t.accepted_edit.empty()) j["made"]["accepted_edit"] = t.accepted_edit;
+  // The content digest over everything above (docs/formats.md, "Content digest").
+  j["made"]["content_sha256"] = sha256_hex(detail::canonical_json(j));
   return j.dump(2) + "\n";
 }
 
@@ -390,8 +399,16 @@ ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable
 
 }  // namespace
 
-CalibrationTable table_from_json(const std::string& text, const std::string& file) {
-  const json doc = detail::parse_json(text, file);
+namespace {
+
+// The content digest of a parsed table document: of its canonical text
+// without made.content_sha256.
+std::string content_sha256(json doc) {
+  if (doc.is_object() && doc.contains("made") && doc["made"].is_object()) doc["made"].erase("content_sha256");
+  return sha256_hex(detail::canonical_json(doc));
+}
+
+CalibrationTable fields_from_json(const json& doc, const std::string& file) {
   const detail::JsonField root(doc, file);
   if (!doc.is_object()) root.fail("not a calibration table: the document is not a JSON object");
   const std::string schema = root["schema"].text();
@@ -410,6 +427,12 @@ CalibrationTable table_from_json(const std::string& text, const std::string& fil
   t.average = made["average"].count();
   t.reference_tilt = made["reference_tilt"].integer();
   t.reference_inc_deg = made["reference_inc_deg"].number();
+  if (const auto g = made.find("stand_g_total")) {
+    t.stand_g_total = g->number();
+    if (!(*t.stand_g_total > 0)) g->fail(fmt::format("a magnitude is > 0, got {}", *t.stand_g_total));
+  }
+  if (const auto a = made.find("accepted_edit")) t.accepted_edit = a->text();
+  if (const auto c = made.find("content_sha256")) c->text();  // a string, when there
   const auto rows = root["rows"];
   const std::size_t n_rows = rows.array_size(2);
   for (std::size_t i = 0; i < n_rows; ++i) {
@@ -445,6 +468,58 @@ CalibrationTable table_from_json(const std::string& text, const std::string& fil
   return t;
 }
 
-CalibrationTable read_table_file(const std::string& path) { return table_from_json(csv::read_whole(path), path); }
+}  // namespace
+
+std::string table_content_sha256(const std::string& json_text, const std::string& file) {
+  return content_sha256(detail::parse_json(json_text, file));
+}
+
+TableFile read_table(const std::string& text, const std::string& file, const TableReadOptions& options) {
+  const json doc = detail::parse_json(text, file);
+  TableFile out{fields_from_json(doc, file), TableSeal::intact, {}};
+  const json& made = doc["made"];
+  if (!made.contains("content_sha256") || made["content_sha256"].is_null()) {
+    out.seal = TableSeal::unsealed;
+    out.warning = fmt::format(
+        "{}: the table has no content digest (made.content_sha256; written by {}, before plumb sealed its tables): "
+        "an edit of its nodes or limits cannot be detected; write it again with this plumb (plumb limits -o) to "
+        "seal it",
+        file, out.table.created_by);
+    return out;
+  }
+  const std::string recorded = made["content_sha256"].get<std::string>();
+  const std::string computed = content_sha256(doc);
+  if (recorded == computed) return out;
+  const std::string what = fmt::format(
+      "the table was edited since plumb wrote it: its content digest is {}, made.content_sha256 says {} (a node, "
+      "P_max, a limit or another value was changed)",
+      computed, recorded);
+  if (!options.accept_edited) throw DataError(file, 0, what + "; give --accept-edited-table to use it knowingly");
+  out.seal = TableSeal::edited;
+  const std::string accepted = fmt::format("{}: {}; accepted with --accept-edited-table", file, what);
+  out.table.accepted_edit = out.table.accepted_edit.empty() ? accepted : out.table.accepted_edit + "; then " + accepted;
+  out.warning = accepted;
+  return out;
+}
+
+TableFile read_table_file(const std::string& path, const TableReadOptions& options) {
+  return read_table(csv::read_whole(path), path, options);
+}
+
+CalibrationTable table_from_json(const std::string& text, const std::string& file) {
+  return read_table(text, file, {}).table;
+}
+
+CalibrationTable read_table_file(const std::string& path) { return read_table_file(path, {}).table; }
+
+void check_table_source(const CalibrationTable& table, const std::string& table_file, const std::string& stand_path,
+                        std::string_view bytes) {
+  const std::string digest = sha256_hex(bytes);
+  if (digest == table.source_sha256) return;
+  throw DataError(stand_path, 0,
+                  fmt::format("not the stand file table {} was built from: its SHA-256 is {}, the table's "
+                              "made.source_sha256 is {} (made.source_file '{}')",
+                              table_file, digest, table.source_sha256, table.source_file));
+}
 
 }  // namespace plumb

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cstdint>
+#include <iostream>
 #include <vector>
 
 #include "plumb/csv.hpp"
@@ -38,6 +39,29 @@ CLI::Validator whole_number() {
       "");
 }
 
-CalibrationTable load_table(const std::string& path) { return read_table_file(path); }
+void add_accept_edited_table(CLI::App& cmd, bool& accept) {
+  cmd.add_flag("--accept-edited-table", accept,
+               "use a table whose content digest does not match (edited since plumb wrote it); the outputs record it");
+}
+
+namespace {
+std::vector<std::string>& deferred() {
+  static std::vector<std::string> lines;
+  return lines;
+}
+}  // namespace
+
+void defer_message(std::string line) { deferred().push_back(std::move(line)); }
+
+void print_deferred_messages() {
+  for (const std::string& line : deferred()) std::cerr << line << '\n';
+  deferred().clear();
+}
+
+CalibrationTable load_table(const std::string& path, bool accept_edited) {
+  TableFile f = read_table_file(path, TableReadOptions{accept_edited});
+  if (!f.warning.empty()) defer_message("plumb: warning: " + f.warning);
+  return std::move(f.table);
+}
 
 }  // namespace plumb::cli

@@ -19,7 +19,20 @@ Vec3<double> parse_triple(const std::string& option, const std::string& text);
 /// the library's (ParameterError, named by its flag).
 CLI::Validator whole_number();
 
-/// Reads and validates a calibration table file (plumb::read_table_file).
-CalibrationTable load_table(const std::string& path);
+/// Adds --accept-edited-table to a command that reads a table.
+void add_accept_edited_table(CLI::App& cmd, bool& accept);
+
+/// Reads and validates a calibration table file and its content digest
+/// (plumb::read_table_file): an edited table is refused unless
+/// `accept_edited` (--accept-edited-table); an accepted edit and a table
+/// without a digest are warned of on stderr once the command has succeeded
+/// (defer_message).
+CalibrationTable load_table(const std::string& path, bool accept_edited);
+
+/// A line for stderr ("plumb: warning: ...") printed when the command has
+/// succeeded, after its own messages: an error stays one line.
+void defer_message(std::string line);
+/// Prints the deferred lines (main, after a command has succeeded).
+void print_deferred_messages();
 
 }  // namespace plumb::cli

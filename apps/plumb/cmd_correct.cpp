@@ -31,6 +31,7 @@ struct CorrectOptions {
   std::string average = "1";  // a whole number, or "auto" (AutoAverage)
   std::size_t smooth = 1;
   std::optional<double> max_inc_deg;
+  bool accept_edited_table = false;
 };
 
 // An output row waiting for its smoothed values (--smooth).
@@ -40,7 +41,7 @@ struct PendingRow {
 };
 
 void run_correct(const CorrectOptions& o) {
-  const CalibrationTable loaded = load_table(o.table);
+  const CalibrationTable loaded = load_table(o.table, o.accept_edited_table);
   const InterpolationMethod method = o.method.empty() ? recorded_default_method(loaded) : parse_method(o.method);
   const CorrectorOptions copt{method, parse_extrapolation(o.extrapolate), o.max_inc_deg};
   const Corrector corrector(loaded, copt, o.table);
@@ -84,6 +85,7 @@ void run_correct(const CorrectOptions& o) {
   writer->note(
       fmt::format("plumb correct: table {} (sensor '{}', source sha256 {}), method {}, below the lowest row {}",
                   o.table, table.sensor_id, table.source_sha256, method_name(method), o.extrapolate));
+  if (!table.accepted_edit.empty()) writer->note("warning: " + table.accepted_edit);
   if (const ResidualModel* m = corrector.residual_model())
     writer->note(fmt::format(
         "model (docs/model.md): d0 = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}), {}; the residual added in {} of "
@@ -184,6 +186,7 @@ void add_correct(CLI::App& app) {
   auto* cmd = app.add_subcommand("correct", "Correct toolface by the table, then azimuth from it (eq. 3)");
   cmd->add_option("table", o->table, "table JSON from plumb calibrate")->required();
   add_log_options(*cmd, o->log);
+  add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->add_option("--method", o->method,
                   "interpolation: spline (Hyman-limited Akima), triangulation, linear, or model (the residual-error "
                   "model's absolute correction, docs/model.md); default: the table's recorded default "

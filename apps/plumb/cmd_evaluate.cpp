@@ -26,7 +26,7 @@ struct EvaluateOptions {
   std::string table, input, axes, extrapolate = "inverse_sine", positions, noise, sigma, mag_sigma;
   std::vector<std::string> methods;  // empty: the table's recorded default
   std::optional<std::size_t> row_samples;
-  bool json = false;
+  bool json = false, accept_edited_table = false;
 };
 
 nlohmann::json opt_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
@@ -40,7 +40,7 @@ void run_evaluate(const EvaluateOptions& o) {
   if (!o.mag_sigma.empty() && o.sigma.empty()) throw UsageError("--mag-sigma goes with --sigma");
   if (o.row_samples && o.noise.empty()) throw UsageError("--row-samples goes with --noise");
   const AxisMap axes = AxisMap::parse(o.axes);
-  const CalibrationTable table = load_table(o.table);
+  const CalibrationTable table = load_table(o.table, o.accept_edited_table);
   const std::vector<std::string> methods =
       o.methods.empty() ? std::vector<std::string>{method_name(recorded_default_method(table))} : o.methods;
   std::vector<Corrector> correctors;
@@ -76,6 +76,7 @@ void run_evaluate(const EvaluateOptions& o) {
 
   if (!o.positions.empty()) {
     csv::AtomicOutput out(o.positions);
+    if (!table.accepted_edit.empty()) out.stream() << "# warning: " << table.accepted_edit << "\n";
     csv::write_row(out.stream(),
                    {"station", "inc_deg", "set_inc", "set_tf", "set_azi", "tf_deg", "tf_corr_deg", "azi_deg",
                     "azi_corr_deg", "dtf_raw_deg", "dtf_corr_deg", "dazi_raw_deg", "dazi_corr_deg", "flags",
@@ -140,22 +141,23 @@ void run_evaluate(const EvaluateOptions& o) {
                        {"azi_corr_to_limit", opt_json(b.azi_to_limit)},
                        {"corrected", corrected}});
     }
-    std::cout << nlohmann::json{{"table", o.table},
-                                {"check", o.input},
-                                {"method", methods.front()},
-                                {"methods", methods},
-                                {"noise_limit",
-                                 {{"from", ev.has_clean ? "clean" : (noise ? "model" : "none")},
-                                  {"clean_readings", ev.has_clean},
-                                  {"model", ev.noise_model_note.empty() ? nlohmann::json(nullptr)
-                                                                        : nlohmann::json(ev.noise_model_note)}}},
-                                {"bands", bands}}
-                     .dump(2)
-              << "\n";
+    nlohmann::json summary{
+        {"table", o.table},
+        {"check", o.input},
+        {"method", methods.front()},
+        {"methods", methods},
+        {"noise_limit",
+         {{"from", ev.has_clean ? "clean" : (noise ? "model" : "none")},
+          {"clean_readings", ev.has_clean},
+          {"model", ev.noise_model_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(ev.noise_model_note)}}},
+        {"bands", bands}};
+    if (!table.accepted_edit.empty()) summary["accepted_edit"] = table.accepted_edit;
+    std::cout << summary.dump(2) << "\n";
     return;
   }
   std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", o.table, o.input,
                            methods.front());
+  if (!table.accepted_edit.empty()) std::cout << "warning: " << table.accepted_edit << "\n";
   std::cout << fmt::format("noise limit (the error a perfect correction would leave): {}\n", limit_source);
   if (!ev.noise_model_note.empty()) std::cout << "  model: " << ev.noise_model_note << "\n";
   std::cout << "  band              n   inc_deg | tf raw mean/max   corr mean/max   ratio  limit clean/model  "
@@ -209,6 +211,7 @@ void add_evaluate(CLI::App& app) {
                   "else the record's N)");
   cmd->add_option("-o,--positions", o->positions, "also write every position's errors to this CSV (first method)");
   cmd->add_flag("--json", o->json, "print the bands as JSON");
+  add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->callback([o] { run_evaluate(*o); });
 }
 

@@ -37,6 +37,7 @@ struct ExportOptions {
   std::string table, format, output, prefix = "plumb_table";
   double grid_u_step = 0.04;  // ln(theta) step of the grid's lines
   int grid_cols = 360;        // toolface columns of the grid (every 1 deg)
+  bool accept_edited_table = false;
 };
 
 // C float literal that reads back as exactly `value` rounded to float: %.9g
@@ -158,6 +159,7 @@ std::string c_header(const CalibrationTable& t, const std::string& table_path, c
       CalibrationTable::schema_version, digest, comment_text(t.created_by), comment_text(t.source_file),
       comment_text(t.source_sha256), t.reference_tilt, t.reference_inc_deg, t.rows.size(), t.rows.front().nodes.size(),
       prefix, prefix, grid.lines, double(grid.u_first), double(grid.u_step), grid.cols);
+  if (!t.accepted_edit.empty()) h += fmt::format(" * WARNING: {}\n", comment_text(t.accepted_edit));
   if (t.limits) {
     h += fmt::format(" * limits (the paper's eq. (7) and (9)): dead zone theta_lim = {:.6g} deg (eq. 7)",
                      t.limits->inc_lim_deg);
@@ -226,7 +228,7 @@ void run_export(const ExportOptions& o) {
     throw UsageError(fmt::format("--grid-u-step: {} is not in [0.001, 1]", o.grid_u_step));
   if (o.grid_cols < 8 || o.grid_cols > 1440)
     throw UsageError(fmt::format("--grid-cols: {} is not in [8, 1440]", o.grid_cols));
-  const CalibrationTable table = load_table(o.table);
+  const CalibrationTable table = load_table(o.table, o.accept_edited_table);
   const std::size_t rows = table.rows.size();
   const std::size_t cols = table.rows.empty() ? 0 : table.rows.front().nodes.size();
   if (rows > PLUMB_FW_MAX_ROWS || cols > PLUMB_FW_MAX_COLS)
@@ -290,6 +292,7 @@ void add_export(CLI::App& app) {
   cmd->add_option("--prefix", o->prefix, "C name of the tables; macros are its upper case")->capture_default_str();
   cmd->add_option("--grid-u-step", o->grid_u_step, "grid step in ln(theta) (the spline's grid)")->capture_default_str();
   cmd->add_option("--grid-cols", o->grid_cols, "grid columns in toolface (the spline's grid)")->capture_default_str();
+  add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->footer(
       "Writes static const plumb_fw_table PREFIX_triangulation and PREFIX_grid (the spline surface on a\n"
       "regular grid), each sealed with a CRC-32, and PREFIX_SENSOR_ID, _TABLE_SHA256, _TABLE_SCHEMA_VERSION.\n"

@@ -18,14 +18,15 @@ namespace plumb::cli {
 
 namespace {
 struct LimitsOptions {
-  std::string table, sigma, noise, mu = "0,0,0", output;
+  std::string table, sigma, noise, mu = "0,0,0", output, stand;
   double inc_accuracy_deg = 0;
-  bool json = false;
+  bool json = false, accept_edited_table = false;
 };
 
 void run_limits(const LimitsOptions& o) {
   if (o.sigma.empty() == o.noise.empty()) throw UsageError("give exactly one of --sigma and --noise");
-  CalibrationTable table = load_table(o.table);
+  CalibrationTable table = load_table(o.table, o.accept_edited_table);
+  if (!o.stand.empty()) check_table_source(table, o.table, o.stand, csv::read_whole(o.stand));
   Vec3<double> sigma{}, mu = parse_triple("--mu", o.mu);
   if (!o.sigma.empty()) {
     sigma = parse_triple("--sigma", o.sigma);
@@ -46,6 +47,7 @@ void run_limits(const LimitsOptions& o) {
                      {"inc_accuracy_deg", l.inc_accuracy_deg},
                      {"sigma_xyz", l.sigma_xyz},
                      {"note", l.inc_min_note}};
+    if (!table.accepted_edit.empty()) j["accepted_edit"] = table.accepted_edit;
     if (l.model)
       j["model"] = {{"inc_min_deg", opt(l.model->inc_min_deg)},
                     {"inc_extrap_deg", opt(l.model->inc_extrap_deg)},
@@ -54,6 +56,7 @@ void run_limits(const LimitsOptions& o) {
     std::cout << j.dump(2) << "\n";
     return;
   }
+  if (!table.accepted_edit.empty()) std::cout << "warning: " << table.accepted_edit << "\n";
   std::cout << fmt::format("dead zone (eq. 7): theta_lim = |{}| + 2 x {:.5f} = {:.4f} deg\n", l.inc_accuracy_deg,
                            l.sigma_inc_deg, l.inc_lim_deg);
   if (l.inc_min_deg)
@@ -93,6 +96,9 @@ void add_limits(CLI::App& app) {
       ->required();
   cmd->add_option("-o,--output", o->output, "write the table with the limits stored in it");
   cmd->add_flag("--json", o->json, "print {\"inc_lim_deg\",\"inc_min_deg\",...} as JSON");
+  cmd->add_option("--stand", o->stand,
+                  "the stand CSV the table was built from: refused unless its SHA-256 is the table's source_sha256");
+  add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->callback([o] { run_limits(*o); });
 }
 

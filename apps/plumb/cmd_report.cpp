@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_options.hpp"
 #include "commands.hpp"
 #include "plumb/calibration_report.hpp"
 
@@ -24,7 +25,9 @@ void add_report(CLI::App& app) {
   cmd->add_option("table", o->files.table_path, "table JSON (plumb calibrate; with limits from plumb limits -o)")
       ->required();
   cmd->add_option("--noise", o->files.noise_path, "NOISE.json from plumb noise -o")->required();
-  cmd->add_option("--stand", o->files.stand_path, "the stand CSV the table was built from")->required();
+  cmd->add_option("--stand", o->files.stand_path,
+                  "the stand CSV the table was built from (its SHA-256 must be the table's source_sha256)")
+      ->required();
   cmd->add_option("--check", o->files.check_path, "check CSV with set_inc,set_tf,set_azi")->required();
   cmd->add_option("--model", o->files.model_path, "plumb model --json output; default: run the model here");
   cmd->add_option("--method", o->method,
@@ -33,10 +36,13 @@ void add_report(CLI::App& app) {
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row")->capture_default_str();
   cmd->add_option("--seed", o->report.seed, "Monte Carlo seed (without --model)")->capture_default_str();
   cmd->add_option("-o,--output", o->output, "report HTML to write")->capture_default_str();
+  add_accept_edited_table(*cmd, o->files.accept_edited_table);
   cmd->callback([o] {
     if (!o->method.empty()) o->report.method = parse_method(o->method);
     o->report.below = parse_extrapolation(o->extrapolate);
-    const auto rep = build_calibration_report(load_calibration_report_data(o->files), o->report);
+    const CalibrationReportData data = load_calibration_report_data(o->files);
+    if (!data.table_warning.empty()) defer_message("plumb: warning: " + data.table_warning);
+    const auto rep = build_calibration_report(data, o->report);
     report::render_html(rep.report, o->output);
     std::cerr << "plumb: wrote " << o->output << "\n";
   });

@@ -2,13 +2,14 @@
 // or I/O error (one line "plumb: error: FILE:LINE: what"), 2 usage error (one
 // line "plumb: usage: what"; a library parameter out of range is named by the
 // flag that sets it, apps/plumb/parameter_flags.cpp).
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <iostream>
 
+#include "cli_options.hpp"
 #include "commands.hpp"
 #include "parameter_flags.hpp"
 #include "plumb/error.hpp"
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   plumb::cli::add_simulate(app);
   try {
     app.parse(argc, argv);
+    plumb::cli::print_deferred_messages();
   } catch (const CLI::CallForHelp&) {
     std::cout << app.help();
     return 0;

@@ -54,11 +54,12 @@ StandSpreads read_stand_spreads(std::istream& in, const std::string& name);
 
 /// The files a report is made from.
 struct CalibrationReportFiles {
-  std::string table_path;  ///< table JSON (with limits, ideally)
-  std::string noise_path;  ///< NOISE.json of plumb noise
-  std::string stand_path;  ///< the stand CSV the table came from (Fig. 3)
-  std::string check_path;  ///< check CSV with set values (Figs. 6-7)
-  std::string model_path;  ///< plumb model --json output (Figs. 1, 2, 4); empty: the builder runs the model
+  std::string table_path;            ///< table JSON (with limits, ideally)
+  std::string noise_path;            ///< NOISE.json of plumb noise
+  std::string stand_path;            ///< the stand CSV the table came from (Fig. 3)
+  std::string check_path;            ///< check CSV with set values (Figs. 6-7)
+  std::string model_path;            ///< plumb model --json output (Figs. 1, 2, 4); empty: the builder runs the model
+  bool accept_edited_table = false;  ///< read a table whose content digest does not match (TableReadOptions)
 };
 
 /// What a report shows, loaded; each with the name of the file it came from,
@@ -66,6 +67,7 @@ struct CalibrationReportFiles {
 struct CalibrationReportData {
   CalibrationTable table;
   std::string table_file;
+  std::string table_warning;  ///< TableFile::warning: an accepted edit, or no content digest
   NoiseReport noise;
   std::string noise_file;
   StandSpreads stand;
@@ -75,7 +77,9 @@ struct CalibrationReportData {
   std::string model_file;
 };
 
-/// Reads every file (DataError naming the file on bad data).
+/// Reads every file (DataError naming the file on bad data), the table with
+/// its content digest checked (read_table_file) and the stand file against
+/// the table's made.source_sha256 (check_table_source).
 CalibrationReportData load_calibration_report_data(const CalibrationReportFiles& files);
 
 // ---- Building

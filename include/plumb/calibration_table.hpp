@@ -18,6 +18,7 @@
 #include <istream>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "plumb/angles.hpp"
@@ -108,7 +109,16 @@ struct CalibrationTable {
   std::string sensor_id;      ///< identity of the tool (serial, model)
   std::string source_file;    ///< stand file name as given
   std::string source_sha256;  ///< digest of the stand file's bytes
-  std::size_t average = 0;    ///< rows averaged per position (0: all rows of a station)
+  /// Mean |G| of the stand positions, in the stand file's unit: the |G| a
+  /// log of this tool in the same unit should show (plumb/qc.hpp); absent
+  /// in tables of older plumb.
+  std::optional<double> stand_g_total;
+  /// Empty, unless the table was read although its content digest did not
+  /// match (TableReadOptions::accept_edited): then what was accepted, in
+  /// words, naming the file; written into every output made from it (a
+  /// table written again keeps it as `made.accepted_edit`).
+  std::string accepted_edit;
+  std::size_t average = 0;  ///< rows averaged per position (0: all rows of a station)
   long long reference_tilt = 0;
   double reference_inc_deg = 0;
   std::string created_by;      ///< "plumb VERSION"
@@ -160,8 +170,52 @@ std::vector<StandPosition> stand_positions(const std::vector<StandRow>& rows, co
 /// The table's file, schema plumb.calibration_table, version 1 (docs/formats.md):
 /// JSON with 2-space indentation, keys in alphabetical order, numbers that
 /// read back exactly; `limits`, `model` and `default_method` only when the
-/// table has them.
+/// table has them; `made.content_sha256` the table's content digest
+/// (table_content_sha256).
 std::string table_to_json(const CalibrationTable& table);
+/// The content digest of a table document (docs/formats.md, "Content
+/// digest"): the SHA-256 (lower-case hex) of the RFC 8785 canonical text
+/// (plumb/digest.hpp) of the whole document less `made.content_sha256`.
+/// Over values, not bytes: indentation and the order of keys do not change
+/// it, any changed value does. DataError naming `file` on a syntax error.
+std::string table_content_sha256(const std::string& json_text, const std::string& file);
+
+/// What a table file's own content digest (`made.content_sha256`) says.
+enum class TableSeal {
+  intact,    ///< it matches: the content is what plumb wrote
+  edited,    ///< it does not: the table was changed since plumb wrote it
+  unsealed,  ///< there is none: a table of a plumb before content digests
+};
+
+struct TableReadOptions {
+  /// Read a table whose digest does not match instead of refusing it; its
+  /// accepted_edit then says so.
+  bool accept_edited = false;
+};
+
+/// A table as read, with what its digest said.
+struct TableFile {
+  CalibrationTable table;
+  TableSeal seal = TableSeal::intact;
+  /// For edited (accepted) and unsealed: one line for the user, naming the
+  /// file ("T.json: the table has no content digest ...").
+  std::string warning;
+};
+
+/// Reads a table (table_from_json) and checks its content digest: an edited
+/// table is a DataError naming `file` ("the table was edited since plumb
+/// wrote it: ...") unless options.accept_edited; an unsealed one is read,
+/// with a warning. The fields are checked first: a bad field is named as
+/// such, edited or not.
+TableFile read_table(const std::string& text, const std::string& file, const TableReadOptions& options);
+/// read_table of a file ("-" = standard input).
+TableFile read_table_file(const std::string& path, const TableReadOptions& options);
+
+/// Checks that the stand file `stand_path` with content `bytes` is the one
+/// the table came from (its SHA-256 is made.source_sha256): a DataError
+/// naming the stand file and `table_file` otherwise.
+void check_table_source(const CalibrationTable& table, const std::string& table_file, const std::string& stand_path,
+                        std::string_view bytes);
 /// Writes table_to_json(table) to `path` whole or not at all ("-" = standard output).
 void write_table_file(const std::string& path, const CalibrationTable& table);
 /// Parses and validates a table. Every key is required except `units`,
@@ -174,7 +228,9 @@ void write_table_file(const std::string& path, const CalibrationTable& table);
 /// of at least three nodes with inc in (0, 180), tf in [0, 360), dphi in
 /// (-180, 180], the last row the reference tilt. A DataError names `file` and
 /// the field ("field 'rows[2].nodes[0].tf_deg': expected a number"); a JSON
-/// syntax error names the line.
+/// syntax error names the line. The content digest is checked as read_table
+/// checks it with the default options: an edited table is refused, an
+/// unsealed one read.
 CalibrationTable table_from_json(const std::string& text, const std::string& file);
 /// Reads a table file ("-" = standard input) by table_from_json.
 CalibrationTable read_table_file(const std::string& path);
