@@ -24,6 +24,7 @@ add_library(plumb
   noise.cpp
   noise_model.cpp
   process.cpp
+  qc.cpp
   random.cpp
   residual_model.cpp
   report_gnuplot.cpp

@@ -62,7 +62,7 @@ const char* extrapolation_name(Extrapolation e) {
   return "?";
 }
 
-const std::array<CorrectionFlagInfo, 8> correction_flags{{
+const std::array<CorrectionFlagInfo, 11> correction_flags{{
     {CorrectionFlag::corrected, "corrected", "inside the table, the toolface correction interpolated and applied"},
     {CorrectionFlag::extrapolated, "extrapolated",
      "below the table's lowest row, the correction extrapolated and applied"},
@@ -73,6 +73,9 @@ const std::array<CorrectionFlagInfo, 8> correction_flags{{
     {CorrectionFlag::vertical, "vertical", "no toolface at all (x = y = 0)"},
     {CorrectionFlag::no_magnetic, "no_magnetic", "no magnetometer reading, no azimuth"},
     {CorrectionFlag::null_input, "null_input", "a triad value of the row is NULL: what it needs is NULL too"},
+    {CorrectionFlag::gtotal_off, "gtotal_off", "|G| outside the tolerance of its expected value (--g-total, --g-tol)"},
+    {CorrectionFlag::btotal_off, "btotal_off", "|B| outside the tolerance of its expected value (--b-total, --b-tol)"},
+    {CorrectionFlag::dip_off, "dip_off", "the magnetic dip outside the tolerance of its expected value (--dip)"},
 }};
 
 std::string correction_flag_words(unsigned flags) {

@@ -60,6 +60,7 @@ class BlockJob {
       job_.corrector->correct_block(s.triads, s.results);
     else
       station_angles_block(s.triads, s.results);
+    if (job_.qc) apply_qc(*job_.qc, s.results);
     for (std::size_t i = 0; i < s.rows.size(); ++i)
       if (std::isnan(s.results.inc_deg[i]))  // G not finite once squared (|G| overflows)
         job_.reader->fail(s.rows[i].line, "gravity reading is not finite: no direction");

@@ -31,10 +31,11 @@ void run_angles(const AnglesOptions& o) {
   const auto writer = open_log_writer(o.log, in, out.stream(), inserted, computed, !with_count);
   note_axes(in, *writer);
   if (!average) note_auto_average(in, *writer);
+  const FrameQc qc = resolve_qc(o.log, nullptr, {}, in, *writer);
   const FrameTextFormat format{o.log.digits, false, false};
   const FlagWords words("ok");
   if (block_path(o.log, in, average, 1)) {
-    write_csv_blocks(o.log, in, *writer, out.stream(), frames, nullptr, format, words);
+    write_csv_blocks(o.log, in, *writer, out.stream(), frames, nullptr, qc, format, words);
     out.commit();
     print_messages(in);
     return;
@@ -50,7 +51,7 @@ void run_angles(const AnglesOptions& o) {
     values.flags = frame.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
     values.line = frame.line;
     if (frame.has_gravity) {
-      compute_frame(frame, nullptr, *in.rows, block, results);
+      compute_frame(frame, nullptr, qc, *in.rows, block, results);
       append_frame_text(values.text, results, 0, format, words);
       values.flags |= results.flags[0];
       magnitudes.add(results.g_total[0], results.b_total[0], in, *writer);

@@ -114,10 +114,11 @@ void run_correct(const CorrectOptions& o) {
         "toolface and azimuth over {} frames (centred, truncated at a change of station and at an empty or NULL "
         "value; paper, \"Problem statement\": filter the corrected curves)",
         o.smooth));
+  const FrameQc qc = resolve_qc(o.log, &table, o.table, in, *writer);
   const FrameTextFormat format{o.log.digits, true, with_sd};
   const FlagWords words("");
   if (block_path(o.log, in, average, o.smooth)) {
-    write_csv_blocks(o.log, in, *writer, out.stream(), frames, &corrector, format, words);
+    write_csv_blocks(o.log, in, *writer, out.stream(), frames, &corrector, qc, format, words);
     out.commit();
     print_messages(in);
     return;
@@ -149,7 +150,7 @@ void run_correct(const CorrectOptions& o) {
     values.line = frame.line;
     std::optional<double> corrected[2];  // tf_corr, azi_corr, rad
     if (frame.has_gravity) {
-      compute_frame(frame, &corrector, rows, block, results);
+      compute_frame(frame, &corrector, qc, rows, block, results);
       append_frame_text(values.text, results, 0, format, words);
       values.flags |= results.flags[0];
       corrected[0] = rad(results.tf_corr_deg[0]);

@@ -43,6 +43,18 @@ void add_log_options(CLI::App& cmd, LogOptions& o) {
                  "threads for a CSV read and written row by row (no --average, no --smooth); default: the "
                  "machine's; the output is the same for any number")
       ->check(CLI::Range(1u, 64u));
+  cmd.add_option("--g-total", o.qc.g_total,
+                 "expected |G| in the accelerometer's unit: frames outside --g-tol of it are flagged gtotal_off "
+                 "(correct: default the table's stand |G|)");
+  cmd.add_option("--b-total", o.qc.b_total,
+                 "expected |B| in the magnetometer's unit (the site's field): frames outside --b-tol are flagged "
+                 "btotal_off");
+  cmd.add_option("--dip", o.qc.dip_deg,
+                 "expected magnetic dip, deg, positive down (the site's): frames outside --dip-tol are flagged "
+                 "dip_off");
+  cmd.add_option("--g-tol", o.qc.g_tol, "relative tolerance of |G| (0.006: 0.6 %)")->capture_default_str();
+  cmd.add_option("--b-tol", o.qc.b_tol, "relative tolerance of |B|")->capture_default_str();
+  cmd.add_option("--dip-tol", o.qc.dip_tol_deg, "tolerance of the dip, deg")->capture_default_str();
   cmd.add_option("--suffix", o.suffix,
                  "LAS output: append this to the mnemonic of every curve plumb writes (INC_PL with _PL), for an input "
                  "that already holds curves of those names");
@@ -295,8 +307,8 @@ void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std
   write_frame_text(b, i, format, words, sink);
 }
 
-void compute_frame(const Frame& frame, const Corrector* corrector, const RowSource& rows, TriadBlock& block,
-                   AnglesBlock& results) {
+void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc& qc, const RowSource& rows,
+                   TriadBlock& block, AnglesBlock& results) {
   block.clear();
   block.gx.push_back(frame.G.x);
   block.gy.push_back(frame.G.y);
@@ -310,6 +322,7 @@ void compute_frame(const Frame& frame, const Corrector* corrector, const RowSour
     corrector->correct_block(block, results);
   else
     station_angles_block(block, results);
+  apply_qc(qc, results);
   if (std::isnan(results.inc_deg[0]))  // FrameReader refused a zero G
     rows.fail(frame.line, "gravity reading is not finite: no direction");
 }
@@ -325,13 +338,14 @@ bool block_path(const LogOptions& o, const LogInput& in, std::optional<std::size
 }
 
 void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
-                      const FrameReader& frames, const Corrector* corrector, const FrameTextFormat& format,
-                      const FlagWords& words) {
+                      const FrameReader& frames, const Corrector* corrector, const FrameQc& qc,
+                      const FrameTextFormat& format, const FlagWords& words) {
   writer.finish();  // the notes and the header, written
   CsvBlockJob job;
   job.reader = dynamic_cast<const csv::Reader*>(in.rows.get());
   job.frames = &frames;
   job.corrector = corrector;
+  job.qc = qc.any() ? &qc : nullptr;
   job.format = format;
   job.words = &words;
   job.stream.threads = thread_count(o);
@@ -341,6 +355,37 @@ void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std:
     if (!out) throw DataError(name, 0, "write error (device full?)");
   });
   if (rows == 0) in.rows->fail(in.rows->header_line(), "header only: the file has no data rows");
+}
+
+FrameQc resolve_qc(const LogOptions& o, const CalibrationTable* table, const std::string& table_file,
+                   LogInput& in, LogWriter& out) {
+  FrameQc qc = o.qc;
+  validate(qc);
+  std::string g_from = "--g-total";
+  if (!qc.g_total && table && table->stand_g_total) {
+    // The stand's |G| is in the stand file's unit; a LAS log that states
+    // another unit (the stand's |G| implausible in it) is not held to it.
+    const auto w = in.format == LogFormat::las ? implausible_magnitudes(in.units, *table->stand_g_total, std::nullopt)
+                                               : std::nullopt;
+    if (w) {
+      in.messages.push_back(fmt::format(
+          "plumb: note: {}: the table's stand |G| {:.9g} is not in this log's gravity unit ({}): |G| is not "
+          "checked; give --g-total",
+          in.rows->file(), *table->stand_g_total, *w));
+    } else {
+      qc.g_total = table->stand_g_total;
+      g_from = fmt::format("the stand of {}", table_file);
+    }
+  }
+  if (!qc.any()) return qc;
+  std::string text = "QC:";
+  if (qc.g_total)
+    text += fmt::format(" |G| {:.9g} +- {:g} % ({}), else gtotal_off;", *qc.g_total, 100 * qc.g_tol, g_from);
+  if (qc.b_total) text += fmt::format(" |B| {:.9g} +- {:g} %, else btotal_off;", *qc.b_total, 100 * qc.b_tol);
+  if (qc.dip_deg) text += fmt::format(" dip {:g} +- {:g} deg, else dip_off;", *qc.dip_deg, qc.dip_tol_deg);
+  text.pop_back();
+  out.note(text);
+  return qc;
 }
 
 void MagnitudeCheck::add(double g_total, double b_total, LogInput& in, LogWriter& out) {

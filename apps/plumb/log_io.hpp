@@ -15,6 +15,7 @@
 #include "plumb/csv.hpp"
 #include "plumb/frame_text.hpp"
 #include "plumb/frames.hpp"
+#include "plumb/qc.hpp"
 #include "plumb/well_log.hpp"
 
 namespace plumb::cli {
@@ -25,10 +26,12 @@ struct LogOptions {
   std::string suffix;                 ///< appended to every LAS mnemonic plumb writes
   int digits = default_angle_digits;  ///< --digits: decimals of the angles written
   unsigned threads = 0;               ///< --threads; 0: the machine's hardware threads
+  FrameQc qc;                         ///< --g-total, --b-total, --dip and their tolerances (plumb/qc.hpp)
 };
 
 /// Adds input, -o, --input-format, --format, --axes, --curves, --suffix,
-/// --digits and --threads.
+/// --digits, --threads and the QC options --g-total, --b-total, --dip,
+/// --g-tol, --b-tol, --dip-tol.
 void add_log_options(CLI::App& cmd, LogOptions& o);
 
 /// An opened input log: its rows (a csv::Reader or a LasRows), the triads'
@@ -84,11 +87,19 @@ LogColumn flags_column(const std::string& none);
 /// appended to `text`, one per column (the flags' place holds their words).
 void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std::size_t i,
                        const FrameTextFormat& format, const FlagWords& words);
-/// The angles of `frame` (with a corrector, its correction too) in
-/// results[0]: the block kernel on a block of one, as the block path
-/// computes it. A G that is not finite is a DataError at the frame's line.
-void compute_frame(const Frame& frame, const Corrector* corrector, const RowSource& rows, TriadBlock& block,
-                   AnglesBlock& results);
+/// The angles of `frame` (with a corrector, its correction too) and its QC
+/// flags in results[0]: the block kernel on a block of one, as the block
+/// path computes it. A G that is not finite is a DataError at the frame's line.
+void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc& qc, const RowSource& rows,
+                   TriadBlock& block, AnglesBlock& results);
+
+/// The QC expectations of a run (plumb/qc.hpp): o.qc, with |G| from the
+/// table's stand (`table`, for correct) when --g-total is not given and the
+/// stand's |G| is plausible in a LAS input's gravity unit; validated
+/// (ParameterError, named by its flag). Notes the expectations in the output
+/// when there are any.
+FrameQc resolve_qc(const LogOptions& o, const CalibrationTable* table, const std::string& table_file,
+                   LogInput& in, LogWriter& out);
 /// Text of an optional angle in radians, in [0, 360) deg (empty when absent).
 std::string angle_field(const std::optional<double>& rad, int digits);
 
@@ -101,8 +112,8 @@ bool block_path(const LogOptions& o, const LogInput& in, std::optional<std::size
 /// header (closed and written here); a file without data rows is a
 /// DataError at its header line.
 void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
-                      const FrameReader& frames, const Corrector* corrector, const FrameTextFormat& format,
-                      const FlagWords& words);
+                      const FrameReader& frames, const Corrector* corrector, const FrameQc& qc,
+                      const FrameTextFormat& format, const FlagWords& words);
 
 /// Checks the magnitudes against the units (LAS only; implausible_magnitudes)
 /// on the first `rows` frames (or all, when fewer), warns on stderr and in an

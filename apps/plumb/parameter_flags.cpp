@@ -17,6 +17,11 @@ constexpr std::pair<std::string_view, std::string_view> kParameterFlags[] = {
     {"method", "--method"},
     {"below", "--extrapolate"},
     {"max_inc_deg", "--max-inc"},
+    {"g_total", "--g-total"},  // plumb::FrameQc (angles, correct)
+    {"b_total", "--b-total"},
+    {"g_tol", "--g-tol"},
+    {"b_tol", "--b-tol"},
+    {"dip_tol_deg", "--dip-tol"},
     // plumb::ModelOptions (plumb model; --sigma also in limits)
     {"sigma", "--sigma"},
     {"mag_sigma", "--mag-sigma"},

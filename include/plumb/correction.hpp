@@ -57,6 +57,9 @@ enum class CorrectionFlag : unsigned {
   vertical = 1u << 5,        ///< no toolface at all: nothing to correct
   no_magnetic = 1u << 6,     ///< no magnetometer: no azimuth
   null_input = 1u << 7,      ///< a triad value of the row is the log's NULL (LAS): what it needs is not computed
+  gtotal_off = 1u << 8,      ///< |G| outside the tolerance of its expected value (plumb/qc.hpp)
+  btotal_off = 1u << 9,      ///< |B| outside the tolerance of its expected value
+  dip_off = 1u << 10,        ///< the magnetic dip outside the tolerance of its expected value
 };
 
 /// Each flag: its bit, its word (the CSV output's `flags`) and what it means
@@ -66,7 +69,7 @@ struct CorrectionFlagInfo {
   const char* word;
   const char* meaning;
 };
-extern const std::array<CorrectionFlagInfo, 8> correction_flags;
+extern const std::array<CorrectionFlagInfo, 11> correction_flags;
 
 /// The words of the bits set in `flags`, joined by '|' ("" when none).
 std::string correction_flag_words(unsigned flags);

@@ -19,6 +19,7 @@
 #include "plumb/csv.hpp"
 #include "plumb/frame_text.hpp"
 #include "plumb/frames.hpp"
+#include "plumb/qc.hpp"
 
 namespace plumb {
 
@@ -28,6 +29,7 @@ struct CsvBlockJob {
   const Corrector* corrector = nullptr;  ///< nullptr: angles only (station_angles_block)
   FrameTextFormat format;
   const FlagWords* words = nullptr;
+  const FrameQc* qc = nullptr;  ///< nullptr: no QC flags (plumb/qc.hpp)
   BlockStreamOptions stream;
 };
 
