@@ -4,10 +4,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <sstream>
 #include <array>
 #include <cmath>
 #include <map>
+#include <sstream>
 
 #include "plumb/circular.hpp"
 #include "plumb/csv.hpp"

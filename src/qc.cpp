@@ -16,8 +16,7 @@ void validate(const FrameQc& qc) {
   if (qc.dip_deg && !(*qc.dip_deg >= -90 && *qc.dip_deg <= 90))
     throw ParameterError("dip_deg", fmt::format("a dip is in [-90, 90] deg, got {}", *qc.dip_deg));
   for (const auto& [name, v] : {std::pair{"g_tol", qc.g_tol}, std::pair{"b_tol", qc.b_tol}})
-    if (!(v > 0 && v < 1))
-      throw ParameterError(name, fmt::format("a relative tolerance is in (0, 1), got {}", v));
+    if (!(v > 0 && v < 1)) throw ParameterError(name, fmt::format("a relative tolerance is in (0, 1), got {}", v));
   if (!(qc.dip_tol_deg > 0 && qc.dip_tol_deg <= 90))
     throw ParameterError("dip_tol_deg", fmt::format("a dip tolerance is in (0, 90] deg, got {}", qc.dip_tol_deg));
 }

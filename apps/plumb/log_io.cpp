@@ -357,8 +357,8 @@ void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std:
   if (rows == 0) in.rows->fail(in.rows->header_line(), "header only: the file has no data rows");
 }
 
-FrameQc resolve_qc(const LogOptions& o, const CalibrationTable* table, const std::string& table_file,
-                   LogInput& in, LogWriter& out) {
+FrameQc resolve_qc(const LogOptions& o, const CalibrationTable* table, const std::string& table_file, LogInput& in,
+                   LogWriter& out) {
   FrameQc qc = o.qc;
   validate(qc);
   std::string g_from = "--g-total";

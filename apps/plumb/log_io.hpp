@@ -98,8 +98,8 @@ void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc
 /// stand's |G| is plausible in a LAS input's gravity unit; validated
 /// (ParameterError, named by its flag). Notes the expectations in the output
 /// when there are any.
-FrameQc resolve_qc(const LogOptions& o, const CalibrationTable* table, const std::string& table_file,
-                   LogInput& in, LogWriter& out);
+FrameQc resolve_qc(const LogOptions& o, const CalibrationTable* table, const std::string& table_file, LogInput& in,
+                   LogWriter& out);
 /// Text of an optional angle in radians, in [0, 360) deg (empty when absent).
 std::string angle_field(const std::optional<double>& rad, int digits);
 

@@ -30,11 +30,11 @@ inline constexpr double default_dip_tol_deg = 0.45;
 /// What a frame's magnitudes and dip should be; a check without its
 /// expected value is not made.
 struct FrameQc {
-  std::optional<double> g_total;  ///< expected |G|, the unit of the accelerometer triad (finite > 0)
-  std::optional<double> b_total;  ///< expected |B|, the unit of the magnetometer triad (finite > 0)
-  std::optional<double> dip_deg;  ///< expected dip, deg, [-90, 90], positive down
-  double g_tol = default_g_tol;   ///< |G| is off when ||G| - g_total| > g_tol x g_total; (0, 1)
-  double b_tol = default_b_tol;   ///< likewise for |B|; (0, 1)
+  std::optional<double> g_total;             ///< expected |G|, the unit of the accelerometer triad (finite > 0)
+  std::optional<double> b_total;             ///< expected |B|, the unit of the magnetometer triad (finite > 0)
+  std::optional<double> dip_deg;             ///< expected dip, deg, [-90, 90], positive down
+  double g_tol = default_g_tol;              ///< |G| is off when ||G| - g_total| > g_tol x g_total; (0, 1)
+  double b_tol = default_b_tol;              ///< likewise for |B|; (0, 1)
   double dip_tol_deg = default_dip_tol_deg;  ///< the dip is off when |dip - dip_deg| > dip_tol_deg; (0, 90]
 
   bool any() const noexcept { return g_total || b_total || dip_deg; }
