@@ -335,8 +335,11 @@ TEST(FrameBlock, FramesReachEveryFlag) {
     seen |= out.flags[k];
     invalid += std::isnan(out.g_total[k]);
   }
+  // null_input comes from the frame reader, the QC flags from apply_qc (tests/test_qc_flags.cpp).
+  const unsigned elsewhere = unsigned(CorrectionFlag::null_input) | unsigned(CorrectionFlag::gtotal_off) |
+                             unsigned(CorrectionFlag::btotal_off) | unsigned(CorrectionFlag::dip_off);
   for (const CorrectionFlagInfo& f : correction_flags)
-    if (f.flag != CorrectionFlag::null_input) EXPECT_TRUE(seen & unsigned(f.flag)) << f.word;
+    if (!(unsigned(f.flag) & elsewhere)) EXPECT_TRUE(seen & unsigned(f.flag)) << f.word;
   EXPECT_EQ(invalid, 5u);  // |G| overflowing, zero, NaN, +inf, -inf
 }
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <vector>
@@ -235,14 +236,14 @@ TEST(CliQcFlags, CorrectHoldsGravityToTheTablesStand) {
     expected.push_back(std::abs(g - 9.81) > 0.05 ? kG_off : 0u);
   }
   const std::string in = dir.write("in.csv", text);
-  const auto blocks = run_plumb({"correct", table, in, "-o", "-"});
+  const auto blocks = run_plumb({"correct", table, in, "-o", "-", "--g-total", "stand"});
   ASSERT_EQ(blocks.exit_code, 0) << blocks.err;
   EXPECT_NE(blocks.out.find("(the stand of " + table + "), else gtotal_off\n"), std::string::npos) << blocks.out;
   std::vector<unsigned> got = flag_bits(blocks.out);
   for (auto& f : got) f &= kG_off | kB_off | kDip_off;
   EXPECT_EQ(got, expected);
   // The frame-by-frame path (--smooth) flags the same rows, with the site's dip too.
-  const auto rows = run_plumb({"correct", table, in, "-o", "-", "--smooth", "3", "--dip", "70"});
+  const auto rows = run_plumb({"correct", table, in, "-o", "-", "--smooth", "3", "--dip", "70", "--g-total", "stand"});
   ASSERT_EQ(rows.exit_code, 0) << rows.err;
   got = flag_bits(rows.out);
   for (std::size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i] & (kG_off | kDip_off), expected[i] | kDip_off) << i;
@@ -252,6 +253,22 @@ TEST(CliQcFlags, CorrectHoldsGravityToTheTablesStand) {
   got = flag_bits(given.out);
   EXPECT_EQ(got[2] & kG_off, 0u);
   EXPECT_EQ(got[0] & kG_off, kG_off);
+  // Without --g-total nothing is expected: the readings' unit is free (a log in g, a stand in m/s^2).
+  const auto plain = run_plumb({"correct", table, in, "-o", "-"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(plain.out.find("# QC"), std::string::npos);
+  for (unsigned f : flag_bits(plain.out)) EXPECT_EQ(f & kG_off, 0u);
+  // `stand` needs a table, and a table that records the stand's |G|.
+  const auto angles = run_plumb({"angles", in, "-o", "-", "--g-total", "stand"});
+  EXPECT_EQ(angles.exit_code, 2) << angles.err;
+  nlohmann::json old = nlohmann::json::parse(test::read_file(table));
+  old["made"].erase("stand_g_total");
+  old["made"].erase("content_sha256");
+  const std::string old_table = dir.write("old.json", old.dump());
+  const auto older = run_plumb({"correct", old_table, in, "-o", "-", "--g-total", "stand"});
+  EXPECT_EQ(older.exit_code, 1);
+  EXPECT_NE(older.err.find("plumb: error: " + old_table + ": the table records no stand |G|"), std::string::npos)
+      << older.err;
 }
 
 }  // namespace

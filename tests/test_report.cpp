@@ -616,6 +616,8 @@ class CalibrationReportOfAStand : public ::testing::Test {
     nlohmann::json old = *json_;
     old.erase("model");
     old.erase("default_method");
+    old["made"].erase("content_sha256");  // an older plumb sealed no table
+    old["made"].erase("stand_g_total");
     dir_->write("old.json", old.dump(2));
 
     plumb::CalibrationReportOptions o;

@@ -43,9 +43,9 @@ void add_log_options(CLI::App& cmd, LogOptions& o) {
                  "threads for a CSV read and written row by row (no --average, no --smooth); default: the "
                  "machine's; the output is the same for any number")
       ->check(CLI::Range(1u, 64u));
-  cmd.add_option("--g-total", o.qc.g_total,
-                 "expected |G| in the accelerometer's unit: frames outside --g-tol of it are flagged gtotal_off "
-                 "(correct: default the table's stand |G|)");
+  cmd.add_option("--g-total", o.g_total,
+                 "expected |G| in the accelerometer's unit: frames outside --g-tol of it are flagged gtotal_off; "
+                 "correct: 'stand' for the table's stand |G| (in the stand file's unit)");
   cmd.add_option("--b-total", o.qc.b_total,
                  "expected |B| in the magnetometer's unit (the site's field): frames outside --b-tol are flagged "
                  "btotal_off");
@@ -360,23 +360,30 @@ void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std:
 FrameQc resolve_qc(const LogOptions& o, const CalibrationTable* table, const std::string& table_file, LogInput& in,
                    LogWriter& out) {
   FrameQc qc = o.qc;
-  validate(qc);
   std::string g_from = "--g-total";
-  if (!qc.g_total && table && table->stand_g_total) {
-    // The stand's |G| is in the stand file's unit; a LAS log that states
-    // another unit (the stand's |G| implausible in it) is not held to it.
-    const auto w = in.format == LogFormat::las ? implausible_magnitudes(in.units, *table->stand_g_total, std::nullopt)
-                                               : std::nullopt;
-    if (w) {
-      in.messages.push_back(fmt::format(
-          "plumb: note: {}: the table's stand |G| {:.9g} is not in this log's gravity unit ({}): |G| is not "
-          "checked; give --g-total",
-          in.rows->file(), *table->stand_g_total, *w));
-    } else {
-      qc.g_total = table->stand_g_total;
-      g_from = fmt::format("the stand of {}", table_file);
-    }
+  if (o.g_total == "stand") {
+    if (!table) throw UsageError("--g-total stand: only correct has a table whose stand gives |G|; give a number");
+    if (!table->stand_g_total)
+      throw DataError(table_file, 0,
+                      "the table records no stand |G| (made.stand_g_total: a table of an older plumb): give "
+                      "--g-total as a number");
+    // The stand's |G| is in the stand file's unit: a LAS log that states a
+    // unit it is implausible in cannot be held to it.
+    if (const auto w = in.format == LogFormat::las
+                           ? implausible_magnitudes(in.units, *table->stand_g_total, std::nullopt)
+                           : std::nullopt)
+      throw DataError(in.rows->file(), 0,
+                      fmt::format("--g-total stand: the table's stand |G| {:.9g} is not in this log's gravity unit "
+                                  "({}); give --g-total in the log's unit",
+                                  *table->stand_g_total, *w));
+    qc.g_total = table->stand_g_total;
+    g_from = fmt::format("the stand of {}", table_file);
+  } else if (!o.g_total.empty()) {
+    const auto g = csv::parse_number(o.g_total);
+    if (!g) throw UsageError(fmt::format("--g-total: expected a number or 'stand', got '{}'", o.g_total));
+    qc.g_total = *g;
   }
+  validate(qc);
   if (!qc.any()) return qc;
   std::string text = "QC:";
   if (qc.g_total)

@@ -26,7 +26,8 @@ struct LogOptions {
   std::string suffix;                 ///< appended to every LAS mnemonic plumb writes
   int digits = default_angle_digits;  ///< --digits: decimals of the angles written
   unsigned threads = 0;               ///< --threads; 0: the machine's hardware threads
-  FrameQc qc;                         ///< --g-total, --b-total, --dip and their tolerances (plumb/qc.hpp)
+  FrameQc qc;                         ///< --b-total, --dip and the tolerances (plumb/qc.hpp)
+  std::string g_total;                ///< --g-total: a number, or "stand" (correct: the table's stand |G|)
 };
 
 /// Adds input, -o, --input-format, --format, --axes, --curves, --suffix,
@@ -93,11 +94,12 @@ void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std
 void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc& qc, const RowSource& rows,
                    TriadBlock& block, AnglesBlock& results);
 
-/// The QC expectations of a run (plumb/qc.hpp): o.qc, with |G| from the
-/// table's stand (`table`, for correct) when --g-total is not given and the
-/// stand's |G| is plausible in a LAS input's gravity unit; validated
-/// (ParameterError, named by its flag). Notes the expectations in the output
-/// when there are any.
+/// The QC expectations of a run (plumb/qc.hpp): o.qc with |G| from
+/// --g-total, a number or `stand`: the table's stand |G| (`table`, for
+/// correct; a UsageError without one, a DataError naming the table when it
+/// records none or the input when a LAS log's gravity unit makes it
+/// implausible); validated (ParameterError, named by its flag). Notes the
+/// expectations in the output when there are any.
 FrameQc resolve_qc(const LogOptions& o, const CalibrationTable* table, const std::string& table_file, LogInput& in,
                    LogWriter& out);
 /// Text of an optional angle in radians, in [0, 360) deg (empty when absent).
