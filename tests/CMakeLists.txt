@@ -94,16 +94,19 @@ target_compile_definitions(test_accuracy PRIVATE PLUMB_EXAMPLE_SENSORS="${PROJEC
 # user makes it; the sensor id has quotes, a comment end and '?' to test the
 # escaping. firmware_header_table.c compiles the header as C99 -pedantic.
 set(fw_table_dir ${CMAKE_CURRENT_BINARY_DIR}/firmware_table)
-add_custom_command(OUTPUT ${fw_table_dir}/plumb_table.h ${fw_table_dir}/table.json
+add_custom_command(OUTPUT ${fw_table_dir}/plumb_table.h ${fw_table_dir}/plumb_model.h ${fw_table_dir}/table.json
   COMMAND ${CMAKE_COMMAND} -E make_directory ${fw_table_dir}
   COMMAND plumb_cli simulate stand --seed 11 -o ${fw_table_dir}/stand.csv
   COMMAND plumb_cli calibrate ${fw_table_dir}/stand.csv -o ${fw_table_dir}/table.json
     --sensor-id "fw \"test\" */ 1??=" --sigma 1.274e-4,1.223e-4,1.211e-4 --inc-accuracy 0.15
   COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header -o ${fw_table_dir}/plumb_table.h
+  COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header --grid-method model --prefix plumb_model
+    -o ${fw_table_dir}/plumb_model.h
   DEPENDS plumb_cli
   COMMENT "plumb simulate stand | calibrate | export --format c-header -> ${fw_table_dir}/plumb_table.h"
   VERBATIM)
-add_library(firmware_header_table STATIC firmware_header_table.c ${fw_table_dir}/plumb_table.h)
+add_library(firmware_header_table STATIC firmware_header_table.c ${fw_table_dir}/plumb_table.h
+  ${fw_table_dir}/plumb_model.h)
 set_target_properties(firmware_header_table PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(firmware_header_table PRIVATE ${fw_table_dir})
 target_compile_options(firmware_header_table PRIVATE $<$<C_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Werror -pedantic>)
@@ -142,7 +145,7 @@ if(PLUMB_BUILD_FIRMWARE_CROSS)
       -o ${qemu_dir}/image.elf
     COMMAND ${qemu_link} ${qemu_dir}/startup.o ${qemu_dir}/harness_timing.o ${qemu_dir}/plumb_fw.o -lm -lc
       -o ${qemu_dir}/timing.elf
-    DEPENDS ${qemu_src}/startup.c ${qemu_src}/harness.c ${qemu_src}/harness.h ${qemu_src}/mps2_an386.ld
+    DEPENDS ${qemu_src}/startup.c ${qemu_src}/harness.c ${fw_table_dir}/plumb_model.h ${qemu_src}/harness.h ${qemu_src}/mps2_an386.ld
       ${PROJECT_SOURCE_DIR}/firmware/plumb_fw.c ${PROJECT_SOURCE_DIR}/firmware/plumb_fw.h ${fw_table_dir}/plumb_table.h
     COMMENT "Cortex-M4F: the on-target test images for QEMU mps2-an386"
     VERBATIM)

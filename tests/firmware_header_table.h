@@ -11,6 +11,8 @@ extern "C" {
 
 const plumb_fw_table* fw_header_triangulation(void);
 const plumb_fw_table* fw_header_grid(void);
+const plumb_fw_table* fw_header_model_grid(void); /* plumb export --grid-method model */
+const plumb_fw_table* fw_header_model_triangulation(void);
 const char* fw_header_sensor_id(void);
 const char* fw_header_table_sha256(void);
 int fw_header_schema_version(void);

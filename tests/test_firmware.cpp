@@ -479,6 +479,37 @@ TEST(FirmwareHeader, GridCorrectsAsTheLibrarysSplineWithinItsMeasuredBounds) {
   }
 }
 
+// The model's grid (plumb export --grid-method model) against the library's
+// model method, the same way: by band, toolfaces across 0/360, below the
+// lowest node (0.26 deg) down to 0.05 deg, and above the reference row,
+// where the model still corrects (tests/firmware_grid_bounds.hpp).
+TEST(FirmwareHeader, ModelGridCorrectsAsTheLibrarysModelWithinItsMeasuredBounds) {
+  const auto table = header_source_table();
+  const plumb::Corrector lib(table, {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, {}},
+                             PLUMB_FW_TABLE_JSON);
+  EXPECT_EQ(plumb_fw_check(fw_header_model_grid()), PLUMB_FW_OK);
+  // the triangulation does not depend on the grid's method
+  EXPECT_EQ(fw_header_model_triangulation()->crc32, fw_header_triangulation()->crc32);
+  for (const auto& band : plumb::test::kModelGridBands) {
+    double worst = 0;  // (the 1.05 steps of inc and 0.37 deg of tf visit toolfaces either side of 0/360)
+    for (double inc = band.inc_lo_deg; inc < band.inc_hi_deg; inc *= 1.05)
+      for (double tf = -0.5; tf < 360.0; tf += 0.37) {
+        const double th = plumb::deg_to_rad(inc), ph = plumb::deg_to_rad(tf);
+        const float g[3] = {float(std::sin(th) * std::sin(ph)), float(std::sin(th) * std::cos(ph)),
+                            float(std::cos(th))};
+        plumb_fw_result r{};
+        ASSERT_EQ(plumb_fw_correct(fw_header_model_grid(), g, nullptr, &r), PLUMB_FW_OK);
+        const auto want = library_result(lib, {double(g[0]), double(g[1]), double(g[2])}, std::nullopt);
+        worst = std::max(worst, angle_diff_deg(r.tf_corr_deg, want.tf_corr_deg));
+        // the model corrects above the reference row too: never passed through
+        EXPECT_FALSE(r.flags & PLUMB_FW_PASSED_THROUGH) << inc << " " << tf;
+      }
+    EXPECT_LT(worst, band.bound_deg) << band.inc_lo_deg << " to " << band.inc_hi_deg << " deg";
+    std::printf("grid vs model, inc %.2f to %.2f deg: worst |tf_corr firmware - library| %.2e deg\n", band.inc_lo_deg,
+                band.inc_hi_deg, worst);
+  }
+}
+
 TEST(FirmwareExport, RefusesATableLargerThanTheFirmwareHolds) {
   const TempDir dir;
   const std::string stand = dir.file("stand.csv"), table = dir.file("table.json"), header = dir.file("t.h");
@@ -513,7 +544,11 @@ TEST(FirmwareExport, GridOptionsOutOfRangeAreUsageErrors) {
   const auto b = run_plumb({"export", PLUMB_FW_TABLE_JSON, "--format", "c-header", "--grid-u-step", "0", "-o", "-"});
   EXPECT_EQ(b.exit_code, 2);
   EXPECT_NE(b.err.find("--grid-u-step: 0 is not in [0.001, 1]"), std::string::npos) << b.err;
-  EXPECT_TRUE(a.out.empty() && b.out.empty());
+  const auto c =
+      run_plumb({"export", PLUMB_FW_TABLE_JSON, "--format", "c-header", "--grid-method", "linear", "-o", "-"});
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find("--grid-method: 'linear' is not one of spline, model"), std::string::npos) << c.err;
+  EXPECT_TRUE(a.out.empty() && b.out.empty() && c.out.empty());
 }
 
 TEST(FirmwareExport, GridOptionsSetTheGrid) {

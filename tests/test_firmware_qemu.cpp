@@ -40,8 +40,8 @@ double angle_diff_deg(double a, double b) { return std::abs(plumb::wrap_180(a - 
 
 struct TargetFrame {
   float g[3], b[3];
-  std::uint32_t flags[2];
-  float tf_corr[2], azi_corr[2];
+  std::uint32_t flags[3];  // triangulation, the spline's grid, the model's grid
+  float tf_corr[3], azi_corr[3];
 };
 
 // The semihosting output on standard output (a chardev of its own: without
@@ -77,12 +77,12 @@ std::vector<TargetFrame> run_on_target() {
   while (std::getline(in, line)) {
     if (line.empty() || line[0] != 'F') continue;
     std::istringstream words(line.substr(1));
-    std::uint32_t w[12];
+    std::uint32_t w[15];
     for (auto& x : w) words >> std::hex >> x;
     EXPECT_TRUE(bool(words)) << line;
     TargetFrame f{};
     for (int k = 0; k < 3; ++k) f.g[k] = from_bits(w[k]), f.b[k] = from_bits(w[3 + k]);
-    for (int m = 0; m < 2; ++m) {
+    for (int m = 0; m < 3; ++m) {
       f.flags[m] = w[6 + 3 * m];
       f.tf_corr[m] = from_bits(w[7 + 3 * m]);
       f.azi_corr[m] = from_bits(w[8 + 3 * m]);
@@ -98,30 +98,49 @@ TEST(FirmwareOnQemu, BothMethodsAgreeWithTheLibraryAndTheHostBuild) {
                              PLUMB_FW_TABLE_JSON);
   const plumb::Corrector spline(table, {plumb::InterpolationMethod::spline, plumb::Extrapolation::inverse_sine, {}},
                                 PLUMB_FW_TABLE_JSON);
-  const plumb::Corrector* lib[2] = {&tri, &spline};
-  const plumb_fw_table* host[2] = {fw_header_triangulation(), fw_header_grid()};
-  const char* name[2] = {"triangulation", "grid (spline)"};
+  const plumb::Corrector model(table, {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, {}},
+                               PLUMB_FW_TABLE_JSON);
+  const plumb::Corrector* lib[3] = {&tri, &spline, &model};
+  const plumb_fw_table* host[3] = {fw_header_triangulation(), fw_header_grid(), fw_header_model_grid()};
+  const char* name[3] = {"triangulation", "grid (spline)", "grid (model)"};
   const std::vector<TargetFrame> frames = run_on_target();
   ASSERT_EQ(frames.size(), 16u * 104u);
-  double worst_lib[2] = {0, 0}, worst_host[2] = {0, 0};
+  double worst_lib[3] = {0, 0, 0}, worst_host[3] = {0, 0, 0};
+  std::size_t model_unbounded = 0;  // frames below the model grid's first band (theta near |d0|)
   std::size_t below = 0, seam = 0, above = 0, inside = 0;
+  double worst_model_band[std::size(plumb::test::kModelGridBands)] = {};
+  const auto band_of = [](double inc_deg) {
+    std::size_t b = 0;
+    while (b + 1 < std::size(plumb::test::kModelGridBands) && inc_deg >= plumb::test::kModelGridBands[b].inc_hi_deg)
+      ++b;
+    return b;
+  };
   double lowest_node_deg = 90;
   for (const auto& r : table.rows)
     for (const auto& n : r.nodes) lowest_node_deg = std::min(lowest_node_deg, n.inc_deg);
   for (const TargetFrame& f : frames) {
     const plumb::Vec3<double> G{f.g[0], f.g[1], f.g[2]}, B{f.b[0], f.b[1], f.b[2]};
-    for (int m = 0; m < 2; ++m) {
+    for (int m = 0; m < 3; ++m) {
       const auto want = lib[m]->correct_reading(G, B);
       ASSERT_TRUE(want && want->tf_corr_rad && want->azi_corr_rad);
       const double inc_deg = plumb::rad_to_deg(want->angles.inc_rad);
       const double d_tf = angle_diff_deg(f.tf_corr[m], plumb::rad_to_deg(*want->tf_corr_rad));
       const double d_azi = angle_diff_deg(f.azi_corr[m], plumb::rad_to_deg(*want->azi_corr_rad));
-      const double bound = m == 0 ? 5e-4 : plumb::test::grid_bound_deg(inc_deg);
-      EXPECT_LT(d_tf, bound) << name[m] << " inc " << inc_deg;
-      EXPECT_LT(d_azi, bound) << name[m] << " inc " << inc_deg;
+      const double bound = m == 0   ? 5e-4
+                           : m == 1 ? plumb::test::grid_bound_deg(inc_deg)
+                                    : plumb::test::model_grid_bound_deg(inc_deg);
+      if (bound > 0) {
+        EXPECT_LT(d_tf, bound) << name[m] << " inc " << inc_deg;
+        EXPECT_LT(d_azi, bound) << name[m] << " inc " << inc_deg;
+      } else {
+        ++model_unbounded;
+      }
       if (m == 0) EXPECT_EQ(f.flags[m], want->flags) << name[m] << " inc " << inc_deg;
-      worst_lib[m] =
-          std::max({worst_lib[m], inc_deg >= 5.0 || m == 0 ? d_tf : 0.0, inc_deg >= 5.0 || m == 0 ? d_azi : 0.0});
+      // worst: triangulation everywhere, spline's grid from 5 deg, model's grid from 2 deg up
+      const double from_deg = m == 0 ? 0.0 : m == 1 ? 5.0 : 2.0;
+      worst_lib[m] = std::max({worst_lib[m], inc_deg >= from_deg ? d_tf : 0.0, inc_deg >= from_deg ? d_azi : 0.0});
+      if (m == 2 && bound > 0)
+        worst_model_band[band_of(inc_deg)] = std::max({worst_model_band[band_of(inc_deg)], d_tf, d_azi});
       // the same corrector built for the host, on the same floats
       plumb_fw_result h{};
       ASSERT_EQ(plumb_fw_correct(host[m], f.g, f.b, &h), PLUMB_FW_OK);
@@ -145,12 +164,21 @@ TEST(FirmwareOnQemu, BothMethodsAgreeWithTheLibraryAndTheHostBuild) {
   // The emulated core and the host differ only by their libm (newlib, glibc).
   EXPECT_LT(worst_host[0], 1e-4);
   EXPECT_LT(worst_host[1], 1e-4);
+  EXPECT_LT(worst_host[2], 1e-4);
+  EXPECT_EQ(model_unbounded, 104u);  // only the frames at 0.03 deg
+  for (std::size_t b = 0; b < std::size(plumb::test::kModelGridBands); ++b)
+    std::printf("  model grid, inc %.2f to %.2f deg: worst |target - library model| %.2e deg\n",
+                plumb::test::kModelGridBands[b].inc_lo_deg, plumb::test::kModelGridBands[b].inc_hi_deg,
+                worst_model_band[b]);
   std::printf(
       "on QEMU mps2-an386 (Cortex-M4F), %zu frames (%zu below the lowest node, %zu inside, %zu above, %zu at "
       "the 0/360 seam):\n  triangulation: worst |target - library| %.2e deg, |target - host build| %.2e deg\n"
       "  grid: worst |target - library spline| %.2e deg from 5 deg up (band bounds below), |target - host "
-      "build| %.2e deg\n",
-      frames.size(), below, inside, above, seam, worst_lib[0], worst_host[0], worst_lib[1], worst_host[1]);
+      "build| %.2e deg\n  model's grid: worst |target - library model| %.2e deg from 2 deg up, |target - host build| "
+      "%.2e "
+      "deg\n",
+      frames.size(), below, inside, above, seam, worst_lib[0], worst_host[0], worst_lib[1], worst_host[1], worst_lib[2],
+      worst_host[2]);
 }
 
 // Instructions per frame: QEMU with one instruction per translation block

@@ -1,13 +1,14 @@
 // plumb export TABLE.json --format c-header -o FILE.h [--prefix NAME]
-//   [--grid-u-step S] [--grid-cols N]
+//   [--grid-method spline|model] [--grid-u-step S] [--grid-cols N]
 // The calibration table as a C header for the firmware corrector
 // (firmware/plumb_fw.h, docs/firmware.md, docs/formats.md "C header"): two
 // prepared, sealed tables, validated here once so that the target only
 // checks their CRC-32:
 //  * PREFIX_triangulation: the nodes and their triangulation, built by the
 //    firmware's own host side (firmware/plumb_fw_build.c) in float;
-//  * PREFIX_grid: the library's spline surface resampled on a regular grid
-//    in u = ln(theta) and toolface, for the firmware's bilinear lookup;
+//  * PREFIX_grid: the library's correction by the spline surface (or by the
+//    model, --grid-method model) resampled on a regular grid in
+//    u = ln(theta) and toolface, for the firmware's bilinear lookup;
 // and the table's identity (sensor id, table digest, schema version).
 #include <fmt/format.h>
 
@@ -34,7 +35,7 @@ namespace plumb::cli {
 
 namespace {
 struct ExportOptions {
-  std::string table, format, output, prefix = "plumb_table";
+  std::string table, format, output, prefix = "plumb_table", grid_method = "spline";
   double grid_u_step = 0.04;  // ln(theta) step of the grid's lines
   int grid_cols = 360;        // toolface columns of the grid (every 1 deg)
   bool accept_edited_table = false;
@@ -92,56 +93,68 @@ std::string upper(std::string s) {
   return s;
 }
 
-// The spline surface on the grid: lines u_first + k u_step, k < lines, from
-// two steps below the lowest node (so that the rule below the lowest row,
-// continued from the grid's first two lines, is the library's rule: both lines
-// lie under the lowest row, where the library's value is that rule) to one
-// step above the top node; columns every 2 pi / cols. Bounds: at each column
-// the library's region bounds u_0(phi) (below -> inside) and u_top(phi)
-// (inside -> above), found by bisection on the region it reports.
+// The library's correction (Corrector::dphi_deg with the grid's method) on
+// the grid: lines u_first + k u_step, k < lines, columns every 2 pi / cols.
+// Spline: from two steps below the lowest node (so that the rule below the
+// lowest row, continued from the grid's first two lines, is the library's
+// rule: both lines lie under the lowest row, where the library's value is
+// that rule) to one step above the top node. Model: the model corrects
+// absolutely below the lowest row (its first harmonic grows as |d0| /
+// sin(theta), docs/model.md) and above the reference row, so its lines run
+// from 3 below the lowest node's u (a factor e^3 = 20 in theta; below, the
+// inverse-sine rule through the first two lines, the model's own asymptote
+// a + c / sin(theta)) up to 90 deg (above: held). Bounds: at each column the
+// library's region bounds u_0(phi) (below -> inside) and u_top(phi) (inside ->
+// above), found by bisection on the region it reports; the model has no
+// "above" (it corrects there), so its top bound is 2 > ln(pi), above every
+// inclination.
 struct Grid {
   int lines = 0, cols = 0;
   float u_first = 0, u_step = 0;
   std::vector<float> v, bounds;
 };
 
-Grid spline_grid(const CalibrationTable& table, const Corrector& spline, double u_step, int cols) {
+Grid resample_grid(const CalibrationTable& table, const Corrector& lib, bool model, double u_step, int cols) {
   double u_lo = INFINITY, u_hi = -INFINITY;
   for (const auto& r : table.rows)
     for (const auto& n : r.nodes) {
       u_lo = std::min(u_lo, std::log(n.inc_deg * std::numbers::pi / 180.0));
       u_hi = std::max(u_hi, std::log(n.inc_deg * std::numbers::pi / 180.0));
     }
+  constexpr double kModelBelowU = 3.0;  // the model grid's reach under the lowest node, in u
+  constexpr float kNeverAboveU = 2.0f;  // > ln(pi): no inclination is above it
+  const double u_last = model ? std::log(std::numbers::pi / 2.0) : u_hi;  // 90 deg, or the top node
   Grid g;
   g.cols = cols;
   g.u_step = static_cast<float>(u_step);
-  g.u_first = static_cast<float>(u_lo - 2.0 * u_step);
-  g.lines = static_cast<int>(std::ceil((u_hi - double(g.u_first)) / double(g.u_step))) + 2;
+  g.u_first = static_cast<float>(model ? u_lo - kModelBelowU : u_lo - 2.0 * u_step);
+  g.lines = static_cast<int>(std::ceil((u_last - double(g.u_first)) / double(g.u_step))) + (model ? 1 : 2);
   const auto phi_of = [&](int m) { return double(float(double(m) * 2.0 * std::numbers::pi / cols)); };
   for (int k = 0; k < g.lines; ++k)
     for (int m = 0; m < cols; ++m) {
       const double u = double(g.u_first) + double(k) * double(g.u_step);
-      g.v.push_back(static_cast<float>(spline.dphi_deg(std::exp(u), phi_of(m)).value));
+      g.v.push_back(static_cast<float>(lib.dphi_deg(std::exp(u), phi_of(m)).value));
     }
   const double u_top = double(g.u_first) + double(g.lines - 1) * double(g.u_step);
   auto bound = [&](int m, auto past) {  // smallest u where past(region) holds, to 1e-9
     double lo = double(g.u_first), hi = u_top;
     while (hi - lo > 1e-9) {
       const double mid = 0.5 * (lo + hi);
-      (past(spline.dphi_deg(std::exp(mid), phi_of(m)).region) ? hi : lo) = mid;
+      (past(lib.dphi_deg(std::exp(mid), phi_of(m)).region) ? hi : lo) = mid;
     }
     return static_cast<float>(hi);
   };
   g.bounds.resize(2 * std::size_t(cols));
   for (int m = 0; m < cols; ++m) {
     g.bounds[std::size_t(m)] = bound(m, [](Region r) { return r != Region::below; });
-    g.bounds[std::size_t(cols + m)] = bound(m, [](Region r) { return r == Region::above; });
+    g.bounds[std::size_t(cols + m)] = model ? kNeverAboveU : bound(m, [](Region r) { return r == Region::above; });
   }
   return g;
 }
 
 std::string c_header(const CalibrationTable& t, const std::string& table_path, const std::string& prefix,
-                     const plumb_fw_table& tri, const Grid& grid, const plumb_fw_table& grid_table) {
+                     const plumb_fw_table& tri, const std::string& grid_method, const Grid& grid,
+                     const plumb_fw_table& grid_table) {
   const std::string macro = upper(prefix);
   const std::string digest = sha256_hex(table_to_json(t));
   std::string h;
@@ -152,13 +165,13 @@ std::string c_header(const CalibrationTable& t, const std::string& table_path, c
       " * table: schema {} version {}, sha256 {} (of the table's JSON as plumb writes it)\n"
       " * table made by {} from {} (sha256 {}), reference tilt {} at {:.4f} deg\n"
       " * {} rows (stand inclinations) x {} roll positions; validated by plumb export.\n"
-      " * {}_triangulation: the nodes' triangulation; {}_grid: the spline surface on\n"
+      " * {}_triangulation: the nodes' triangulation; {}_grid: the {} method's correction on\n"
       " * {} lines (u = ln(theta_rad) from {:.9g}, step {:.9g}) x {} toolface columns.\n"
       " * Each is sealed with its CRC-32: call plumb_fw_check once at start-up.\n",
       prefix, version_string, comment_text(table_path), comment_text(t.sensor_id), CalibrationTable::schema_name,
       CalibrationTable::schema_version, digest, comment_text(t.created_by), comment_text(t.source_file),
       comment_text(t.source_sha256), t.reference_tilt, t.reference_inc_deg, t.rows.size(), t.rows.front().nodes.size(),
-      prefix, prefix, grid.lines, double(grid.u_first), double(grid.u_step), grid.cols);
+      prefix, prefix, grid_method, grid.lines, double(grid.u_first), double(grid.u_step), grid.cols);
   if (!t.accepted_edit.empty()) h += fmt::format(" * WARNING: {}\n", comment_text(t.accepted_edit));
   if (t.limits) {
     h += fmt::format(" * limits (the paper's eq. (7) and (9)): dead zone theta_lim = {:.6g} deg (eq. 7)",
@@ -212,8 +225,10 @@ std::string c_header(const CalibrationTable& t, const std::string& table_path, c
         PLUMB_FW_RUNG_FLOATS);
   table("triangulation", tri, (p + "tri_phi_rad").c_str(), (p + "tri_u").c_str(), (p + "tri_v").c_str(), "NULL",
         (p + "tri_rungs").c_str());
-  array("grid_v", "grid: the spline surface's dphi, deg, line by line (u), column by column (toolface)", grid.v.data(),
-        grid.v.size(), std::size_t(grid.cols));
+  array("grid_v",
+        fmt::format("grid: the {} method's dphi, deg, line by line (u), column by column (toolface)", grid_method)
+            .c_str(),
+        grid.v.data(), grid.v.size(), std::size_t(grid.cols));
   array("grid_bounds", "grid: per column the lowest row's u, then the top row's u (the regions)", grid.bounds.data(),
         grid.bounds.size(), std::size_t(grid.cols));
   table("grid", grid_table, "NULL", "NULL", (p + "grid_v").c_str(), (p + "grid_bounds").c_str(), "NULL");
@@ -226,6 +241,8 @@ void run_export(const ExportOptions& o) {
   if (!is_c_identifier(o.prefix)) throw UsageError(fmt::format("--prefix: '{}' is not a C identifier", o.prefix));
   if (!(std::isfinite(o.grid_u_step) && o.grid_u_step >= 1e-3 && o.grid_u_step <= 1.0))
     throw UsageError(fmt::format("--grid-u-step: {} is not in [0.001, 1]", o.grid_u_step));
+  if (o.grid_method != "spline" && o.grid_method != "model")
+    throw UsageError(fmt::format("--grid-method: '{}' is not one of spline, model", o.grid_method));
   if (o.grid_cols < 8 || o.grid_cols > 1440)
     throw UsageError(fmt::format("--grid-cols: {} is not in [8, 1440]", o.grid_cols));
   const CalibrationTable table = load_table(o.table, o.accept_edited_table);
@@ -240,8 +257,15 @@ void run_export(const ExportOptions& o) {
   // then the firmware's build of the same triangulation in float.
   (void)Corrector(table, CorrectorOptions{InterpolationMethod::triangulation, Extrapolation::inverse_sine, {}},
                   o.table);
-  const Corrector spline(table, CorrectorOptions{InterpolationMethod::spline, Extrapolation::inverse_sine, {}},
-                         o.table);
+  // The grid's method through the library's one evaluation path; the model
+  // method fits the model now when the table has none (a DataError when it
+  // cannot).
+  const bool model = o.grid_method == "model";
+  const Corrector lib(
+      table,
+      CorrectorOptions{
+          model ? InterpolationMethod::model : InterpolationMethod::spline, Extrapolation::inverse_sine, {}},
+      o.table);
   plumb_fw_options options{};
   options.below = PLUMB_FW_BELOW_INVERSE_SINE;
   if (table.limits) {
@@ -266,7 +290,7 @@ void run_export(const ExportOptions& o) {
     throw DataError(o.table, 0,
                     fmt::format("the firmware's triangulation refuses the table in float ({}, row {}, position {})",
                                 plumb_fw_error_name(rc), build->error_row, build->error_col));
-  const Grid grid = spline_grid(table, spline, o.grid_u_step, o.grid_cols);
+  const Grid grid = resample_grid(table, lib, model, o.grid_u_step, o.grid_cols);
   plumb_fw_table g{};
   g.method = PLUMB_FW_GRID;
   g.rows = grid.lines;
@@ -278,7 +302,7 @@ void run_export(const ExportOptions& o) {
   g.u_range = grid.bounds.data();
   plumb_fw_seal(&g);
   csv::AtomicOutput out(o.output);
-  out.stream() << c_header(table, o.table, o.prefix, build->table, grid, g);
+  out.stream() << c_header(table, o.table, o.prefix, build->table, o.grid_method, grid, g);
   out.commit();
 }
 }  // namespace
@@ -290,12 +314,15 @@ void add_export(CLI::App& app) {
   cmd->add_option("--format", o->format, "output format: c-header")->required();
   cmd->add_option("-o,--output", o->output, "header to write; - for stdout")->required();
   cmd->add_option("--prefix", o->prefix, "C name of the tables; macros are its upper case")->capture_default_str();
-  cmd->add_option("--grid-u-step", o->grid_u_step, "grid step in ln(theta) (the spline's grid)")->capture_default_str();
-  cmd->add_option("--grid-cols", o->grid_cols, "grid columns in toolface (the spline's grid)")->capture_default_str();
+  cmd->add_option("--grid-method", o->grid_method, "the correction the grid holds: spline or model")
+      ->capture_default_str();
+  cmd->add_option("--grid-u-step", o->grid_u_step, "grid step in ln(theta)")->capture_default_str();
+  cmd->add_option("--grid-cols", o->grid_cols, "grid columns in toolface")->capture_default_str();
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->footer(
-      "Writes static const plumb_fw_table PREFIX_triangulation and PREFIX_grid (the spline surface on a\n"
-      "regular grid), each sealed with a CRC-32, and PREFIX_SENSOR_ID, _TABLE_SHA256, _TABLE_SCHEMA_VERSION.\n"
+      "Writes static const plumb_fw_table PREFIX_triangulation and PREFIX_grid (the spline's or the model's\n"
+      "correction on a regular grid), each sealed with a CRC-32, and PREFIX_SENSOR_ID, _TABLE_SHA256, "
+      "_TABLE_SCHEMA_VERSION.\n"
       "Check them with plumb_fw_check, correct with plumb_fw_correct (firmware/plumb_fw.h; docs/firmware.md).");
   cmd->callback([o] { run_export(*o); });
 }

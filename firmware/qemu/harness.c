@@ -1,10 +1,11 @@
 /* harness.c - the on-target test of the firmware corrector (test
- * firmware_qemu, tests/test_firmware_qemu.cpp): checks both exported tables
- * (plumb_table.h, written by plumb export) with plumb_fw_check, corrects a
- * dense set of frames with each, and prints every frame and result as the
+ * firmware_qemu, tests/test_firmware_qemu.cpp): checks the exported tables
+ * (plumb_table.h and plumb_model.h, written by plumb export, the second with
+ * --grid-method model) with plumb_fw_check, corrects a dense set of frames
+ * with the triangulation, the spline's grid and the model's grid, and prints every frame and result as the
  * hexadecimal bit patterns of its floats, so that the host reads back
  * exactly what the core computed. Built with PLUMB_FW_HARNESS_TIMING, it
- * instead corrects 96 of the frames with each table between the markers
+ * instead corrects 96 of the frames with the first two tables between the markers
  * harness_timing_begin / harness_timing_end, which the host counts in
  * QEMU's instruction trace (-singlestep -d exec,nochain: one line per
  * instruction executed).
@@ -18,11 +19,13 @@
 #include <math.h>
 
 #include "plumb_fw.h"
+#include "plumb_model.h" /* the same table exported with --grid-method model */
 #include "plumb_table.h"
 
 static const float incs_deg[] = {0.03f, 0.08f, 0.15f, 0.22f, 0.3f,  0.5f,  0.8f,  1.3f,
                                  2.0f,  3.0f,  5.0f,  8.0f,  12.0f, 15.0f, 18.0f, 25.0f};
 #define N_INC (sizeof incs_deg / sizeof incs_deg[0])
+#define N_TABLES 3
 #define N_TF 104 /* 100 toolfaces every 3.6 deg and 4 near the seam */
 
 #ifndef PLUMB_FW_HARNESS_TIMING
@@ -65,31 +68,37 @@ __attribute__((noinline)) void harness_timing_begin(void) { __asm__ volatile("" 
 __attribute__((noinline)) void harness_timing_end(void) { __asm__ volatile("" ::: "memory"); }
 
 int main(void) {
-  const plumb_fw_table* tables[2] = {&plumb_table_triangulation, &plumb_table_grid};
+  const plumb_fw_table* tables[N_TABLES] = {&plumb_table_triangulation, &plumb_table_grid, &plumb_model_grid};
   unsigned i, k, m;
   volatile float sink = 0.0f;
+  /* the second header's triangulation is the first's (the grid's method does not change it) */
+  if (plumb_fw_check(&plumb_model_triangulation) != PLUMB_FW_OK ||
+      plumb_model_triangulation.crc32 != plumb_table_triangulation.crc32) {
+    harness_write("CHECK FAILED\n");
+    return 1;
+  }
 #ifndef PLUMB_FW_HARNESS_TIMING
-  for (m = 0; m < 2; ++m) {
+  for (m = 0; m < N_TABLES; ++m) {
     if (plumb_fw_check(tables[m]) != PLUMB_FW_OK) {
       harness_write("CHECK FAILED\n");
       return 1;
     }
   }
-  char line[8 * 13 + 16];
+  char line[9 * (6 + 3 * N_TABLES) + 16];
   harness_write("BEGIN\n");
   for (i = 0; i < N_INC; ++i)
     for (k = 0; k < N_TF; ++k) {
       float g[3], b[3];
-      plumb_fw_result r[2];
+      plumb_fw_result r[N_TABLES];
       char* p = line;
       int n;
       frame((int)i, (int)k, g, b);
-      for (m = 0; m < 2; ++m)
+      for (m = 0; m < N_TABLES; ++m)
         if (plumb_fw_correct(tables[m], g, b, &r[m]) != PLUMB_FW_OK) return 1;
       *p++ = 'F';
       for (n = 0; n < 3; ++n, p += 9) p[0] = ' ', put_hex(p + 1, bits(g[n]));
       for (n = 0; n < 3; ++n, p += 9) p[0] = ' ', put_hex(p + 1, bits(b[n]));
-      for (m = 0; m < 2; ++m) {
+      for (m = 0; m < N_TABLES; ++m) {
         p[0] = ' ', put_hex(p + 1, r[m].flags), p += 9;
         p[0] = ' ', put_hex(p + 1, bits(r[m].tf_corr_deg)), p += 9;
         p[0] = ' ', put_hex(p + 1, bits(r[m].azi_corr_deg)), p += 9;
