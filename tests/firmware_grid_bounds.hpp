@@ -26,16 +26,17 @@ inline double grid_bound_deg(double inc_deg) {
 }
 
 // The model's grid (plumb export --grid-method model, the same default
-// columns and step; lines from 20 times below the lowest node to 90 deg).
-// Measured worst (host, 2026-12-15): 3.2e-2, 4.9e-3, 1.34e-3, 1.8e-4,
-// 8.8e-5, 5.1e-5 deg, times about 1.5, and 1e-3 deg from 2 deg up. The
-// model's correction grows as |d0| / theta (|d0| = 0.033 deg on this table),
-// so the grid's step in u costs about (0.04)^2 / 8 of it. Below 0.05 deg,
+// columns and step; lines from 20 times below the lowest node to 90 deg,
+// lowered by their curvature / 16). Measured worst (host, 2026-12-15):
+// 1.7e-2, 2.6e-3, 7.0e-4, 1.1e-4, 5.7e-5, 4.2e-5 deg, times about 1.5, and
+// 1e-3 deg from 0.3 deg up. The model's correction grows as |d0| / theta
+// (|d0| = 0.033 deg on this table), so the grid's step in u costs about
+// (0.04)^2 / 16 of it. Below 0.05 deg,
 // where theta approaches |d0|, the model's correction turns through up to
 // 180 deg within a fraction of a degree of toolface (worst 172 deg over
 // 0.02 - 0.05 deg): not held to any bound.
-inline constexpr GridBand kModelGridBands[] = {{0.05, 0.1, 0.05}, {0.1, 0.3, 7.5e-3}, {0.3, 2.0, 2e-3},
-                                               {2.0, 5.0, 1e-3},  {5.0, 30.0, 1e-3},  {30.0, 90.0, 1e-3}};
+inline constexpr GridBand kModelGridBands[] = {{0.05, 0.1, 0.026}, {0.1, 0.3, 4e-3},  {0.3, 2.0, 1e-3},
+                                               {2.0, 5.0, 1e-3},   {5.0, 30.0, 1e-3}, {30.0, 90.0, 1e-3}};
 
 /// The bound at an inclination; 0 (none) below the first band.
 inline double model_grid_bound_deg(double inc_deg) {

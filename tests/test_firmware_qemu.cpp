@@ -136,8 +136,8 @@ TEST(FirmwareOnQemu, BothMethodsAgreeWithTheLibraryAndTheHostBuild) {
         ++model_unbounded;
       }
       if (m == 0) EXPECT_EQ(f.flags[m], want->flags) << name[m] << " inc " << inc_deg;
-      // worst: triangulation everywhere, spline's grid from 5 deg, model's grid from 2 deg up
-      const double from_deg = m == 0 ? 0.0 : m == 1 ? 5.0 : 2.0;
+      // worst: triangulation everywhere, spline's grid from 5 deg, model's grid from 0.3 deg up
+      const double from_deg = m == 0 ? 0.0 : m == 1 ? 5.0 : 0.3;
       worst_lib[m] = std::max({worst_lib[m], inc_deg >= from_deg ? d_tf : 0.0, inc_deg >= from_deg ? d_azi : 0.0});
       if (m == 2 && bound > 0)
         worst_model_band[band_of(inc_deg)] = std::max({worst_model_band[band_of(inc_deg)], d_tf, d_azi});
@@ -174,7 +174,7 @@ TEST(FirmwareOnQemu, BothMethodsAgreeWithTheLibraryAndTheHostBuild) {
       "on QEMU mps2-an386 (Cortex-M4F), %zu frames (%zu below the lowest node, %zu inside, %zu above, %zu at "
       "the 0/360 seam):\n  triangulation: worst |target - library| %.2e deg, |target - host build| %.2e deg\n"
       "  grid: worst |target - library spline| %.2e deg from 5 deg up (band bounds below), |target - host "
-      "build| %.2e deg\n  model's grid: worst |target - library model| %.2e deg from 2 deg up, |target - host build| "
+      "build| %.2e deg\n  model's grid: worst |target - library model| %.2e deg from 0.3 deg up, |target - host build| "
       "%.2e "
       "deg\n",
       frames.size(), below, inside, above, seam, worst_lib[0], worst_host[0], worst_lib[1], worst_host[1], worst_lib[2],

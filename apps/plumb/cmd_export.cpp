@@ -135,6 +135,22 @@ Grid resample_grid(const CalibrationTable& table, const Corrector& lib, bool mod
       const double u = double(g.u_first) + double(k) * double(g.u_step);
       g.v.push_back(static_cast<float>(lib.dphi_deg(std::exp(u), phi_of(m)).value));
     }
+  if (model) {
+    // The model's correction is smooth and convex in u (|d0| / sin(theta)),
+    // so the chord between two lines lies above it by h^2 / 8 f'' at mid-step:
+    // each line is lowered by half of that, (f_{k-1} - 2 f_k + f_{k+1}) / 16,
+    // which centres the bilinear grid's error (about half the worst; the
+    // minimax line of a parabola, the same at both lines). Not for the
+    // spline, whose kinks make the second difference meaningless.
+    const std::vector<float> f = g.v;
+    const auto at = [&](int k, int m) { return double(f[std::size_t(k) * std::size_t(cols) + std::size_t(m)]); };
+    for (int k = 0; k < g.lines; ++k) {
+      const int c = std::clamp(k, 1, g.lines - 2);  // the end lines take their neighbour's curvature
+      for (int m = 0; m < cols; ++m)
+        g.v[std::size_t(k) * std::size_t(cols) + std::size_t(m)] =
+            static_cast<float>(at(k, m) - (at(c - 1, m) - 2.0 * at(c, m) + at(c + 1, m)) / 16.0);
+    }
+  }
   const double u_top = double(g.u_first) + double(g.lines - 1) * double(g.u_step);
   auto bound = [&](int m, auto past) {  // smallest u where past(region) holds, to 1e-9
     double lo = double(g.u_first), hi = u_top;
