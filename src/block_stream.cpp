@@ -10,6 +10,7 @@
 
 #include "line_scan.hpp"
 #include "plumb/error.hpp"
+#include "thread_start.hpp"
 
 namespace plumb {
 
@@ -96,7 +97,9 @@ class Pool {
  public:
   Pool(unsigned workers, std::size_t slots, const BlockProcessor& process, const BlockWriter& write)
       : process_(process), write_(write), ring_(slots, nullptr) {
-    for (unsigned w = 0; w < workers; ++w) workers_.emplace_back([this, w] { run(w); });
+    // Fewer workers if the system refuses some: the reading thread works on
+    // whatever is queued, so even none is a correct (slower) run.
+    detail::start_threads(workers_, workers, [this](unsigned w) { return [this, w] { run(w); }; });
   }
   ~Pool() {
     {

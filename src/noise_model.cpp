@@ -28,6 +28,8 @@
 // each thread owns its scratch buffers.
 #include "plumb/noise_model.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -42,8 +44,10 @@
 #include <string>
 #include <thread>
 
+#include "memory_budget.hpp"
 #include "plumb/error.hpp"
 #include "plumb/random.hpp"
+#include "thread_start.hpp"
 #include "vector_math.hpp"
 
 namespace plumb {
@@ -450,7 +454,7 @@ ModelRow fast_point(const ModelOptions& o, double inc_rad, double tf_rad, std::u
 }
 
 unsigned thread_count(const ModelOptions& o, std::size_t work) {
-  unsigned t = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  unsigned t = o.threads ? o.threads : std::clamp(std::thread::hardware_concurrency(), 1u, max_model_threads);
   return unsigned(std::min<std::size_t>(t, std::max<std::size_t>(work, 1)));
 }
 
@@ -463,7 +467,7 @@ void parallel_points(std::size_t n, unsigned threads, Fn fn) {
     for (std::size_t p; (p = next.fetch_add(1)) < n;) fn(p);
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  detail::start_threads(pool, threads - 1, [&](unsigned) { return worker; });  // fewer if the system refuses some
   worker();
   for (auto& th : pool) th.join();
 }
@@ -488,6 +492,13 @@ void validate(const ModelOptions& o) {
                                         std::to_string(max_model_draws) + ", got " + std::to_string(o.samples));
   if (!(positive_finite(o.tf_step_deg) && o.tf_step_deg <= 360))
     throw ParameterError("tf_step_deg", "the toolface grid step must be in (0, 360] deg, got " + str(o.tf_step_deg));
+  if (360.0 / o.tf_step_deg > double(max_model_toolfaces))
+    throw ParameterError("tf_step_deg", "the toolface grid step " + str(o.tf_step_deg) + " deg makes more than " +
+                                            std::to_string(max_model_toolfaces) + " toolfaces (step >= " +
+                                            fmt::format("{:g}", 360.0 / double(max_model_toolfaces)) + " deg)");
+  if (o.threads > max_model_threads)
+    throw ParameterError("threads", "the number of worker threads must be from 0 (all cores) to " +
+                                        std::to_string(max_model_threads) + ", got " + std::to_string(o.threads));
   if (!std::isfinite(o.azi_deg))
     throw ParameterError("azi_deg", "the tool's azimuth must be finite, got " + str(o.azi_deg));
   if (!(std::isfinite(o.dip_deg) && std::fabs(o.dip_deg) < 90))
@@ -533,8 +544,21 @@ std::vector<ModelRow> run_monte_carlo(const ModelOptions& o, std::span<const dou
   validate(o);
   const std::vector<double> tf = toolface_grid_rad(o);
   const std::size_t n_points = inc_rad.size() * tf.size();
+  // Memory, counted before it is allocated: the points, and per thread the
+  // scratch of six floats and two doubles per draw (Scratch). Fewer threads
+  // when all would not fit in half of what the process may use; a usage
+  // error when one does not fit at all.
+  const double usable = double(detail::usable_memory_bytes());
+  const double points_bytes = double(inc_rad.size()) * double(tf.size()) * double(sizeof(ModelRow));
+  const double thread_bytes = double(o.samples) * (6 * sizeof(float) + 2 * sizeof(double));
+  if (points_bytes + thread_bytes > usable)
+    throw ParameterError("samples",
+                         fmt::format("{} points of {} draws need {:.3g} GB, more than the {:.3g} GB this "
+                                     "process may use (fewer draws, inclinations or toolfaces)",
+                                     n_points, o.samples, (points_bytes + thread_bytes) / 1e9, usable / 1e9));
+  const unsigned threads =
+      unsigned(std::clamp((usable / 2 - points_bytes) / thread_bytes, 1.0, double(thread_count(o, n_points))));
   std::vector<ModelRow> points(n_points);
-  const unsigned threads = thread_count(o, n_points);
   std::vector<std::unique_ptr<Scratch>> scratch;
   std::atomic<unsigned> next_scratch{0};
   for (unsigned t = 0; t < threads; ++t) scratch.push_back(std::make_unique<Scratch>(o.samples));
@@ -546,7 +570,7 @@ std::vector<ModelRow> run_monte_carlo(const ModelOptions& o, std::span<const dou
     }
   };
   std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker);
+  detail::start_threads(pool, threads - 1, [&](unsigned) { return worker; });  // fewer if the system refuses some
   worker();
   for (auto& th : pool) th.join();
 

@@ -70,6 +70,30 @@ void check_sd(double sd, const char* parameter, const char* what) {
   require(std::isfinite(sd) && sd >= 0.0, parameter, fmt::format("{} must be finite and >= 0, got {}", what, sd));
 }
 
+// A plan's size, counted in doubles before anything is allocated (a product
+// of counts cannot wrap): at most max_simulated_rows rows of at most
+// max_simulated_samples raw samples in all. `rows_parameter` and
+// `samples_parameter` name what to change.
+void check_size(double rows, double samples_per_row, const char* rows_parameter, const char* samples_parameter) {
+  require(rows <= max_simulated_rows, rows_parameter,
+          fmt::format("the plan makes {:.4g} rows, more than the limit of {:.0e}", rows, max_simulated_rows));
+  require(rows * samples_per_row <= max_simulated_samples, samples_parameter,
+          fmt::format("the plan draws {:.4g} raw samples, more than the limit of {:.0e}", rows * samples_per_row,
+                      max_simulated_samples));
+}
+
+// A reading the sensor model made that is not finite (a site's gravity of
+// 1e308 m/s^2 times the scale error, or the sum of a frame's samples).
+RawSample finite_reading(const RawSample& r) {
+  const bool ok = std::isfinite(r.g.x) && std::isfinite(r.g.y) && std::isfinite(r.g.z) && std::isfinite(r.b.x) &&
+                  std::isfinite(r.b.y) && std::isfinite(r.b.z);
+  require(ok, "sensor",
+          fmt::format("the sensor model's reading ({}, {}, {}; {}, {}, {}) is not finite: its site's gravity or field "
+                      "or its error terms are out of range",
+                      r.g.x, r.g.y, r.g.z, r.b.x, r.b.y, r.b.z));
+  return r;
+}
+
 void check_time(double seconds, const char* parameter, const char* what) {
   require(std::isfinite(seconds) && seconds >= 0.0, parameter,
           fmt::format("{} must be >= 0 s, got {} s", what, seconds));
@@ -131,8 +155,8 @@ void VirtualSensor::advance_gm(double dt_s) {
 
 RawSample VirtualSensor::expected(const Orientation& o) const {
   const UnitReadings u = true_unit_readings(o, model_.site.dip_deg);
-  return {scaled(systematic(model_.accelerometer, u.g), model_.site.gravity_mps2),
-          scaled(systematic(model_.magnetometer, u.b), model_.site.field_nT)};
+  return finite_reading({scaled(systematic(model_.accelerometer, u.g), model_.site.gravity_mps2),
+                         scaled(systematic(model_.magnetometer, u.b), model_.site.field_nT)});
 }
 
 RawSample VirtualSensor::sample(const Orientation& o) {
@@ -150,7 +174,7 @@ RawSample VirtualSensor::sample(const Orientation& o) {
   s.g = noisy(model_.accelerometer, u.g, gm_a_, model_.site.gravity_mps2);
   s.b = noisy(model_.magnetometer, u.b, gm_b_, model_.site.field_nT);
   now_us_ += period_us_;
-  return s;
+  return finite_reading(s);
 }
 
 void VirtualSensor::wait(double seconds) {
@@ -210,6 +234,7 @@ void record_position(VirtualSensor& sensor, const Orientation& o, std::string st
       const double n = static_cast<double>(frame_samples);
       r.reading.g = {sum.g.x / n, sum.g.y / n, sum.g.z / n};
       r.reading.b = {sum.b.x / n, sum.b.y / n, sum.b.z / n};
+      finite_reading(r.reading);
     }
     r.set = o;
     r.clean = clean;
@@ -229,6 +254,8 @@ std::vector<StandRow> simulate_stand(const SensorModel& model, const StandPlan& 
   check_finite(plan.azimuth_deg, "azimuth_deg", "the azimuth of the stand's tilt plane");
   check_common(plan.samples_per_position, plan.frame_samples, plan.settle_s, plan.tilt_change_s,
                plan.inc_setting_error_deg, plan.roll_jitter_deg, "roll_jitter_deg", "the sd of the roll jitter");
+  check_size(static_cast<double>(plan.incs_deg.size()) * plan.n_rolls * static_cast<double>(plan.samples_per_position),
+             static_cast<double>(plan.frame_samples), "samples_per_position", "frame_samples");
 
   VirtualSensor sensor(model, seed);
   NormalSource setting(seed_stream(seed, plan_stream));
@@ -257,6 +284,9 @@ std::vector<StandRow> simulate_check(const SensorModel& model, const CheckPlan& 
   for (double v : plan.azimuths_deg) check_finite(v, "azimuths_deg", "a check azimuth");
   check_common(plan.samples_per_position, plan.frame_samples, plan.settle_s, plan.tilt_change_s,
                plan.inc_setting_error_deg, plan.tf_jitter_deg, "tf_jitter_deg", "the sd of the toolface jitter");
+  check_size(static_cast<double>(plan.azimuths_deg.size()) * static_cast<double>(plan.incs_deg.size()) *
+                 static_cast<double>(plan.tfs_deg.size()) * static_cast<double>(plan.samples_per_position),
+             static_cast<double>(plan.frame_samples), "samples_per_position", "frame_samples");
 
   VirtualSensor sensor(model, seed);
   NormalSource setting(seed_stream(seed, plan_stream));
@@ -288,6 +318,7 @@ std::vector<TimedSample> simulate_stationary(const SensorModel& model, const Sta
   check_finite(o.azi_deg, "orientation.azi_deg", "the record's azimuth");
   require(std::isfinite(plan.duration_s) && plan.duration_s > 0.0, "duration_s",
           fmt::format("the record's length must be > 0 s, got {} s", plan.duration_s));
+  check_size(plan.duration_s / model.sample_period_s, 1.0, "duration_s", "duration_s");
   VirtualSensor sensor(model, seed);
   const std::int64_t n = std::llround(plan.duration_s * 1e6) / sensor.sample_period_us();
   require(n >= 1, "duration_s",
@@ -336,8 +367,14 @@ std::vector<SurveyFrame> simulate_survey(const SensorModel& model, const SurveyP
   check_finite(p.tf_start_deg, "tf_start_deg", "the toolface at the top");
   check_finite(p.tf_turns_per_100m, "tf_turns_per_100m", "the tool's turns per 100 m");
 
+  const double frames = std::floor(p.length_m / p.md_step_m + 1e-9) + 1.0;
+  check_size(frames, static_cast<double>(p.samples_per_frame), "md_step_m", "samples_per_frame");
+  // Every frame's depth distinct: the step must show in the deepest md.
+  const double md_end = p.md_start_m + p.length_m;
+  require(md_end + p.md_step_m != md_end && std::isfinite(md_end), "md_step_m",
+          fmt::format("the depth between frames {} m is too small to step from md {} m", p.md_step_m, md_end));
   VirtualSensor sensor(model, seed);
-  const std::size_t n_frames = static_cast<std::size_t>(std::floor(p.length_m / p.md_step_m + 1e-9)) + 1;
+  const auto n_frames = static_cast<std::size_t>(frames);
   std::vector<SurveyFrame> out;
   out.reserve(n_frames);
   const double n = static_cast<double>(p.samples_per_frame);
@@ -355,6 +392,7 @@ std::vector<SurveyFrame> simulate_survey(const SensorModel& model, const SurveyP
       sb = {sb.x + s.b.x, sb.y + s.b.y, sb.z + s.b.z};
     }
     fr.reading = {{sg.x / n, sg.y / n, sg.z / n}, {sb.x / n, sb.y / n, sb.z / n}};
+    finite_reading(fr.reading);
     // Mean sample time, from whole microseconds so that it prints exactly.
     const auto twice_us = 2 * t0_us + static_cast<std::int64_t>(p.samples_per_frame - 1) * sensor.sample_period_us();
     fr.t_s = static_cast<double>(twice_us) / 2e6;

@@ -27,6 +27,7 @@ constexpr std::pair<std::string_view, std::string_view> kParameterFlags[] = {
     {"mag_sigma", "--mag-sigma"},
     {"mu", "--mu"},
     {"samples", "--samples"},
+    {"threads", "--threads"},
     {"tf_step_deg", "--tf-step"},
     {"azi_deg", "--azi"},
     {"dip_deg", "--dip"},
@@ -70,6 +71,8 @@ constexpr std::pair<std::string_view, std::string_view> kParameterFlags[] = {
     {"azi_end_deg", "--azi-to"},
     {"tf_start_deg", "--tf-from"},
     {"tf_turns_per_100m", "--tf-turns"},
+    // plumb::VirtualSensor (plumb simulate): the sensor model itself
+    {"sensor", "--sensor"},
 };
 }  // namespace
 

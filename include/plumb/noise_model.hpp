@@ -55,6 +55,10 @@ namespace plumb {
 /// Most Monte Carlo draws per (theta, phi) point: each worker thread keeps six
 /// floats and two doubles per draw, so 1e8 draws take 4 GB per thread.
 inline constexpr std::size_t max_model_draws = 100000000;
+/// Most toolfaces of the grid (tf_step_deg >= 360 / max_model_toolfaces) and
+/// most worker threads (0: the cores, at most this many).
+inline constexpr std::size_t max_model_toolfaces = 100000;
+inline constexpr unsigned max_model_threads = 64;
 
 /// What the model is run with. Noise figures are in normalized units (a
 /// fraction of |G|), after whatever averaging produced them.
@@ -67,7 +71,7 @@ struct ModelOptions {
   double azi_deg = 45.0;                     ///< azimuth of the tool for sigma_azi, deg
   double dip_deg = 70.0;                     ///< magnetic dip for sigma_azi, deg, in (-90, 90)
   std::uint64_t seed = 1;                    ///< Monte Carlo seed
-  unsigned threads = 0;                      ///< worker threads; 0 = std::thread::hardware_concurrency()
+  unsigned threads = 0;                      ///< worker threads, 0 to max_model_threads; 0 = the cores
 };
 
 /// Checks ModelOptions; throws plumb::ParameterError naming the field

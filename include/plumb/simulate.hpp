@@ -127,6 +127,13 @@ struct StandRow {
   std::optional<RawSample> clean;
 };
 
+/// The most rows one plan may write (stand, check, stationary, survey) and the
+/// most raw samples it may draw: a plan beyond either is a ParameterError
+/// naming the count (e.g. md_step_m for a survey), checked before anything is
+/// allocated. 10^7 rows are ~1 GB of output text; 10^9 samples ~2 min here.
+inline constexpr double max_simulated_rows = 1e7;
+inline constexpr double max_simulated_samples = 1e9;
+
 /// The paper's stand procedure (sec. "Results", the table of eq. (5)). Tilt i is set to
 /// incs_deg[i] + e_i, e_i ~ N(0, inc_setting_error_deg^2), once per tilt; at
 /// each tilt the stand visits the same physical roll positions
