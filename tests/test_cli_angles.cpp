@@ -154,7 +154,7 @@ TEST(CliUsage, LibraryParametersAreNamedByTheirFlags) {
   // A negative count is refused as such, not read as a huge unsigned number.
   r = run_plumb({"correct", "t.json", "-", "--average", "-1"}, in);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "plumb: usage: --average: expected a whole number >= 0, got '-1'\n");
+  EXPECT_EQ(r.err, "plumb: usage: --average: expected a whole number from 0 to 18446744073709551615, got '-1'\n");
   const std::string sigma = fmt::format("{},{},{}", paper::sigma_x, paper::sigma_y, paper::sigma_z);
   r = run_plumb({"model", "--sigma", sigma, "--inc", "1", "--tf-step", "400"});
   EXPECT_EQ(r.exit_code, 2);
@@ -167,7 +167,7 @@ TEST(CliUsage, LibraryParametersAreNamedByTheirFlags) {
   EXPECT_EQ(r.err, "plumb: usage: --samples: the number of draws per point must be from 2 to 100000000, got 1\n");
   r = run_plumb({"model", "--sigma", sigma, "--inc", "1", "--samples", "-2"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "plumb: usage: --samples: expected a whole number >= 0, got '-2'\n");
+  EXPECT_EQ(r.err, "plumb: usage: --samples: expected a whole number from 0 to 18446744073709551615, got '-2'\n");
 }
 
 TEST(CliAngles, TruncatedLasIsRefusedWithFileAndLineAndNoOutput) {

@@ -26,14 +26,14 @@ Vec3<double> parse_triple(const std::string& option, const std::string& text) {
   return {v[0], v[1], v[2]};
 }
 
-CLI::Validator whole_number() {
+CLI::Validator whole_number(std::uint64_t max) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [max](std::string& text) -> std::string {
         std::uint64_t value = 0;
         const char* end = text.data() + text.size();
         const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-        if (text.empty() || ec != std::errc() || ptr != end)
-          return fmt::format("expected a whole number >= 0, got '{}'", text);
+        if (text.empty() || ec != std::errc() || ptr != end || value > max)
+          return fmt::format("expected a whole number from 0 to {}, got '{}'", max, text);
         return {};
       },
       "");

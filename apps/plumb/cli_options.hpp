@@ -2,6 +2,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 
 #include "plumb/angles.hpp"
@@ -12,12 +13,13 @@ namespace plumb::cli {
 /// "A,B,C" -> three finite numbers; UsageError naming `option` otherwise.
 Vec3<double> parse_triple(const std::string& option, const std::string& text);
 
-/// A CLI11 check for a count option (std::size_t and the like): the text must
-/// be a whole number >= 0 that fits in 64 bits, else "expected a whole number
-/// >= 0, got '-1'". CLI11 itself would read "-1" into an unsigned option as its
-/// largest value. The count's lower bound (at least 1, at least 2, ...) stays
-/// the library's (ParameterError, named by its flag).
-CLI::Validator whole_number();
+/// A CLI11 check for a whole-number option (a count, a seed): the text must
+/// be a whole number from 0 to `max` (digits only: no sign, no exponent),
+/// else "expected a whole number from 0 to MAX, got '-1'". CLI11 itself would
+/// read "-1" into an unsigned option as its largest value. A count's lower
+/// bound (at least 1, at least 2, ...) stays the library's (ParameterError,
+/// named by its flag).
+CLI::Validator whole_number(std::uint64_t max = UINT64_MAX);
 
 /// Adds --accept-edited-table to a command that reads a table.
 void add_accept_edited_table(CLI::App& cmd, bool& accept);

@@ -12,6 +12,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cli_options.hpp"
 #include "commands.hpp"
 #include "plumb/calibration_table.hpp"
 #include "plumb/correction.hpp"
@@ -181,7 +182,9 @@ void add_demo(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
   auto* cmd = app.add_subcommand("demo", "The whole method on a virtual inclinometer, into DIR/report.html");
   cmd->add_option("-o,--output", o->dir, "output directory")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "seed of every simulated record")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "seed of every simulated record; the stand uses N + 1, the check N + 2")
+      ->check(whole_number(UINT64_MAX - 2))
+      ->capture_default_str();
   cmd->add_option("--inc-accuracy", o->inc_accuracy_deg, "the virtual tool's permitted inclination error, deg")
       ->capture_default_str();
   cmd->add_option("--duration", o->duration_s, "length of the stationary record, s")->capture_default_str();

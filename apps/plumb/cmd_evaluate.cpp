@@ -208,7 +208,8 @@ void add_evaluate(CLI::App& app) {
   cmd->add_option("--mag-sigma", o->mag_sigma, "with --sigma: magnetometer sd of the mean reading (default: none)");
   cmd->add_option("--row-samples", o->row_samples,
                   "with --noise: raw samples averaged into each check row (default: t step / the record's period, "
-                  "else the record's N)");
+                  "else the record's N)")
+      ->check(whole_number());
   cmd->add_option("-o,--positions", o->positions, "also write every position's errors to this CSV (first method)");
   cmd->add_flag("--json", o->json, "print the bands as JSON");
   add_accept_edited_table(*cmd, o->accept_edited_table);

@@ -133,9 +133,13 @@ void add_model(CLI::App& app) {
   cmd->add_option("--tf-step", o->model.tf_step_deg, "toolface grid step, deg (0, step, ... < 360)")
       ->capture_default_str();
   cmd->add_option("--seed", o->model.seed, "Monte Carlo seed (same seed, same output, any thread count)")
+      ->check(whole_number())
       ->capture_default_str();
   cmd->add_option("--method", o->method, "mc (Monte Carlo), analytic, or both")->capture_default_str();
-  cmd->add_option("--threads", o->model.threads, "worker threads; 0 = all cores")->capture_default_str();
+  cmd->add_option("--threads", o->model.threads,
+                  fmt::format("worker threads, 0 to {}; 0 = all cores", max_model_threads))
+      ->check(whole_number(max_model_threads))
+      ->capture_default_str();
   cmd->add_option("--azi", o->model.azi_deg, "tool azimuth for sigma_azi, deg")->capture_default_str();
   cmd->add_option("--dip", o->model.dip_deg, "magnetic dip for sigma_azi, deg")->capture_default_str();
   cmd->add_option("--mag-sigma", o->mag_sigma, "magnetometer noise SX,SY,SZ (normalised); default noise-free");

@@ -34,7 +34,9 @@ void add_report(CLI::App& app) {
                   "correction method of Figs. 5-7: spline, triangulation, linear or model (every method is compared "
                   "beside it); default: the table's recorded default, spline for a table without one");
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row")->capture_default_str();
-  cmd->add_option("--seed", o->report.seed, "Monte Carlo seed (without --model)")->capture_default_str();
+  cmd->add_option("--seed", o->report.seed, "Monte Carlo seed (without --model)")
+      ->check(whole_number())
+      ->capture_default_str();
   cmd->add_option("-o,--output", o->output, "report HTML to write")->capture_default_str();
   add_accept_edited_table(*cmd, o->files.accept_edited_table);
   cmd->callback([o] {

@@ -4,11 +4,13 @@
 // files the rest of plumb reads (docs/simulator.md, docs/formats.md).
 #include <fmt/format.h>
 
+#include <climits>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "cli_options.hpp"
 #include "commands.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
@@ -34,7 +36,9 @@ SensorModel load_sensor(const CommonOptions& c) {
 
 void add_common(CLI::App* cmd, CommonOptions& c, const char* output_help) {
   cmd->add_option("--sensor", c.sensor_file, "sensor file (JSON, docs/simulator.md); default: the built-in sensor");
-  cmd->add_option("--seed", c.seed, "random seed; the same seed gives the same bytes")->capture_default_str();
+  cmd->add_option("--seed", c.seed, "random seed; the same seed gives the same bytes")
+      ->check(whole_number())
+      ->capture_default_str();
   cmd->add_flag("--ideal", c.ideal, "switch every sensor error and noise off (site and sample period kept)");
   cmd->add_option("-o,--output", c.output, output_help)->capture_default_str();
 }
@@ -98,13 +102,17 @@ void add_stand(CLI::App* sim) {
       ->capture_default_str();
   cmd->add_option("--roll-step", o->plan.roll_step_deg, "roll (toolface) step between positions, deg")
       ->capture_default_str();
-  cmd->add_option("--rolls", o->plan.n_rolls, "roll positions per inclination")->capture_default_str();
+  cmd->add_option("--rolls", o->plan.n_rolls, "roll positions per inclination")
+      ->check(whole_number(INT_MAX))
+      ->capture_default_str();
   cmd->add_option("--roll-offset", o->plan.roll_offset_deg, "toolface of roll position 0, deg")->capture_default_str();
   cmd->add_option("--azimuth", o->plan.azimuth_deg, "azimuth of the stand's tilt plane, deg")->capture_default_str();
   cmd->add_option("--samples", o->plan.samples_per_position,
                   "rows per position (frames, or raw samples with --frame-samples 1)")
+      ->check(whole_number())
       ->capture_default_str();
   cmd->add_option("--frame-samples", o->plan.frame_samples, "raw samples averaged into each row (1: raw samples)")
+      ->check(whole_number())
       ->capture_default_str();
   cmd->add_option("--inc-error", o->plan.inc_setting_error_deg, "sd of the inclination setting error, deg")
       ->capture_default_str();
@@ -151,8 +159,11 @@ void add_check(CLI::App* sim) {
   cmd->add_option("--incs", o->plan.incs_deg, "nominal inclinations, deg")->delimiter(',')->capture_default_str();
   cmd->add_option("--tfs", o->plan.tfs_deg, "nominal toolfaces, deg")->delimiter(',')->capture_default_str();
   cmd->add_option("--azimuths", o->plan.azimuths_deg, "azimuths, deg")->delimiter(',')->capture_default_str();
-  cmd->add_option("--samples", o->plan.samples_per_position, "rows per position")->capture_default_str();
+  cmd->add_option("--samples", o->plan.samples_per_position, "rows per position")
+      ->check(whole_number())
+      ->capture_default_str();
   cmd->add_option("--frame-samples", o->plan.frame_samples, "raw samples averaged into each row (1: raw samples)")
+      ->check(whole_number())
       ->capture_default_str();
   cmd->add_option("--inc-error", o->plan.inc_setting_error_deg, "sd of the inclination setting error, deg")
       ->capture_default_str();
@@ -236,7 +247,9 @@ void add_survey(CLI::App* sim) {
   cmd->add_option("--md-start", p.md_start_m, "measured depth of the first frame, m")->capture_default_str();
   cmd->add_option("--length", p.length_m, "logged length, m")->capture_default_str();
   cmd->add_option("--md-step", p.md_step_m, "depth between frames, m")->capture_default_str();
-  cmd->add_option("--samples", p.samples_per_frame, "raw samples averaged per frame")->capture_default_str();
+  cmd->add_option("--samples", p.samples_per_frame, "raw samples averaged per frame")
+      ->check(whole_number())
+      ->capture_default_str();
   cmd->add_option("--inc-from", p.inc_start_deg, "inclination at the top, deg")->capture_default_str();
   cmd->add_option("--inc-to", p.inc_end_deg, "inclination at the bottom, deg")->capture_default_str();
   cmd->add_option("--inc-wobble", p.inc_wobble_deg, "amplitude of the inclination wobble, deg")->capture_default_str();
