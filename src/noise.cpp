@@ -198,8 +198,13 @@ StationaryRecord read_stationary_csv(std::istream& in, const std::string& name) 
     for (int a = 0; a < 3; ++a) r.g[a].push_back(reader.number(row, gc[a]));
     G = {r.g[0].back(), r.g[1].back(), r.g[2].back()};
     if (!(norm(G) > 0)) reader.fail(row.line, "gravity reading gx,gy,gz has zero length");
-    if (r.b)
+    if (!std::isfinite(norm(G)))
+      reader.fail(row.line, "gravity reading gx,gy,gz: its magnitude overflows (more than 1.8e308)");
+    if (r.b) {
       for (int a = 0; a < 3; ++a) (*r.b)[a].push_back(reader.number(row, *bc[a]));
+      if (!std::isfinite(norm(Vec3<double>{(*r.b)[0].back(), (*r.b)[1].back(), (*r.b)[2].back()})))
+        reader.fail(row.line, "magnetometer reading bx,by,bz: its magnitude overflows (more than 1.8e308)");
+    }
     if (tc) {
       const double tv = reader.number(row, *tc);
       if (!t.empty() && !(tv > t.back()))
@@ -221,9 +226,16 @@ namespace {
 std::array<std::vector<double>, 3> normalize_by_mean_magnitude(const std::array<std::vector<double>, 3>& v,
                                                                double& magnitude_mean) {
   const std::size_t n = v[0].size();
+  // The mean of hypot() scaled by the largest magnitude: neither a squared
+  // component (1e200) nor the sum of n magnitudes (1e306) overflows, and a
+  // record of 1e-200 does not underflow to zero.
+  std::vector<double> m(n);
+  double largest = 0;
+  for (std::size_t k = 0; k < n; ++k) largest = std::max(largest, m[k] = std::hypot(v[0][k], v[1][k], v[2][k]));
   double s = 0;
-  for (std::size_t k = 0; k < n; ++k) s += std::sqrt(v[0][k] * v[0][k] + v[1][k] * v[1][k] + v[2][k] * v[2][k]);
-  magnitude_mean = s / double(n);
+  if (largest > 0)
+    for (std::size_t k = 0; k < n; ++k) s += m[k] / largest;
+  magnitude_mean = largest * (s / double(n));
   std::array<std::vector<double>, 3> out;
   for (int a = 0; a < 3; ++a) {
     out[a].resize(n);

@@ -477,9 +477,12 @@ void parallel_points(std::size_t n, unsigned threads, Fn fn) {
 void validate(const ModelOptions& o) {
   auto check_sigma = [](const Vec3<double>& s, const char* parameter, const char* what) {
     for (double v : {s.x, s.y, s.z}) {
-      if (!positive_finite(v))
-        throw ParameterError(parameter,
-                             std::string("every noise sd of the ") + what + " must be finite and > 0, got " + str(v));
+      // At most 1: a noise sd of the whole reading leaves no direction to
+      // speak of, and the first order sigma_inc = sigma (rad) is meaningless long before.
+      if (!(positive_finite(v) && v <= max_model_sigma))
+        throw ParameterError(parameter, std::string("every noise sd of the ") + what +
+                                            " must be in (0, 1] (a fraction of the reading's magnitude), got " +
+                                            str(v));
     }
   };
   check_sigma(o.sigma, "sigma", "accelerometer");

@@ -59,6 +59,8 @@ inline constexpr std::size_t max_model_draws = 100000000;
 /// most worker threads (0: the cores, at most this many).
 inline constexpr std::size_t max_model_toolfaces = 100000;
 inline constexpr unsigned max_model_threads = 64;
+/// Largest noise sd (sigma, mag_sigma), a fraction of |G| or |B|.
+inline constexpr double max_model_sigma = 1.0;
 
 /// What the model is run with. Noise figures are in normalized units (a
 /// fraction of |G|), after whatever averaging produced them.
