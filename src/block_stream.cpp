@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "line_scan.hpp"
+#include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "thread_start.hpp"
 
@@ -56,6 +57,8 @@ class BlockCutter {
         used = old + last + 1;
         break;
       }
+      // buf[0, used) is one line (no line end in it): at most max_line_bytes.
+      if (used > csv::max_line_bytes) throw DataError(file_, next_line_, csv::line_too_long());
     }
     if (used == 0) return false;
     const std::string_view text(buf.data(), used);

@@ -148,11 +148,12 @@ Reader::Reader(std::istream& in, std::string file) : in_(in), file_(std::move(fi
 }
 
 bool Reader::read_line(std::string& line) {
-  if (!std::getline(in_, line)) {
+  if (!read_line_bounded(in_, line)) {
     if (in_.bad()) fail(line_no_, "read error");
     return false;
   }
   ++line_no_;
+  if (line.size() > max_line_bytes) fail(line_no_, line_too_long());
   if (!line.empty() && line.back() == '\r') line.pop_back();
   if (line_no_ == 1 && line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);  // UTF-8 BOM
   return true;
@@ -599,12 +600,60 @@ Input::Input(const std::string& path) : name_(path) {
   in_ = owned_.get();
 }
 
-std::string read_whole(const std::string& path) {
+std::string line_too_long() {
+  return fmt::format("line longer than {} MiB, the most a line may hold", max_line_bytes >> 20);
+}
+
+bool read_line_bounded(std::istream& in, std::string& line, std::size_t max_bytes) {
+  // istream::getline into a buffer, chunk by chunk: std::getline would hold
+  // an endless line whole.
+  line.clear();
+  char chunk[1 << 16];
+  while (true) {
+    in.getline(chunk, sizeof chunk);
+    const auto n = static_cast<std::size_t>(in.gcount());
+    if (!in.fail()) {  // a line end (extracted, counted in n), or the input's end after n bytes
+      line.append(chunk, in.eof() ? n : n - 1);
+      return true;
+    }
+    if (in.bad()) return false;
+    if (!in.eof() && n == sizeof chunk - 1) {  // the chunk is full: the line goes on
+      line.append(chunk, n);
+      in.clear(in.rdstate() & ~std::ios::failbit);
+      if (line.size() > max_bytes) return true;
+      continue;
+    }
+    return !line.empty();  // the input's end, nothing more read
+  }
+}
+
+std::string read_whole(const std::string& path, std::size_t max_bytes, std::size_t max_line) {
   Input in(path);
-  std::ostringstream text;
-  text << in.stream().rdbuf();
-  if (in.stream().bad()) throw DataError(path, 0, "read error");
-  return text.str();
+  return read_whole(in.stream(), path, max_bytes, max_line);
+}
+
+std::string read_whole(std::istream& stream, const std::string& path, std::size_t max_bytes, std::size_t max_line) {
+  std::string text;
+  std::size_t line_start = 0, line = 1;
+  char chunk[1 << 16];
+  while (stream) {
+    stream.read(chunk, sizeof chunk);
+    const auto n = static_cast<std::size_t>(stream.gcount());
+    if (text.size() + n > max_bytes)
+      throw DataError(path, 0, fmt::format("larger than {} MiB, the most a file read whole may hold", max_bytes >> 20));
+    const std::size_t old = text.size();
+    text.append(chunk, n);
+    if (max_line != SIZE_MAX) {
+      for (std::size_t i = old; i < text.size(); ++i)
+        if (text[i] == '\n') {
+          ++line;
+          line_start = i + 1;
+        }
+      if (text.size() - line_start > max_line) throw DataError(path, line, line_too_long());
+    }
+  }
+  if (stream.bad()) throw DataError(path, 0, "read error");
+  return text;
 }
 
 }  // namespace plumb::csv

@@ -50,7 +50,7 @@ double mean_abs_normal_factor() { return std::sqrt(2.0 / std::numbers::pi); }
 std::vector<CheckPosition> read_check_positions(std::istream& in, const std::string& file, const AxisMap& axes) {
   // Two passes over the text: the row step from `t` (which the station means
   // do not keep), then the station means.
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string text = csv::read_whole(in, file, SIZE_MAX, csv::max_line_bytes);
   std::istringstream body(text);
   csv::Reader reader(body, file);
   const bool has_tilt = reader.find("tilt").has_value();

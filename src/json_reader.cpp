@@ -91,9 +91,37 @@ class PathTracker {
   std::vector<Level> stack_;
 };
 
+// The deepest nesting of arrays and objects outside strings, and the byte
+// where it first exceeds `limit` (npos: never). nlohmann's parser keeps its
+// own stack, but a value nested 100,000 deep is destroyed, copied and dumped
+// recursively: the document is refused before it is parsed.
+std::size_t too_deep_at(const std::string& text, std::size_t limit) {
+  std::size_t depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return i;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
+
 }  // namespace
 
 json parse_json(const std::string& text, const std::string& file) {
+  if (const std::size_t at = too_deep_at(text, max_json_depth); at != std::string::npos)
+    throw DataError(file, line_of_byte(text, at),
+                    fmt::format("JSON nested more than {} levels deep (arrays and objects)", max_json_depth));
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {

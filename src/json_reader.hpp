@@ -14,7 +14,11 @@
 
 namespace plumb::detail {
 
-/// Parses a whole document. A syntax error is a DataError naming `file` and
+/// Deepest nesting of arrays and objects in a document: plumb's own are at
+/// most 6 deep.
+inline constexpr std::size_t max_json_depth = 64;
+
+/// Parses a whole document (nested at most max_json_depth deep). A syntax error is a DataError naming `file` and
 /// the line; a number the parser cannot hold (1e999) names the line and the
 /// field it stands in.
 nlohmann::json parse_json(const std::string& text, const std::string& file);

@@ -22,6 +22,7 @@
 
 #include "ascii_text.hpp"
 #include "plain_decimal.hpp"
+#include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 
 namespace plumb {
@@ -375,7 +376,13 @@ struct LasReader::Impl {
   void start() {
     read_block();
     if (is_utf16(pending)) {
-      while (!input_end) read_block();
+      while (!input_end) {
+        read_block();
+        if (pending.size() > csv::max_document_bytes)
+          throw DataError(
+              las.file, 0,
+              fmt::format("UTF-16 file larger than {} MiB, the most read whole", csv::max_document_bytes >> 20));
+      }
       text = decode_utf16(pending, las.file);
       pending.clear();
       pending.shrink_to_fit();
@@ -395,6 +402,9 @@ struct LasReader::Impl {
         return true;
       }
       if (input_end) return false;
+      if (pending.size() > csv::max_line_bytes)
+        throw DataError(las.file, 0,
+                        fmt::format("no line end in {} MiB: {}", pending.size() >> 20, csv::line_too_long()));
       read_block();
     }
   }

@@ -468,9 +468,7 @@ NoiseSummary noise_summary(const NoiseReport& r) {
 }
 
 NoiseSummary parse_noise_json(std::istream& in, const std::string& name) {
-  std::ostringstream text;
-  text << in.rdbuf();
-  return noise_summary(noise_from_json(text.str(), name));
+  return noise_summary(noise_from_json(csv::read_whole(in, name), name));
 }
 
 NoiseSummary read_noise_json(const std::string& path) { return noise_summary(read_noise_file(path)); }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "json_reader.hpp"
 #include "plumb/error.hpp"
 #include "plumb/paper.hpp"
 
@@ -214,13 +215,6 @@ class JsonReader {
   const std::string& file_;
 };
 
-std::size_t line_of_byte(std::string_view text, std::size_t byte) {
-  std::size_t line = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i)
-    if (text[i] == '\n') ++line;
-  return line;
-}
-
 nlohmann::ordered_json triad_json(const TriadModel& t) {
   nlohmann::ordered_json m = nlohmann::ordered_json::array();
   for (const auto& row : t.misalignment) m.push_back(nlohmann::ordered_json(row));
@@ -263,12 +257,9 @@ void pretty(const nlohmann::ordered_json& j, int indent, std::string& out) {
 }  // namespace
 
 SensorModel sensor_from_json(std::string_view text, const std::string& file) {
-  json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    throw DataError(file, line_of_byte(text, e.byte), fmt::format("not valid JSON: {}", e.what()));
-  }
+  // The shared reader: syntax errors, numbers out of range (1e999) and a
+  // nesting too deep, each at its file and line.
+  const json doc = detail::parse_json(std::string(text), file);
   const JsonReader r(file);
   if (!doc.is_object()) r.fail("(document)", "expected a JSON object, got " + JsonReader::shown(doc));
   r.only_keys(doc, "", {"schema", "version", "name", "sample_period_s", "site", "accelerometer", "magnetometer"});

@@ -37,7 +37,7 @@ void run_calibrate(const CalibrateOptions& o) {
     throw UsageError("--sigma and --inc-accuracy go together: both are needed to store the method's limits");
   const Extrapolation below = parse_extrapolation(o.extrapolate);
   const AxisMap axes = AxisMap::parse(o.axes);
-  const std::string bytes = csv::read_whole(o.input);
+  const std::string bytes = csv::read_whole(o.input, SIZE_MAX, csv::max_line_bytes);
   std::istringstream in(bytes);
   const auto positions = read_stand_positions(in, o.input, o.average, axes);
   TableOptions t;

@@ -128,7 +128,9 @@ LogInput open_log(const LogOptions& o) {
     // Read standard input up to its first line that is not blank or a
     // comment; whichever reader reads it then reads those lines again.
     std::string head, line;
-    while (std::getline(std::cin, line)) {
+    std::size_t line_no = 0;
+    while (csv::read_line_bounded(std::cin, line)) {
+      if (++line_no, line.size() > csv::max_line_bytes) throw DataError("-", line_no, csv::line_too_long());
       head += line;
       head += '\n';
       const auto first = line.find_first_not_of(" \t\r");

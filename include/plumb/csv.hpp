@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <istream>
 #include <memory>
 #include <optional>
@@ -211,8 +212,31 @@ class Input {
   std::istream* in_ = nullptr;
 };
 
+/// The longest line any reader takes (CSV, LAS, the stand file): 64 MiB. A
+/// longer one (an endless stream without line ends, /dev/zero) is a
+/// DataError at its line, found before more than this much is held.
+inline constexpr std::size_t max_line_bytes = std::size_t{64} << 20;
+/// The largest document read whole (a table, NOISE.json, a sensor or model
+/// file; a UTF-16 LAS file): 256 MiB.
+inline constexpr std::size_t max_document_bytes = std::size_t{256} << 20;
+
+/// "line longer than 64 MiB, the most a line may hold": the one message of
+/// every reader for a line over max_line_bytes.
+std::string line_too_long();
+
+/// One line of `in` without its '\n' into `line`; false at the end of the
+/// input. A line longer than `max_bytes` stops the reading there: `line`
+/// then holds more than `max_bytes` bytes (the caller refuses it), never the
+/// rest of an endless line.
+bool read_line_bounded(std::istream& in, std::string& line, std::size_t max_bytes = max_line_bytes);
+
 /// The whole content of `path` ("-" = standard input); DataError when it
-/// cannot be read.
-std::string read_whole(const std::string& path);
+/// cannot be read, when it is larger than `max_bytes`, or when a line in it is
+/// longer than `max_line` (line and file named).
+std::string read_whole(const std::string& path, std::size_t max_bytes = max_document_bytes,
+                       std::size_t max_line = SIZE_MAX);
+/// The same for a stream already open, named `path` in messages.
+std::string read_whole(std::istream& in, const std::string& path, std::size_t max_bytes = max_document_bytes,
+                       std::size_t max_line = SIZE_MAX);
 
 }  // namespace plumb::csv
