@@ -646,6 +646,7 @@ std::string read_whole(std::istream& stream, const std::string& path, std::size_
     if (max_line != SIZE_MAX) {
       for (std::size_t i = old; i < text.size(); ++i)
         if (text[i] == '\n') {
+          if (i - line_start > max_line) throw DataError(path, line, line_too_long());
           ++line;
           line_start = i + 1;
         }

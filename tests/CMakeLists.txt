@@ -233,6 +233,8 @@ plumb_test(test_well_log test_well_log.cpp)
 plumb_test(test_cli_las test_cli_las.cpp SUITES CliLas)
 plumb_test(test_las_numbers test_las_numbers.cpp)
 plumb_test(test_cli_las_hostile test_cli_las_hostile.cpp)
+plumb_test(test_cli_guards test_cli_guards.cpp)
+target_compile_definitions(test_cli_guards PRIVATE PLUMB_EXE="$<TARGET_FILE:plumb_cli>")  # run under ulimit
 plumb_test(test_las_stream test_las_stream.cpp)
 # plumb correct --method linear against the NumPy script of the speed comparison
 # (bench/numpy_correct.py), run by a python3 that imports NumPy: the cache

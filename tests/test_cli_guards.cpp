@@ -1,0 +1,364 @@
+// Hostile numbers, options and input sizes for every command: each case is a
+// command line, the exit code it must end with (1: data, 2: usage), a regex
+// its one line of standard error must match, and the output it must not
+// leave. The truth is the contract of docs/cli.md (ranges, caps) and, for the
+// numbers, what the same record gives unscaled (noise) or the closed forms of
+// the standard library (line reading).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_runner.hpp"
+#include "plumb/csv.hpp"
+#include "plumb/error.hpp"
+#include "plumb/noise.hpp"
+#include "plumb/process.hpp"
+
+namespace {
+
+using plumb::test::read_file;
+using plumb::test::run_plumb;
+using plumb::test::TempDir;
+namespace fs = std::filesystem;
+
+// Files every case may use, made once by plumb itself.
+class Guards : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    auto run = [](const std::vector<std::string>& args) {
+      const auto r = run_plumb(args);
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+    };
+    run({"simulate", "stand", "--samples", "20", "-o", f("stand.csv")});
+    run({"calibrate", f("stand.csv"), "-o", f("table.json")});
+    run({"simulate", "stationary", "--duration", "120", "-o", f("stat.csv")});
+    run({"noise", f("stat.csv"), "-o", f("noise.json")});
+    run({"simulate", "survey", "--length", "10", "-o", f("survey.csv")});
+    run({"simulate", "sensor", "-o", f("sensor.json")});
+    const std::string header = "md,t,gx,gy,gz,bx,by,bz\n";
+    // |G| = sqrt(3) 1.5e308 overflows; each component is finite.
+    dir_->write("g_overflow.csv", header + "0,0,0.01,0.02,9.81,1,2,3\n0.2,1,1.5e308,1.5e308,1.5e308,1,2,3\n");
+    dir_->write("plusminus.csv", header + "0,0,+-0.01,0.02,9.81,1,2,3\n");
+    dir_->write("deep.json", std::string(100000, '[') + std::string(100000, ']'));
+    std::string sensor = read_file(f("sensor.json"));
+    const auto at = sensor.find("\"gravity_mps2\": 9.81");
+    ASSERT_NE(at, std::string::npos);
+    dir_->write("sensor_1e999.json", std::string(sensor).replace(at, 20, "\"gravity_mps2\": 1e999"));
+    dir_->write("sensor_1e308.json", std::string(sensor).replace(at, 20, "\"gravity_mps2\": 1e308"));
+    auto noise = nlohmann::json::parse(read_file(f("noise.json")));
+    noise["accelerometer"]["axes"][1].erase("sigma");
+    dir_->write("noise_missing.json", noise.dump(1));
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string f(const std::string& name) { return dir_->file(name); }
+  static TempDir* dir_;
+};
+TempDir* Guards::dir_ = nullptr;
+
+struct Case {
+  const char* name;
+  std::vector<std::string> args;  // "@x" is the fixture file x; "OUT" the output that must not appear
+  int exit_code;
+  const char* message;  // regex for the whole of standard error (one line)
+};
+
+const std::vector<Case> kCases = {
+    // Numbers that overflow.
+    {"gravity_norm_overflows_angles", {"angles", "@g_overflow.csv", "-o", "OUT"}, 1, R"(.*g_overflow\.csv:3: .*)"},
+    {"gravity_norm_overflows_blocks",
+     {"angles", "@g_overflow.csv", "--threads", "2", "-o", "OUT"},
+     1,
+     R"(.*g_overflow\.csv:3: .*)"},
+    {"gravity_norm_overflows_correct",
+     {"correct", "@table.json", "@g_overflow.csv", "-o", "OUT"},
+     1,
+     R"((.*\n)?.*g_overflow\.csv:3: .*)"},
+    {"two_signs_in_a_reading", {"angles", "@plusminus.csv", "-o", "OUT"}, 1, R"(.*plusminus\.csv:2: column 'gx'.*)"},
+    {"limits_sigma_beyond_one",
+     {"limits", "@table.json", "--sigma", "1e300,1e-4,1e-4", "--inc-accuracy", "0.15", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --sigma: .*\(0, 1\].*)"},
+    {"simulate_gravity_overflows",
+     {"simulate", "survey", "--length", "1", "--sensor", "@sensor_1e308.json", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --sensor: .*not finite.*)"},
+    // Sizes counted before they are allocated.
+    {"md_step_tiny",
+     {"simulate", "survey", "--md-step", "1e-300", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --md-step: .*1e\+07.*)"},
+    {"md_step_below_the_depths_resolution",
+     {"simulate", "survey", "--md-start", "1e300", "--length", "0", "--md-step", "0.2", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --md-step: .*too small.*)"},
+    {"survey_samples_without_end",
+     {"simulate", "survey", "--samples", "18446744073709551615", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --samples: .*raw samples.*1e\+09.*)"},
+    {"stand_rows_beyond_the_cap",
+     {"simulate", "stand", "--samples", "100000000000", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --samples: .*rows.*)"},
+    {"stationary_duration_beyond_the_cap",
+     {"simulate", "stationary", "--duration", "1e300", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --duration: .*rows.*)"},
+    {"model_tf_step_tiny",
+     {"model", "--sigma", "1e-4,1e-4,1e-4", "--tf-step", "1e-300", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --tf-step: .*100000 toolfaces.*)"},
+    {"model_threads_beyond_64",
+     {"model", "--sigma", "1e-4,1e-4,1e-4", "--threads", "1000", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --threads: expected a whole number from 0 to 64, got '1000')"},
+    // Whole numbers that would wrap.
+    {"seed_negative",
+     {"simulate", "stationary", "--seed", "-1", "--duration", "1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --seed: expected a whole number from 0 to 18446744073709551615, got '-1')"},
+    {"seed_past_64_bits",
+     {"simulate", "stationary", "--seed", "18446744073709551616", "--duration", "1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --seed: expected a whole number from 0 to 18446744073709551615, got '18446744073709551616')"},
+    {"model_seed_negative",
+     {"model", "--sigma", "1e-4,1e-4,1e-4", "--seed", "-1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --seed: expected a whole number from 0 .*)"},
+    {"report_seed_negative",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv", "--seed",
+      "-1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --seed: expected a whole number from 0 .*)"},
+    {"demo_seed_leaves_room_for_n_plus_2",
+     {"demo", "--seed", "18446744073709551614", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --seed: expected a whole number from 0 to 18446744073709551613, got '18446744073709551614')"},
+    {"average_negative",
+     {"angles", "@survey.csv", "--average", "-1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --average: expected a whole number .*got '-1')"},
+    {"average_past_64_bits",
+     {"noise", "@stat.csv", "--average", "18446744073709551616", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --average: expected a whole number from 0 to 18446744073709551615, got '18446744073709551616')"},
+    {"rolls_past_int",
+     {"simulate", "stand", "--rolls", "100000000000", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --rolls: expected a whole number from 0 to 2147483647, .*)"},
+    {"row_samples_negative",
+     {"evaluate", "@table.json", "@stand.csv", "--noise", "@noise.json", "--row-samples", "-1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --row-samples: expected a whole number .*)"},
+    {"sigma_with_two_signs",
+     {"limits", "@table.json", "--sigma", "+-0.1,1e-4,1e-4", "--inc-accuracy", "0.15", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --sigma: '\+-0\.1' is not a finite number)"},
+    {"angle_with_two_signs",
+     {"simulate", "stationary", "--inc", "+-0.1", "--duration", "1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: .*--inc.*)"},
+    // JSON loaders: nesting, numbers out of range, missing keys.
+    {"deep_sensor",
+     {"simulate", "stationary", "--sensor", "@deep.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*deep\.json:1: JSON nested more than 64 levels deep.*)"},
+    {"deep_table",
+     {"correct", "@deep.json", "@survey.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*deep\.json:1: JSON nested more than 64 levels deep.*)"},
+    {"deep_noise",
+     {"model", "--noise", "@deep.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*deep\.json:1: JSON nested more than 64 levels deep.*)"},
+    {"deep_model",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv", "--model",
+      "@deep.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*deep\.json:1: JSON nested more than 64 levels deep.*)"},
+    {"sensor_number_overflows",
+     {"simulate", "stationary", "--sensor", "@sensor_1e999.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*sensor_1e999\.json:7: field 'site\.gravity_mps2': number overflow .*)"},
+    {"noise_key_missing",
+     {"model", "--noise", "@noise_missing.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*noise_missing\.json: field 'accelerometer\.axes\[1\]\.sigma': missing)"},
+    // Endless input without a line end.
+    {"zero_csv",
+     {"angles", "/dev/zero", "-o", "OUT"},
+     1,
+     R"(plumb: error: /dev/zero:1: line longer than 64 MiB, the most a line may hold)"},
+    {"zero_csv_blocks",
+     {"angles", "/dev/zero", "--threads", "2", "-o", "OUT"},
+     1,
+     R"(plumb: error: /dev/zero:1: line longer than 64 MiB, the most a line may hold)"},
+    {"zero_las",
+     {"angles", "/dev/zero", "--input-format", "las", "-o", "OUT"},
+     1,
+     R"(plumb: error: /dev/zero: .*line longer than 64 MiB.*)"},
+    {"zero_stand",
+     {"calibrate", "/dev/zero", "-o", "OUT"},
+     1,
+     R"(plumb: error: /dev/zero:1: line longer than 64 MiB.*)"},
+    {"zero_noise_record",
+     {"noise", "/dev/zero", "-o", "OUT"},
+     1,
+     R"(plumb: error: /dev/zero:1: line longer than 64 MiB.*)"},
+    {"zero_table",
+     {"correct", "/dev/zero", "@survey.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: /dev/zero: larger than 256 MiB, the most a file read whole may hold)"},
+    {"zero_noise_json",
+     {"model", "--noise", "/dev/zero", "-o", "OUT"},
+     1,
+     R"(plumb: error: /dev/zero: larger than 256 MiB.*)"},
+    {"zero_sensor",
+     {"simulate", "stationary", "--sensor", "/dev/zero", "-o", "OUT"},
+     1,
+     R"(plumb: error: /dev/zero: larger than 256 MiB.*)"},
+};
+
+// One ctest entry per case (the /dev/zero cases read 64 or 256 MiB each).
+class GuardCase : public Guards, public ::testing::WithParamInterface<Case> {};
+
+TEST_P(GuardCase, EndsWithItsExitCodeAndMessageAndNoOutput) {
+  {
+    const Case& c = GetParam();
+    TempDir out_dir;
+    const std::string out = out_dir.file("out");
+    std::vector<std::string> args;
+    for (const std::string& a : c.args) args.push_back(a == "OUT" ? out : a[0] == '@' ? f(a.substr(1)) : a);
+    const auto r = run_plumb(args);
+    EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+    std::string err = r.err;
+    if (!err.empty() && err.back() == '\n') err.pop_back();
+    // The error is the last line (a note about the table may come first).
+    const std::string last = err.substr(err.rfind('\n') == std::string::npos ? 0 : err.rfind('\n') + 1);
+    EXPECT_TRUE(std::regex_match(err, std::regex(c.message)) || std::regex_match(last, std::regex(c.message))) << err;
+    EXPECT_TRUE(plumb::test::list_dir(out_dir.path()).empty()) << "an output was left";
+    EXPECT_EQ(r.out.find("nan"), std::string::npos);
+    EXPECT_EQ(r.out.find("inf"), std::string::npos);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Hostile, GuardCase, ::testing::ValuesIn(kCases),
+                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+
+TEST_F(Guards, ModelUnderAMemoryLimitRunsWithTheThreadsItGets) {
+  // 64 threads of 8 MiB stacks do not fit in 150 MB of address space: the
+  // run goes on with the threads the system gives and writes what one
+  // thread writes (the output does not depend on the thread count).
+  const std::vector<std::string> model = {"model", "--sigma", "1e-4,1e-4,1e-4", "--inc", "1:3:1", "--samples", "2000"};
+  auto sh = [&](const std::string& limit, const std::string& threads) {
+    std::string cmd = "ulimit -v " + limit + " && exec \"$0\"";
+    for (const auto& a : model) cmd += " " + a;
+    return plumb::run_process({"/bin/sh", "-c", cmd + " --threads " + threads, PLUMB_EXE});
+  };
+  const auto one = sh("unlimited", "1");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  const auto many = sh("150000", "64");
+  EXPECT_EQ(many.signal, 0);
+  EXPECT_EQ(many.exit_code, 0) << many.err;
+  EXPECT_EQ(many.out, one.out);
+}
+
+TEST_F(Guards, ModelDrawsBeyondTheMemoryLimitAreAUsageError) {
+  const auto r = plumb::run_process(
+      {"/bin/sh", "-c", "ulimit -v 300000 && exec \"$0\" model --sigma 1e-4,1e-4,1e-4 --samples 10000000 --inc 1",
+       PLUMB_EXE});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("plumb: usage: --samples: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("GB this process may use"), std::string::npos) << r.err;
+}
+
+// The noise of a record does not depend on its unit: the same record times
+// 1e200 or 1e-200 gives the same normalised sigma (no square overflows, no
+// magnitude underflows).
+TEST_F(Guards, NoiseOfAScaledRecordIsTheNoiseOfTheRecord) {
+  const std::string text = read_file(f("stat.csv"));
+  auto scaled = [&](double k) {
+    std::istringstream in(text);
+    std::string out, line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 't') {
+        out += line + "\n";
+        continue;
+      }
+      std::istringstream fields(line);
+      std::string field;
+      for (int i = 0; std::getline(fields, field, ','); ++i) {
+        if (i) out += ",";
+        out += i == 0 ? field : fmt::format("{}", std::stod(field) * k);
+      }
+      out += "\n";
+    }
+    return out;
+  };
+  const auto sigma = [&](const std::string& csv) {
+    const std::string in = dir_->write("scaled.csv", csv);
+    const std::string json = f("scaled.json");
+    const auto r = run_plumb({"noise", in, "-o", json});
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return plumb::read_noise_json(json);
+  };
+  const auto ref = sigma(scaled(1.0));
+  for (double k : {1e200, 1e-200}) {
+    SCOPED_TRACE(k);
+    const auto s = sigma(scaled(k));
+    EXPECT_NEAR(s.sigma.x, ref.sigma.x, 1e-9 * ref.sigma.x);
+    EXPECT_NEAR(s.sigma.y, ref.sigma.y, 1e-9 * ref.sigma.y);
+    EXPECT_NEAR(s.sigma.z, ref.sigma.z, 1e-9 * ref.sigma.z);
+    ASSERT_TRUE(s.mag_sigma.has_value());
+    EXPECT_NEAR(s.mag_sigma->x, ref.mag_sigma->x, 1e-9 * ref.mag_sigma->x);
+  }
+}
+
+// read_line_bounded reads what std::getline reads, at every chunk boundary
+// (its chunk is 64 KiB), and stops an endless line past its cap.
+TEST(ReadLineBounded, ReadsTheLinesStdGetlineReads) {
+  const std::size_t chunk = 1 << 16;
+  for (std::size_t len : {std::size_t{0}, std::size_t{1}, chunk - 2, chunk - 1, chunk, chunk + 1, 3 * chunk + 7}) {
+    for (const bool final_newline : {true, false}) {
+      SCOPED_TRACE(std::to_string(len) + (final_newline ? " with" : " without") + " a final line end");
+      std::string text = std::string(len, 'a') + "\nxy\n" + std::string(len, 'b') + "\n\n" + std::string(len, 'c');
+      if (final_newline) text += "\n";
+      std::istringstream a(text), b(text);
+      std::vector<std::string> want, got;
+      for (std::string line; std::getline(a, line);) want.push_back(line);
+      for (std::string line; plumb::csv::read_line_bounded(b, line);) got.push_back(line);
+      EXPECT_EQ(got, want);
+    }
+  }
+  std::istringstream endless(std::string(10 * chunk, 'z'));
+  std::string line;
+  ASSERT_TRUE(plumb::csv::read_line_bounded(endless, line, 2 * chunk));
+  EXPECT_GT(line.size(), 2 * chunk);
+  EXPECT_LE(line.size(), 3 * chunk);
+}
+
+TEST(ReadWhole, RefusesAFileLargerThanItsCapAndALineLongerThanItsCap) {
+  TempDir dir;
+  const std::string p = dir.write("f.txt", "ab\ncdefgh\nij\n");
+  EXPECT_EQ(plumb::csv::read_whole(p, 13), "ab\ncdefgh\nij\n");
+  EXPECT_THROW(plumb::csv::read_whole(p, 12), plumb::DataError);
+  EXPECT_EQ(plumb::csv::read_whole(p, SIZE_MAX, 6), "ab\ncdefgh\nij\n");
+  try {
+    plumb::csv::read_whole(p, SIZE_MAX, 5);
+    ADD_FAILURE() << "no error";
+  } catch (const plumb::DataError& e) {
+    EXPECT_EQ(e.line(), 2u);
+  }
+}
+
+}  // namespace
