@@ -73,6 +73,9 @@ struct Case {
   const char* message;  // regex for the whole of standard error (one line)
 };
 
+// gtest prints a case by its name (not its bytes).
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
 const std::vector<Case> kCases = {
     // Numbers that overflow.
     {"gravity_norm_overflows_angles", {"angles", "@g_overflow.csv", "-o", "OUT"}, 1, R"(.*g_overflow\.csv:3: .*)"},
