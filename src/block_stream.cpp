@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "line_scan.hpp"
+#include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "thread_start.hpp"
 
 namespace plumb {
 
@@ -55,6 +57,8 @@ class BlockCutter {
         used = old + last + 1;
         break;
       }
+      // buf[0, used) is one line (no line end in it): at most max_line_bytes.
+      if (used > csv::max_line_bytes) throw DataError(file_, next_line_, csv::line_too_long());
     }
     if (used == 0) return false;
     const std::string_view text(buf.data(), used);
@@ -96,7 +100,9 @@ class Pool {
  public:
   Pool(unsigned workers, std::size_t slots, const BlockProcessor& process, const BlockWriter& write)
       : process_(process), write_(write), ring_(slots, nullptr) {
-    for (unsigned w = 0; w < workers; ++w) workers_.emplace_back([this, w] { run(w); });
+    // Fewer workers if the system refuses some: the reading thread works on
+    // whatever is queued, so even none is a correct (slower) run.
+    detail::start_threads(workers_, workers, [this](unsigned w) { return [this, w] { run(w); }; });
   }
   ~Pool() {
     {
