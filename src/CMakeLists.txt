@@ -15,6 +15,7 @@ add_library(plumb
   frame_block.cpp
   frames.cpp
   hermite.cpp
+  input_file.cpp
   json_reader.cpp
   las.cpp
   limits.cpp
@@ -23,6 +24,7 @@ add_library(plumb
   node_grid.cpp
   noise.cpp
   noise_model.cpp
+  output_file.cpp
   process.cpp
   qc.cpp
   random.cpp
@@ -36,6 +38,7 @@ add_library(plumb
   simulate.cpp
   smoothing.cpp
   spline_surface.cpp
+  text_escape.cpp
   triangulation.cpp
   well_log.cpp
 )

@@ -12,6 +12,7 @@
 #include "plumb/circular.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/limits.hpp"
 #include "plumb/noise_model.hpp"
 #include "plumb/paper.hpp"
@@ -146,13 +147,13 @@ CalibrationReportData load_calibration_report_data(const CalibrationReportFiles&
   d.noise = read_noise_file(files.noise_path);
   d.noise_file = files.noise_path;
   {
-    const std::string bytes = csv::read_whole(files.stand_path);
+    const std::string bytes = read_whole(files.stand_path);
     check_table_source(d.table, files.table_path, files.stand_path, bytes);
     std::istringstream stand(bytes);
     d.stand = read_stand_spreads(stand, files.stand_path);
   }
   {
-    csv::Input check(files.check_path);
+    Input check(files.check_path);
     d.checks = read_check_positions(check.stream(), check.name());
     d.check_file = check.name();
   }

@@ -15,6 +15,8 @@
 #include "plumb/digest.hpp"
 #include "plumb/error.hpp"
 #include "plumb/frames.hpp"
+#include "plumb/input_file.hpp"
+#include "plumb/output_file.hpp"
 #include "plumb/simulate.hpp"
 #include "plumb/version.hpp"
 
@@ -258,12 +260,12 @@ std::string table_to_json(const CalibrationTable& t) {
   if (!t.accepted_edit.empty()) j["made"]["accepted_edit"] = t.accepted_edit;
   // The content digest over everything above (docs/formats.md, "Content digest").
   j["made"]["content_sha256"] = sha256_hex(detail::canonical_json(j));
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 void write_table_file(const std::string& path, const CalibrationTable& table) {
   const std::string text = table_to_json(table);
-  csv::AtomicOutput out(path);
+  AtomicOutput out(path);
   out.stream() << text;
   out.commit();
 }
@@ -503,7 +505,7 @@ TableFile read_table(const std::string& text, const std::string& file, const Tab
 }
 
 TableFile read_table_file(const std::string& path, const TableReadOptions& options) {
-  return read_table(csv::read_whole(path), path, options);
+  return read_table(read_whole(path), path, options);
 }
 
 CalibrationTable table_from_json(const std::string& text, const std::string& file) {

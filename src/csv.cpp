@@ -1,7 +1,6 @@
 #include "plumb/csv.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -12,17 +11,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
-#include <iostream>
 #include <iterator>
-#include <random>
 #include <set>
 #include <utility>
 
 #include "ascii_text.hpp"
 #include "plain_decimal.hpp"
 #include "plumb/error.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::csv {
 
@@ -472,136 +468,12 @@ void RowWriter::line(std::string_view text) {
 
 void RowWriter::comment(std::string_view text) {
   buf_ += "# ";
-  line(text);
+  line(one_line(text));  // a line break in metadata would end the comment
 }
 
 void RowWriter::flush() {
   out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
   buf_.clear();
-}
-
-namespace {
-// A temporary file that has no name: created in TMPDIR (or /tmp) and
-// removed at once, so that nothing is left behind however the program ends;
-// the stream writes it and reads it back.
-std::unique_ptr<std::fstream> unnamed_spool(const std::string& for_path) {
-  const char* dir = std::getenv("TMPDIR");
-  std::string name = std::string(dir && *dir ? dir : "/tmp") + "/.plumb-output.XXXXXX";
-  const int fd = ::mkstemp(name.data());
-  if (fd < 0) throw DataError(for_path, 0, "cannot make a temporary file in " + name.substr(0, name.rfind('/')));
-  auto spool = std::make_unique<std::fstream>(name, std::ios::in | std::ios::out | std::ios::binary | std::ios::trunc);
-  ::unlink(name.c_str());
-  ::close(fd);
-  if (!*spool) throw DataError(for_path, 0, "cannot open a temporary file in " + name.substr(0, name.rfind('/')));
-  return spool;
-}
-
-// The spool's content, from its start, to `to`; false on a write error
-// there, DataError when the spool itself could not be written (TMPDIR full).
-bool copy_spool(std::fstream& spool, std::ostream& to, const std::string& for_path) {
-  if (!spool.flush()) throw DataError(for_path, 0, "write error in the temporary file (is TMPDIR full?)");
-  spool.seekg(0);
-  std::vector<char> block(std::size_t(1) << 20);
-  while (spool) {  // read() sets failbit at the end, with the last part read
-    spool.read(block.data(), static_cast<std::streamsize>(block.size()));
-    const std::streamsize n = spool.gcount();
-    if (n <= 0) break;
-    to.write(block.data(), n);
-    if (!to) return false;
-  }
-  to.flush();
-  return !spool.bad() && bool(to);
-}
-}  // namespace
-
-// Standard output and devices are written at commit() from a spool on disk:
-// all or nothing, with memory that does not grow with the output.
-AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
-  if (path_ == "-") {
-    out_ = unnamed_spool("-");
-    return;
-  }
-  namespace fs = std::filesystem;
-  fs::path target(path_);
-  std::error_code ec;
-  // A symbolic link is followed: the file it names is replaced, the link stays.
-  if (fs::is_symlink(fs::symlink_status(target, ec))) {
-    const fs::path resolved = fs::weakly_canonical(target, ec);
-    if (ec) throw DataError(path_, 0, "cannot follow the symbolic link: " + ec.message());
-    target = resolved;
-  }
-  final_path_ = target.string();
-  const fs::file_status st = fs::status(target, ec);
-  if (fs::exists(st) && fs::is_directory(st)) throw DataError(path_, 0, "is a directory");
-  if (fs::exists(st) && !fs::is_regular_file(st)) {
-    // A device or a pipe (/dev/null, /dev/full, a FIFO) is written in place, never
-    // replaced: the whole output is held and written at commit().
-    direct_ = true;
-    out_ = unnamed_spool(path_);
-    return;
-  }
-  std::random_device rd;
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  temp_path_ = (dir / fmt::format(".{}.tmp{:08x}", target.filename().string(), rd())).string();
-  auto file = std::make_unique<std::ofstream>(temp_path_, std::ios::binary | std::ios::trunc);
-  if (!*file) throw DataError(path_, 0, "cannot open for writing");
-  out_ = std::move(file);
-}
-
-AtomicOutput::~AtomicOutput() {
-  if (!committed_ && !temp_path_.empty()) {
-    out_.reset();
-    std::error_code ec;
-    std::filesystem::remove(temp_path_, ec);
-  }
-}
-
-void AtomicOutput::commit() {
-  if (committed_) return;
-  if (path_ == "-") {
-    if (!copy_spool(static_cast<std::fstream&>(*out_), std::cout, path_))
-      throw DataError("-", 0, "write error on standard output");
-    committed_ = true;
-    return;
-  }
-  if (direct_) {
-    std::ofstream device(final_path_, std::ios::binary);
-    if (!device) throw DataError(path_, 0, "cannot open for writing");
-    const bool ok = copy_spool(static_cast<std::fstream&>(*out_), device, path_);
-    device.close();
-    if (!ok || !device) throw DataError(path_, 0, "write error (device full?)");
-    committed_ = true;
-    return;
-  }
-  auto& file = static_cast<std::ofstream&>(*out_);
-  file.flush();
-  file.close();
-  if (!file) throw DataError(path_, 0, "write error");
-  std::error_code ec;
-  std::filesystem::rename(temp_path_, final_path_, ec);
-  if (ec) throw DataError(path_, 0, "cannot rename the finished output into place: " + ec.message());
-  committed_ = true;
-}
-
-Input::Input(const std::string& path) : name_(path) {
-  if (path == "-") {
-    in_ = &std::cin;
-    return;
-  }
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw DataError(path, 0, "is a directory, expected a file");
-  auto file = std::make_unique<std::ifstream>(path, std::ios::binary);
-  if (!*file) throw DataError(path, 0, "cannot open for reading");
-  owned_ = std::move(file);
-  in_ = owned_.get();
-}
-
-std::string read_whole(const std::string& path) {
-  Input in(path);
-  std::ostringstream text;
-  text << in.stream().rdbuf();
-  if (in.stream().bad()) throw DataError(path, 0, "read error");
-  return text.str();
 }
 
 }  // namespace plumb::csv

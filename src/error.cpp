@@ -4,11 +4,15 @@
 
 #include <utility>
 
+#include "plumb/text_escape.hpp"
+
 namespace plumb {
 
 namespace {
 std::string format_location(const std::string& file, std::size_t line, const std::string& message) {
-  const std::string& name = file.empty() ? std::string("-") : file;
+  // A file name is shown as one line (a newline in it would break the
+  // message in two).
+  const std::string name = file.empty() ? std::string("-") : one_line(file);
   return line > 0 ? fmt::format("{}:{}: {}", name, line, message) : fmt::format("{}: {}", name, message);
 }
 }  // namespace

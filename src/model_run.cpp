@@ -9,6 +9,7 @@
 #include "json_reader.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 
 namespace plumb {
 
@@ -139,7 +140,7 @@ std::string model_run_to_json(const ModelRun& run) {
   j["azi_deg"] = m.azi_deg;
   j["dip_deg"] = m.dip_deg;
   if (m.mag_sigma) j["mag_sigma"] = triple(*m.mag_sigma);
-  return j.dump(2) + "\n";
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
 ModelRun model_run_from_json(const std::string& text, const std::string& file) {
@@ -177,6 +178,6 @@ ModelRun model_run_from_json(const std::string& text, const std::string& file) {
   return run;
 }
 
-ModelRun read_model_file(const std::string& path) { return model_run_from_json(csv::read_whole(path), path); }
+ModelRun read_model_file(const std::string& path) { return model_run_from_json(read_whole(path), path); }
 
 }  // namespace plumb

@@ -17,6 +17,8 @@
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/paper.hpp"
+#include "plumb/output_file.hpp"
+#include "plumb/input_file.hpp"
 
 namespace plumb {
 
@@ -335,13 +337,13 @@ void write_noise_json(std::ostream& out, const NoiseReport& r) {
   j["frames"] = r.frames;
   j["accelerometer"] = triad_json(r.accel);
   if (r.mag) j["magnetometer"] = triad_json(*r.mag);
-  out << j.dump(2) << '\n';
+  out << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 
 void write_noise_file(const std::string& path, const NoiseReport& report) {
   std::ostringstream text;
   write_noise_json(text, report);
-  csv::AtomicOutput out(path);
+  AtomicOutput out(path);
   out.stream() << text.str();
   out.commit();
 }
@@ -443,7 +445,7 @@ NoiseReport noise_from_json(const std::string& text, const std::string& file) {
   return r;
 }
 
-NoiseReport read_noise_file(const std::string& path) { return noise_from_json(csv::read_whole(path), path); }
+NoiseReport read_noise_file(const std::string& path) { return noise_from_json(read_whole(path), path); }
 
 NoiseSummary noise_summary(const NoiseReport& r) {
   NoiseSummary s;

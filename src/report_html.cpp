@@ -10,6 +10,7 @@
 #include "plumb/error.hpp"
 #include "plumb/report.hpp"
 #include "plumb/version.hpp"
+#include "plumb/output_file.hpp"
 #include "report_detail.hpp"
 
 namespace plumb::report {
@@ -35,7 +36,12 @@ std::string escape_html(std::string_view text) {
         s += "&#39;";
         break;
       default:
-        s += c;
+        // A control character other than a blank or a line break is no
+        // character of an HTML or SVG document: shown as \xNN.
+        if ((static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
+          s += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+        else
+          s += c;
     }
   }
   return s;
@@ -273,7 +279,7 @@ std::string html_document(const Report& report, const RenderOptions& options) {
 
 void render_html(const Report& report, const std::string& path, const RenderOptions& options) {
   const std::string text = html_document(report, options);  // everything that can fail, first
-  csv::AtomicOutput output(path);
+  AtomicOutput output(path);
   output.stream() << text;
   output.commit();
 }

@@ -24,6 +24,7 @@
 #include "plumb/residual_model.hpp"
 #include "plumb/sensor.hpp"
 #include "plumb/simulate.hpp"
+#include "plumb/input_file.hpp"
 
 namespace plumb {
 namespace {
@@ -34,7 +35,7 @@ const std::vector<double> kCheckIncsDeg{7.03, 3.13, 1.56, 0.77, 0.40, 0.23, 0.12
 
 SensorModel example_sensor(const std::string& name) {
   const std::string path = std::string(PLUMB_EXAMPLE_SENSORS) + "/" + name + ".json";
-  return sensor_from_json(csv::read_whole(path), path);
+  return sensor_from_json(read_whole(path), path);
 }
 
 // Check positions as `plumb evaluate` reads them from the check file the

@@ -9,6 +9,7 @@
 #include "plumb/correction.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/frames.hpp"
+#include "plumb/output_file.hpp"
 
 namespace plumb::cli {
 
@@ -23,7 +24,7 @@ void run_angles(const AnglesOptions& o) {
   const std::optional<std::size_t> average = parse_average(o.average);
   FrameReader frames = open_frames(*in.rows, in.axes, average);
   const bool with_count = !average || *average > 1;
-  csv::AtomicOutput out(o.log.output);
+  AtomicOutput out(o.log.output);
   std::vector<LogColumn> inserted;
   if (with_count) inserted.push_back({"n_avg", "NAVG", "", "raw rows averaged into the frame", {}});
   std::vector<LogColumn> computed = station_columns(in.units);

@@ -19,6 +19,8 @@
 #include "plumb/error.hpp"
 #include "plumb/limits.hpp"
 #include "plumb/paper.hpp"
+#include "plumb/input_file.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
 
@@ -35,9 +37,11 @@ struct CalibrateOptions {
 void run_calibrate(const CalibrateOptions& o) {
   if (o.inc_accuracy_deg.has_value() != !o.sigma.empty())
     throw UsageError("--sigma and --inc-accuracy go together: both are needed to store the method's limits");
+  // The table is JSON: its strings are UTF-8 (a control character is escaped there).
+  if (!is_valid_utf8(o.sensor_id)) throw UsageError("--sensor-id: not valid UTF-8 text");
   const Extrapolation below = parse_extrapolation(o.extrapolate);
   const AxisMap axes = AxisMap::parse(o.axes);
-  const std::string bytes = csv::read_whole(o.input);
+  const std::string bytes = read_whole(o.input);
   std::istringstream in(bytes);
   const auto positions = read_stand_positions(in, o.input, o.average, axes);
   TableOptions t;
@@ -82,7 +86,7 @@ void run_calibrate(const CalibrateOptions& o) {
       j["limits"] = {{"inc_lim_deg", table.limits->inc_lim_deg},
                      {"inc_min_deg", table.limits->inc_min_deg ? nlohmann::json(*table.limits->inc_min_deg)
                                                                : nlohmann::json(nullptr)}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return;
   }
   std::cout << fmt::format("table {}: {} rows x {} roll positions, reference tilt {} at {:.4f} deg\n", o.output,

@@ -20,6 +20,7 @@
 #include "plumb/error.hpp"
 #include "plumb/frames.hpp"
 #include "plumb/smoothing.hpp"
+#include "plumb/output_file.hpp"
 
 namespace plumb::cli {
 
@@ -78,7 +79,7 @@ void run_correct(const CorrectOptions& o) {
                         fmt::format("AZI_C, moving circular mean over {} frames", o.smooth),
                         {}});
   }
-  csv::AtomicOutput out(o.log.output);
+  AtomicOutput out(o.log.output);
   const auto writer = open_log_writer(o.log, in, out.stream(), inserted, computed, !with_count);
   note_axes(in, *writer);
   const auto& table = corrector.table();

@@ -8,7 +8,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
@@ -22,6 +21,8 @@
 #include "plumb/noise.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/process.hpp"
+#include "plumb/output_file.hpp"
+#include "plumb/input_file.hpp"
 
 namespace plumb::cli {
 
@@ -34,8 +35,13 @@ struct DemoOptions {
   double duration_s = paper::stationary_record_s;
 };
 
+// A word of a POSIX sh command line: as it is when it holds only characters
+// no shell reads specially, else single-quoted (inside which only ' itself
+// needs care; a newline stays literal).
 std::string quoted(const std::string& s) {
-  if (s.find_first_of(" '\"$\\") == std::string::npos) return s;
+  const bool plain = !s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                       "0123456789_-+./=:,%@") == std::string::npos;
+  if (plain) return s;
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
@@ -46,9 +52,9 @@ std::string quoted(const std::string& s) {
 // step is a DataError naming it, after the step's own message.
 class Steps {
  public:
-  explicit Steps(const std::string& dir) : dir_(dir), script_(dir + "/commands.sh") {
+  explicit Steps(const std::string& dir) : dir_(dir), script_path_(dir + "/commands.sh") {
     exe_ = std::filesystem::read_symlink("/proc/self/exe").string();
-    script_ << "#!/bin/sh\n# The steps of plumb demo, to run by hand from this directory's parent.\nset -e\n";
+    script_ = "#!/bin/sh\n# The steps of plumb demo, to run by hand from this directory's parent.\nset -e\n";
   }
   void run(const std::string& what, const std::vector<std::string>& args, const std::string& stdout_path = "") {
     const auto t0 = std::chrono::steady_clock::now();
@@ -56,7 +62,12 @@ class Steps {
     std::string line = "plumb";
     for (const auto& a : args) line += " " + quoted(a);
     if (!stdout_path.empty()) line += " > " + quoted(stdout_path);
-    script_ << line << "\n";
+    script_ += line + "\n";
+    {  // written again after every step: it lists the steps run so far, whole
+      AtomicOutput script(script_path_);
+      script.stream() << script_;
+      script.commit();
+    }
     std::vector<std::string> argv{exe_};
     argv.insert(argv.end(), args.begin(), args.end());
     const ProcessResult r = run_process(argv);
@@ -67,7 +78,7 @@ class Steps {
       throw DataError(dir_, 0, fmt::format("demo step '{}' failed: {}", what, line));
     }
     if (!stdout_path.empty()) {
-      csv::AtomicOutput out(stdout_path);
+      AtomicOutput out(stdout_path);
       out.stream() << r.out;
       out.commit();
     }
@@ -77,8 +88,8 @@ class Steps {
   }
 
  private:
-  std::string dir_, exe_;
-  std::ofstream script_;
+  std::string dir_, exe_, script_path_;
+  std::string script_;
 };
 
 /// The evaluation of the check positions by every method (correction_methods'
@@ -143,7 +154,7 @@ void run_demo(const DemoOptions& o) {
   if (!table.limits) throw DataError(f("table.json"), 0, "the limits step stored no limits in the table");
   std::vector<CheckPosition> checks;
   {
-    csv::Input in(f("check.csv"));
+    Input in(f("check.csv"));
     checks = read_check_positions(in.stream(), in.name());
   }
   CheckNoiseModel noise;

@@ -17,7 +17,10 @@
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/evaluation.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/noise.hpp"
+#include "plumb/output_file.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
 
@@ -65,7 +68,7 @@ void run_evaluate(const EvaluateOptions& o) {
     noise->record = read_noise_file(o.noise);
     noise->row_samples = o.row_samples;
   }
-  csv::Input in(o.input);
+  Input in(o.input);
   const auto checks = read_check_positions(in.stream(), in.name(), axes);
   const Evaluation ev = evaluate_checks(checks, named, in.name(), noise);
   if (noise && noise->record && !o.row_samples && !checks.empty() && !checks.front().row_step_s)
@@ -75,8 +78,8 @@ void run_evaluate(const EvaluateOptions& o) {
         in.name(), noise->record->average);
 
   if (!o.positions.empty()) {
-    csv::AtomicOutput out(o.positions);
-    if (!table.accepted_edit.empty()) out.stream() << "# warning: " << table.accepted_edit << "\n";
+    AtomicOutput out(o.positions);
+    if (!table.accepted_edit.empty()) out.stream() << "# warning: " << one_line(table.accepted_edit) << "\n";
     csv::write_row(out.stream(),
                    {"station", "inc_deg", "set_inc", "set_tf", "set_azi", "tf_deg", "tf_corr_deg", "azi_deg",
                     "azi_corr_deg", "dtf_raw_deg", "dtf_corr_deg", "dazi_raw_deg", "dazi_corr_deg", "flags",
@@ -152,7 +155,7 @@ void run_evaluate(const EvaluateOptions& o) {
           {"model", ev.noise_model_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(ev.noise_model_note)}}},
         {"bands", bands}};
     if (!table.accepted_edit.empty()) summary["accepted_edit"] = table.accepted_edit;
-    std::cout << summary.dump(2) << "\n";
+    std::cout << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return;
   }
   std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", o.table, o.input,

@@ -27,6 +27,7 @@
 #include "plumb/csv.hpp"
 #include "plumb/digest.hpp"
 #include "plumb/error.hpp"
+#include "plumb/output_file.hpp"
 #include "plumb/version.hpp"
 #include "plumb_fw_build.h"
 
@@ -56,9 +57,10 @@ std::string comment_text(const std::string& text) {
   std::string out;
   for (const char c : text) {
     const unsigned char u = static_cast<unsigned char>(c);
-    if (!out.empty() && ((u == '/' && out.back() == '*') || (u == '?' && out.back() == '?')))
-      out += ' ';  // */, trigraphs
-    out += (u >= 0x20 && u < 0x7f) ? c : '?';
+    const char shown = (u >= 0x20 && u < 0x7f) ? c : '?';  // a newline would end a "//"-free comment line
+    if (!out.empty() && ((shown == '/' && out.back() == '*') || (shown == '?' && out.back() == '?')))
+      out += ' ';  // */, trigraphs (also of two characters shown as '?')
+    out += shown;
   }
   return out;
 }
@@ -277,7 +279,7 @@ void run_export(const ExportOptions& o) {
   g.v = grid.v.data();
   g.u_range = grid.bounds.data();
   plumb_fw_seal(&g);
-  csv::AtomicOutput out(o.output);
+  AtomicOutput out(o.output);
   out.stream() << c_header(table, o.table, o.prefix, build->table, grid, g);
   out.commit();
 }

@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/limits.hpp"
 #include "plumb/noise.hpp"
 
@@ -26,7 +27,7 @@ struct LimitsOptions {
 void run_limits(const LimitsOptions& o) {
   if (o.sigma.empty() == o.noise.empty()) throw UsageError("give exactly one of --sigma and --noise");
   CalibrationTable table = load_table(o.table, o.accept_edited_table);
-  if (!o.stand.empty()) check_table_source(table, o.table, o.stand, csv::read_whole(o.stand));
+  if (!o.stand.empty()) check_table_source(table, o.table, o.stand, read_whole(o.stand));
   Vec3<double> sigma{}, mu = parse_triple("--mu", o.mu);
   if (!o.sigma.empty()) {
     sigma = parse_triple("--sigma", o.sigma);
@@ -53,7 +54,7 @@ void run_limits(const LimitsOptions& o) {
                     {"inc_extrap_deg", opt(l.model->inc_extrap_deg)},
                     {"residual_ratio_max", l.model->residual_ratio_max},
                     {"note", l.model->note}};
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return;
   }
   if (!table.accepted_edit.empty()) std::cout << "warning: " << table.accepted_edit << "\n";

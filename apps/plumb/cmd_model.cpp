@@ -20,6 +20,8 @@
 #include "plumb/error.hpp"
 #include "plumb/model_run.hpp"
 #include "plumb/noise.hpp"
+#include "plumb/output_file.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
 
@@ -79,11 +81,11 @@ void run_model_command(const ModelCliOptions& o) {
   const auto columns = model_columns(method);
 
   if (!o.output.empty()) {
-    csv::AtomicOutput out(o.output);
+    AtomicOutput out(o.output);
     out.stream() << fmt::format("# plumb model --method {} --samples {} --seed {} --tf-step {} --azi {} --dip {}\n",
                                 o.method, m.samples, m.seed, m.tf_step_deg, m.azi_deg, m.dip_deg);
-    out.stream() << fmt::format("# sigma {},{},{} from {}; mu {},{},{}\n", m.sigma.x, m.sigma.y, m.sigma.z, source,
-                                m.mu.x, m.mu.y, m.mu.z);
+    out.stream() << fmt::format("# sigma {},{},{} from {}; mu {},{},{}\n", m.sigma.x, m.sigma.y, m.sigma.z,
+                                one_line(source), m.mu.x, m.mu.y, m.mu.z);
     std::vector<std::string> header{"inc_deg"};
     for (const ModelColumn& c : columns) header.push_back(c.name);
     csv::write_row(out.stream(), header);

@@ -15,6 +15,7 @@
 #include "plumb/error.hpp"
 #include "plumb/noise.hpp"
 #include "plumb/paper.hpp"
+#include "plumb/input_file.hpp"
 
 namespace plumb::cli {
 
@@ -70,7 +71,7 @@ void print_triad(std::ostream& out, const char* title, const TriadNoise& t, cons
 }
 
 void run_noise(const NoiseCliOptions& o) {
-  csv::Input in(o.input);
+  Input in(o.input);
   const StationaryRecord rec = read_stationary_csv(in.stream(), in.name());
   NoiseOptions no;
   no.average = o.average;

@@ -8,6 +8,7 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "plumb/calibration_report.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
 
@@ -44,7 +45,7 @@ void add_report(CLI::App& app) {
     if (!data.table_warning.empty()) defer_message("plumb: warning: " + data.table_warning);
     const auto rep = build_calibration_report(data, o->report);
     report::render_html(rep.report, o->output);
-    std::cerr << "plumb: wrote " << o->output << "\n";
+    std::cerr << "plumb: wrote " << one_line(o->output) << "\n";
   });
 }
 

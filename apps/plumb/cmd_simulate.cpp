@@ -14,6 +14,8 @@
 #include "plumb/error.hpp"
 #include "plumb/sensor.hpp"
 #include "plumb/simulate.hpp"
+#include "plumb/output_file.hpp"
+#include "plumb/input_file.hpp"
 
 namespace plumb::cli {
 
@@ -28,7 +30,7 @@ struct CommonOptions {
 
 SensorModel load_sensor(const CommonOptions& c) {
   SensorModel s = default_sensor();
-  if (!c.sensor_file.empty()) s = sensor_from_json(csv::read_whole(c.sensor_file), c.sensor_file);
+  if (!c.sensor_file.empty()) s = sensor_from_json(read_whole(c.sensor_file), c.sensor_file);
   return c.ideal ? without_errors(s) : s;
 }
 
@@ -122,7 +124,7 @@ void add_stand(CLI::App* sim) {
   cmd->callback([o] {
     const SensorModel s = load_sensor(o->c);
     const auto rows = simulate_stand(s, o->plan, o->c.seed);
-    csv::AtomicOutput out(o->c.output);
+    AtomicOutput out(o->c.output);
     csv::RowWriter w(out.stream());
     provenance(w, "stand", o->c, s);
     const StandPlan& p = o->plan;
@@ -170,7 +172,7 @@ void add_check(CLI::App* sim) {
   cmd->callback([o] {
     const SensorModel s = load_sensor(o->c);
     const auto rows = simulate_check(s, o->plan, o->c.seed);
-    csv::AtomicOutput out(o->c.output);
+    AtomicOutput out(o->c.output);
     csv::RowWriter w(out.stream());
     provenance(w, "check", o->c, s);
     const CheckPlan& p = o->plan;
@@ -205,7 +207,7 @@ void add_stationary(CLI::App* sim) {
   cmd->callback([o] {
     const SensorModel s = load_sensor(o->c);
     const auto rows = simulate_stationary(s, o->plan, o->c.seed);
-    csv::AtomicOutput out(o->c.output);
+    AtomicOutput out(o->c.output);
     csv::RowWriter w(out.stream());
     provenance(w, "stationary", o->c, s);
     const Orientation& q = o->plan.orientation;
@@ -251,7 +253,7 @@ void add_survey(CLI::App* sim) {
   cmd->callback([o] {
     const SensorModel s = load_sensor(o->c);
     const auto rows = simulate_survey(s, o->plan, o->c.seed);
-    csv::AtomicOutput out(o->c.output);
+    AtomicOutput out(o->c.output);
     csv::RowWriter w(out.stream());
     provenance(w, "survey", o->c, s);
     const SurveyPlan& q = o->plan;
@@ -285,7 +287,7 @@ void add_sensor(CLI::App* sim) {
   cmd->add_option("-o,--output", c->output, "sensor JSON; - for stdout")->capture_default_str();
   cmd->callback([c] {
     const SensorModel s = load_sensor(*c);
-    csv::AtomicOutput out(c->output);
+    AtomicOutput out(c->output);
     out.stream() << sensor_to_json(s);
     out.commit();
   });

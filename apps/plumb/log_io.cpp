@@ -16,6 +16,8 @@
 #include "plumb/correction.hpp"
 #include "plumb/csv_blocks.hpp"
 #include "plumb/error.hpp"
+#include "plumb/text_escape.hpp"
+#include "plumb/input_file.hpp"
 
 namespace plumb::cli {
 
@@ -87,11 +89,10 @@ LogFormat input_format(const LogOptions& o) {
   if (o.input != "-")
     if (const auto by_name = log_format_of_name(o.input)) return *by_name;
   if (o.input == "-") return LogFormat::csv;  // decided by open_log from the first lines
-  std::ifstream f(o.input, std::ios::binary);
-  if (!f) throw DataError(o.input, 0, "cannot open for reading");
+  Input f(o.input);
   std::string head(4096, '\0');
-  f.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(f.gcount()));
+  f.stream().read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(f.stream().gcount()));
   return log_format_of_text(head);
 }
 
@@ -146,7 +147,7 @@ LogInput open_log(const LogOptions& o) {
       reader = std::make_unique<csv::Reader>(*sniffed, "-");
       in.stream = sniffed;
     } else {
-      in.csv_file = std::make_unique<csv::Input>(o.input);
+      in.csv_file = std::make_unique<Input>(o.input);
       reader = std::make_unique<csv::Reader>(in.csv_file->stream(), in.csv_file->name());
       in.stream = &in.csv_file->stream();
     }
@@ -166,7 +167,7 @@ LogInput open_log(const LogOptions& o) {
   if (sniffed) {
     rows = std::make_unique<LasRows>(LasReader(*sniffed, "-"));
   } else {
-    in.csv_file = std::make_unique<csv::Input>(o.input);
+    in.csv_file = std::make_unique<Input>(o.input);
     rows = std::make_unique<LasRows>(LasReader(in.csv_file->stream(), in.csv_file->name()));
   }
   in.axes = resolve_las_curves(*rows, in.axes);
@@ -423,8 +424,8 @@ void MagnitudeCheck::finish(LogInput& in, LogWriter& out) {
 
 void print_messages(const LogInput& in) {
   if (const auto* las = dynamic_cast<const LasRows*>(in.rows.get()))
-    for (const std::string& w : las->warnings()) std::cerr << "plumb: warning: " << w << '\n';
-  for (const std::string& m : in.messages) std::cerr << m << '\n';
+    for (const std::string& w : las->warnings()) std::cerr << "plumb: warning: " << one_line(w) << '\n';
+  for (const std::string& m : in.messages) std::cerr << one_line(m) << '\n';  // a file name may hold a newline
 }
 
 void note_axes(const LogInput& in, LogWriter& out) {

@@ -17,6 +17,7 @@
 #include "plumb/frames.hpp"
 #include "plumb/qc.hpp"
 #include "plumb/well_log.hpp"
+#include "plumb/input_file.hpp"
 
 namespace plumb::cli {
 
@@ -38,7 +39,7 @@ void add_log_options(CLI::App& cmd, LogOptions& o);
 /// An opened input log: its rows (a csv::Reader or a LasRows), the triads'
 /// columns and their units.
 struct LogInput {
-  std::unique_ptr<csv::Input> csv_file;  ///< the file the reader reads (CSV or LAS)
+  std::unique_ptr<Input> csv_file;  ///< the file the reader reads (CSV or LAS)
   std::unique_ptr<RowSource> rows;
   LogFormat format = LogFormat::csv;
   AxisMap axes;

@@ -1,7 +1,11 @@
 // plumb - command-line front end. Exit codes (docs/cli.md): 0 success, 1 data
 // or I/O error (one line "plumb: error: FILE:LINE: what"), 2 usage error (one
 // line "plumb: usage: what"; a library parameter out of range is named by the
-// flag that sets it, apps/plumb/parameter_flags.cpp).
+// flag that sets it, apps/plumb/parameter_flags.cpp). Standard output is
+// checked here, once, at the end of every command: a write that failed there
+// (a full disk, /dev/full) is exit 1 like any other output's. SIGINT, SIGTERM,
+// SIGHUP and SIGPIPE remove the temporary files of unfinished outputs
+// (plumb/output_file.hpp).
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
@@ -13,9 +17,13 @@
 #include "commands.hpp"
 #include "parameter_flags.hpp"
 #include "plumb/error.hpp"
+#include "plumb/output_file.hpp"
+#include "plumb/text_escape.hpp"
 #include "plumb/version.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"plumb - accurate toolface and azimuth of a borehole inclinometer near vertical"};
   app.set_version_flag("--version", fmt::format("plumb {}", plumb::version_string));
   app.require_subcommand(1);
@@ -47,19 +55,35 @@ int main(int argc, char** argv) {
     // Subcommand help arrives as CallForHelp through the subcommand; other
     // parse errors are usage errors.
     if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "plumb: usage: " << e.what() << "\n";
+    std::cerr << "plumb: usage: " << plumb::one_line(e.what()) << "\n";
     return 2;
   } catch (const plumb::ParameterError& e) {
-    std::cerr << "plumb: usage: " << plumb::cli::usage_message(e) << "\n";
+    std::cerr << "plumb: usage: " << plumb::one_line(plumb::cli::usage_message(e)) << "\n";
     return 2;
   } catch (const plumb::UsageError& e) {
-    std::cerr << "plumb: usage: " << e.what() << "\n";
+    std::cerr << "plumb: usage: " << plumb::one_line(e.what()) << "\n";
     return 2;
   } catch (const plumb::DataError& e) {
-    std::cerr << "plumb: error: " << e.what() << "\n";
+    std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "plumb: error: " << e.what() << "\n";
+    std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  plumb::remove_temp_files_on_signals();
+  plumb::StandardOutput standard_output;
+  const int code = run(argc, argv);
+  if (code != 0) return code;  // its one line is printed
+  try {
+    standard_output.finish();
+  } catch (const plumb::DataError& e) {
+    std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -10,11 +10,8 @@
 // Writing: write_row() writes a row of ready fields; RowWriter assembles rows
 // field by field (numbers as format_number() writes them) without a string
 // per field, for outputs of millions of rows. Both quote as quote() does.
-// AtomicOutput writes into a temporary file beside the target and renames it
-// into place on commit(), so an output is whole or absent; "-" is standard
-// output, spooled into a temporary file without a name (in TMPDIR, removed
-// however the program ends) until commit(), for the same guarantee with a
-// memory that does not grow with the output.
+// (Files are opened by plumb/input_file.hpp and written whole or not at all
+// by plumb/output_file.hpp.)
 #pragma once
 
 #include <cstddef>
@@ -157,7 +154,8 @@ class RowWriter {
   void end_row();
   /// A whole line as given (a header already joined), then '\n'.
   void line(std::string_view text);
-  /// A comment line "# text".
+  /// A comment line "# text", `text` as one_line() writes it
+  /// (plumb/text_escape.hpp).
   void comment(std::string_view text);
   /// Writes the buffer to the stream.
   void flush();
@@ -168,51 +166,5 @@ class RowWriter {
   std::string buf_;
   bool row_started_ = false;
 };
-
-/// An output that is written whole or not at all: a file appears complete or
-/// not at all, standard output gets all or nothing. A symbolic link is
-/// followed (the file it names is replaced, the link stays); a device or a
-/// pipe (/dev/null, /dev/full) is written in place at commit(), never
-/// replaced, and a write error there (a full device) is a DataError.
-class AtomicOutput {
- public:
-  /// `path` "-" means standard output. Opening a file output creates the
-  /// temporary file next to `path`; failure is a DataError.
-  explicit AtomicOutput(std::string path);
-  AtomicOutput(const AtomicOutput&) = delete;
-  AtomicOutput& operator=(const AtomicOutput&) = delete;
-  ~AtomicOutput();  ///< removes the temporary file unless committed
-
-  std::ostream& stream() noexcept { return *out_; }
-  const std::string& path() const noexcept { return path_; }
-  /// Flushes and renames the temporary file into place (or writes the
-  /// buffered text to standard output). DataError on an I/O failure.
-  void commit();
-
- private:
-  std::string path_;
-  std::string final_path_;  ///< path_ with a symbolic link followed
-  std::string temp_path_;
-  std::unique_ptr<std::ostream> out_;
-  bool direct_ = false;  ///< a device or pipe: written in place at commit()
-  bool committed_ = false;
-};
-
-/// Opens `path` for reading ("-" = standard input) and keeps the stream.
-class Input {
- public:
-  explicit Input(const std::string& path);
-  std::istream& stream() noexcept { return *in_; }
-  const std::string& name() const noexcept { return name_; }
-
- private:
-  std::string name_;
-  std::unique_ptr<std::istream> owned_;
-  std::istream* in_ = nullptr;
-};
-
-/// The whole content of `path` ("-" = standard input); DataError when it
-/// cannot be read.
-std::string read_whole(const std::string& path);
 
 }  // namespace plumb::csv

@@ -1,0 +1,74 @@
+// Metadata as one line; see plumb/text_escape.hpp.
+#include "plumb/text_escape.hpp"
+
+#include <fmt/format.h>
+
+namespace plumb {
+
+namespace {
+bool is_control(char c) {
+  const auto u = static_cast<unsigned char>(c);
+  return (u < 0x20 && c != '\t') || u == 0x7f;
+}
+}  // namespace
+
+bool has_control_characters(std::string_view text) {
+  for (char c : text)
+    if (is_control(c)) return true;
+  return false;
+}
+
+std::string one_line(std::string_view text) {
+  if (!has_control_characters(text)) return std::string(text);
+  std::string out;
+  out.reserve(text.size() + 8);
+  for (char c : text) {
+    if (c == '\n')
+      out += "\\n";
+    else if (c == '\r')
+      out += "\\r";
+    else if (is_control(c))
+      out += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+    else
+      out += c;
+  }
+  return out;
+}
+
+// Hand-written: the table of well-formed byte sequences (Unicode 15, table
+// 3-7) is a dozen lines; no Debian library plumb already uses checks UTF-8
+// (nlohmann-json only when it serializes, by throwing).
+bool is_valid_utf8(std::string_view text) {
+  const auto* p = reinterpret_cast<const unsigned char*>(text.data());
+  const auto* end = p + text.size();
+  const auto in = [](unsigned char c, unsigned char lo, unsigned char hi) { return c >= lo && c <= hi; };
+  while (p < end) {
+    const unsigned char c = *p;
+    std::size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xbf;  // the range of the second byte
+    if (c < 0x80) {
+      ++p;
+      continue;
+    }
+    if (in(c, 0xc2, 0xdf)) {
+      n = 1;
+    } else if (in(c, 0xe0, 0xef)) {
+      n = 2;
+      if (c == 0xe0) lo = 0xa0;
+      if (c == 0xed) hi = 0x9f;  // no surrogates
+    } else if (in(c, 0xf0, 0xf4)) {
+      n = 3;
+      if (c == 0xf0) lo = 0x90;
+      if (c == 0xf4) hi = 0x8f;  // up to U+10FFFF
+    } else {
+      return false;
+    }
+    if (static_cast<std::size_t>(end - p) <= n || !in(p[1], lo, hi)) return false;
+    for (std::size_t k = 2; k <= n; ++k)
+      if (!in(p[k], 0x80, 0xbf)) return false;
+    p += n + 1;
+  }
+  return true;
+}
+
+}  // namespace plumb
