@@ -16,9 +16,9 @@
 #include "json_reader.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/output_file.hpp"
 #include "plumb/input_file.hpp"
+#include "plumb/output_file.hpp"
+#include "plumb/paper.hpp"
 
 namespace plumb {
 

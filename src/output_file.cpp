@@ -113,7 +113,8 @@ int make_spool(const std::string& for_path) {
     if (fd >= 0) ::unlink(name.c_str());
     unlist_temp(slot);
     if (fd >= 0) return fd;
-    if (e != EEXIST) throw DataError(for_path, 0, fmt::format("cannot make a temporary file in {}: {}", dir, reason(e)));
+    if (e != EEXIST)
+      throw DataError(for_path, 0, fmt::format("cannot make a temporary file in {}: {}", dir, reason(e)));
   }
   throw DataError(for_path, 0, fmt::format("cannot make a temporary file in {}", dir));
 }
@@ -164,7 +165,6 @@ std::string follow_links(const std::string& path) {
   throw DataError(path, 0, "cannot follow the symbolic link: too many levels of symbolic links");
 }
 
-
 }  // namespace
 
 // ------------------------------------------------ FdBuffer
@@ -173,9 +173,7 @@ namespace {
 constexpr std::size_t fd_buffer_size = std::size_t(1) << 16;
 }
 
-FdBuffer::FdBuffer(int fd) : fd_(fd), buf_(new char[fd_buffer_size]) {
-  setp(buf_.get(), buf_.get() + fd_buffer_size);
-}
+FdBuffer::FdBuffer(int fd) : fd_(fd), buf_(new char[fd_buffer_size]) { setp(buf_.get(), buf_.get() + fd_buffer_size); }
 
 FdBuffer::~FdBuffer() {
   if (fd_ >= 0) ::close(fd_);
@@ -319,8 +317,7 @@ void AtomicOutput::commit() {
       std::cout.flush();
       std::fflush(stdout);
     } else {
-      do
-        to = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+      do to = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
       while (to < 0 && errno == EINTR);
       if (to < 0) {
         const int e = errno;
@@ -334,8 +331,7 @@ void AtomicOutput::commit() {
     discard();
     if (read_failed) throw DataError(path_, 0, fmt::format("cannot read the temporary file back: {}", reason(e)));
     if (e)
-      throw DataError(path_, 0,
-                      fmt::format("write error{}: {}", path_ == "-" ? " on standard output" : "", reason(e)));
+      throw DataError(path_, 0, fmt::format("write error{}: {}", path_ == "-" ? " on standard output" : "", reason(e)));
     committed_ = true;
     return;
   }
@@ -385,8 +381,9 @@ void StandardOutput::finish() {
   const bool ok = buf_.close();
   if (ok && stream_ok) return;
   const int e = buf_.error();
-  throw DataError("-", 0, e ? fmt::format("write error on standard output: {}", reason(e))
-                            : std::string("write error on standard output"));
+  throw DataError(
+      "-", 0,
+      e ? fmt::format("write error on standard output: {}", reason(e)) : std::string("write error on standard output"));
 }
 
 }  // namespace plumb

@@ -8,9 +8,9 @@
 
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/output_file.hpp"
 #include "plumb/report.hpp"
 #include "plumb/version.hpp"
-#include "plumb/output_file.hpp"
 #include "report_detail.hpp"
 
 namespace plumb::report {

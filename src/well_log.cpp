@@ -9,6 +9,7 @@
 #include "ascii_text.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb {
 
@@ -349,11 +350,10 @@ std::string las_mnemonic(std::string_view name) {
   return out;
 }
 
-// A line of free text for ~O: one line, and never read as a section ('~').
+// A line of free text for ~O: one line (one_line(): a line break in a
+// file name or a sensor id written as "\n"), and never read as a section ('~').
 std::string other_line(std::string_view text) {
-  std::string out(text);
-  for (char& c : out)
-    if (c == '\r' || c == '\n') c = ' ';
+  std::string out = one_line(text);
   const auto first = out.find_first_not_of(" \t");
   if (first != std::string::npos && out[first] == '~') out.insert(first, "# ");
   return out;

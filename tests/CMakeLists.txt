@@ -233,6 +233,7 @@ plumb_test(test_well_log test_well_log.cpp)
 plumb_test(test_cli_las test_cli_las.cpp SUITES CliLas)
 plumb_test(test_las_numbers test_las_numbers.cpp)
 plumb_test(test_cli_las_hostile test_cli_las_hostile.cpp)
+plumb_test(test_cli_outputs test_cli_outputs.cpp)
 plumb_test(test_las_stream test_las_stream.cpp)
 # plumb correct --method linear against the NumPy script of the speed comparison
 # (bench/numpy_correct.py), run by a python3 that imports NumPy: the cache

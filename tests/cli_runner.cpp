@@ -1,16 +1,23 @@
 #include "cli_runner.hpp"
 
-#include "plumb/csv.hpp"
-
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
+#include <time.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
+
+#include "plumb/csv.hpp"
+
+extern char** environ;
 
 namespace plumb::test {
 
@@ -18,8 +25,10 @@ namespace {
 std::string shell_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -56,8 +65,8 @@ std::string read_file(const std::string& path) {
 TempDir::TempDir() {
   static std::atomic<unsigned> counter{0};
   std::random_device rd;
-  path_ = std::filesystem::temp_directory_path() /
-          ("plumb-test-" + std::to_string(rd()) + "-" + std::to_string(counter++));
+  path_ =
+      std::filesystem::temp_directory_path() / ("plumb-test-" + std::to_string(rd()) + "-" + std::to_string(counter++));
   std::filesystem::create_directories(path_);
 }
 
@@ -90,6 +99,52 @@ CliResult run_plumb(const std::vector<std::string>& args, const std::string& std
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = read_file(io.file("stdout"));
   r.err = read_file(io.file("stderr"));
+  return r;
+}
+
+std::string plumb_executable() { return PLUMB_EXE; }
+
+CliResult run_plumb_io(const std::vector<std::string>& args, const std::string& stdout_path, int signal,
+                       int signal_after_ms) {
+  TempDir io;
+  const std::string out_path = stdout_path.empty() ? io.file("stdout") : stdout_path;
+  const std::string err_path = io.file("stderr");
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 1, out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, all;
+  sigemptyset(&none);
+  sigfillset(&all);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &all);  // not a shell's SIGINT ignored in the background
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF);
+  std::vector<std::string> argv{PLUMB_EXE};
+  argv.insert(argv.end(), args.begin(), args.end());
+  std::vector<char*> cargs;
+  for (auto& a : argv) cargs.push_back(a.data());
+  cargs.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, cargs[0], &actions, &attr, cargs.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) throw std::runtime_error("cannot run " + std::string(PLUMB_EXE));
+  if (signal > 0) {
+    const timespec delay{signal_after_ms / 1000, (signal_after_ms % 1000) * 1000000L};
+    nanosleep(&delay, nullptr);
+    ::kill(pid, signal);
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  CliResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  if (stdout_path.empty()) r.out = read_file(out_path);
+  r.err = read_file(err_path);
   return r;
 }
 

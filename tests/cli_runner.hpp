@@ -9,7 +9,8 @@
 namespace plumb::test {
 
 struct CliResult {
-  int exit_code = -1;
+  int exit_code = -1;  ///< -1 when a signal ended it
+  int signal = 0;      ///< the signal that ended it, else 0
   std::string out;
   std::string err;
 };
@@ -17,6 +18,18 @@ struct CliResult {
 /// Runs PLUMB_EXE with `args` (each passed as one argument), feeding
 /// `stdin_text` on standard input.
 CliResult run_plumb(const std::vector<std::string>& args, const std::string& stdin_text = "");
+
+/// The path of the built plumb executable (PLUMB_EXE), for a test that runs
+/// it through a shell (`-o >(cmd)`).
+std::string plumb_executable();
+
+/// Runs PLUMB_EXE with `args`, standard input /dev/null, standard output
+/// into `stdout_path` (e.g. /dev/full; empty: captured into out), standard
+/// error captured; every signal at its default action. With `signal` > 0,
+/// sends it `signal_after_ms` after the start (while it runs) and reports
+/// how it ended.
+CliResult run_plumb_io(const std::vector<std::string>& args, const std::string& stdout_path, int signal = 0,
+                       int signal_after_ms = 0);
 
 /// A fresh empty directory for one test, removed at destruction.
 class TempDir {

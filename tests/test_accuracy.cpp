@@ -19,12 +19,12 @@
 #include "plumb/cross_validation.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/evaluation.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/limits.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/residual_model.hpp"
 #include "plumb/sensor.hpp"
 #include "plumb/simulate.hpp"
-#include "plumb/input_file.hpp"
 
 namespace plumb {
 namespace {

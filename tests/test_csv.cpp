@@ -150,22 +150,6 @@ TEST(CsvWriter, RowWriterFlushesLargeOutputsInBlocks) {
   EXPECT_EQ(out.str().size(), rows * std::string("0.1234567890123\n").size());
 }
 
-TEST(AtomicOutput, UncommittedOutputLeavesNothing) {
-  test::TempDir dir;
-  {
-    AtomicOutput out(dir.file("out.csv"));
-    out.stream() << "partial";
-  }
-  EXPECT_TRUE(test::list_dir(dir.path()).empty());
-  {
-    AtomicOutput out(dir.file("out.csv"));
-    out.stream() << "whole\n";
-    out.commit();
-  }
-  EXPECT_EQ(test::list_dir(dir.path()), std::vector<std::string>{"out.csv"});
-  EXPECT_EQ(test::read_file(dir.file("out.csv")), "whole\n");
-}
-
 TEST(FrameReader, AveragesWithinStationOnly) {
   std::istringstream in(
       "station,t,gx,gy,gz,label\n"

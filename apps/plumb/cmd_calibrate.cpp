@@ -17,9 +17,9 @@
 #include "plumb/csv.hpp"
 #include "plumb/digest.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/limits.hpp"
 #include "plumb/paper.hpp"
-#include "plumb/input_file.hpp"
 #include "plumb/text_escape.hpp"
 
 namespace plumb::cli {

@@ -19,8 +19,8 @@
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/frames.hpp"
-#include "plumb/smoothing.hpp"
 #include "plumb/output_file.hpp"
+#include "plumb/smoothing.hpp"
 
 namespace plumb::cli {
 

@@ -18,11 +18,11 @@
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/evaluation.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/noise.hpp"
+#include "plumb/output_file.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/process.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/input_file.hpp"
 
 namespace plumb::cli {
 
@@ -39,8 +39,9 @@ struct DemoOptions {
 // no shell reads specially, else single-quoted (inside which only ' itself
 // needs care; a newline stays literal).
 std::string quoted(const std::string& s) {
-  const bool plain = !s.empty() && s.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
-                                                       "0123456789_-+./=:,%@") == std::string::npos;
+  const bool plain = !s.empty() && s.find_first_not_of(
+                                       "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                       "0123456789_-+./=:,%@") == std::string::npos;
   if (plain) return s;
   std::string out = "'";
   for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);

@@ -13,9 +13,9 @@
 #include "commands.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/noise.hpp"
 #include "plumb/paper.hpp"
-#include "plumb/input_file.hpp"
 
 namespace plumb::cli {
 

@@ -12,10 +12,10 @@
 #include "commands.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
+#include "plumb/output_file.hpp"
 #include "plumb/sensor.hpp"
 #include "plumb/simulate.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/input_file.hpp"
 
 namespace plumb::cli {
 

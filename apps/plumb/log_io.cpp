@@ -16,8 +16,8 @@
 #include "plumb/correction.hpp"
 #include "plumb/csv_blocks.hpp"
 #include "plumb/error.hpp"
-#include "plumb/text_escape.hpp"
 #include "plumb/input_file.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
 

@@ -15,9 +15,9 @@
 #include "plumb/csv.hpp"
 #include "plumb/frame_text.hpp"
 #include "plumb/frames.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/qc.hpp"
 #include "plumb/well_log.hpp"
-#include "plumb/input_file.hpp"
 
 namespace plumb::cli {
 

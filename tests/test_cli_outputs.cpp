@@ -1,0 +1,390 @@
+// Outputs under hostile conditions, case by case (docs/cli.md, "Exit status
+// and messages", "An output file is written whole or not at all"): a full
+// device or file system as standard output or -o, FIFOs, pipes, symbolic
+// links, a file's mode and owner, names at NAME_MAX, empty names, metadata
+// with line breaks, and SIGINT / SIGTERM / SIGHUP in the middle of a large
+// run. Each case gives its exit code, the message it must print, and that no
+// temporary file is left and an existing output is untouched. The truth is
+// the operating system's: /dev/full, a tmpfs of 64 KiB, stat(2), kill(2).
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli_runner.hpp"
+#include "plumb/output_file.hpp"
+
+namespace plumb::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The inputs every case reads, made once by plumb itself.
+class CliOutputs : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    const auto must = [](const std::vector<std::string>& args) {
+      const CliResult r = run_plumb_io(args, "");
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+    };
+    must({"simulate", "stand", "--samples", "20", "-o", f("stand.csv")});
+    must({"calibrate", f("stand.csv"), "-o", f("table.json")});
+    must({"simulate", "stationary", "--duration", "30", "-o", f("stationary.csv")});
+    must({"noise", f("stationary.csv"), "--average", "10", "-o", f("noise.json")});
+    must({"simulate", "check", "--samples", "5", "-o", f("check.csv")});
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string f(const std::string& name) { return dir_->file(name); }
+  static TempDir* dir_;
+};
+TempDir* CliOutputs::dir_ = nullptr;
+
+/// Names in `dir` that look like plumb's temporary files.
+std::vector<std::string> temp_files(const fs::path& dir) {
+  std::vector<std::string> found;
+  for (const std::string& n : list_dir(dir))
+    if (n.find(".tmp") != std::string::npos) found.push_back(n);
+  return found;
+}
+
+struct Case {
+  const char* name;
+  std::vector<std::string> args;  ///< {in}: the input directory, {out}: the case's own directory
+  std::string stdout_to;          ///< empty: captured
+  int exit_code;
+  const char* message;  ///< regex the standard error must match (search)
+};
+
+std::string expand(std::string s, const std::string& in, const std::string& out) {
+  for (const auto& [key, value] : {std::pair<std::string, std::string>{"{in}", in}, {"{out}", out}})
+    for (std::size_t at; (at = s.find(key)) != std::string::npos;) s.replace(at, key.size(), value);
+  return s;
+}
+
+// Every command with every output it writes, to a full device: as standard
+// output and as -o. The previous content of {out}/prev stays.
+TEST_F(CliOutputs, WriteErrorsOnEveryOutputAreExitOne) {
+  const std::vector<Case> cases = {
+      {"angles > full", {"angles", "{in}/stationary.csv"}, "/dev/full", 1, "^plumb: error: -: write error"},
+      {"correct > full", {"correct", "{in}/table.json", "{in}/stationary.csv"}, "/dev/full", 1, "No space left"},
+      {"simulate stand > full", {"simulate", "stand", "--samples", "2"}, "/dev/full", 1, "standard output"},
+      {"simulate check > full", {"simulate", "check", "--samples", "2"}, "/dev/full", 1, "standard output"},
+      {"simulate stationary > full", {"simulate", "stationary", "--duration", "5"}, "/dev/full", 1, "standard output"},
+      {"simulate survey > full", {"simulate", "survey", "--length", "5"}, "/dev/full", 1, "standard output"},
+      {"simulate sensor > full", {"simulate", "sensor"}, "/dev/full", 1, "standard output"},
+      {"model > full",
+       {"model", "--noise", "{in}/noise.json", "--samples", "50", "--inc", "1:2:1"},
+       "/dev/full",
+       1,
+       "standard output: No space left on device"},
+      {"model --json > full",
+       {"model", "--noise", "{in}/noise.json", "--samples", "50", "--inc", "1:2:1", "--json"},
+       "/dev/full",
+       1,
+       "standard output: No space left on device"},
+      {"noise > full", {"noise", "{in}/stationary.csv", "--average", "10"}, "/dev/full", 1, "standard output"},
+      {"noise --json > full",
+       {"noise", "{in}/stationary.csv", "--average", "10", "--json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"evaluate > full", {"evaluate", "{in}/table.json", "{in}/check.csv"}, "/dev/full", 1, "standard output"},
+      {"evaluate --json > full",
+       {"evaluate", "{in}/table.json", "{in}/check.csv", "--json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"limits --json > full",
+       {"limits", "{in}/table.json", "--noise", "{in}/noise.json", "--inc-accuracy", "0.15", "--json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"calibrate summary > full",
+       {"calibrate", "{in}/stand.csv", "-o", "{out}/t.json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"calibrate --json > full",
+       {"calibrate", "{in}/stand.csv", "-o", "{out}/t.json", "--json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"export -o - > full",
+       {"export", "{in}/table.json", "--format", "c-header", "-o", "-"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"--help > full", {"--help"}, "/dev/full", 1, "standard output"},
+      {"--version > full", {"--version"}, "/dev/full", 1, "standard output"},
+      {"angles -o full",
+       {"angles", "{in}/stationary.csv", "-o", "/dev/full"},
+       "",
+       1,
+       "^plumb: error: /dev/full: write error: No space left on device\n$"},
+      {"correct -o full",
+       {"correct", "{in}/table.json", "{in}/stationary.csv", "-o", "/dev/full"},
+       "",
+       1,
+       "/dev/full: write error"},
+      {"simulate -o full", {"simulate", "stand", "--samples", "2", "-o", "/dev/full"}, "", 1, "/dev/full: write error"},
+      {"model -o full",
+       {"model", "--noise", "{in}/noise.json", "--samples", "50", "--inc", "1:2:1", "-o", "/dev/full"},
+       "",
+       1,
+       "/dev/full: write error"},
+      {"noise -o full",
+       {"noise", "{in}/stationary.csv", "--average", "10", "-o", "/dev/full"},
+       "",
+       1,
+       "/dev/full: write error"},
+      {"evaluate -o full",
+       {"evaluate", "{in}/table.json", "{in}/check.csv", "-o", "/dev/full"},
+       "",
+       1,
+       "/dev/full: write error"},
+      {"calibrate -o full", {"calibrate", "{in}/stand.csv", "-o", "/dev/full"}, "", 1, "/dev/full: write error"},
+      {"export -o full",
+       {"export", "{in}/table.json", "--format", "c-header", "-o", "/dev/full"},
+       "",
+       1,
+       "/dev/full: write error"},
+      // Messages that name the file, never '-' for a name that is not one.
+      {"-o ''", {"angles", "{in}/stationary.csv", "-o", ""}, "", 1, "^plumb: error: '': an empty file name"},
+      {"input ''", {"angles", ""}, "", 1, "^plumb: error: '': an empty file name"},
+      {"table ''", {"correct", "", "{in}/stationary.csv", "-o", "{out}/prev"}, "", 1, "^plumb: error: '': "},
+      {"-o a directory", {"angles", "{in}/stationary.csv", "-o", "{out}"}, "", 1, "is a directory"},
+      {"-o in a missing directory",
+       {"angles", "{in}/stationary.csv", "-o", "{out}/no/such.csv"},
+       "",
+       1,
+       "no/such.csv: cannot create a file in .*no: No such file or directory"},
+      {"a sensor id that is not UTF-8",
+       {"calibrate", "{in}/stand.csv", "-o", "{out}/prev", "--sensor-id", "\xff"},
+       "",
+       2,
+       "^plumb: usage: --sensor-id: not valid UTF-8"},
+      {"a bad input, the output kept", {"angles", "{in}/table.json", "-o", "{out}/prev"}, "", 1, "table.json:"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    TempDir out;
+    const std::string prev = out.write("prev", "previous\n");
+    std::vector<std::string> args;
+    for (const std::string& a : c.args) args.push_back(expand(a, dir_->path().string(), out.path().string()));
+    const CliResult r = run_plumb_io(args, c.stdout_to);
+    EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+    EXPECT_TRUE(std::regex_search(r.err, std::regex(c.message))) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_EQ(read_file(prev), "previous\n");
+    EXPECT_TRUE(temp_files(out.path()).empty());
+    EXPECT_TRUE(temp_files(dir_->path()).empty());
+  }
+}
+
+// A full file system (a tmpfs of 64 KiB): standard output redirected into it
+// and -o on it are exit 1; -o leaves the previous file as it was.
+TEST_F(CliOutputs, FullFileSystem) {
+  TempDir mnt;
+  ASSERT_EQ(::mount("tmpfs", mnt.path().c_str(), "tmpfs", 0, "size=64k"), 0)
+      << "the test runs as root (it mounts a tmpfs): " << std::strerror(errno);
+  struct Unmount {
+    std::string at;
+    ~Unmount() { ::umount(at.c_str()); }
+  } unmount{mnt.path().string()};
+  const std::vector<std::string> model = {"model", "--noise", f("noise.json"), "--samples",
+                                          "50",    "--inc",   "0.1:20:0.01",   "--json"};
+  const CliResult r = run_plumb_io(model, mnt.file("model.json"));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err, "plumb: error: -: write error on standard output: No space left on device\n");
+  fs::remove(mnt.file("model.json"));
+
+  const std::string prev = mnt.write("model.csv", "previous\n");
+  std::vector<std::string> to_file(model.begin(), model.end() - 1);
+  to_file.insert(to_file.end(), {"-o", prev});
+  const CliResult w = run_plumb_io(to_file, "/dev/null");
+  EXPECT_EQ(w.exit_code, 1) << w.err;
+  EXPECT_EQ(w.err, "plumb: error: " + prev + ": write error: No space left on device\n");
+  EXPECT_EQ(read_file(prev), "previous\n");
+  EXPECT_EQ(list_dir(mnt.path()), std::vector<std::string>{"model.csv"});
+}
+
+// What is not a regular file is written in place, never replaced: a FIFO
+// stays a FIFO, /dev/null stays a device; a pipe given as /dev/fd/N works.
+TEST_F(CliOutputs, DevicesFifosAndPipesAreWrittenInPlace) {
+  const CliResult want = run_plumb_io({"angles", f("stationary.csv")}, "");
+  ASSERT_EQ(want.exit_code, 0) << want.err;
+  TempDir d;
+  const std::string fifo = d.file("fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string got;
+  std::thread reader([&] { got = read_file(fifo); });
+  const CliResult r = run_plumb_io({"angles", f("stationary.csv"), "-o", fifo}, "");
+  reader.join();
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(got == want.out);
+  struct stat st {};
+  ASSERT_EQ(::stat(fifo.c_str(), &st), 0);
+  EXPECT_TRUE(S_ISFIFO(st.st_mode));
+
+  const CliResult null = run_plumb_io({"angles", f("stationary.csv"), "-o", "/dev/null"}, "");
+  EXPECT_EQ(null.exit_code, 0) << null.err;
+  ASSERT_EQ(::stat("/dev/null", &st), 0);
+  EXPECT_TRUE(S_ISCHR(st.st_mode));
+
+  // `-o >(cat > FILE)`: the shell gives plumb /dev/fd/N, a link to a pipe.
+  const std::string into = d.file("through-pipe.csv");
+  const std::string cmd =
+      "bash -c '" + plumb_executable() + " angles " + f("stationary.csv") + " -o >(cat > " + into + "); wait $!'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_TRUE(read_file(into) == want.out);
+}
+
+// A regular output through a symbolic link: the file is replaced, the link
+// stays; an existing output keeps its mode and owner; a name of NAME_MAX
+// bytes works (its temporary name is cut to fit).
+TEST_F(CliOutputs, LinksModesOwnersAndLongNames) {
+  const CliResult want = run_plumb_io({"angles", f("stationary.csv")}, "");
+  TempDir d;
+  const std::string target = d.write("target.csv", "previous\n");
+  fs::create_symlink("target.csv", d.file("link.csv"));
+  fs::create_symlink("missing.csv", d.file("dangling.csv"));
+  EXPECT_EQ(run_plumb_io({"angles", f("stationary.csv"), "-o", d.file("link.csv")}, "").exit_code, 0);
+  EXPECT_TRUE(fs::is_symlink(d.file("link.csv")));
+  EXPECT_TRUE(read_file(target) == want.out);
+  EXPECT_EQ(run_plumb_io({"angles", f("stationary.csv"), "-o", d.file("dangling.csv")}, "").exit_code, 0);
+  EXPECT_TRUE(fs::is_symlink(d.file("dangling.csv")));
+  EXPECT_TRUE(read_file(d.file("missing.csv")) == want.out);
+
+  const std::string owned = d.write("owned.csv", "previous\n");
+  ASSERT_EQ(::chmod(owned.c_str(), 0640), 0);
+  ASSERT_EQ(::chown(owned.c_str(), 65534, 65534), 0) << "the test runs as root";
+  EXPECT_EQ(run_plumb_io({"angles", f("stationary.csv"), "-o", owned}, "").exit_code, 0);
+  struct stat st {};
+  ASSERT_EQ(::stat(owned.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 07777, 0640u);
+  EXPECT_EQ(st.st_uid, 65534u);
+  EXPECT_EQ(st.st_gid, 65534u);
+  EXPECT_TRUE(read_file(owned) == want.out);
+
+  const std::string longest = d.file(std::string(251, 'a') + ".csv");  // 255 bytes
+  const CliResult r = run_plumb_io({"angles", f("stationary.csv"), "-o", longest}, "");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(read_file(longest) == want.out);
+  EXPECT_TRUE(temp_files(d.path()).empty());
+}
+
+// A line feed, a carriage return and "*/" in the sensor id and in file
+// names: every output still reads back (plumb reads its own CSV, LAS and
+// JSON), the C header compiles, messages stay one line.
+TEST_F(CliOutputs, MetadataWithLineBreaksKeepsEveryOutputReadable) {
+  TempDir d;
+  const std::string id = "line\nfeed\rreturn */ end \x01";
+  const std::string table = d.file("ta\nble.json");
+  CliResult r = run_plumb_io({"calibrate", f("stand.csv"), "-o", table, "--sensor-id", id, "--json"}, "");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(read_file(table).find(R"("id": "line\nfeed\rreturn */ end \u0001")"), std::string::npos);
+  const std::string input = d.file("in\nput.csv");
+  fs::copy_file(f("stationary.csv"), input);
+  for (const char* ext : {".csv", ".las"}) {
+    SCOPED_TRACE(ext);
+    const std::string out = d.file(std::string("corrected") + ext);
+    r = run_plumb_io({"correct", table, input, "-o", out}, "");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;  // the note on a table without limits
+    EXPECT_NE(r.err.find("ta\\nble.json"), std::string::npos) << r.err;
+    const std::string text = read_file(out);
+    EXPECT_NE(text.find("line\\nfeed\\rreturn */ end \\x01"), std::string::npos);
+    // Read back by plumb (the CSV reader; the LAS through angles): the rows are all there.
+    std::string csv = text;
+    if (std::string(ext) == ".las") {
+      r = run_plumb_io({"angles", out, "-o", d.file("again.csv")}, "");
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+      csv = read_file(d.file("again.csv"));
+    }
+    EXPECT_EQ(parse_csv(csv).rows.size(), parse_csv(read_file(f("stationary.csv"))).rows.size());
+  }
+  // The noise file named with a line feed, in the model CSV's comment.
+  const std::string noise = d.file("noi\nse.json");
+  fs::copy_file(f("noise.json"), noise);
+  r = run_plumb_io({"model", "--noise", noise, "--samples", "50", "--inc", "1:3:1", "-o", d.file("model.csv")}, "");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(parse_csv(read_file(d.file("model.csv"))).rows.size(), 3u);
+  // The C header: a comment and a string literal; compiled as C with trigraphs on.
+  r = run_plumb_io({"export", table, "--format", "c-header", "-o", d.file("table.h")}, "");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string check = d.write("check.c", "#include \"table.h\"\nconst char* id = PLUMB_TABLE_SENSOR_ID;\n");
+  const std::string cc = "cc -std=c99 -trigraphs -Wall -Werror -fsyntax-only -I" + d.path().string() + " " + check;
+  EXPECT_EQ(std::system(cc.c_str()), 0) << read_file(d.file("table.h"));
+  // A message naming a file with a line feed is one line.
+  r = run_plumb_io({"angles", d.file("no\nsuch.csv")}, "");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err, "plumb: error: " + d.path().string() + "/no\\nsuch.csv: cannot open for reading\n");
+}
+
+// A large run interrupted by SIGINT, SIGTERM or SIGHUP: it ends by that
+// signal, no temporary file is left, the previous output is untouched.
+TEST_F(CliOutputs, SignalsRemoveTheTemporaryFile) {
+  TempDir d;
+  const std::string big = d.file("big.csv");
+  {
+    std::ofstream out(big, std::ios::binary);
+    out << "gx,gy,gz\n";
+    for (int i = 0; i < 1'000'000; ++i) out << "0.0" << i % 97 << ",0.02,9.81\n";
+  }
+  const std::vector<std::vector<std::string>> runs = {
+      {"correct", f("table.json"), big, "--threads", "2", "-o"},
+      {"angles", big, "--threads", "2", "-o"},
+      {"simulate", "stationary", "--duration", "100000", "-o"},
+  };
+  for (const auto& run : runs) {
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      SCOPED_TRACE(run.front() + " " + strsignal(sig));
+      TempDir out;
+      const std::string prev = out.write("out.csv", "previous\n");
+      std::vector<std::string> args = run;
+      args.push_back(prev);
+      const CliResult r = run_plumb_io(args, "", sig, 300);
+      EXPECT_EQ(r.signal, sig) << "exit " << r.exit_code << ": " << r.err;
+      EXPECT_EQ(read_file(prev), "previous\n");
+      EXPECT_EQ(list_dir(out.path()), std::vector<std::string>{"out.csv"});
+    }
+  }
+}
+
+TEST(AtomicOutput, UncommittedOutputLeavesNothing) {
+  TempDir dir;
+  {
+    AtomicOutput out(dir.file("out.csv"));
+    out.stream() << "partial";
+    EXPECT_TRUE(fs::exists(out.temp_path()));
+  }
+  EXPECT_TRUE(list_dir(dir.path()).empty());
+  {
+    AtomicOutput out(dir.file("out.csv"));
+    out.stream() << "whole\n";
+    out.commit();
+    EXPECT_TRUE(out.temp_path().empty());
+  }
+  EXPECT_EQ(list_dir(dir.path()), std::vector<std::string>{"out.csv"});
+  EXPECT_EQ(read_file(dir.file("out.csv")), "whole\n");
+}
+
+}  // namespace
+}  // namespace plumb::test
