@@ -198,6 +198,24 @@ TEST_F(CliOutputs, WriteErrorsOnEveryOutputAreExitOne) {
   }
 }
 
+// report refuses the output of `plumb model --inc 0:20:0.5` (a row at 0
+// deg) naming that file.
+TEST_F(CliOutputs, ReportNamesTheModelFileItRefuses) {
+  TempDir d;
+  const std::string model = d.file("model.json");
+  CliResult r =
+      run_plumb_io({"model", "--noise", f("noise.json"), "--samples", "50", "--inc", "0:20:0.5", "--json"}, model);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string prev = d.write("report.html", "previous\n");
+  r = run_plumb_io({"report", f("table.json"), "--noise", f("noise.json"), "--stand", f("stand.csv"), "--check",
+                    f("check.csv"), "--model", model, "-o", prev},
+                   "");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err.rfind("plumb: error: " + model + ": ", 0), 0u) << r.err;
+  EXPECT_EQ(read_file(prev), "previous\n");
+  EXPECT_TRUE(temp_files(d.path()).empty());
+}
+
 // A full file system (a tmpfs of 64 KiB): standard output redirected into it
 // and -o on it are exit 1; -o leaves the previous file as it was.
 TEST_F(CliOutputs, FullFileSystem) {
