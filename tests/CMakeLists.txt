@@ -234,6 +234,8 @@ plumb_test(test_cli_las test_cli_las.cpp SUITES CliLas)
 plumb_test(test_las_numbers test_las_numbers.cpp)
 plumb_test(test_cli_las_hostile test_cli_las_hostile.cpp)
 plumb_test(test_cli_outputs test_cli_outputs.cpp)
+# the exported C header includes firmware/plumb_fw.h
+target_compile_definitions(test_cli_outputs PRIVATE PLUMB_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware")
 plumb_test(test_las_stream test_las_stream.cpp)
 # plumb correct --method linear against the NumPy script of the speed comparison
 # (bench/numpy_correct.py), run by a python3 that imports NumPy: the cache

@@ -348,7 +348,8 @@ TEST_F(CliOutputs, MetadataWithLineBreaksKeepsEveryOutputReadable) {
   r = run_plumb_io({"export", table, "--format", "c-header", "-o", d.file("table.h")}, "");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string check = d.write("check.c", "#include \"table.h\"\nconst char* id = PLUMB_TABLE_SENSOR_ID;\n");
-  const std::string cc = "cc -std=c99 -trigraphs -Wall -Werror -fsyntax-only -I" + d.path().string() + " " + check;
+  const std::string cc = "cc -std=c99 -trigraphs -Wall -Werror -fsyntax-only -I" + d.path().string() + " -I" +
+                         PLUMB_FIRMWARE_DIR + " " + check;
   EXPECT_EQ(std::system(cc.c_str()), 0) << read_file(d.file("table.h"));
   // A message naming a file with a line feed is one line.
   r = run_plumb_io({"angles", d.file("no\nsuch.csv")}, "");
