@@ -11,6 +11,7 @@
 #include "line_scan.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 #include "thread_start.hpp"
 
 namespace plumb {
@@ -58,7 +59,7 @@ class BlockCutter {
         break;
       }
       // buf[0, used) is one line (no line end in it): at most max_line_bytes.
-      if (used > csv::max_line_bytes) throw DataError(file_, next_line_, csv::line_too_long());
+      if (used > max_line_bytes) throw DataError(file_, next_line_, line_too_long());
     }
     if (used == 0) return false;
     const std::string_view text(buf.data(), used);

@@ -16,6 +16,8 @@
 #include <ostream>
 #include <set>
 
+#include "plumb/input_file.hpp"
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -378,10 +380,9 @@ struct LasReader::Impl {
     if (is_utf16(pending)) {
       while (!input_end) {
         read_block();
-        if (pending.size() > csv::max_document_bytes)
-          throw DataError(
-              las.file, 0,
-              fmt::format("UTF-16 file larger than {} MiB, the most read whole", csv::max_document_bytes >> 20));
+        if (pending.size() > max_document_bytes)
+          throw DataError(las.file, 0,
+                          fmt::format("UTF-16 file larger than {} MiB, the most read whole", max_document_bytes >> 20));
       }
       text = decode_utf16(pending, las.file);
       pending.clear();
@@ -402,9 +403,8 @@ struct LasReader::Impl {
         return true;
       }
       if (input_end) return false;
-      if (pending.size() > csv::max_line_bytes)
-        throw DataError(las.file, 0,
-                        fmt::format("no line end in {} MiB: {}", pending.size() >> 20, csv::line_too_long()));
+      if (pending.size() > max_line_bytes)
+        throw DataError(las.file, 0, fmt::format("no line end in {} MiB: {}", pending.size() >> 20, line_too_long()));
       read_block();
     }
   }

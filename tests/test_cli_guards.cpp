@@ -18,6 +18,7 @@
 #include "cli_runner.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/noise.hpp"
 #include "plumb/process.hpp"
 
@@ -339,13 +340,13 @@ TEST(ReadLineBounded, ReadsTheLinesStdGetlineReads) {
       std::istringstream a(text), b(text);
       std::vector<std::string> want, got;
       for (std::string line; std::getline(a, line);) want.push_back(line);
-      for (std::string line; plumb::csv::read_line_bounded(b, line);) got.push_back(line);
+      for (std::string line; plumb::read_line_bounded(b, line);) got.push_back(line);
       EXPECT_EQ(got, want);
     }
   }
   std::istringstream endless(std::string(10 * chunk, 'z'));
   std::string line;
-  ASSERT_TRUE(plumb::csv::read_line_bounded(endless, line, 2 * chunk));
+  ASSERT_TRUE(plumb::read_line_bounded(endless, line, 2 * chunk));
   EXPECT_GT(line.size(), 2 * chunk);
   EXPECT_LE(line.size(), 3 * chunk);
 }
@@ -353,11 +354,11 @@ TEST(ReadLineBounded, ReadsTheLinesStdGetlineReads) {
 TEST(ReadWhole, RefusesAFileLargerThanItsCapAndALineLongerThanItsCap) {
   TempDir dir;
   const std::string p = dir.write("f.txt", "ab\ncdefgh\nij\n");
-  EXPECT_EQ(plumb::csv::read_whole(p, 13), "ab\ncdefgh\nij\n");
-  EXPECT_THROW(plumb::csv::read_whole(p, 12), plumb::DataError);
-  EXPECT_EQ(plumb::csv::read_whole(p, SIZE_MAX, 6), "ab\ncdefgh\nij\n");
+  EXPECT_EQ(plumb::read_whole(p, 13), "ab\ncdefgh\nij\n");
+  EXPECT_THROW(plumb::read_whole(p, 12), plumb::DataError);
+  EXPECT_EQ(plumb::read_whole(p, SIZE_MAX, 6), "ab\ncdefgh\nij\n");
   try {
-    plumb::csv::read_whole(p, SIZE_MAX, 5);
+    plumb::read_whole(p, SIZE_MAX, 5);
     ADD_FAILURE() << "no error";
   } catch (const plumb::DataError& e) {
     EXPECT_EQ(e.line(), 2u);

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/noise.hpp"
 #include "plumb/paper.hpp"
 
@@ -70,7 +71,7 @@ void print_triad(std::ostream& out, const char* title, const TriadNoise& t, cons
 }
 
 void run_noise(const NoiseCliOptions& o) {
-  csv::Input in(o.input);
+  Input in(o.input);
   const StationaryRecord rec = read_stationary_csv(in.stream(), in.name());
   NoiseOptions no;
   no.average = o.average;

@@ -16,6 +16,8 @@
 #include "plumb/correction.hpp"
 #include "plumb/csv_blocks.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
 
@@ -87,11 +89,10 @@ LogFormat input_format(const LogOptions& o) {
   if (o.input != "-")
     if (const auto by_name = log_format_of_name(o.input)) return *by_name;
   if (o.input == "-") return LogFormat::csv;  // decided by open_log from the first lines
-  std::ifstream f(o.input, std::ios::binary);
-  if (!f) throw DataError(o.input, 0, "cannot open for reading");
+  Input f(o.input);
   std::string head(4096, '\0');
-  f.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(f.gcount()));
+  f.stream().read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(f.stream().gcount()));
   return log_format_of_text(head);
 }
 
@@ -129,8 +130,8 @@ LogInput open_log(const LogOptions& o) {
     // comment; whichever reader reads it then reads those lines again.
     std::string head, line;
     std::size_t line_no = 0;
-    while (csv::read_line_bounded(std::cin, line)) {
-      if (++line_no, line.size() > csv::max_line_bytes) throw DataError("-", line_no, csv::line_too_long());
+    while (read_line_bounded(std::cin, line)) {
+      if (++line_no, line.size() > max_line_bytes) throw DataError("-", line_no, line_too_long());
       head += line;
       head += '\n';
       const auto first = line.find_first_not_of(" \t\r");
@@ -148,7 +149,7 @@ LogInput open_log(const LogOptions& o) {
       reader = std::make_unique<csv::Reader>(*sniffed, "-");
       in.stream = sniffed;
     } else {
-      in.csv_file = std::make_unique<csv::Input>(o.input);
+      in.csv_file = std::make_unique<Input>(o.input);
       reader = std::make_unique<csv::Reader>(in.csv_file->stream(), in.csv_file->name());
       in.stream = &in.csv_file->stream();
     }
@@ -168,7 +169,7 @@ LogInput open_log(const LogOptions& o) {
   if (sniffed) {
     rows = std::make_unique<LasRows>(LasReader(*sniffed, "-"));
   } else {
-    in.csv_file = std::make_unique<csv::Input>(o.input);
+    in.csv_file = std::make_unique<Input>(o.input);
     rows = std::make_unique<LasRows>(LasReader(in.csv_file->stream(), in.csv_file->name()));
   }
   in.axes = resolve_las_curves(*rows, in.axes);
@@ -425,8 +426,8 @@ void MagnitudeCheck::finish(LogInput& in, LogWriter& out) {
 
 void print_messages(const LogInput& in) {
   if (const auto* las = dynamic_cast<const LasRows*>(in.rows.get()))
-    for (const std::string& w : las->warnings()) std::cerr << "plumb: warning: " << w << '\n';
-  for (const std::string& m : in.messages) std::cerr << m << '\n';
+    for (const std::string& w : las->warnings()) std::cerr << "plumb: warning: " << one_line(w) << '\n';
+  for (const std::string& m : in.messages) std::cerr << one_line(m) << '\n';  // a file name may hold a newline
 }
 
 void note_axes(const LogInput& in, LogWriter& out) {

@@ -15,6 +15,7 @@
 #include "plumb/csv.hpp"
 #include "plumb/frame_text.hpp"
 #include "plumb/frames.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/qc.hpp"
 #include "plumb/well_log.hpp"
 
@@ -38,7 +39,7 @@ void add_log_options(CLI::App& cmd, LogOptions& o);
 /// An opened input log: its rows (a csv::Reader or a LasRows), the triads'
 /// columns and their units.
 struct LogInput {
-  std::unique_ptr<csv::Input> csv_file;  ///< the file the reader reads (CSV or LAS)
+  std::unique_ptr<Input> csv_file;  ///< the file the reader reads (CSV or LAS)
   std::unique_ptr<RowSource> rows;
   LogFormat format = LogFormat::csv;
   AxisMap axes;
