@@ -12,6 +12,9 @@ option(PLUMB_BUILD_FIRMWARE "Build the freestanding C firmware corrector for the
 option(PLUMB_BUILD_FIRMWARE_CROSS "Cross-compile the firmware corrector for a Cortex-M4F (arm-none-eabi-gcc, newlib)" OFF)
 option(PLUMB_BUILD_EXAMPLES "Build the library examples in examples/" ${PROJECT_IS_TOP_LEVEL})
 option(PLUMB_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
+# The sanitizer build and the fuzzers (cmake/sanitizers.cmake, docs/testing.md).
+option(PLUMB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (GCC or Clang)" OFF)
+option(PLUMB_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (Clang, libclang-rt-14-dev); implies PLUMB_SANITIZE" OFF)
 
 if(PROJECT_IS_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -39,7 +42,7 @@ macro(plumb_find_package name debian_package needed_by)
 endmacro()
 
 set(plumb_needs_cli OFF)  # the tests run the plumb tool
-if(PLUMB_BUILD_APPS OR PLUMB_BUILD_TESTS)
+if(PLUMB_BUILD_APPS OR PLUMB_BUILD_TESTS OR PLUMB_BUILD_FUZZERS)  # fuzz/ parses the commands' options
   set(plumb_needs_cli ON)
 endif()
 set(plumb_needs_firmware OFF)  # the tests hold the firmware corrector to the library; plumb export builds its tables
@@ -67,10 +70,11 @@ include(GNUInstallDirs)
 if(plumb_needs_firmware)
   enable_language(C)  # firmware/ (C99); here, before any directory that compiles C
 endif()
-if(PLUMB_BUILD_TESTS)
+if(PLUMB_BUILD_TESTS OR PLUMB_BUILD_FUZZERS)  # fuzz/: each fuzzer is a ctest entry too
   enable_testing()
 endif()
 
+include(cmake/sanitizers.cmake)
 add_subdirectory(src)
 if(plumb_needs_cli)
   add_subdirectory(apps)
@@ -87,6 +91,10 @@ endif()
 if(PLUMB_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+if(PLUMB_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
+plumb_sanitizer_defaults()
 
 if(PLUMB_INSTALL)
   include(CMakePackageConfigHelpers)

@@ -7,6 +7,11 @@
 
 namespace plumb::cli {
 
+/// The plumb tool's app: its version flag, and every command below
+/// registered on it (apps/plumb/main.cpp; fuzz/fuzz_cli_options.cpp parses
+/// options with it).
+void add_commands(CLI::App& app);
+
 void add_angles(CLI::App& app);
 void add_calibrate(CLI::App& app);
 void add_correct(CLI::App& app);

@@ -2,8 +2,6 @@
 // or I/O error (one line "plumb: error: FILE:LINE: what"), 2 usage error (one
 // line "plumb: usage: what"; a library parameter out of range is named by the
 // flag that sets it, apps/plumb/parameter_flags.cpp).
-#include <fmt/format.h>
-
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -13,24 +11,10 @@
 #include "commands.hpp"
 #include "parameter_flags.hpp"
 #include "plumb/error.hpp"
-#include "plumb/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"plumb - accurate toolface and azimuth of a borehole inclinometer near vertical"};
-  app.set_version_flag("--version", fmt::format("plumb {}", plumb::version_string));
-  app.require_subcommand(1);
-  app.footer("Angles are degrees in every file and option. See `plumb COMMAND --help`.");
-  plumb::cli::add_angles(app);
-  plumb::cli::add_calibrate(app);
-  plumb::cli::add_correct(app);
-  plumb::cli::add_demo(app);
-  plumb::cli::add_evaluate(app);
-  plumb::cli::add_export(app);
-  plumb::cli::add_limits(app);
-  plumb::cli::add_report(app);
-  plumb::cli::add_model(app);
-  plumb::cli::add_noise(app);
-  plumb::cli::add_simulate(app);
+  plumb::cli::add_commands(app);
   try {
     app.parse(argc, argv);
     plumb::cli::print_deferred_messages();
