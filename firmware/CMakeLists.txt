@@ -45,17 +45,21 @@ endif()
 set(PLUMB_FW_ALLOWED_SYMBOLS "atan2f;sqrtf;sinf;cosf;logf;expf;fmodf;memcpy;memset;plumb_fw_table_crc32")
 # The corrector alone (what runs on the target) needs only these.
 set(PLUMB_FW_TARGET_SYMBOLS "atan2f;sqrtf;sinf;cosf;logf;expf;fmodf;memset")
+set(PLUMB_FW_ALLOWED_PREFIXES "")
+if(PLUMB_SANITIZE)  # the sanitizers' runtime, called by their instrumentation (cmake/sanitizers.cmake)
+  set(PLUMB_FW_ALLOWED_PREFIXES "__asan_;__ubsan_;__sanitizer_")
+endif()
 
 if(PLUMB_BUILD_TESTS)
   add_test(NAME firmware_symbols
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:plumb_fw>
-      "-DALLOWED=${PLUMB_FW_ALLOWED_SYMBOLS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check/check_symbols.cmake)
+      "-DALLOWED=${PLUMB_FW_ALLOWED_SYMBOLS}" "-DALLOWED_PREFIXES=${PLUMB_FW_ALLOWED_PREFIXES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check/check_symbols.cmake)
 
   add_library(plumb_fw_symbol_probe STATIC check/symbol_probe.c)
   set_target_properties(plumb_fw_symbol_probe PROPERTIES C_STANDARD 99)
   add_test(NAME firmware_symbols_catch_malloc
     COMMAND ${CMAKE_COMMAND} -DNM=${CMAKE_NM} -DLIBRARY=$<TARGET_FILE:plumb_fw_symbol_probe>
-      "-DALLOWED=${PLUMB_FW_ALLOWED_SYMBOLS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check/check_symbols.cmake)
+      "-DALLOWED=${PLUMB_FW_ALLOWED_SYMBOLS}" "-DALLOWED_PREFIXES=${PLUMB_FW_ALLOWED_PREFIXES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/check/check_symbols.cmake)
   set_tests_properties(firmware_symbols_catch_malloc PROPERTIES
     PASS_REGULAR_EXPRESSION "FORBIDDEN malloc.*FORBIDDEN printf")
 endif()

@@ -3,6 +3,9 @@
 # This is how the firmware build proves "no heap, no stdio, no exceptions"
 # (docs/firmware.md): malloc/free, printf, __cxa_*, _Unwind_* and everything
 # else outside the list would appear here as undefined references.
+# ALLOWED_PREFIXES (optional): symbols that begin with one of them are allowed
+# too: in the sanitizer build (PLUMB_SANITIZE, docs/testing.md) the
+# instrumentation's calls into the sanitizers' runtime (__asan_, __ubsan_).
 cmake_minimum_required(VERSION 3.25)
 foreach(v NM LIBRARY ALLOWED)
   if(NOT DEFINED ${v} OR "${${v}}" STREQUAL "")
@@ -24,7 +27,14 @@ endforeach()
 list(REMOVE_DUPLICATES undefined)
 set(forbidden "")
 foreach(s IN LISTS undefined)
-  if(NOT s IN_LIST ALLOWED)
+  set(prefixed OFF)
+  foreach(p IN LISTS ALLOWED_PREFIXES)
+    string(FIND "${s}" "${p}" at)
+    if(at EQUAL 0)
+      set(prefixed ON)
+    endif()
+  endforeach()
+  if(NOT s IN_LIST ALLOWED AND NOT prefixed)
     list(APPEND forbidden ${s})
   endif()
 endforeach()
