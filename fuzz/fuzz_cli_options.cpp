@@ -49,8 +49,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     plumb::fuzz::fuzz_check(false, "the parse went on past the parse-complete callback");
   } catch (const ParsedOnly&) {
   } catch (const CLI::ParseError& e) {
-    (void)e.get_exit_code();
-    (void)app.help();  // main() prints the help for --help
+    if (e.get_exit_code() == 0) (void)app.help();  // --help: main() prints the help
   } catch (const plumb::ParameterError& e) {
     (void)plumb::cli::usage_message(e);
   } catch (const plumb::UsageError&) {
