@@ -216,6 +216,10 @@ plumb_configure_test(all_on ${all_on})
 plumb_configure_test(subproject SUBPROJECT ${no_test_packages})
 plumb_configure_test(tests_without_gtest EXPECT_ERROR "PLUMB_BUILD_TESTS needs GTest.*libgtest-dev"
                      -DPLUMB_BUILD_TESTS=ON -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # the fuzzers need Clang (cmake/sanitizers.cmake)
+  plumb_configure_test(fuzzers_without_clang EXPECT_ERROR "PLUMB_BUILD_FUZZERS needs Clang with libFuzzer.*libclang-rt-14-dev"
+                       -DPLUMB_BUILD_FUZZERS=ON)
+endif()
 plumb_configure_test(cross_without_compiler EXPECT_ERROR "PLUMB_BUILD_FIRMWARE_CROSS needs arm-none-eabi-gcc.*gcc-arm-none-eabi"
                      -DPLUMB_BUILD_FIRMWARE_CROSS=ON -DPLUMB_ARM_GCC=/nonexistent/arm-none-eabi-gcc)
 if(PLUMB_BUILD_FIRMWARE_CROSS)  # the cross compiler is there; QEMU is not
