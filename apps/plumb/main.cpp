@@ -6,8 +6,6 @@
 // (a full disk, /dev/full) is exit 1 like any other output's. SIGINT, SIGTERM,
 // SIGHUP and SIGPIPE remove the temporary files of unfinished outputs
 // (plumb/output_file.hpp).
-#include <fmt/format.h>
-
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -19,26 +17,12 @@
 #include "plumb/error.hpp"
 #include "plumb/output_file.hpp"
 #include "plumb/text_escape.hpp"
-#include "plumb/version.hpp"
 
 namespace {
 
 int run(int argc, char** argv) {
   CLI::App app{"plumb - accurate toolface and azimuth of a borehole inclinometer near vertical"};
-  app.set_version_flag("--version", fmt::format("plumb {}", plumb::version_string));
-  app.require_subcommand(1);
-  app.footer("Angles are degrees in every file and option. See `plumb COMMAND --help`.");
-  plumb::cli::add_angles(app);
-  plumb::cli::add_calibrate(app);
-  plumb::cli::add_correct(app);
-  plumb::cli::add_demo(app);
-  plumb::cli::add_evaluate(app);
-  plumb::cli::add_export(app);
-  plumb::cli::add_limits(app);
-  plumb::cli::add_report(app);
-  plumb::cli::add_model(app);
-  plumb::cli::add_noise(app);
-  plumb::cli::add_simulate(app);
+  plumb::cli::add_commands(app);
   try {
     app.parse(argc, argv);
     plumb::cli::print_deferred_messages();
