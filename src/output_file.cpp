@@ -224,6 +224,7 @@ FdBuffer::int_type FdBuffer::overflow(int_type c) {
 int FdBuffer::sync() { return flush_all() ? 0 : -1; }
 
 std::streamsize FdBuffer::xsputn(const char* s, std::streamsize n) {
+  if (n <= 0) return 0;  // an empty view may have no data pointer: memcpy may not see it
   const auto size = static_cast<std::size_t>(n);
   if (size <= static_cast<std::size_t>(epptr() - pptr())) {
     std::memcpy(pptr(), s, size);
