@@ -259,6 +259,18 @@ TEST_P(GuardCase, EndsWithItsExitCodeAndMessageAndNoOutput) {
 INSTANTIATE_TEST_SUITE_P(Hostile, GuardCase, ::testing::ValuesIn(kCases),
                          [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
+// These two set an address-space limit (ulimit -v). AddressSanitizer
+// reserves terabytes of address space at start, so under it no limit can be
+// set that plumb's own use would reach: they run in the normal build only.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PLUMB_TEST_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define PLUMB_TEST_UNDER_ASAN 1
+#endif
+#ifndef PLUMB_TEST_UNDER_ASAN
 TEST_F(Guards, ModelUnderAMemoryLimitRunsWithTheThreadsItGets) {
   // 64 threads of 8 MiB stacks do not fit in 150 MB of address space: the
   // run goes on with the threads the system gives and writes what one
@@ -285,6 +297,7 @@ TEST_F(Guards, ModelDrawsBeyondTheMemoryLimitAreAUsageError) {
   EXPECT_NE(r.err.find("plumb: usage: --samples: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("GB this process may use"), std::string::npos) << r.err;
 }
+#endif  // PLUMB_TEST_UNDER_ASAN
 
 // The noise of a record does not depend on its unit: the same record times
 // 1e200 or 1e-200 gives the same normalised sigma (no square overflows, no

@@ -7,7 +7,8 @@ int plumb_fw_symbol_probe(int n) {
   char* p = (char*)malloc((size_t)n + 1u);
   int r;
   if (!p) return -1;
-  r = printf("%d\n", n);
+  p[0] = '\0';
+  r = printf("%d%s\n", n, p); /* p escapes: no compiler may elide the malloc */
   free(p);
   return r;
 }
