@@ -1,6 +1,7 @@
 // plumb/input_file.hpp - an input file by name: "-" is standard input; a
 // directory, an empty name or a file that cannot be opened is a DataError
-// naming it.
+// naming it. Also the bounds every reader holds to (the longest line, the
+// largest file read whole) and the bounded line and whole-file readers.
 #pragma once
 
 #include <cstddef>
