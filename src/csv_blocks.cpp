@@ -61,9 +61,7 @@ class BlockJob {
     else
       station_angles_block(s.triads, s.results);
     if (job_.qc) apply_qc(*job_.qc, s.results);
-    for (std::size_t i = 0; i < s.rows.size(); ++i)
-      if (std::isnan(s.results.inc_deg[i]))  // G not finite once squared (|G| overflows)
-        job_.reader->fail(s.rows[i].line, "gravity reading is not finite: no direction");
+    for (std::size_t i = 0; i < s.rows.size(); ++i) job_.frames->check_magnitudes(s.rows[i].line, s.triads, s.results, i);
     if (pending) std::rethrow_exception(pending);
     write_rows(block, s, out);
     rows_ += s.rows.size();

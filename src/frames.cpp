@@ -50,6 +50,19 @@ FrameReader::FrameReader(RowSource& reader, const AxisMap& axes, const AutoAvera
   average_ = rule.inclined;
 }
 
+void FrameReader::check_magnitudes(std::size_t line, const TriadBlock& triads, const AnglesBlock& results,
+                                   std::size_t i) const {
+  const auto refuse = [&](std::size_t first, const char* what) {
+    const auto& names = reader_.header();
+    reader_.fail(line, fmt::format("{} reading {},{},{}: its magnitude overflows (more than 1.8e308)", what,
+                                   names[col_[first]], names[col_[first + 1]], names[col_[first + 2]]));
+  };
+  if (std::isnan(results.inc_deg[i])) refuse(0, "gravity");
+  if (triads.has_magnetic() && std::isnan(results.b_total[i]) &&
+      std::isinf(std::hypot(triads.bx[i], triads.by[i], triads.bz[i])))
+    refuse(3, "magnetometer");
+}
+
 bool FrameReader::read_row() {
   have_pending_ = reader_.next(pending_);
   return have_pending_;

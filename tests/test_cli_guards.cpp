@@ -47,6 +47,8 @@ class Guards : public ::testing::Test {
     const std::string header = "md,t,gx,gy,gz,bx,by,bz\n";
     // |G| = sqrt(3) 1.5e308 overflows; each component is finite.
     dir_->write("g_overflow.csv", header + "0,0,0.01,0.02,9.81,1,2,3\n0.2,1,1.5e308,1.5e308,1.5e308,1,2,3\n");
+    // |B| = sqrt(3) 1.5e308 overflows: refused, not taken as no magnetometer.
+    dir_->write("b_overflow.csv", header + "0,0,0.01,0.02,9.81,1,2,3\n0.2,1,0.01,0.02,9.81,1.5e308,1.5e308,1.5e308\n");
     dir_->write("plusminus.csv", header + "0,0,+-0.01,0.02,9.81,1,2,3\n");
     dir_->write("deep.json", std::string(100000, '[') + std::string(100000, ']'));
     std::string sensor = read_file(f("sensor.json"));
@@ -79,15 +81,28 @@ void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
 const std::vector<Case> kCases = {
     // Numbers that overflow.
-    {"gravity_norm_overflows_angles", {"angles", "@g_overflow.csv", "-o", "OUT"}, 1, R"(.*g_overflow\.csv:3: .*)"},
+    // The block path (CSV to CSV, one or two threads) and the frame path
+    // (here a LAS output) share one check (FrameReader::check_magnitudes).
+    {"gravity_norm_overflows_angles", {"angles", "@g_overflow.csv", "--threads", "1", "-o", "OUT"}, 1, R"(plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
     {"gravity_norm_overflows_blocks",
      {"angles", "@g_overflow.csv", "--threads", "2", "-o", "OUT"},
      1,
-     R"(.*g_overflow\.csv:3: .*)"},
+     R"(plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"gravity_norm_overflows_frames", {"angles", "@g_overflow.csv", "--format", "las", "-o", "OUT"}, 1, R"(plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
     {"gravity_norm_overflows_correct",
      {"correct", "@table.json", "@g_overflow.csv", "-o", "OUT"},
      1,
-     R"((.*\n)?.*g_overflow\.csv:3: .*)"},
+     R"((.*\n)?plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"magnetometer_norm_overflows_angles", {"angles", "@b_overflow.csv", "--threads", "1", "-o", "OUT"}, 1, R"(plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"magnetometer_norm_overflows_blocks",
+     {"angles", "@b_overflow.csv", "--threads", "2", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"magnetometer_norm_overflows_frames", {"angles", "@b_overflow.csv", "--format", "las", "-o", "OUT"}, 1, R"(plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"magnetometer_norm_overflows_correct",
+     {"correct", "@table.json", "@b_overflow.csv", "--threads", "2", "-o", "OUT"},
+     1,
+     R"((.*\n)?plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
     {"two_signs_in_a_reading", {"angles", "@plusminus.csv", "-o", "OUT"}, 1, R"(.*plusminus\.csv:2: column 'gx'.*)"},
     {"limits_sigma_beyond_one",
      {"limits", "@table.json", "--sigma", "1e300,1e-4,1e-4", "--inc-accuracy", "0.15", "-o", "OUT"},

@@ -52,7 +52,7 @@ void run_angles(const AnglesOptions& o) {
     values.flags = frame.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
     values.line = frame.line;
     if (frame.has_gravity) {
-      compute_frame(frame, nullptr, qc, *in.rows, block, results);
+      compute_frame(frame, nullptr, qc, frames, block, results);
       append_frame_text(values.text, results, 0, format, words);
       values.flags |= results.flags[0];
       magnitudes.add(results.g_total[0], results.b_total[0], in, *writer);

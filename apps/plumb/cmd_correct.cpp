@@ -151,7 +151,7 @@ void run_correct(const CorrectOptions& o) {
     values.line = frame.line;
     std::optional<double> corrected[2];  // tf_corr, azi_corr, rad
     if (frame.has_gravity) {
-      compute_frame(frame, &corrector, qc, rows, block, results);
+      compute_frame(frame, &corrector, qc, frames, block, results);
       append_frame_text(values.text, results, 0, format, words);
       values.flags |= results.flags[0];
       corrected[0] = rad(results.tf_corr_deg[0]);

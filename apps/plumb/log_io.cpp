@@ -310,7 +310,7 @@ void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std
   write_frame_text(b, i, format, words, sink);
 }
 
-void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc& qc, const RowSource& rows,
+void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc& qc, const FrameReader& frames,
                    TriadBlock& block, AnglesBlock& results) {
   block.clear();
   block.gx.push_back(frame.G.x);
@@ -326,8 +326,7 @@ void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc
   else
     station_angles_block(block, results);
   apply_qc(qc, results);
-  if (std::isnan(results.inc_deg[0]))  // FrameReader refused a zero G
-    rows.fail(frame.line, "gravity reading is not finite: no direction");
+  frames.check_magnitudes(frame.line, block, results, 0);
 }
 
 unsigned thread_count(const LogOptions& o) {

@@ -91,8 +91,9 @@ void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std
                        const FrameTextFormat& format, const FlagWords& words);
 /// The angles of `frame` (with a corrector, its correction too) and its QC
 /// flags in results[0]: the block kernel on a block of one, as the block
-/// path computes it. A G that is not finite is a DataError at the frame's line.
-void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc& qc, const RowSource& rows,
+/// path computes it. A G or B whose magnitude overflows is a DataError at the
+/// frame's line (FrameReader::check_magnitudes).
+void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc& qc, const FrameReader& frames,
                    TriadBlock& block, AnglesBlock& results);
 
 /// The QC expectations of a run (plumb/qc.hpp): o.qc with |G| from

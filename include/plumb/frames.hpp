@@ -21,6 +21,7 @@
 #include "plumb/angles.hpp"
 #include "plumb/axes.hpp"
 #include "plumb/csv.hpp"
+#include "plumb/frame_block.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/row_source.hpp"
 
@@ -74,6 +75,13 @@ class FrameReader {
   /// Next frame; false at the end. DataError on bad rows. A zero-length
   /// gravity reading is refused here, with its line.
   bool next(Frame& frame);
+  /// Refuses frame `i` of a block the angle kernel computed (`triads` its
+  /// input, `results` its output) when the kernel found no |G| or no |B|
+  /// because the reading's magnitude overflows a double (above 1.8e308, in
+  /// the input's units times the unit factor): DataError at `line` naming
+  /// the triad's columns. A zero-length G never gets here (next() refuses
+  /// it); a zero-length B stays the frame's no_magnetic flag.
+  void check_magnitudes(std::size_t line, const TriadBlock& triads, const AnglesBlock& results, std::size_t i) const;
 
  private:
   bool read_row();
