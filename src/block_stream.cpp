@@ -1,8 +1,8 @@
 #include "plumb/block_stream.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <condition_variable>
-#include <deque>
 #include <exception>
 #include <mutex>
 #include <thread>
@@ -79,128 +79,89 @@ class BlockCutter {
   bool eof_ = false;
 };
 
-struct Slot {
-  std::string in;
-  BlockText out;
-  std::size_t used = 0;  ///< the block: in[0, used)
-  std::size_t first_line = 0;
-  std::size_t seq = 0;     ///< the block's place in the input
-  bool processed = false;  ///< its output made (or its error caught)
-  bool done = false;       ///< written, or skipped after an error
-  std::exception_ptr error;
-};
-
-// `workers` threads take slots from the queue in input order and process
-// them; the reading thread helps (work_one) while it has no free slot, so
-// that N threads are busy, not N + 1. Whoever finishes the block whose turn
-// it is writes it, then every following block already processed: the output
-// goes out in input order from the core that made it, and no thread waits
-// for its turn. After a failed block (its processing or its write threw) no
-// later block is written.
-class Pool {
+// Every thread runs the same loop: take the next block from the input (one
+// reader at a time, under a lock), process it, wait for its turn, write it.
+// So a block is read, made and written by one thread, on one core: the copy
+// of its output into the kernel (write(2)) reads memory that core has just
+// written. (The first version let whoever found a block's turn write every
+// block after it that was done: two threads then spent ~40 % more CPU than
+// one, nearly all in the kernel's copy of text another core had formatted;
+// measured in docs/performance.md.) The wait for a turn costs nothing in the
+// steady state: the threads settle one write apart. A block that fails (its
+// read, processing or write threw) sets the error that is rethrown, the
+// first in input order; no later block is written and no new one is read.
+class Pipeline {
  public:
-  Pool(unsigned workers, std::size_t slots, const BlockProcessor& process, const BlockWriter& write)
-      : process_(process), write_(write), ring_(slots, nullptr) {
-    // Fewer workers if the system refuses some: the reading thread works on
-    // whatever is queued, so even none is a correct (slower) run.
-    detail::start_threads(workers_, workers, [this](unsigned w) { return [this, w] { run(w); }; });
-  }
-  ~Pool() {
-    {
-      std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    work_ready_.notify_all();
-    for (auto& t : workers_) t.join();
-  }
-  /// Queues block `seq` in `s` (its text read; its state set here, under
-  /// the lock: a thread may look at a recycled slot through ring_).
-  void submit(Slot* s, std::size_t seq) {
-    {
-      std::lock_guard lock(mutex_);
-      s->seq = seq;
-      s->processed = s->done = false;
-      s->error = nullptr;
-      ring_[seq % ring_.size()] = s;
-      queue_.push_back(s);
-    }
-    work_ready_.notify_one();
-  }
-  /// Processes one queued block on the calling thread (as `worker`); false
-  /// when none is queued.
-  bool work_one(unsigned worker) {
-    Slot* s = nullptr;
-    {
-      std::lock_guard lock(mutex_);
-      if (queue_.empty() || stop_) return false;
-      s = queue_.front();
-      queue_.pop_front();
-    }
-    process_and_write(s, worker);
-    return true;
-  }
-  bool done(const Slot* s) {
-    std::lock_guard lock(mutex_);
-    return s->done;
-  }
-  void wait(const Slot* s) {
-    std::unique_lock lock(mutex_);
-    slot_done_.wait(lock, [s] { return s->done; });
-  }
+  Pipeline(BlockCutter& cutter, const BlockProcessor& process, const BlockWriter& write)
+      : cutter_(cutter), process_(process), write_(write) {}
 
- private:
-  void run(unsigned worker) {
+  /// One thread's loop (`worker`: its index for the processor's scratch).
+  /// Never throws: what a block throws is kept for rethrow().
+  void run(unsigned worker) noexcept {
+    std::string in;  // this thread's block, its storage reused
+    BlockText out;
     while (true) {
-      Slot* s = nullptr;
+      std::size_t used = 0, first_line = 0, seq = 0;
+      std::exception_ptr error;
       {
-        std::unique_lock lock(mutex_);
-        work_ready_.wait(lock, [this] { return stop_ || !queue_.empty(); });
-        if (stop_) return;  // the end, or an error: what is queued is not needed
-        s = queue_.front();
-        queue_.pop_front();
-      }
-      process_and_write(s, worker);
-    }
-  }
-
-  void process_and_write(Slot* s, unsigned worker) {
-    try {
-      process_(TextBlock{std::string_view(s->in.data(), s->used), s->first_line}, worker, s->out);
-    } catch (...) {
-      s->error = std::current_exception();
-    }
-    std::unique_lock lock(mutex_);
-    s->processed = true;
-    // Not its turn: the thread writing the block before it writes it too.
-    for (Slot* cur = s; cur && cur->seq == next_write_ && cur->processed && !cur->done;) {
-      if (!failed_ && !cur->error) {
-        lock.unlock();  // only the thread that found the turn writes
+        std::lock_guard lock(input_mutex_);
+        if (input_done_ || failed_.load(std::memory_order_relaxed)) return;
         try {
-          write_(cur->out.view());
+          if (!cutter_.next(in, used, first_line)) {
+            input_done_ = true;
+            return;
+          }
         } catch (...) {
-          cur->error = std::current_exception();
+          error = std::current_exception();
+          input_done_ = true;
+        }
+        seq = next_read_++;
+      }
+      out.clear();
+      if (!error) {
+        try {
+          process_(TextBlock{std::string_view(in.data(), used), first_line}, worker, out);
+        } catch (...) {
+          error = std::current_exception();
+        }
+      }
+      std::unique_lock lock(output_mutex_);
+      turn_.wait(lock, [&] { return next_write_ == seq; });
+      if (!error && !failed_.load(std::memory_order_relaxed)) {
+        lock.unlock();  // its turn: no other thread writes until next_write_ moves
+        try {
+          write_(out.view());
+        } catch (...) {
+          error = std::current_exception();
         }
         lock.lock();
       }
-      if (cur->error) failed_ = true;
-      cur->done = true;
+      if (error && !failed_.load(std::memory_order_relaxed)) {
+        first_error_ = error;
+        failed_.store(true, std::memory_order_relaxed);
+      }
       ++next_write_;
-      cur = ring_[next_write_ % ring_.size()];
+      lock.unlock();
+      turn_.notify_all();
     }
-    lock.unlock();
-    slot_done_.notify_all();
+  }
+  /// After every thread's run() has returned: the first error in input order.
+  void rethrow() const {
+    if (first_error_) std::rethrow_exception(first_error_);
   }
 
+ private:
+  BlockCutter& cutter_;
   const BlockProcessor& process_;
   const BlockWriter& write_;
-  std::mutex mutex_;
-  std::condition_variable work_ready_, slot_done_;
-  std::deque<Slot*> queue_;
-  std::vector<Slot*> ring_;  ///< the slot of block seq at seq % size, while in flight
+  std::mutex input_mutex_;  ///< guards the cutter, next_read_, input_done_
+  std::size_t next_read_ = 0;
+  bool input_done_ = false;
+  std::mutex output_mutex_;  ///< guards next_write_, first_error_
+  std::condition_variable turn_;
   std::size_t next_write_ = 0;
-  bool failed_ = false;
-  bool stop_ = false;
-  std::vector<std::thread> workers_;
+  std::exception_ptr first_error_;
+  std::atomic<bool> failed_{false};  ///< set under output_mutex_; read under either lock
 };
 
 }  // namespace
@@ -208,48 +169,18 @@ class Pool {
 std::size_t process_blocks(std::istream& in, const std::string& file, std::size_t first_line,
                            const BlockStreamOptions& options, const BlockProcessor& process, const BlockWriter& write) {
   BlockCutter cutter(in, file, first_line, options.block_bytes);
-  if (options.threads <= 1) {
-    Slot s;
-    while (cutter.next(s.in, s.used, s.first_line)) {
-      s.out.clear();
-      process(TextBlock{std::string_view(s.in.data(), s.used), s.first_line}, 0, s.out);
-      write(s.out.view());
-    }
-    return cutter.lines_read() - first_line;
+  Pipeline pipeline(cutter, process, write);
+  const unsigned threads = std::max(options.threads, 1u);
+  {
+    std::vector<std::thread> helpers;
+    // Fewer helpers if the system refuses some: the calling thread runs the
+    // same loop, so even none is a correct (slower) run.
+    detail::start_threads(helpers, threads - 1,
+                          [&pipeline](unsigned w) { return [&pipeline, w] { pipeline.run(w); }; });
+    pipeline.run(threads - 1);
+    for (auto& t : helpers) t.join();
   }
-  // Slots in flight: each thread busy with one and one waiting for it, plus
-  // the one being read.
-  const std::size_t n_slots = 2 * std::size_t(options.threads) + 1;
-  std::vector<Slot> slots(n_slots);
-  std::deque<Slot*> in_flight;  // in input order
-  std::vector<Slot*> free_slots;
-  for (auto& s : slots) free_slots.push_back(&s);
-  const unsigned helper = options.threads - 1;  // the reading thread's worker index
-  Pool pool(options.threads - 1, n_slots, process, write);
-  // The oldest block once it is written (or skipped): its slot is free
-  // again; its error, the first in input order, is rethrown (the pool's
-  // destructor stops the workers; no later block is written). Until then the
-  // reading thread works on the queued blocks.
-  const auto retire_oldest = [&] {
-    Slot* s = in_flight.front();
-    while (!pool.done(s) && pool.work_one(helper)) {
-    }
-    pool.wait(s);
-    in_flight.pop_front();
-    if (s->error) std::rethrow_exception(s->error);
-    free_slots.push_back(s);
-  };
-  std::size_t seq = 0;
-  while (true) {
-    if (free_slots.empty()) retire_oldest();
-    Slot* s = free_slots.back();
-    if (!cutter.next(s->in, s->used, s->first_line)) break;
-    free_slots.pop_back();
-    s->out.clear();
-    in_flight.push_back(s);
-    pool.submit(s, seq++);
-  }
-  while (!in_flight.empty()) retire_oldest();
+  pipeline.rethrow();
   return cutter.lines_read() - first_line;
 }
 

@@ -1,15 +1,14 @@
 // plumb/block_stream.hpp - a text stream processed in blocks of whole lines
 // on several threads, the results written in input order.
 //
-// `plumb angles` and `plumb correct` read a samples CSV this way: the
-// reading thread cuts the input into blocks of about block_bytes that end at
-// a line end; threads - 1 workers, and the reading thread while it waits for
-// a free block, turn each block into its output text (parse, compute,
-// format); whoever finishes the block whose turn it is writes it, and the
-// blocks after it that are done, so the outputs go out in the order of the
-// blocks and no thread waits for its turn. The output is the same bytes for any number of threads: each
-// block's output depends only on its own text and first line number. Memory
-// is bounded by the blocks in flight (2 per thread, plus one), not by the
+// `plumb angles` and `plumb correct` read a samples CSV this way: each of
+// `threads` threads (the calling thread one of them) takes the next block of
+// about block_bytes that ends at a line end, turns it into its output text
+// (parse, compute, format), waits for its turn and writes it, so the outputs
+// go out in the order of the blocks, and each block stays on the core that
+// read and made it. The output is the same bytes for any number of threads:
+// each block's output depends only on its own text and first line number.
+// Memory is bounded by one block and its output per thread, not by the
 // length of the input.
 //
 // Written by hand on std::thread (oneTBB's parallel_pipeline does the same
@@ -73,7 +72,7 @@ class BlockText {
 /// written.
 using BlockProcessor = std::function<void(const TextBlock& block, unsigned worker, BlockText& out)>;
 /// Receives the outputs, in input order, one call at a time (from the
-/// worker that made each one).
+/// thread that made each one).
 using BlockWriter = std::function<void(std::string_view text)>;
 
 /// Reads `in` to its end: the line after the lines already read, whose number
