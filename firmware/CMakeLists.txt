@@ -32,7 +32,7 @@ target_include_directories(plumb_fw PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOU
 set(PLUMB_FW_C_FLAGS -ffreestanding -Wall -Wextra -Werror -pedantic -Wconversion -Wdouble-promotion -Wshadow -Wvla)
 # Bytes per function frame, at every build type: the host build
 # plumb_fw_build_triangulation is the largest; on the target plumb_fw_correct
-# (136 bytes at -Os on Cortex-M4F).
+# (128 bytes at -Os on Cortex-M4F).
 set(PLUMB_FW_STACK_LIMIT 1024)
 target_compile_options(plumb_fw PRIVATE $<$<C_COMPILER_ID:GNU,Clang>:${PLUMB_FW_C_FLAGS}>
                                         $<$<C_COMPILER_ID:GNU>:-Wstack-usage=${PLUMB_FW_STACK_LIMIT}>)

@@ -12,7 +12,11 @@
  *  - PLUMB_FW_GRID: the library's spline surface (plumb::SplineSurface)
  *    resampled on a regular grid in u = ln(theta) and phi, interpolated
  *    bilinearly; below the grid the table's rule below the lowest row
- *    continues it from the grid's two lowest lines.
+ *    continues it from the grid's two lowest lines;
+ *  - PLUMB_FW_MODEL: the library's model method (docs/model.md): the
+ *    model's true toolface phi_model(g) computed from its four parameters,
+ *    plus the gated residual k r as a grid of the PLUMB_FW_GRID kind
+ *    (held below its first line: options.below PLUMB_FW_BELOW_HOLD).
  * Every field of a table is covered by its CRC-32, which plumb_fw_check
  * verifies once at start-up: the corrector trusts a checked table and
  * validates nothing per frame except the reading.
@@ -36,11 +40,12 @@ extern "C" {
 
 /* Layout version of plumb_fw_table; the exported header's tables carry it
  * and plumb_fw_check refuses any other. */
-#define PLUMB_FW_SCHEMA 2u
+#define PLUMB_FW_SCHEMA 3u
 
 /* plumb_fw_table.method */
 #define PLUMB_FW_TRIANGULATION 1u
 #define PLUMB_FW_GRID 2u
+#define PLUMB_FW_MODEL 3u
 
 /* Result flags: the values of plumb::CorrectionFlag (include/plumb/correction.hpp). */
 #define PLUMB_FW_CORRECTED (1u << 0)      /* inside the table: dphi interpolated and applied */
@@ -93,40 +98,52 @@ typedef struct plumb_fw_options {
 
 /* A prepared table (docs/firmware.md, "Table layout"). rows x cols and the
  * arrays by method; pointers a method does not use are NULL.
- *  triangulation (R = rows stand rows, J = cols roll positions):
- *    phi_rad[R (J+1)]  row i's node toolfaces, sorted, in [0, 2 pi), then
- *                  the first again plus 2 pi
- *    u[R (J+1)]    ln(theta_rad) of the same nodes
- *    v[R (J+1)]    dphi_deg of the same nodes
- *    rungs[(R-1) (2J+1) 8]  strip s (rows s, s+1), rung r: its lower end
- *                  (phi unrolled, u, v), its upper end, then dv/dphi and
- *                  dv/du of the plane of the triangle between rungs r and
- *                  r+1 (0 for the closing rung 2J)
- *  grid (rows lines in u from u_first by u_step, cols columns in phi every
- *  2 pi / cols from 0):
+ *  triangulation (R = rows stand rows, J = cols roll positions, K =
+ *  strip_rungs rungs per strip):
+ *    phi_rad[R (J+2)]  row i's node toolfaces: its last minus 2 pi, its J
+ *                  sorted in [0, 2 pi), its first plus 2 pi (any toolface in
+ *                  [0, 2 pi) lies between the first and the last)
+ *    u[R (J+2)]    ln(theta_rad) of the same nodes
+ *    v[R (J+2)]    dphi_deg of the same nodes
+ *    rungs[(R-1) K 8]  strip s (rows s, s+1), rung r: its lower end (phi
+ *                  unrolled, u, v), its upper end, then dv/dphi and dv/du of
+ *                  the plane of the triangle between rungs r and r+1; the
+ *                  strip's turn of 2J + 1 rungs (the last the first a turn
+ *                  on) with E rungs of the turn before and E of the turn
+ *                  after, K = 2J + 1 + 2E, E the fewest that put every
+ *                  strip's first rung wholly at phi <= 0 and its last wholly
+ *                  at phi >= 2 pi (so no toolface needs a turn added)
+ *  grid and model (rows lines in u from u_first by u_step, cols columns in
+ *  phi every 2 pi / cols from 0; the model's grid holds its residual k r):
  *    v[rows cols]  dphi_deg at (u_first + k u_step, m 2 pi / cols), line k
  *                  at [k cols, k cols + cols)
  *    u_range[2 cols]  the library's region bounds at column m: the lowest
- *                  row's u at every column, then the top row's u
+ *                  row's u at every column, then the top row's u (model: a
+ *                  bound above every inclination, since it corrects there)
+ *  model[4]: the model's d0_x, d0_y (fractions of |g|), mu_x, mu_y (rad);
+ *  0 for the other methods.
  * crc32: CRC-32 (ISO-HDLC: reflected polynomial 0xEDB88320, initial value
  * and final xor 0xFFFFFFFF; the CRC of zlib, PNG, Ethernet) over, in this
- * order, the eleven 4-byte scalars schema, method, rows, cols, u_first,
- * u_step, options.has, .inc_lim_deg, .inc_min_deg, .max_inc_deg, .below, then
+ * order, the sixteen 4-byte scalars schema, method, rows, cols,
+ * strip_rungs, u_first, u_step, options.has, .inc_lim_deg, .inc_min_deg,
+ * .max_inc_deg, .below, model[0..3], then
  * the arrays phi_rad, u, v, u_range, rungs that the method uses, every value
  * as its 4 bytes in little-endian order (the in-memory order of a
  * little-endian core: a big-endian one fails the check). */
 typedef struct plumb_fw_table {
   uint32_t schema; /* PLUMB_FW_SCHEMA */
-  uint32_t method; /* PLUMB_FW_TRIANGULATION or PLUMB_FW_GRID */
+  uint32_t method; /* PLUMB_FW_TRIANGULATION, PLUMB_FW_GRID or PLUMB_FW_MODEL */
   int32_t rows;
   int32_t cols;
-  float u_first; /* grid only (else 0) */
-  float u_step;  /* grid only (else 0) */
+  int32_t strip_rungs; /* triangulation only (else 0): rungs per strip, K */
+  float u_first; /* grid and model only (else 0) */
+  float u_step;  /* grid and model only (else 0) */
   plumb_fw_options options;
+  float model[4]; /* model only (else 0): d0_x, d0_y, mu_x, mu_y */
   const float* phi_rad; /* triangulation only */
   const float* u;       /* triangulation only */
   const float* v;
-  const float* u_range; /* grid only */
+  const float* u_range; /* grid and model only */
   const float* rungs;   /* triangulation only */
   uint32_t crc32;
 } plumb_fw_table;
@@ -144,7 +161,8 @@ uint32_t plumb_fw_table_crc32(const plumb_fw_table* t);
 
 /* Start-up check of a prepared table: PLUMB_FW_OK, PLUMB_FW_E_ARGUMENT (NULL
  * table or a needed array NULL), PLUMB_FW_E_SCHEMA (another layout or
- * method), PLUMB_FW_E_SIZE (rows, cols out of range) or PLUMB_FW_E_CHECKSUM.
+ * method), PLUMB_FW_E_SIZE (rows, cols, a triangulation's strip_rungs out of
+ * range) or PLUMB_FW_E_CHECKSUM.
  * Call it once; plumb_fw_correct takes a checked table only. */
 int plumb_fw_check(const plumb_fw_table* t);
 

@@ -68,6 +68,80 @@ void plumb_fw_seal(plumb_fw_table* t) {
   t->crc32 = plumb_fw_table_crc32(t);
 }
 
+/* Largest and smallest toolface of a rung's two ends. */
+static float rung_max_phi(const float* r) { return r[0] > r[3] ? r[0] : r[3]; }
+static float rung_min_phi(const float* r) { return r[0] < r[3] ? r[0] : r[3]; }
+
+/* Rung r of a padded strip from the strip's 2J + 1 rungs (base): rung r - E
+ * of the turn, of the turn before (r < E) or after (r - E > 2J), its
+ * toolfaces shifted by the turn. */
+static void padded_rung(const float* base, int cols, int e, int r, float* out) {
+  const int n = 2 * cols;
+  int k = r - e, c;
+  float shift = 0.0f;
+  if (k < 0) {
+    k += n;
+    shift = -PLUMB_FW_TWO_PI;
+  } else if (k > n) {
+    k -= n;
+    shift = PLUMB_FW_TWO_PI;
+  }
+  for (c = 0; c < PLUMB_FW_RUNG_FLOATS; ++c) out[c] = base[k * PLUMB_FW_RUNG_FLOATS + c];
+  out[0] += shift;
+  out[3] += shift;
+}
+
+/* Pads every strip's 2J + 1 rungs (stored at that stride) by E rungs of the
+ * turn before and E of the turn after, the fewest (the same for every strip)
+ * that put the first rung of every strip wholly at phi <= 0 and the last
+ * wholly at phi >= 2 pi: every toolface in [0, 2 pi) then lies between them,
+ * and the target's bisection needs no turn added. In place, from the last
+ * strip down (a strip's padded place starts at or after its unpadded one). */
+static void pad_strips(plumb_fw_build* b) {
+  const int rows = b->table.rows, cols = b->table.cols, n = 2 * cols;
+  int s, e = 0, r, k;
+  for (s = 0; s + 1 < rows; ++s) {
+    const float* base = b->rungs + s * (n + 1) * PLUMB_FW_RUNG_FLOATS;
+    int e_s = 0;
+    /* first: rung n - e of the turn before; last: rung e of the turn after */
+    while (e_s < n && !(rung_max_phi(base + (n - e_s) * PLUMB_FW_RUNG_FLOATS) <= PLUMB_FW_TWO_PI &&
+                        rung_min_phi(base + e_s * PLUMB_FW_RUNG_FLOATS) >= 0.0f))
+      ++e_s;
+    if (e_s > e) e = e_s;
+  }
+  b->table.strip_rungs = n + 1 + 2 * e;
+  for (s = rows - 2; s >= 0; --s) {
+    float* to = b->rungs + s * b->table.strip_rungs * PLUMB_FW_RUNG_FLOATS;
+    const float* from = b->rungs + s * (n + 1) * PLUMB_FW_RUNG_FLOATS;
+    /* the turn itself, moved up (from its end: the places overlap) */
+    for (k = (n + 1) * PLUMB_FW_RUNG_FLOATS - 1; k >= 0; --k) to[e * PLUMB_FW_RUNG_FLOATS + k] = from[k];
+    /* then the padding, from the moved turn */
+    for (r = 0; r < e; ++r) {
+      padded_rung(to + e * PLUMB_FW_RUNG_FLOATS, cols, e, r, to + r * PLUMB_FW_RUNG_FLOATS);
+      padded_rung(to + e * PLUMB_FW_RUNG_FLOATS, cols, e, n + 1 + e + r, to + (n + 1 + e + r) * PLUMB_FW_RUNG_FLOATS);
+    }
+  }
+}
+
+/* Each row's J + 1 nodes (the sorted J and the first a turn on, stored at
+ * that stride) get its last node a turn back in front: J + 2 nodes, so that
+ * every toolface in [0, 2 pi) lies between a row's first and last. In
+ * place, from the last row down. */
+static void pad_rows(plumb_fw_build* b) {
+  const int rows = b->table.rows, cols = b->table.cols;
+  int i, k;
+  for (i = rows - 1; i >= 0; --i) {
+    for (k = cols; k >= 0; --k) {
+      b->phi_rad[i * (cols + 2) + 1 + k] = b->phi_rad[i * (cols + 1) + k];
+      b->u[i * (cols + 2) + 1 + k] = b->u[i * (cols + 1) + k];
+      b->v[i * (cols + 2) + 1 + k] = b->v[i * (cols + 1) + k];
+    }
+    b->phi_rad[i * (cols + 2)] = b->phi_rad[i * (cols + 2) + cols] - PLUMB_FW_TWO_PI;
+    b->u[i * (cols + 2)] = b->u[i * (cols + 2) + cols];
+    b->v[i * (cols + 2)] = b->v[i * (cols + 2) + cols];
+  }
+}
+
 int plumb_fw_build_triangulation(plumb_fw_build* b, const float* inc_deg, const float* tf_deg, const float* dphi_deg,
                                  int rows, int cols, const plumb_fw_options* options) {
   int i, j, k, s;
@@ -83,6 +157,7 @@ int plumb_fw_build_triangulation(plumb_fw_build* b, const float* inc_deg, const 
   t->method = PLUMB_FW_TRIANGULATION;
   t->rows = rows;
   t->cols = cols;
+  t->strip_rungs = 2 * cols + 1;
   t->u_first = 0.0f;
   t->u_step = 0.0f;
   t->phi_rad = b->phi_rad;
@@ -95,6 +170,7 @@ int plumb_fw_build_triangulation(plumb_fw_build* b, const float* inc_deg, const 
   t->options.inc_min_deg = 0.0f;
   t->options.max_inc_deg = 0.0f;
   t->options.below = PLUMB_FW_BELOW_INVERSE_SINE;
+  for (k = 0; k < 4; ++k) t->model[k] = 0.0f;
   if (options) {
     if (plumb_fw_check_options(options) != PLUMB_FW_OK) return PLUMB_FW_E_OPTIONS;
     t->options = *options;
@@ -211,8 +287,9 @@ int plumb_fw_build_triangulation(plumb_fw_build* b, const float* inc_deg, const 
       const float* p2 = rung + 3;
       double d1[3], d2[3], det;
       int c;
-      if (k == 2 * cols) { /* the closing rung: no triangle after it */
-        rung[6] = rung[7] = 0.0f;
+      if (k == 2 * cols) { /* the closing rung, rung 0 a turn on: its plane too */
+        rung[6] = rung[-2 * cols * PLUMB_FW_RUNG_FLOATS + 6];
+        rung[7] = rung[-2 * cols * PLUMB_FW_RUNG_FLOATS + 7];
         break;
       }
       if (p1[0] == p0[0]) p1 += 3; /* the lower end stayed: the upper advanced */
@@ -225,6 +302,8 @@ int plumb_fw_build_triangulation(plumb_fw_build* b, const float* inc_deg, const 
       rung[7] = (float)((d1[0] * d2[2] - d1[2] * d2[0]) / det);
     }
   }
+  pad_strips(b);
+  pad_rows(b);
   plumb_fw_seal(t);
   return PLUMB_FW_OK;
 }

@@ -15,8 +15,9 @@
 extern "C" {
 #endif
 
-/* Rungs per strip between two rows: 2 J + 1 (the last is the first shifted by 2 pi). */
-#define PLUMB_FW_MAX_RUNGS (2 * PLUMB_FW_MAX_COLS + 1)
+/* Rungs per strip between two rows: the 2 J + 1 of its turn (the last is the
+ * first shifted by 2 pi) and E <= 2 J of the turns before and after. */
+#define PLUMB_FW_MAX_RUNGS (6 * PLUMB_FW_MAX_COLS + 1)
 
 /* Refusals of plumb_fw_build_triangulation (besides PLUMB_FW_E_ARGUMENT and
  * PLUMB_FW_E_SIZE); error_row / error_col name the node to blame. */
@@ -32,9 +33,9 @@ extern "C" {
  * the arrays here (so the struct must not be copied). */
 typedef struct plumb_fw_build {
   plumb_fw_table table;
-  float phi_rad[PLUMB_FW_MAX_ROWS * (PLUMB_FW_MAX_COLS + 1)];
-  float u[PLUMB_FW_MAX_ROWS * (PLUMB_FW_MAX_COLS + 1)];
-  float v[PLUMB_FW_MAX_ROWS * (PLUMB_FW_MAX_COLS + 1)];
+  float phi_rad[PLUMB_FW_MAX_ROWS * (PLUMB_FW_MAX_COLS + 2)];
+  float u[PLUMB_FW_MAX_ROWS * (PLUMB_FW_MAX_COLS + 2)];
+  float v[PLUMB_FW_MAX_ROWS * (PLUMB_FW_MAX_COLS + 2)];
   float rungs[(PLUMB_FW_MAX_ROWS - 1) * PLUMB_FW_MAX_RUNGS * PLUMB_FW_RUNG_FLOATS];
   int error_row; /* after a refusal: the row to blame (0-based), or -1 */
   int error_col; /* after a refusal: the position (column as given, 0-based), or -1 */

@@ -94,7 +94,12 @@ target_compile_definitions(test_accuracy PRIVATE PLUMB_EXAMPLE_SENSORS="${PROJEC
 # user makes it; the sensor id has quotes, a comment end and '?' to test the
 # escaping. firmware_header_table.c compiles the header as C99 -pedantic.
 set(fw_table_dir ${CMAKE_CURRENT_BINARY_DIR}/firmware_table)
+# plumb_outside.h: a sensor with a transverse nonlinearity the model lacks
+# (examples/sensors/outside_model.json, seed 3), whose table has the axial
+# tilt mu fitted and the residual's gate open in four rows: the model
+# method's every part at work.
 add_custom_command(OUTPUT ${fw_table_dir}/plumb_table.h ${fw_table_dir}/plumb_model.h ${fw_table_dir}/table.json
+  ${fw_table_dir}/plumb_outside.h ${fw_table_dir}/table_outside.json
   COMMAND ${CMAKE_COMMAND} -E make_directory ${fw_table_dir}
   COMMAND plumb_cli simulate stand --seed 11 -o ${fw_table_dir}/stand.csv
   COMMAND plumb_cli calibrate ${fw_table_dir}/stand.csv -o ${fw_table_dir}/table.json
@@ -102,11 +107,18 @@ add_custom_command(OUTPUT ${fw_table_dir}/plumb_table.h ${fw_table_dir}/plumb_mo
   COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header -o ${fw_table_dir}/plumb_table.h
   COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header --grid-method model --prefix plumb_model
     -o ${fw_table_dir}/plumb_model.h
-  DEPENDS plumb_cli
+  COMMAND plumb_cli simulate stand --sensor ${PROJECT_SOURCE_DIR}/examples/sensors/outside_model.json --seed 3
+    -o ${fw_table_dir}/stand_outside.csv
+  COMMAND plumb_cli calibrate ${fw_table_dir}/stand_outside.csv -o ${fw_table_dir}/table_outside.json
+    --sensor-id outside --sigma 1.274e-4,1.223e-4,1.211e-4 --inc-accuracy 0.15
+  COMMAND plumb_cli export ${fw_table_dir}/table_outside.json --format c-header --grid-method model
+    --prefix plumb_outside --grid-cols 720
+    -o ${fw_table_dir}/plumb_outside.h
+  DEPENDS plumb_cli ${PROJECT_SOURCE_DIR}/examples/sensors/outside_model.json
   COMMENT "plumb simulate stand | calibrate | export --format c-header -> ${fw_table_dir}/plumb_table.h"
   VERBATIM)
 add_library(firmware_header_table STATIC firmware_header_table.c ${fw_table_dir}/plumb_table.h
-  ${fw_table_dir}/plumb_model.h)
+  ${fw_table_dir}/plumb_model.h ${fw_table_dir}/plumb_outside.h)
 set_target_properties(firmware_header_table PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(firmware_header_table PRIVATE ${fw_table_dir})
 target_compile_options(firmware_header_table PRIVATE $<$<C_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Werror -pedantic>)
@@ -114,7 +126,8 @@ target_link_libraries(firmware_header_table PUBLIC plumb::plumb_fw)
 # FirmwareOnStandTables builds three stand tables with the CLI in its fixture.
 plumb_test(test_firmware test_firmware.cpp SUITES FirmwareOnStandTables)
 target_link_libraries(test_firmware PRIVATE firmware_header_table plumb::plumb_fw)
-target_compile_definitions(test_firmware PRIVATE PLUMB_FW_TABLE_JSON="${fw_table_dir}/table.json")
+target_compile_definitions(test_firmware PRIVATE PLUMB_FW_TABLE_JSON="${fw_table_dir}/table.json"
+  PLUMB_FW_OUTSIDE_TABLE_JSON="${fw_table_dir}/table_outside.json")
 
 # The corrector on an emulated Cortex-M4F (QEMU's mps2-an386): a bare-metal
 # image (firmware/qemu/: vector table, start-up, linker script, semihosting
@@ -145,7 +158,8 @@ if(PLUMB_BUILD_FIRMWARE_CROSS)
       -o ${qemu_dir}/image.elf
     COMMAND ${qemu_link} ${qemu_dir}/startup.o ${qemu_dir}/harness_timing.o ${qemu_dir}/plumb_fw.o -lm -lc
       -o ${qemu_dir}/timing.elf
-    DEPENDS ${qemu_src}/startup.c ${qemu_src}/harness.c ${fw_table_dir}/plumb_model.h ${qemu_src}/harness.h ${qemu_src}/mps2_an386.ld
+    DEPENDS ${qemu_src}/startup.c ${qemu_src}/harness.c ${fw_table_dir}/plumb_model.h ${fw_table_dir}/plumb_outside.h
+      ${qemu_src}/harness.h ${qemu_src}/mps2_an386.ld
       ${PROJECT_SOURCE_DIR}/firmware/plumb_fw.c ${PROJECT_SOURCE_DIR}/firmware/plumb_fw.h ${fw_table_dir}/plumb_table.h
     COMMENT "Cortex-M4F: the on-target test images for QEMU mps2-an386"
     VERBATIM)
@@ -154,6 +168,7 @@ if(PLUMB_BUILD_FIRMWARE_CROSS)
   add_dependencies(test_firmware_qemu firmware_qemu_images)
   target_link_libraries(test_firmware_qemu PRIVATE firmware_header_table plumb::plumb_fw)
   target_compile_definitions(test_firmware_qemu PRIVATE PLUMB_FW_TABLE_JSON="${fw_table_dir}/table.json"
+    PLUMB_FW_OUTSIDE_TABLE_JSON="${fw_table_dir}/table_outside.json"
     PLUMB_QEMU_ARM="${PLUMB_QEMU_ARM}" PLUMB_QEMU_IMAGE="${qemu_dir}/image.elf"
     PLUMB_QEMU_TIMING_IMAGE="${qemu_dir}/timing.elf" PLUMB_ARM_NM="${PLUMB_ARM_NM}")
 endif()

@@ -4,6 +4,14 @@
 // test_firmware_qemu (emulated Cortex-M4F) hold it to (docs/firmware.md).
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <iterator>
+
+#include "plumb/angles.hpp"
+#include "plumb/correction.hpp"
+
 namespace plumb::test {
 
 struct GridBand {
@@ -25,24 +33,39 @@ inline double grid_bound_deg(double inc_deg) {
   return kGridBands[0].bound_deg;  // below 0.02 deg: not measured, the loosest
 }
 
-// The model's grid (plumb export --grid-method model, the same default
-// columns and step; lines from 20 times below the lowest node to 90 deg,
-// lowered by their curvature / 16). Measured worst (host, 2026-12-15):
-// 1.7e-2, 2.6e-3, 7.0e-4, 1.1e-4, 5.7e-5, 4.2e-5 deg, times about 1.5, and
-// 1e-3 deg from 0.3 deg up. The model's correction grows as |d0| / theta
-// (|d0| = 0.033 deg on this table), so the grid's step in u costs about
-// (0.04)^2 / 16 of it. Below 0.05 deg,
-// where theta approaches |d0|, the model's correction turns through up to
-// 180 deg within a fraction of a degree of toolface (worst 172 deg over
-// 0.02 - 0.05 deg): not held to any bound.
-inline constexpr GridBand kModelGridBands[] = {{0.05, 0.1, 0.026}, {0.1, 0.3, 4e-3},  {0.3, 2.0, 1e-3},
-                                               {2.0, 5.0, 1e-3},   {5.0, 30.0, 1e-3}, {30.0, 90.0, 1e-3}};
+// The model method on the firmware (plumb export --grid-method model: the
+// model computed from its parameters, its gated residual on the grid) is
+// held to 1e-3 deg against the library's model method at every inclination
+// from where the library says its model holds below the lowest row (the
+// table's limits.model.inc_extrap_deg) up: 90 deg on the host, 25 deg on the
+// emulated core. These bands only sort the measured worst for the report.
+inline constexpr double kModelBoundDeg = 1e-3;
+inline constexpr double kModelBandEdgesDeg[] = {0.05, 0.1, 0.3, 2.0, 5.0, 30.0};
 
-/// The bound at an inclination; 0 (none) below the first band.
-inline double model_grid_bound_deg(double inc_deg) {
-  for (const auto& b : kModelGridBands)
-    if (inc_deg >= b.inc_lo_deg && inc_deg < b.inc_hi_deg) return b.bound_deg;
-  return 0;
+/// Index of the band of an inclination at or above the model's limit:
+/// [limit, 0.05), [0.05, 0.1), ..., [30, 90].
+inline std::size_t model_band(double inc_deg) {
+  std::size_t b = 0;
+  while (b < std::size(kModelBandEdgesDeg) && inc_deg >= kModelBandEdgesDeg[b]) ++b;
+  return b;
+}
+
+/// How far the library's corrected toolface (deg) moves when the float
+/// reading's x or y moves by one float step: the float reading's own
+/// resolution of the library's answer. Near theta = |d0|, at the toolface
+/// where the model's (X, Y) nearly vanishes, phi_model turns fast and one
+/// float step moves it by more than the firmware could be held to; readings
+/// where this exceeds kModelIllConditionedDeg are counted, not held.
+inline constexpr double kModelIllConditionedDeg = 1e-4;
+inline double float_step_sensitivity_deg(const Corrector& lib, const float g[3]) {
+  const auto at = [&](float x, float y) {
+    const auto r = lib.correct_reading(Vec3<double>{double(x), double(y), double(g[2])}, std::nullopt);
+    return r && r->tf_corr_rad ? rad_to_deg(*r->tf_corr_rad) : 0.0;
+  };
+  const double here = at(g[0], g[1]);
+  const double dx = std::abs(wrap_180(at(std::nextafter(g[0], 2.0f * g[0] + 1.0f), g[1]) - here));
+  const double dy = std::abs(wrap_180(at(g[0], std::nextafter(g[1], 2.0f * g[1] + 1.0f)) - here));
+  return std::max(dx, dy);
 }
 
 }  // namespace plumb::test

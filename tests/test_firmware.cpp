@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <random>
 #include <string>
@@ -391,7 +392,10 @@ TEST(FirmwareHeader, CarriesTheTablesIdentityAndBothTablesPassTheCheck) {
   EXPECT_EQ(fw_header_schema_version(), plumb::CalibrationTable::schema_version);
   EXPECT_EQ(plumb_fw_check(fw_header_triangulation()), PLUMB_FW_OK);
   EXPECT_EQ(plumb_fw_check(fw_header_grid()), PLUMB_FW_OK);
+  EXPECT_EQ(plumb_fw_check(fw_header_model()), PLUMB_FW_OK);
   EXPECT_EQ(plumb_fw_check(nullptr), PLUMB_FW_E_ARGUMENT);
+  // the triangulation does not depend on the grid's method
+  EXPECT_EQ(fw_header_model_triangulation()->crc32, fw_header_triangulation()->crc32);
 }
 
 // The header's triangulation is, value for value, what the firmware's host
@@ -407,14 +411,34 @@ TEST(FirmwareHeader, TriangulationIsTheBuildOfTheTableInFloat) {
   ASSERT_EQ(h.rows, f.rows);
   ASSERT_EQ(h.cols, f.cols);
   EXPECT_EQ(h.crc32, b.table.crc32);
-  const std::size_t nodes = std::size_t(f.rows * (f.cols + 1));
-  const std::size_t rungs = std::size_t((f.rows - 1) * (2 * f.cols + 1) * PLUMB_FW_RUNG_FLOATS);
+  const std::size_t nodes = std::size_t(f.rows * (f.cols + 2));
+  EXPECT_EQ(h.strip_rungs, b.table.strip_rungs);
+  const std::size_t rungs = std::size_t((f.rows - 1) * h.strip_rungs * PLUMB_FW_RUNG_FLOATS);
   for (std::size_t k = 0; k < nodes; ++k) {
     EXPECT_EQ(h.phi_rad[k], b.phi_rad[k]) << k;
     EXPECT_EQ(h.u[k], b.u[k]) << k;
     EXPECT_EQ(h.v[k], b.v[k]) << k;
   }
   for (std::size_t k = 0; k < rungs; ++k) EXPECT_EQ(h.rungs[k], b.rungs[k]) << k;
+  // Every strip reaches from wholly left of phi = 0 to wholly right of 2 pi
+  // (the target adds no turn to a toolface), padded by as many rungs on
+  // either side, and the padding repeats the turn's rungs a turn away.
+  const int n = 2 * f.cols, e = (h.strip_rungs - n - 1) / 2;
+  ASSERT_EQ(h.strip_rungs, n + 1 + 2 * e);
+  const double two_pi = double(2.0f * float(std::numbers::pi));
+  for (int s = 0; s + 1 < f.rows; ++s) {
+    const float* strip = h.rungs + std::size_t(s * h.strip_rungs * PLUMB_FW_RUNG_FLOATS);
+    const float* last = strip + (h.strip_rungs - 1) * PLUMB_FW_RUNG_FLOATS;
+    EXPECT_LE(std::max(strip[0], strip[3]), 0.0f) << s;
+    EXPECT_GE(double(std::min(last[0], last[3])), two_pi) << s;
+    for (int r = 0; r < e; ++r)
+      for (int c = 0; c < PLUMB_FW_RUNG_FLOATS; ++c) {
+        const double shift = (c == 0 || c == 3) ? two_pi : 0.0;
+        EXPECT_NEAR(strip[r * PLUMB_FW_RUNG_FLOATS + c] + shift, strip[(r + n) * PLUMB_FW_RUNG_FLOATS + c], 1e-5);
+      }
+  }
+  std::printf("triangulation: %d rungs per strip (2 J + 1 = %d, padded by %d on either side)\n", h.strip_rungs,
+              n + 1, e);
   EXPECT_EQ(h.options.has, PLUMB_FW_HAS_INC_LIM | PLUMB_FW_HAS_INC_MIN);
   EXPECT_EQ(h.options.inc_lim_deg, float(table.limits->inc_lim_deg));
 }
@@ -443,6 +467,9 @@ TEST(FirmwareHeader, CheckRefusesADamagedTable) {
   t = h;
   t.rows = 1;
   EXPECT_EQ(plumb_fw_check(&t), PLUMB_FW_E_SIZE);
+  plumb_fw_table tri = *fw_header_triangulation();  // a strip needs two rungs
+  tri.strip_rungs = 1;
+  EXPECT_EQ(plumb_fw_check(&tri), PLUMB_FW_E_SIZE);
 }
 
 TEST(FirmwareHeader, TriangulationCorrectsAsTheLibrary) {
@@ -479,35 +506,129 @@ TEST(FirmwareHeader, GridCorrectsAsTheLibrarysSplineWithinItsMeasuredBounds) {
   }
 }
 
-// The model's grid (plumb export --grid-method model) against the library's
-// model method, the same way: by band, toolfaces across 0/360, below the
-// lowest node (0.26 deg) down to 0.05 deg, and above the reference row,
-// where the model still corrects (tests/firmware_grid_bounds.hpp).
-TEST(FirmwareHeader, ModelGridCorrectsAsTheLibrarysModelWithinItsMeasuredBounds) {
-  const auto table = header_source_table();
-  const plumb::Corrector lib(table, {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, {}},
-                             PLUMB_FW_TABLE_JSON);
-  EXPECT_EQ(plumb_fw_check(fw_header_model_grid()), PLUMB_FW_OK);
-  // the triangulation does not depend on the grid's method
-  EXPECT_EQ(fw_header_model_triangulation()->crc32, fw_header_triangulation()->crc32);
-  for (const auto& band : plumb::test::kModelGridBands) {
-    double worst = 0;  // (the 1.05 steps of inc and 0.37 deg of tf visit toolfaces either side of 0/360)
-    for (double inc = band.inc_lo_deg; inc < band.inc_hi_deg; inc *= 1.05)
-      for (double tf = -0.5; tf < 360.0; tf += 0.37) {
-        const double th = plumb::deg_to_rad(inc), ph = plumb::deg_to_rad(tf);
-        const float g[3] = {float(std::sin(th) * std::sin(ph)), float(std::sin(th) * std::cos(ph)),
-                            float(std::cos(th))};
-        plumb_fw_result r{};
-        ASSERT_EQ(plumb_fw_correct(fw_header_model_grid(), g, nullptr, &r), PLUMB_FW_OK);
-        const auto want = library_result(lib, {double(g[0]), double(g[1]), double(g[2])}, std::nullopt);
-        worst = std::max(worst, angle_diff_deg(r.tf_corr_deg, want.tf_corr_deg));
-        // the model corrects above the reference row too: never passed through
-        EXPECT_FALSE(r.flags & PLUMB_FW_PASSED_THROUGH) << inc << " " << tf;
+// The model method (plumb export --grid-method model: PLUMB_FW_MODEL, the
+// model evaluated on the target from its four parameters plus its gated
+// residual on a grid) against the library's model method, on a dense set of
+// readings: inclinations log-spaced (steps of 5 %) from the library's own
+// limit below the lowest row (limits.model.inc_extrap_deg: below it the
+// model's uncertainty exceeds the noise, docs/model.md) up to 90 deg,
+// toolfaces every 0.37 deg from -0.5 (across 0/360), with a field reading
+// for the corrected azimuth. The flags: the same but for the region's bit,
+// which comes from the grid's bounds (linear between columns).
+struct ModelComparison {
+  double worst_band[std::size(plumb::test::kModelBandEdgesDeg) + 1] = {};
+  double worst_below_limit = 0;  // below inc_extrap_deg: reported, not held
+  double worst_ill = 0;          // where one float step of the reading moves the library's answer > 1e-4 deg
+  std::size_t n = 0, extrapolated = 0, passed = 0, region_differs = 0, ill = 0;
+};
+
+ModelComparison compare_model(const plumb_fw_table& fw, const plumb::Corrector& lib, double limit_deg,
+                              double max_inc_deg = 90.0) {
+  ModelComparison c;
+  const unsigned region_bits = PLUMB_FW_CORRECTED | PLUMB_FW_EXTRAPOLATED | PLUMB_FW_PASSED_THROUGH;
+  for (double inc = 0.02; inc < max_inc_deg; inc *= 1.05)
+    for (double tf = -0.5; tf < 360.0; tf += 0.37) {
+      const double th = plumb::deg_to_rad(inc), ph = plumb::deg_to_rad(tf);
+      const float g[3] = {float(std::sin(th) * std::sin(ph)), float(std::sin(th) * std::cos(ph)), float(std::cos(th))};
+      const float b[3] = {float(0.3 * std::cos(ph + 1.1)), float(0.2 * std::sin(2.0 * ph) + 0.1), 0.8f};
+      plumb_fw_result r{};
+      EXPECT_EQ(plumb_fw_correct(&fw, g, b, &r), PLUMB_FW_OK);
+      const LibraryResult want = library_result(lib, {double(g[0]), double(g[1]), double(g[2])},
+                                                plumb::Vec3<double>{double(b[0]), double(b[1]), double(b[2])});
+      const double d = std::max(angle_diff_deg(r.tf_corr_deg, want.tf_corr_deg),
+                                angle_diff_deg(r.azi_corr_deg, want.azi_corr_deg));
+      if (want.inc_deg < limit_deg) {
+        c.worst_below_limit = std::max(c.worst_below_limit, d);
+        continue;
       }
-    EXPECT_LT(worst, band.bound_deg) << band.inc_lo_deg << " to " << band.inc_hi_deg << " deg";
-    std::printf("grid vs model, inc %.2f to %.2f deg: worst |tf_corr firmware - library| %.2e deg\n", band.inc_lo_deg,
-                band.inc_hi_deg, worst);
+      if (d > 0.1 * plumb::test::kModelBoundDeg &&
+          plumb::test::float_step_sensitivity_deg(lib, g) > plumb::test::kModelIllConditionedDeg) {
+        ++c.ill;
+        c.worst_ill = std::max(c.worst_ill, d);
+        continue;
+      }
+      double& w = c.worst_band[plumb::test::model_band(want.inc_deg)];
+      w = std::max(w, d);
+      EXPECT_EQ(r.flags & ~region_bits, want.flags & ~region_bits) << inc << " " << tf;
+      c.region_differs += (r.flags & region_bits) != (want.flags & region_bits);
+      c.extrapolated += (r.flags & PLUMB_FW_EXTRAPOLATED) != 0;
+      c.passed += (r.flags & PLUMB_FW_PASSED_THROUGH) != 0;
+      ++c.n;
+    }
+  return c;
+}
+
+void report_model(const ModelComparison& c, const std::string& what, double limit_deg) {
+  const auto& e = plumb::test::kModelBandEdgesDeg;
+  for (std::size_t b = 0; b <= std::size(e); ++b) {
+    EXPECT_LT(c.worst_band[b], plumb::test::kModelBoundDeg) << what << " band " << b;
+    std::printf("%s, inc %.4f to %.2f deg: worst |tf_corr, azi_corr firmware - library model| %.2e deg\n",
+                what.c_str(), b == 0 ? limit_deg : e[b - 1], b == std::size(e) ? 90.0 : e[b], c.worst_band[b]);
   }
+  std::printf("%s: %zu readings (%zu extrapolated, %zu passed through, %zu with another region bit); below the "
+              "model's limit %.4f deg: worst %.2e deg (not held); %zu readings where one float step moves the "
+              "library's answer by more than %.0e deg: worst %.2e deg (not held)\n",
+              what.c_str(), c.n, c.extrapolated, c.passed, c.region_differs, limit_deg, c.worst_below_limit, c.ill,
+              plumb::test::kModelIllConditionedDeg, c.worst_ill);
+  EXPECT_LT(c.ill, 20u) << what;  // a handful, near theta = |d0|
+}
+
+TEST(FirmwareHeader, ModelCorrectsAsTheLibrarysModelWithin1e3DegFromItsLimitUp) {
+  const char* jsons[2] = {PLUMB_FW_TABLE_JSON, PLUMB_FW_OUTSIDE_TABLE_JSON};
+  const plumb_fw_table* tables[2] = {fw_header_model(), fw_header_outside_model()};
+  for (int k = 0; k < 2; ++k) {
+    const auto table = plumb::table_from_json(plumb::test::read_file(jsons[k]), jsons[k]);
+    ASSERT_TRUE(table.model && table.limits && table.limits->model && table.limits->model->inc_extrap_deg);
+    const double limit_deg = *table.limits->model->inc_extrap_deg;
+    const plumb::Corrector lib(table, {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, {}},
+                               jsons[k]);
+    const plumb_fw_table& fw = *tables[k];
+    ASSERT_EQ(plumb_fw_check(&fw), PLUMB_FW_OK);
+    ASSERT_EQ(fw.method, PLUMB_FW_MODEL);
+    // the table's own model, as the library holds it (float)
+    EXPECT_EQ(fw.model[0], float(table.model->d0[0]));
+    EXPECT_EQ(fw.model[1], float(table.model->d0[1]));
+    EXPECT_EQ(fw.model[2], float(table.model->mu[0]));
+    EXPECT_EQ(fw.model[3], float(table.model->mu[1]));
+    const ModelComparison c = compare_model(fw, lib, limit_deg);
+    EXPECT_GT(c.extrapolated, c.n / 20);  // below the lowest row, down to the limit
+    EXPECT_EQ(c.passed, 0u);              // the model corrects above the reference row too
+    EXPECT_LT(c.region_differs, c.n / 500);
+    report_model(c, table.sensor_id == "outside" ? "model, outside_model sensor" : "model, default sensor",
+                 limit_deg);
+  }
+}
+
+// The second table exercises what the first cannot: an axial tilt mu and an
+// open residual gate (the default sensor's table has mu = 0, every gate closed).
+TEST(FirmwareHeader, OutsideModelTableHasTiltAndResidual) {
+  const plumb_fw_table& fw = *fw_header_outside_model();
+  EXPECT_GT(std::hypot(fw.model[2], fw.model[3]), 0.01f);
+  double largest = 0;
+  for (std::size_t k = 0; k < std::size_t(fw.rows) * std::size_t(fw.cols); ++k)
+    largest = std::max(largest, std::abs(double(fw.v[k])));
+  EXPECT_GT(largest, 0.2);  // deg
+  const plumb_fw_table& closed = *fw_header_model();
+  for (std::size_t k = 0; k < std::size_t(closed.rows) * std::size_t(closed.cols); ++k)
+    ASSERT_EQ(closed.v[k], 0.0f) << k;  // every gate closed: no residual
+  EXPECT_EQ(fw_header_outside_triangulation()->method, PLUMB_FW_TRIANGULATION);
+}
+
+// The user's upper bound passes the model method through above it, as the library's.
+TEST(FirmwareHeader, ModelPassesThroughAboveTheUsersBoundAsTheLibrary) {
+  const auto table =
+      plumb::table_from_json(plumb::test::read_file(PLUMB_FW_OUTSIDE_TABLE_JSON), PLUMB_FW_OUTSIDE_TABLE_JSON);
+  const double limit_deg = *table.limits->model->inc_extrap_deg;
+  plumb_fw_table fw = *fw_header_outside_model();
+  fw.options.has |= PLUMB_FW_HAS_MAX_INC;
+  fw.options.max_inc_deg = 6.0f;
+  plumb_fw_seal(&fw);
+  ASSERT_EQ(plumb_fw_check(&fw), PLUMB_FW_OK);
+  const plumb::Corrector lib(table, {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, 6.0},
+                             PLUMB_FW_OUTSIDE_TABLE_JSON);
+  const ModelComparison c = compare_model(fw, lib, limit_deg, 20.0);
+  EXPECT_GT(c.passed, c.n / 10);
+  report_model(c, "model, max_inc_deg 6", limit_deg);
 }
 
 TEST(FirmwareExport, RefusesATableLargerThanTheFirmwareHolds) {

@@ -1,7 +1,8 @@
 // The firmware corrector on an emulated Cortex-M4F: QEMU's mps2-an386 runs
 // the bare-metal image of firmware/qemu/ (tests/CMakeLists.txt), which checks
-// the exported tables and corrects a dense set of frames with both (the
-// triangulation and the spline's grid), printing the bit patterns of every
+// the exported tables and corrects a dense set of frames with each (the
+// triangulation, the spline's grid and the model method on two sensors'
+// tables), printing the bit patterns of every
 // frame and result. Here each frame goes through the library (double) and the
 // host build of the same corrector: the emulated core must agree with both.
 // A second image, traced instruction by instruction, gives the cost per
@@ -38,10 +39,12 @@ float from_bits(std::uint32_t u) {
 
 double angle_diff_deg(double a, double b) { return std::abs(plumb::wrap_180(a - b)); }
 
+constexpr int kTables = 4;  // triangulation, the spline's grid, the model (default sensor, outside_model sensor)
+
 struct TargetFrame {
   float g[3], b[3];
-  std::uint32_t flags[3];  // triangulation, the spline's grid, the model's grid
-  float tf_corr[3], azi_corr[3];
+  std::uint32_t flags[kTables];
+  float tf_corr[kTables], azi_corr[kTables];
 };
 
 // The semihosting output on standard output (a chardev of its own: without
@@ -77,12 +80,12 @@ std::vector<TargetFrame> run_on_target() {
   while (std::getline(in, line)) {
     if (line.empty() || line[0] != 'F') continue;
     std::istringstream words(line.substr(1));
-    std::uint32_t w[15];
+    std::uint32_t w[6 + 3 * kTables];
     for (auto& x : w) words >> std::hex >> x;
     EXPECT_TRUE(bool(words)) << line;
     TargetFrame f{};
     for (int k = 0; k < 3; ++k) f.g[k] = from_bits(w[k]), f.b[k] = from_bits(w[3 + k]);
-    for (int m = 0; m < 3; ++m) {
+    for (int m = 0; m < kTables; ++m) {
       f.flags[m] = w[6 + 3 * m];
       f.tf_corr[m] = from_bits(w[7 + 3 * m]);
       f.azi_corr[m] = from_bits(w[8 + 3 * m]);
@@ -92,55 +95,59 @@ std::vector<TargetFrame> run_on_target() {
   return frames;
 }
 
+plumb::CalibrationTable read_table(const char* path) {
+  return plumb::table_from_json(plumb::test::read_file(path), path);
+}
+
 TEST(FirmwareOnQemu, BothMethodsAgreeWithTheLibraryAndTheHostBuild) {
-  const auto table = plumb::table_from_json(plumb::test::read_file(PLUMB_FW_TABLE_JSON), PLUMB_FW_TABLE_JSON);
+  const auto table = read_table(PLUMB_FW_TABLE_JSON);
+  const auto outside = read_table(PLUMB_FW_OUTSIDE_TABLE_JSON);
   const plumb::Corrector tri(table, {plumb::InterpolationMethod::triangulation, plumb::Extrapolation::inverse_sine, {}},
                              PLUMB_FW_TABLE_JSON);
   const plumb::Corrector spline(table, {plumb::InterpolationMethod::spline, plumb::Extrapolation::inverse_sine, {}},
                                 PLUMB_FW_TABLE_JSON);
   const plumb::Corrector model(table, {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, {}},
                                PLUMB_FW_TABLE_JSON);
-  const plumb::Corrector* lib[3] = {&tri, &spline, &model};
-  const plumb_fw_table* host[3] = {fw_header_triangulation(), fw_header_grid(), fw_header_model_grid()};
-  const char* name[3] = {"triangulation", "grid (spline)", "grid (model)"};
+  const plumb::Corrector model_outside(
+      outside, {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, {}}, PLUMB_FW_OUTSIDE_TABLE_JSON);
+  const plumb::Corrector* lib[kTables] = {&tri, &spline, &model, &model_outside};
+  const plumb_fw_table* host[kTables] = {fw_header_triangulation(), fw_header_grid(), fw_header_model(),
+                                         fw_header_outside_model()};
+  const char* name[kTables] = {"triangulation", "grid (spline)", "model", "model (outside_model sensor)"};
+  // where each table's model holds below its lowest row (docs/model.md, limits)
+  const double model_limit_deg[kTables] = {0, 0, *table.limits->model->inc_extrap_deg,
+                                           *outside.limits->model->inc_extrap_deg};
   const std::vector<TargetFrame> frames = run_on_target();
-  ASSERT_EQ(frames.size(), 16u * 104u);
-  double worst_lib[3] = {0, 0, 0}, worst_host[3] = {0, 0, 0};
-  std::size_t model_unbounded = 0;  // frames below the model grid's first band (theta near |d0|)
+  ASSERT_EQ(frames.size(), 18u * 104u);
+  double worst_lib[kTables] = {}, worst_host[kTables] = {}, worst_below_limit[kTables] = {};
+  std::size_t below_limit[kTables] = {};  // model frames below the model's limit: reported, not held
   std::size_t below = 0, seam = 0, above = 0, inside = 0;
-  double worst_model_band[std::size(plumb::test::kModelGridBands)] = {};
-  const auto band_of = [](double inc_deg) {
-    std::size_t b = 0;
-    while (b + 1 < std::size(plumb::test::kModelGridBands) && inc_deg >= plumb::test::kModelGridBands[b].inc_hi_deg)
-      ++b;
-    return b;
-  };
+  double worst_model_band[kTables][std::size(plumb::test::kModelBandEdgesDeg) + 1] = {};
   double lowest_node_deg = 90;
   for (const auto& r : table.rows)
     for (const auto& n : r.nodes) lowest_node_deg = std::min(lowest_node_deg, n.inc_deg);
   for (const TargetFrame& f : frames) {
     const plumb::Vec3<double> G{f.g[0], f.g[1], f.g[2]}, B{f.b[0], f.b[1], f.b[2]};
-    for (int m = 0; m < 3; ++m) {
+    for (int m = 0; m < kTables; ++m) {
       const auto want = lib[m]->correct_reading(G, B);
       ASSERT_TRUE(want && want->tf_corr_rad && want->azi_corr_rad);
       const double inc_deg = plumb::rad_to_deg(want->angles.inc_rad);
-      const double d_tf = angle_diff_deg(f.tf_corr[m], plumb::rad_to_deg(*want->tf_corr_rad));
-      const double d_azi = angle_diff_deg(f.azi_corr[m], plumb::rad_to_deg(*want->azi_corr_rad));
-      const double bound = m == 0   ? 5e-4
-                           : m == 1 ? plumb::test::grid_bound_deg(inc_deg)
-                                    : plumb::test::model_grid_bound_deg(inc_deg);
-      if (bound > 0) {
-        EXPECT_LT(d_tf, bound) << name[m] << " inc " << inc_deg;
-        EXPECT_LT(d_azi, bound) << name[m] << " inc " << inc_deg;
+      const double d = std::max(angle_diff_deg(f.tf_corr[m], plumb::rad_to_deg(*want->tf_corr_rad)),
+                                angle_diff_deg(f.azi_corr[m], plumb::rad_to_deg(*want->azi_corr_rad)));
+      if (m >= 2 && inc_deg < model_limit_deg[m]) {
+        ++below_limit[m];
+        worst_below_limit[m] = std::max(worst_below_limit[m], d);
       } else {
-        ++model_unbounded;
+        const double bound = m == 0 ? 5e-4 : m == 1 ? plumb::test::grid_bound_deg(inc_deg) : plumb::test::kModelBoundDeg;
+        EXPECT_LT(d, bound) << name[m] << " inc " << inc_deg;
+        // worst: the triangulation and the model everywhere they are held, the spline's grid from 5 deg up
+        if (m != 1 || inc_deg >= 5.0) worst_lib[m] = std::max(worst_lib[m], d);
+        if (m >= 2) {
+          double& w = worst_model_band[m][plumb::test::model_band(inc_deg)];
+          w = std::max(w, d);
+        }
       }
       if (m == 0) EXPECT_EQ(f.flags[m], want->flags) << name[m] << " inc " << inc_deg;
-      // worst: triangulation everywhere, spline's grid from 5 deg, model's grid from 0.3 deg up
-      const double from_deg = m == 0 ? 0.0 : m == 1 ? 5.0 : 0.3;
-      worst_lib[m] = std::max({worst_lib[m], inc_deg >= from_deg ? d_tf : 0.0, inc_deg >= from_deg ? d_azi : 0.0});
-      if (m == 2 && bound > 0)
-        worst_model_band[band_of(inc_deg)] = std::max({worst_model_band[band_of(inc_deg)], d_tf, d_azi});
       // the same corrector built for the host, on the same floats
       plumb_fw_result h{};
       ASSERT_EQ(plumb_fw_correct(host[m], f.g, f.b, &h), PLUMB_FW_OK);
@@ -157,28 +164,30 @@ TEST(FirmwareOnQemu, BothMethodsAgreeWithTheLibraryAndTheHostBuild) {
     }
   }
   // Every case was visited: below the lowest node, inside, above, across 0/360.
-  EXPECT_GT(below, 300u);
+  EXPECT_GT(below, 500u);
   EXPECT_GT(inside, 600u);
   EXPECT_GT(above, 100u);
   EXPECT_GT(seam, 40u);
   // The emulated core and the host differ only by their libm (newlib, glibc).
-  EXPECT_LT(worst_host[0], 1e-4);
-  EXPECT_LT(worst_host[1], 1e-4);
-  EXPECT_LT(worst_host[2], 1e-4);
-  EXPECT_EQ(model_unbounded, 104u);  // only the frames at 0.03 deg
-  for (std::size_t b = 0; b < std::size(plumb::test::kModelGridBands); ++b)
-    std::printf("  model grid, inc %.2f to %.2f deg: worst |target - library model| %.2e deg\n",
-                plumb::test::kModelGridBands[b].inc_lo_deg, plumb::test::kModelGridBands[b].inc_hi_deg,
-                worst_model_band[b]);
-  std::printf(
-      "on QEMU mps2-an386 (Cortex-M4F), %zu frames (%zu below the lowest node, %zu inside, %zu above, %zu at "
-      "the 0/360 seam):\n  triangulation: worst |target - library| %.2e deg, |target - host build| %.2e deg\n"
-      "  grid: worst |target - library spline| %.2e deg from 5 deg up (band bounds below), |target - host "
-      "build| %.2e deg\n  model's grid: worst |target - library model| %.2e deg from 0.3 deg up, |target - host build| "
-      "%.2e "
-      "deg\n",
-      frames.size(), below, inside, above, seam, worst_lib[0], worst_host[0], worst_lib[1], worst_host[1], worst_lib[2],
-      worst_host[2]);
+  for (int m = 0; m < kTables; ++m) EXPECT_LT(worst_host[m], 1e-4) << name[m];
+  // Below its limit only the frames at 0.03 deg of the default table (its limit 0.0305 deg).
+  EXPECT_EQ(below_limit[2], 104u);
+  EXPECT_EQ(below_limit[3], 0u);
+  const auto& e = plumb::test::kModelBandEdgesDeg;
+  for (int m = 2; m < kTables; ++m) {
+    for (std::size_t b = 0; b < std::size(e); ++b)  // the frames reach 25 deg: the last band [30, 90] has none
+      std::printf("  %s, inc %.4f to %.2f deg: worst |target - library model| %.2e deg\n", name[m],
+                  b == 0 ? model_limit_deg[m] : e[b - 1], std::min(e[b], 25.0), worst_model_band[m][b]);
+    std::printf("  %s: %zu frames below its limit %.4f deg, worst there %.2e deg (not held)\n", name[m],
+                below_limit[m], model_limit_deg[m], worst_below_limit[m]);
+  }
+  std::printf("on QEMU mps2-an386 (Cortex-M4F), %zu frames (%zu below the lowest node, %zu inside, %zu above, %zu at "
+              "the 0/360 seam):\n",
+              frames.size(), below, inside, above, seam);
+  for (int m = 0; m < kTables; ++m)
+    std::printf("  %s: worst |target - library| %.2e deg%s, |target - host build| %.2e deg\n", name[m], worst_lib[m],
+                m == 1 ? " from 5 deg up (band bounds below)" : m >= 2 ? " from the model's limit up" : "",
+                worst_host[m]);
 }
 
 // Instructions per frame: QEMU with one instruction per translation block
@@ -220,12 +229,13 @@ TEST(FirmwareOnQemu, InstructionsPerFrameFromTheEmulatorsTrace) {
       n = -1;
     }
   }
-  ASSERT_EQ(counts.size(), 2u);
-  const double per_frame[2] = {double(counts[0]) / 96.0, double(counts[1]) / 96.0};
+  ASSERT_EQ(counts.size(), std::size_t(kTables));
+  double per_frame[kTables];
+  for (int m = 0; m < kTables; ++m) per_frame[m] = double(counts[std::size_t(m)]) / 96.0;
   std::printf(
       "instructions per frame on Cortex-M4F (QEMU trace, 96 frames, loop included): triangulation %.0f, "
-      "grid %.0f\n",
-      per_frame[0], per_frame[1]);
+      "grid %.0f, model %.0f, model (outside_model sensor) %.0f\n",
+      per_frame[0], per_frame[1], per_frame[2], per_frame[3]);
   for (double p : per_frame) {
     EXPECT_GT(p, 300.0);   // at least the libm calls of eq. (1)-(3)
     EXPECT_LT(p, 5000.0);  // bounded: no loop over the table's size

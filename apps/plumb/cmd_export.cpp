@@ -6,9 +6,11 @@
 // checks their CRC-32:
 //  * PREFIX_triangulation: the nodes and their triangulation, built by the
 //    firmware's own host side (firmware/plumb_fw_build.c) in float;
-//  * PREFIX_grid: the library's correction by the spline surface (or by the
-//    model, --grid-method model) resampled on a regular grid in
-//    u = ln(theta) and toolface, for the firmware's bilinear lookup;
+//  * PREFIX_grid: the library's correction by the spline surface resampled
+//    on a regular grid in u = ln(theta) and toolface, for the firmware's
+//    bilinear lookup; or, --grid-method model, the model method: the
+//    model's four parameters, which the firmware evaluates, and its gated
+//    residual on the same kind of grid;
 // and the table's identity (sensor id, table digest, schema version).
 #include <fmt/format.h>
 
@@ -29,6 +31,7 @@
 #include "plumb/digest.hpp"
 #include "plumb/error.hpp"
 #include "plumb/output_file.hpp"
+#include "plumb/residual_model.hpp"
 #include "plumb/version.hpp"
 #include "plumb_fw_build.h"
 
@@ -96,63 +99,49 @@ std::string upper(std::string s) {
 }
 
 // The library's correction (Corrector::dphi_deg with the grid's method) on
-// the grid: lines u_first + k u_step, k < lines, columns every 2 pi / cols.
-// Spline: from two steps below the lowest node (so that the rule below the
-// lowest row, continued from the grid's first two lines, is the library's
-// rule: both lines lie under the lowest row, where the library's value is
-// that rule) to one step above the top node. Model: the model corrects
-// absolutely below the lowest row (its first harmonic grows as |d0| /
-// sin(theta), docs/model.md) and above the reference row, so its lines run
-// from 3 below the lowest node's u (a factor e^3 = 20 in theta; below, the
-// inverse-sine rule through the first two lines, the model's own asymptote
-// a + c / sin(theta)) up to 90 deg (above: held). Bounds: at each column the
-// library's region bounds u_0(phi) (below -> inside) and u_top(phi) (inside ->
-// above), found by bisection on the region it reports; the model has no
-// "above" (it corrects there), so its top bound is 2 > ln(pi), above every
-// inclination.
+// the grid: lines u_first + k u_step, k < lines, columns every 2 pi / cols,
+// from two steps below the lowest node (so that the rule below the lowest
+// row, continued from the grid's first two lines, is the library's rule:
+// both lines lie under the lowest row, where the library's value is that
+// rule) to one step above the top node. The model method's grid holds only
+// its gated residual k r: the library's correction minus the model's own
+// part wrap(phi_model - phi), which the firmware computes; below the lowest
+// row the residual is held (the firmware's rule hold), above the top row it
+// is the top row's. Bounds: at each column the library's region bounds
+// u_0(phi) (below -> inside) and u_top(phi) (inside -> above), found by
+// bisection on the region it reports; the model has no "above" (it corrects
+// there), so its top bound is 2 > ln(pi), above every inclination.
 struct Grid {
   int lines = 0, cols = 0;
   float u_first = 0, u_step = 0;
   std::vector<float> v, bounds;
 };
 
-Grid resample_grid(const CalibrationTable& table, const Corrector& lib, bool model, double u_step, int cols) {
+Grid resample_grid(const CalibrationTable& table, const Corrector& lib, double u_step, int cols) {
   double u_lo = INFINITY, u_hi = -INFINITY;
   for (const auto& r : table.rows)
     for (const auto& n : r.nodes) {
       u_lo = std::min(u_lo, std::log(n.inc_deg * std::numbers::pi / 180.0));
       u_hi = std::max(u_hi, std::log(n.inc_deg * std::numbers::pi / 180.0));
     }
-  constexpr double kModelBelowU = 3.0;  // the model grid's reach under the lowest node, in u
   constexpr float kNeverAboveU = 2.0f;  // > ln(pi): no inclination is above it
-  const double u_last = model ? std::log(std::numbers::pi / 2.0) : u_hi;  // 90 deg, or the top node
+  const ResidualModel* model = lib.residual_model();
   Grid g;
   g.cols = cols;
   g.u_step = static_cast<float>(u_step);
-  g.u_first = static_cast<float>(model ? u_lo - kModelBelowU : u_lo - 2.0 * u_step);
-  g.lines = static_cast<int>(std::ceil((u_last - double(g.u_first)) / double(g.u_step))) + (model ? 1 : 2);
+  g.u_first = static_cast<float>(u_lo - 2.0 * u_step);
+  g.lines = static_cast<int>(std::ceil((u_hi - double(g.u_first)) / double(g.u_step))) + 2;
   const auto phi_of = [&](int m) { return double(float(double(m) * 2.0 * std::numbers::pi / cols)); };
   for (int k = 0; k < g.lines; ++k)
     for (int m = 0; m < cols; ++m) {
-      const double u = double(g.u_first) + double(k) * double(g.u_step);
-      g.v.push_back(static_cast<float>(lib.dphi_deg(std::exp(u), phi_of(m)).value));
+      const double theta = std::exp(double(g.u_first) + double(k) * double(g.u_step)), phi = phi_of(m);
+      double v = lib.dphi_deg(theta, phi).value;
+      if (model) {  // dphi = -e_model + k r (deg)
+        const auto e = model->toolface_error_rad(node_reading(theta, phi));
+        if (e) v += rad_to_deg(*e);
+      }
+      g.v.push_back(static_cast<float>(v));
     }
-  if (model) {
-    // The model's correction is smooth and convex in u (|d0| / sin(theta)),
-    // so the chord between two lines lies above it by h^2 / 8 f'' at mid-step:
-    // each line is lowered by half of that, (f_{k-1} - 2 f_k + f_{k+1}) / 16,
-    // which centres the bilinear grid's error (about half the worst; the
-    // minimax line of a parabola, the same at both lines). Not for the
-    // spline, whose kinks make the second difference meaningless.
-    const std::vector<float> f = g.v;
-    const auto at = [&](int k, int m) { return double(f[std::size_t(k) * std::size_t(cols) + std::size_t(m)]); };
-    for (int k = 0; k < g.lines; ++k) {
-      const int c = std::clamp(k, 1, g.lines - 2);  // the end lines take their neighbour's curvature
-      for (int m = 0; m < cols; ++m)
-        g.v[std::size_t(k) * std::size_t(cols) + std::size_t(m)] =
-            static_cast<float>(at(k, m) - (at(c - 1, m) - 2.0 * at(c, m) + at(c + 1, m)) / 16.0);
-    }
-  }
   const double u_top = double(g.u_first) + double(g.lines - 1) * double(g.u_step);
   auto bound = [&](int m, auto past) {  // smallest u where past(region) holds, to 1e-9
     double lo = double(g.u_first), hi = u_top;
@@ -183,13 +172,15 @@ std::string c_header(const CalibrationTable& t, const std::string& table_path, c
       " * table: schema {} version {}, sha256 {} (of the table's JSON as plumb writes it)\n"
       " * table made by {} from {} (sha256 {}), reference tilt {} at {:.4f} deg\n"
       " * {} rows (stand inclinations) x {} roll positions; validated by plumb export.\n"
-      " * {}_triangulation: the nodes' triangulation; {}_grid: the {} method's correction on\n"
+      " * {}_triangulation: the nodes' triangulation; {}_grid: the {} on\n"
       " * {} lines (u = ln(theta_rad) from {:.9g}, step {:.9g}) x {} toolface columns.\n"
       " * Each is sealed with its CRC-32: call plumb_fw_check once at start-up.\n",
       prefix, version_string, comment_text(table_path), comment_text(t.sensor_id), CalibrationTable::schema_name,
       CalibrationTable::schema_version, digest, comment_text(t.created_by), comment_text(t.source_file),
       comment_text(t.source_sha256), t.reference_tilt, t.reference_inc_deg, t.rows.size(), t.rows.front().nodes.size(),
-      prefix, prefix, grid_method, grid.lines, double(grid.u_first), double(grid.u_step), grid.cols);
+      prefix, prefix,
+      grid_method == "model" ? "model method: its parameters, and its gated residual" : "spline's correction",
+      grid.lines, double(grid.u_first), double(grid.u_step), grid.cols);
   if (!t.accepted_edit.empty()) h += fmt::format(" * WARNING: {}\n", comment_text(t.accepted_edit));
   if (t.limits) {
     h += fmt::format(" * limits (the paper's eq. (7) and (9)): dead zone theta_lim = {:.6g} deg (eq. 7)",
@@ -224,28 +215,32 @@ std::string c_header(const CalibrationTable& t, const std::string& table_path, c
     const plumb_fw_options& o = x.options;
     h += fmt::format(
         "\nstatic const plumb_fw_table {}_{} = {{\n"
-        "    {}u, {}u, {}, {}, {}, {},\n"
+        "    {}u, {}u, {}, {}, {}, {}, {},\n"
         "    {{{}u, {}, {}, {}, {}u}},\n"
+        "    {{{}, {}, {}, {}}},\n"
         "    {}, {}, {}, {}, {},\n"
         "    0x{:08X}u /* CRC-32 */\n}};\n",
-        prefix, name, x.schema, x.method, x.rows, x.cols, float_literal(x.u_first), float_literal(x.u_step), o.has,
-        float_literal(o.inc_lim_deg), float_literal(o.inc_min_deg), float_literal(o.max_inc_deg), o.below, phi, u, v,
-        range, rungs, x.crc32);
+        prefix, name, x.schema, x.method, x.rows, x.cols, x.strip_rungs, float_literal(x.u_first),
+        float_literal(x.u_step), o.has, float_literal(o.inc_lim_deg), float_literal(o.inc_min_deg),
+        float_literal(o.max_inc_deg), o.below, float_literal(x.model[0]), float_literal(x.model[1]),
+        float_literal(x.model[2]), float_literal(x.model[3]), phi, u, v, range, rungs, x.crc32);
   };
-  const std::size_t nodes = std::size_t(tri.rows) * std::size_t(tri.cols + 1);
+  const std::size_t nodes = std::size_t(tri.rows) * std::size_t(tri.cols + 2);
   const std::string p = prefix + "_";
-  array("tri_phi_rad", "triangulation: each row's node toolfaces, sorted, rad, and the first + 2 pi", tri.phi_rad,
-        nodes, std::size_t(tri.cols + 1));
-  array("tri_u", "triangulation: u = ln(theta_rad) of the same nodes (eq. 2)", tri.u, nodes, std::size_t(tri.cols + 1));
-  array("tri_v", "triangulation: dphi_ij of the same nodes, deg (eq. 5)", tri.v, nodes, std::size_t(tri.cols + 1));
+  array("tri_phi_rad",
+        "triangulation: each row's node toolfaces, rad: its last - 2 pi, its nodes sorted, its first + 2 pi",
+        tri.phi_rad, nodes, std::size_t(tri.cols + 2));
+  array("tri_u", "triangulation: u = ln(theta_rad) of the same nodes (eq. 2)", tri.u, nodes, std::size_t(tri.cols + 2));
+  array("tri_v", "triangulation: dphi_ij of the same nodes, deg (eq. 5)", tri.v, nodes, std::size_t(tri.cols + 2));
   array("tri_rungs", "triangulation: per strip and rung, lower (phi, u, v), upper (phi, u, v), plane dv/dphi, dv/du",
-        tri.rungs, std::size_t(tri.rows - 1) * std::size_t(2 * tri.cols + 1) * PLUMB_FW_RUNG_FLOATS,
+        tri.rungs, std::size_t(tri.rows - 1) * std::size_t(tri.strip_rungs) * PLUMB_FW_RUNG_FLOATS,
         PLUMB_FW_RUNG_FLOATS);
   table("triangulation", tri, (p + "tri_phi_rad").c_str(), (p + "tri_u").c_str(), (p + "tri_v").c_str(), "NULL",
         (p + "tri_rungs").c_str());
   array("grid_v",
-        fmt::format("grid: the {} method's dphi, deg, line by line (u), column by column (toolface)", grid_method)
-            .c_str(),
+        grid_method == "model"
+            ? "grid: the model method's gated residual k r, deg, line by line (u), column by column (toolface)"
+            : "grid: the spline's dphi, deg, line by line (u), column by column (toolface)",
         grid.v.data(), grid.v.size(), std::size_t(grid.cols));
   array("grid_bounds", "grid: per column the lowest row's u, then the top row's u (the regions)", grid.bounds.data(),
         grid.bounds.size(), std::size_t(grid.cols));
@@ -308,14 +303,22 @@ void run_export(const ExportOptions& o) {
     throw DataError(o.table, 0,
                     fmt::format("the firmware's triangulation refuses the table in float ({}, row {}, position {})",
                                 plumb_fw_error_name(rc), build->error_row, build->error_col));
-  const Grid grid = resample_grid(table, lib, model, o.grid_u_step, o.grid_cols);
+  const Grid grid = resample_grid(table, lib, o.grid_u_step, o.grid_cols);
   plumb_fw_table g{};
-  g.method = PLUMB_FW_GRID;
+  g.method = model ? PLUMB_FW_MODEL : PLUMB_FW_GRID;
   g.rows = grid.lines;
   g.cols = grid.cols;
   g.u_first = grid.u_first;
   g.u_step = grid.u_step;
   g.options = options;
+  if (model) {  // the residual is held below the lowest row; the model's parameters
+    g.options.below = PLUMB_FW_BELOW_HOLD;
+    const ResidualModel& m = *lib.residual_model();
+    for (int k = 0; k < 2; ++k) {
+      g.model[k] = static_cast<float>(m.d0[std::size_t(k)]);
+      g.model[2 + k] = static_cast<float>(m.mu[std::size_t(k)]);
+    }
+  }
   g.v = grid.v.data();
   g.u_range = grid.bounds.data();
   plumb_fw_seal(&g);
@@ -338,8 +341,8 @@ void add_export(CLI::App& app) {
   cmd->add_option("--grid-cols", o->grid_cols, "grid columns in toolface")->capture_default_str();
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->footer(
-      "Writes static const plumb_fw_table PREFIX_triangulation and PREFIX_grid (the spline's or the model's\n"
-      "correction on a regular grid), each sealed with a CRC-32, and PREFIX_SENSOR_ID, _TABLE_SHA256, "
+      "Writes static const plumb_fw_table PREFIX_triangulation and PREFIX_grid (the spline's correction on a\n"
+      "regular grid, or the model method: its parameters and its residual on that grid), each sealed with a CRC-32, and PREFIX_SENSOR_ID, _TABLE_SHA256, "
       "_TABLE_SCHEMA_VERSION.\n"
       "Check them with plumb_fw_check, correct with plumb_fw_correct (firmware/plumb_fw.h; docs/firmware.md).");
   cmd->callback([o] { run_export(*o); });

@@ -1,11 +1,13 @@
 /* harness.c - the on-target test of the firmware corrector (test
  * firmware_qemu, tests/test_firmware_qemu.cpp): checks the exported tables
- * (plumb_table.h and plumb_model.h, written by plumb export, the second with
- * --grid-method model) with plumb_fw_check, corrects a dense set of frames
- * with the triangulation, the spline's grid and the model's grid, and prints every frame and result as the
- * hexadecimal bit patterns of its floats, so that the host reads back
- * exactly what the core computed. Built with PLUMB_FW_HARNESS_TIMING, it
- * instead corrects 96 of the frames with the first two tables between the markers
+ * (plumb_table.h, plumb_model.h and plumb_outside.h, written by plumb
+ * export, the last two with --grid-method model, the third of another
+ * sensor's table) with plumb_fw_check, corrects a dense set of frames with
+ * the triangulation, the spline's grid and the two model tables, and prints
+ * every frame and result as the hexadecimal bit patterns of its floats, so
+ * that the host reads back exactly what the core computed. Built with
+ * PLUMB_FW_HARNESS_TIMING, it instead corrects 96 of the frames with each
+ * table between the markers
  * harness_timing_begin / harness_timing_end, which the host counts in
  * QEMU's instruction trace (-singlestep -d exec,nochain: one line per
  * instruction executed).
@@ -19,13 +21,14 @@
 #include <math.h>
 
 #include "plumb_fw.h"
-#include "plumb_model.h" /* the same table exported with --grid-method model */
+#include "plumb_model.h"   /* the same table exported with --grid-method model */
+#include "plumb_outside.h" /* another sensor's table, --grid-method model */
 #include "plumb_table.h"
 
-static const float incs_deg[] = {0.03f, 0.08f, 0.15f, 0.22f, 0.3f,  0.5f,  0.8f,  1.3f,
-                                 2.0f,  3.0f,  5.0f,  8.0f,  12.0f, 15.0f, 18.0f, 25.0f};
+static const float incs_deg[] = {0.03f, 0.035f, 0.05f, 0.08f, 0.15f, 0.22f, 0.3f,  0.5f,  0.8f,
+                                 1.3f,  2.0f,   3.0f,  5.0f,  8.0f,  12.0f, 15.0f, 18.0f, 25.0f};
 #define N_INC (sizeof incs_deg / sizeof incs_deg[0])
-#define N_TABLES 3
+#define N_TABLES 4
 #define N_TF 104 /* 100 toolfaces every 3.6 deg and 4 near the seam */
 
 #ifndef PLUMB_FW_HARNESS_TIMING
@@ -68,12 +71,14 @@ __attribute__((noinline)) void harness_timing_begin(void) { __asm__ volatile("" 
 __attribute__((noinline)) void harness_timing_end(void) { __asm__ volatile("" ::: "memory"); }
 
 int main(void) {
-  const plumb_fw_table* tables[N_TABLES] = {&plumb_table_triangulation, &plumb_table_grid, &plumb_model_grid};
+  const plumb_fw_table* tables[N_TABLES] = {&plumb_table_triangulation, &plumb_table_grid, &plumb_model_grid,
+                                            &plumb_outside_grid};
   unsigned i, k, m;
   volatile float sink = 0.0f;
   /* the second header's triangulation is the first's (the grid's method does not change it) */
   if (plumb_fw_check(&plumb_model_triangulation) != PLUMB_FW_OK ||
-      plumb_model_triangulation.crc32 != plumb_table_triangulation.crc32) {
+      plumb_model_triangulation.crc32 != plumb_table_triangulation.crc32 ||
+      plumb_fw_check(&plumb_outside_triangulation) != PLUMB_FW_OK) {
     harness_write("CHECK FAILED\n");
     return 1;
   }
@@ -113,11 +118,11 @@ int main(void) {
    * the top) per table, prepared first; the trace counts what lies between
    * the two markers (the corrections and the loop, about 10 instructions a
    * frame). */
-  for (m = 0; m < 2; ++m) {
+  for (m = 0; m < N_TABLES; ++m) {
     static float gs[96][3], bs[96][3];
     unsigned n_frames;
     plumb_fw_result r;
-    for (n_frames = 0, i = 1; i < N_INC; i += 6)
+    for (n_frames = 0, i = 3; i < N_INC; i += 6)
       for (k = 0; k < 32; ++k, ++n_frames) frame((int)i, (int)k, gs[n_frames], bs[n_frames]);
     harness_timing_begin();
     for (k = 0; k < n_frames; ++k) {
