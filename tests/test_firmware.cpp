@@ -1,9 +1,10 @@
 // The freestanding firmware corrector (firmware/plumb_fw.h) against the
 // library it ports, on the host: plumb_fw_correct against
 // plumb::Corrector::correct_reading with InterpolationMethod::triangulation
-// (the same answers as the library, to float rounding) and, for the exported
-// grid, with InterpolationMethod::spline (within its measured bounds;
-// docs/firmware.md). The same on an emulated Cortex-M4F: test_firmware_qemu.
+// (the same answers as the library, to float rounding), for the exported
+// grid with InterpolationMethod::spline (within its measured bounds;
+// docs/firmware.md) and for the exported model method with
+// InterpolationMethod::model (within 1e-3 deg from the model's limit up). The same on an emulated Cortex-M4F: test_firmware_qemu.
 // Tables come from the virtual stand through the CLI, as a user makes them
 // (plumb simulate stand, plumb calibrate with limits); orientations from the
 // rotation-matrix forward model (tests/forward_model.hpp). The exported C
