@@ -335,7 +335,7 @@ void add_export(CLI::App& app) {
   cmd->add_option("--format", o->format, "output format: c-header")->required();
   cmd->add_option("-o,--output", o->output, "header to write; - for stdout")->required();
   cmd->add_option("--prefix", o->prefix, "C name of the tables; macros are its upper case")->capture_default_str();
-  cmd->add_option("--grid-method", o->grid_method, "the correction the grid holds: spline or model")
+  cmd->add_option("--grid-method", o->grid_method, "PREFIX_grid: spline (its correction on the grid) or model (the model method)")
       ->capture_default_str();
   cmd->add_option("--grid-u-step", o->grid_u_step, "grid step in ln(theta)")->capture_default_str();
   cmd->add_option("--grid-cols", o->grid_cols, "grid columns in toolface")->capture_default_str();
