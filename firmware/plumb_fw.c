@@ -242,7 +242,7 @@ static float evaluate(const plumb_fw_table* t, float theta_rad, float phi_rad, i
  * library adds no model correction; here atan2f(0, 0) gives some angle: a
  * single point, as arbitrary as the correction around it. */
 static float model_dphi(const float* m, const float e[3], float st) {
-  const float q = st * st / (1.0f + e[2]); /* 1 - z without cancellation: 1 - z^2 = x^2 + y^2 */
+  const float q = st * st / (1.0f + e[2]);     /* 1 - z without cancellation: 1 - z^2 = x^2 + y^2 */
   float l1 = 0.0f, dx = 0.0f, dy = 0.0f, X, Y; /* l1 = lambda - 1 */
   int pass;
   for (pass = 0; pass < 3; ++pass) {
@@ -290,7 +290,7 @@ int plumb_fw_correct(const plumb_fw_table* t, const float g[3], const float b[3]
   *out = zero;
   if (!length3(g, &out->g_total)) return PLUMB_FW_E_READING;
   if (!(b && length3(b, &out->b_total))) flags = PLUMB_FW_NO_MAGNETIC;
-  for (k = 0; k < 3; ++k) e[k] = g[k] / out->g_total; /* the unit reading */
+  for (k = 0; k < 3; ++k) e[k] = g[k] / out->g_total;       /* the unit reading */
   inc_rad = atan2f(sqrtf(g[0] * g[0] + g[1] * g[1]), g[2]); /* eq. (2) */
   st = sinf(inc_rad);
   ct = cosf(inc_rad);
@@ -300,7 +300,7 @@ int plumb_fw_correct(const plumb_fw_table* t, const float g[3], const float b[3]
     return PLUMB_FW_OK;
   }
   out->tf_deg = tf_deg = toolface_deg(g[0], g[1]); /* eq. (1) */
-  tf_rad = tf_deg / PLUMB_FW_DEG; /* < 2 pi: the largest float below 360 deg gives 6.2831848 */
+  tf_rad = tf_deg / PLUMB_FW_DEG;                  /* < 2 pi: the largest float below 360 deg gives 6.2831848 */
 
   /* Corrector::correct_reading; the region's flag is 1 << region (CORRECTED,
    * EXTRAPOLATED, PASSED_THROUGH) */

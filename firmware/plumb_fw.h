@@ -136,10 +136,10 @@ typedef struct plumb_fw_table {
   int32_t rows;
   int32_t cols;
   int32_t strip_rungs; /* triangulation only (else 0): rungs per strip, K */
-  float u_first; /* grid and model only (else 0) */
-  float u_step;  /* grid and model only (else 0) */
+  float u_first;       /* grid and model only (else 0) */
+  float u_step;        /* grid and model only (else 0) */
   plumb_fw_options options;
-  float model[4]; /* model only (else 0): d0_x, d0_y, mu_x, mu_y */
+  float model[4];       /* model only (else 0): d0_x, d0_y, mu_x, mu_y */
   const float* phi_rad; /* triangulation only */
   const float* u;       /* triangulation only */
   const float* v;

@@ -4,12 +4,11 @@
 // (the same answers as the library, to float rounding), for the exported
 // grid with InterpolationMethod::spline (within its measured bounds;
 // docs/firmware.md) and for the exported model method with
-// InterpolationMethod::model (within 1e-3 deg from the model's limit up). The same on an emulated Cortex-M4F: test_firmware_qemu.
-// Tables come from the virtual stand through the CLI, as a user makes them
-// (plumb simulate stand, plumb calibrate with limits); orientations from the
-// rotation-matrix forward model (tests/forward_model.hpp). The exported C
-// header (plumb export --format c-header), written at build time and compiled
-// as C99 (firmware_header_table.c), holds the tables plumb_fw_check accepts.
+// InterpolationMethod::model (within 1e-3 deg from the model's limit up). The same on an emulated Cortex-M4F:
+// test_firmware_qemu. Tables come from the virtual stand through the CLI, as a user makes them (plumb simulate stand,
+// plumb calibrate with limits); orientations from the rotation-matrix forward model (tests/forward_model.hpp). The
+// exported C header (plumb export --format c-header), written at build time and compiled as C99
+// (firmware_header_table.c), holds the tables plumb_fw_check accepts.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -438,8 +437,8 @@ TEST(FirmwareHeader, TriangulationIsTheBuildOfTheTableInFloat) {
         EXPECT_NEAR(strip[r * PLUMB_FW_RUNG_FLOATS + c] + shift, strip[(r + n) * PLUMB_FW_RUNG_FLOATS + c], 1e-5);
       }
   }
-  std::printf("triangulation: %d rungs per strip (2 J + 1 = %d, padded by %d on either side)\n", h.strip_rungs,
-              n + 1, e);
+  std::printf("triangulation: %d rungs per strip (2 J + 1 = %d, padded by %d on either side)\n", h.strip_rungs, n + 1,
+              e);
   EXPECT_EQ(h.options.has, PLUMB_FW_HAS_INC_LIM | PLUMB_FW_HAS_INC_MIN);
   EXPECT_EQ(h.options.inc_lim_deg, float(table.limits->inc_lim_deg));
 }
@@ -536,8 +535,8 @@ ModelComparison compare_model(const plumb_fw_table& fw, const plumb::Corrector& 
       EXPECT_EQ(plumb_fw_correct(&fw, g, b, &r), PLUMB_FW_OK);
       const LibraryResult want = library_result(lib, {double(g[0]), double(g[1]), double(g[2])},
                                                 plumb::Vec3<double>{double(b[0]), double(b[1]), double(b[2])});
-      const double d = std::max(angle_diff_deg(r.tf_corr_deg, want.tf_corr_deg),
-                                angle_diff_deg(r.azi_corr_deg, want.azi_corr_deg));
+      const double d =
+          std::max(angle_diff_deg(r.tf_corr_deg, want.tf_corr_deg), angle_diff_deg(r.azi_corr_deg, want.azi_corr_deg));
       if (want.inc_deg < limit_deg) {
         c.worst_below_limit = std::max(c.worst_below_limit, d);
         continue;
@@ -563,14 +562,15 @@ void report_model(const ModelComparison& c, const std::string& what, double limi
   const auto& e = plumb::test::kModelBandEdgesDeg;
   for (std::size_t b = 0; b <= std::size(e); ++b) {
     EXPECT_LT(c.worst_band[b], plumb::test::kModelBoundDeg) << what << " band " << b;
-    std::printf("%s, inc %.4f to %.2f deg: worst |tf_corr, azi_corr firmware - library model| %.2e deg\n",
-                what.c_str(), b == 0 ? limit_deg : e[b - 1], b == std::size(e) ? 90.0 : e[b], c.worst_band[b]);
+    std::printf("%s, inc %.4f to %.2f deg: worst |tf_corr, azi_corr firmware - library model| %.2e deg\n", what.c_str(),
+                b == 0 ? limit_deg : e[b - 1], b == std::size(e) ? 90.0 : e[b], c.worst_band[b]);
   }
-  std::printf("%s: %zu readings (%zu extrapolated, %zu passed through, %zu with another region bit); below the "
-              "model's limit %.4f deg: worst %.2e deg (not held); %zu readings where one float step moves the "
-              "library's answer by more than %.0e deg: worst %.2e deg (not held)\n",
-              what.c_str(), c.n, c.extrapolated, c.passed, c.region_differs, limit_deg, c.worst_below_limit, c.ill,
-              plumb::test::kModelIllConditionedDeg, c.worst_ill);
+  std::printf(
+      "%s: %zu readings (%zu extrapolated, %zu passed through, %zu with another region bit); below the "
+      "model's limit %.4f deg: worst %.2e deg (not held); %zu readings where one float step moves the "
+      "library's answer by more than %.0e deg: worst %.2e deg (not held)\n",
+      what.c_str(), c.n, c.extrapolated, c.passed, c.region_differs, limit_deg, c.worst_below_limit, c.ill,
+      plumb::test::kModelIllConditionedDeg, c.worst_ill);
   EXPECT_LT(c.ill, 20u) << what;  // a handful, near theta = |d0|
 }
 
@@ -595,8 +595,7 @@ TEST(FirmwareHeader, ModelCorrectsAsTheLibrarysModelWithin1e3DegFromItsLimitUp) 
     EXPECT_GT(c.extrapolated, c.n / 20);  // below the lowest row, down to the limit
     EXPECT_EQ(c.passed, 0u);              // the model corrects above the reference row too
     EXPECT_LT(c.region_differs, c.n / 500);
-    report_model(c, table.sensor_id == "outside" ? "model, outside_model sensor" : "model, default sensor",
-                 limit_deg);
+    report_model(c, table.sensor_id == "outside" ? "model, outside_model sensor" : "model, default sensor", limit_deg);
   }
 }
 

@@ -108,8 +108,9 @@ TEST(FirmwareOnQemu, BothMethodsAgreeWithTheLibraryAndTheHostBuild) {
                                 PLUMB_FW_TABLE_JSON);
   const plumb::Corrector model(table, {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, {}},
                                PLUMB_FW_TABLE_JSON);
-  const plumb::Corrector model_outside(
-      outside, {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, {}}, PLUMB_FW_OUTSIDE_TABLE_JSON);
+  const plumb::Corrector model_outside(outside,
+                                       {plumb::InterpolationMethod::model, plumb::Extrapolation::inverse_sine, {}},
+                                       PLUMB_FW_OUTSIDE_TABLE_JSON);
   const plumb::Corrector* lib[kTables] = {&tri, &spline, &model, &model_outside};
   const plumb_fw_table* host[kTables] = {fw_header_triangulation(), fw_header_grid(), fw_header_model(),
                                          fw_header_outside_model()};
@@ -138,7 +139,9 @@ TEST(FirmwareOnQemu, BothMethodsAgreeWithTheLibraryAndTheHostBuild) {
         ++below_limit[m];
         worst_below_limit[m] = std::max(worst_below_limit[m], d);
       } else {
-        const double bound = m == 0 ? 5e-4 : m == 1 ? plumb::test::grid_bound_deg(inc_deg) : plumb::test::kModelBoundDeg;
+        const double bound = m == 0   ? 5e-4
+                             : m == 1 ? plumb::test::grid_bound_deg(inc_deg)
+                                      : plumb::test::kModelBoundDeg;
         EXPECT_LT(d, bound) << name[m] << " inc " << inc_deg;
         // worst: the triangulation and the model everywhere they are held, the spline's grid from 5 deg up
         if (m != 1 || inc_deg >= 5.0) worst_lib[m] = std::max(worst_lib[m], d);
@@ -178,15 +181,18 @@ TEST(FirmwareOnQemu, BothMethodsAgreeWithTheLibraryAndTheHostBuild) {
     for (std::size_t b = 0; b < std::size(e); ++b)  // the frames reach 25 deg: the last band [30, 90] has none
       std::printf("  %s, inc %.4f to %.2f deg: worst |target - library model| %.2e deg\n", name[m],
                   b == 0 ? model_limit_deg[m] : e[b - 1], std::min(e[b], 25.0), worst_model_band[m][b]);
-    std::printf("  %s: %zu frames below its limit %.4f deg, worst there %.2e deg (not held)\n", name[m],
-                below_limit[m], model_limit_deg[m], worst_below_limit[m]);
+    std::printf("  %s: %zu frames below its limit %.4f deg, worst there %.2e deg (not held)\n", name[m], below_limit[m],
+                model_limit_deg[m], worst_below_limit[m]);
   }
-  std::printf("on QEMU mps2-an386 (Cortex-M4F), %zu frames (%zu below the lowest node, %zu inside, %zu above, %zu at "
-              "the 0/360 seam):\n",
-              frames.size(), below, inside, above, seam);
+  std::printf(
+      "on QEMU mps2-an386 (Cortex-M4F), %zu frames (%zu below the lowest node, %zu inside, %zu above, %zu at "
+      "the 0/360 seam):\n",
+      frames.size(), below, inside, above, seam);
   for (int m = 0; m < kTables; ++m)
     std::printf("  %s: worst |target - library| %.2e deg%s, |target - host build| %.2e deg\n", name[m], worst_lib[m],
-                m == 1 ? " from 5 deg up (band bounds below)" : m >= 2 ? " from the model's limit up" : "",
+                m == 1   ? " from 5 deg up (band bounds below)"
+                : m >= 2 ? " from the model's limit up"
+                         : "",
                 worst_host[m]);
 }
 

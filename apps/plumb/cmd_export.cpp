@@ -335,14 +335,16 @@ void add_export(CLI::App& app) {
   cmd->add_option("--format", o->format, "output format: c-header")->required();
   cmd->add_option("-o,--output", o->output, "header to write; - for stdout")->required();
   cmd->add_option("--prefix", o->prefix, "C name of the tables; macros are its upper case")->capture_default_str();
-  cmd->add_option("--grid-method", o->grid_method, "PREFIX_grid: spline (its correction on the grid) or model (the model method)")
+  cmd->add_option("--grid-method", o->grid_method,
+                  "PREFIX_grid: spline (its correction on the grid) or model (the model method)")
       ->capture_default_str();
   cmd->add_option("--grid-u-step", o->grid_u_step, "grid step in ln(theta)")->capture_default_str();
   cmd->add_option("--grid-cols", o->grid_cols, "grid columns in toolface")->capture_default_str();
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->footer(
       "Writes static const plumb_fw_table PREFIX_triangulation and PREFIX_grid (the spline's correction on a\n"
-      "regular grid, or the model method: its parameters and its residual on that grid), each sealed with a CRC-32, and PREFIX_SENSOR_ID, _TABLE_SHA256, "
+      "regular grid, or the model method: its parameters and its residual on that grid), each sealed with a CRC-32, "
+      "and PREFIX_SENSOR_ID, _TABLE_SHA256, "
       "_TABLE_SCHEMA_VERSION.\n"
       "Check them with plumb_fw_check, correct with plumb_fw_correct (firmware/plumb_fw.h; docs/firmware.md).");
   cmd->callback([o] { run_export(*o); });
