@@ -117,8 +117,13 @@ add_custom_command(OUTPUT ${fw_table_dir}/plumb_table.h ${fw_table_dir}/plumb_mo
   DEPENDS plumb_cli ${PROJECT_SOURCE_DIR}/examples/sensors/outside_model.json
   COMMENT "plumb simulate stand | calibrate | export --format c-header -> ${fw_table_dir}/plumb_table.h"
   VERBATIM)
-add_library(firmware_header_table STATIC firmware_header_table.c ${fw_table_dir}/plumb_table.h
-  ${fw_table_dir}/plumb_model.h ${fw_table_dir}/plumb_outside.h)
+# One target drives the command; everything that reads its files depends on
+# that target, so that a parallel build runs the command once (two targets
+# that each list the files would each run it, at the same time).
+add_custom_target(firmware_table_files DEPENDS ${fw_table_dir}/plumb_table.h ${fw_table_dir}/plumb_model.h
+  ${fw_table_dir}/plumb_outside.h ${fw_table_dir}/table.json ${fw_table_dir}/table_outside.json)
+add_library(firmware_header_table STATIC firmware_header_table.c)
+add_dependencies(firmware_header_table firmware_table_files)
 set_target_properties(firmware_header_table PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
 target_include_directories(firmware_header_table PRIVATE ${fw_table_dir})
 target_compile_options(firmware_header_table PRIVATE $<$<C_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Werror -pedantic>)
@@ -164,6 +169,7 @@ if(PLUMB_BUILD_FIRMWARE_CROSS)
     COMMENT "Cortex-M4F: the on-target test images for QEMU mps2-an386"
     VERBATIM)
   add_custom_target(firmware_qemu_images ALL DEPENDS ${qemu_dir}/image.elf ${qemu_dir}/timing.elf)
+  add_dependencies(firmware_qemu_images firmware_table_files)
   plumb_test(test_firmware_qemu test_firmware_qemu.cpp SUITES FirmwareOnQemu)
   add_dependencies(test_firmware_qemu firmware_qemu_images)
   target_link_libraries(test_firmware_qemu PRIVATE firmware_header_table plumb::plumb_fw)
