@@ -105,7 +105,7 @@ CliResult run_plumb(const std::vector<std::string>& args, const std::string& std
 std::string plumb_executable() { return PLUMB_EXE; }
 
 CliResult run_plumb_io(const std::vector<std::string>& args, const std::string& stdout_path, int signal,
-                       int signal_after_ms) {
+                       const std::function<bool()>& signal_when) {
   TempDir io;
   const std::string out_path = stdout_path.empty() ? io.file("stdout") : stdout_path;
   const std::string err_path = io.file("stderr");
@@ -133,8 +133,8 @@ CliResult run_plumb_io(const std::vector<std::string>& args, const std::string& 
   posix_spawnattr_destroy(&attr);
   if (rc != 0) throw std::runtime_error("cannot run " + std::string(PLUMB_EXE));
   if (signal > 0) {
-    const timespec delay{signal_after_ms / 1000, (signal_after_ms % 1000) * 1000000L};
-    nanosleep(&delay, nullptr);
+    const timespec poll{0, 2000000L};
+    for (int k = 0; k < 30000 && signal_when && !signal_when(); ++k) nanosleep(&poll, nullptr);
     ::kill(pid, signal);
   }
   int status = 0;

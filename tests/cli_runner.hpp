@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,10 +27,10 @@ std::string plumb_executable();
 /// Runs PLUMB_EXE with `args`, standard input /dev/null, standard output
 /// into `stdout_path` (e.g. /dev/full; empty: captured into out), standard
 /// error captured; every signal at its default action. With `signal` > 0,
-/// sends it `signal_after_ms` after the start (while it runs) and reports
-/// how it ended.
+/// sends it once `signal_when()` is true (polled every 2 ms from the start,
+/// for at most 60 s; an empty function: at once) and reports how it ended.
 CliResult run_plumb_io(const std::vector<std::string>& args, const std::string& stdout_path, int signal = 0,
-                       int signal_after_ms = 0);
+                       const std::function<bool()>& signal_when = {});
 
 /// A fresh empty directory for one test, removed at destruction.
 class TempDir {

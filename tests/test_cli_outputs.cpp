@@ -357,30 +357,47 @@ TEST_F(CliOutputs, MetadataWithLineBreaksKeepsEveryOutputReadable) {
   EXPECT_EQ(r.err, "plumb: error: " + d.path().string() + "/no\\nsuch.csv: cannot open for reading\n");
 }
 
-// A large run interrupted by SIGINT, SIGTERM or SIGHUP: it ends by that
-// signal, no temporary file is left, the previous output is untouched.
+// A run interrupted by SIGINT, SIGTERM or SIGHUP once its temporary output
+// is there: it ends by that signal, no temporary file is left, the previous
+// output is untouched. correct and angles read a FIFO that the test holds
+// open (O_RDWR: opening it does not block, and it never ends) with a header
+// and a few rows in it, so that they are still running when the signal comes
+// however fast they are (a 1,000,000-row file was read to its end before a
+// fixed delay once the block path got faster); simulate stationary writes
+// 1.25 million samples (0.6 s of writing).
 TEST_F(CliOutputs, SignalsRemoveTheTemporaryFile) {
   TempDir d;
-  const std::string big = d.file("big.csv");
-  {
-    std::ofstream out(big, std::ios::binary);
-    out << "gx,gy,gz\n";
-    for (int i = 0; i < 1'000'000; ++i) out << "0.0" << i % 97 << ",0.02,9.81\n";
-  }
+  std::string rows = "gx,gy,gz\n";
+  for (int i = 0; i < 200; ++i) rows += "0.0" + std::to_string(i % 97) + ",0.02,9.81\n";
   const std::vector<std::vector<std::string>> runs = {
-      {"correct", f("table.json"), big, "--threads", "2", "-o"},
-      {"angles", big, "--threads", "2", "-o"},
-      {"simulate", "stationary", "--duration", "100000", "-o"},
+      {"correct", f("table.json"), "FIFO", "--threads", "2", "-o"},
+      {"angles", "FIFO", "--threads", "2", "-o"},
+      {"simulate", "stationary", "--duration", "20000", "-o"},
   };
+  int n = 0;
   for (const auto& run : runs) {
     for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
       SCOPED_TRACE(run.front() + " " + strsignal(sig));
       TempDir out;
       const std::string prev = out.write("out.csv", "previous\n");
+      const std::string fifo = d.file("in" + std::to_string(n++) + ".csv");
+      ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0) << std::strerror(errno);
+      const int hold = open(fifo.c_str(), O_RDWR);
+      ASSERT_GE(hold, 0) << std::strerror(errno);
+      ASSERT_EQ(write(hold, rows.data(), rows.size()), static_cast<ssize_t>(rows.size()));
       std::vector<std::string> args = run;
+      std::replace(args.begin(), args.end(), std::string("FIFO"), fifo);
       args.push_back(prev);
-      const CliResult r = run_plumb_io(args, "", sig, 300);
+      // The signal goes once the temporary output is there.
+      bool seen_temp = false;
+      const CliResult r = run_plumb_io(args, "", sig, [&] {
+        for (const std::string& name : list_dir(out.path()))
+          if (name.rfind(".out.csv.tmp", 0) == 0) seen_temp = true;
+        return seen_temp;
+      });
+      close(hold);
       EXPECT_EQ(r.signal, sig) << "exit " << r.exit_code << ": " << r.err;
+      EXPECT_TRUE(seen_temp);
       EXPECT_EQ(read_file(prev), "previous\n");
       EXPECT_EQ(list_dir(out.path()), std::vector<std::string>{"out.csv"});
     }
