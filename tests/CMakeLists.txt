@@ -97,7 +97,8 @@ set(fw_table_dir ${CMAKE_CURRENT_BINARY_DIR}/firmware_table)
 # plumb_outside.h: a sensor with a transverse nonlinearity the model lacks
 # (examples/sensors/outside_model.json, seed 3), whose table has the axial
 # tilt mu fitted and the residual's gate open in four rows: the model
-# method's every part at work.
+# method's every part at work (exported with the default columns: 720, as
+# the gate is open).
 add_custom_command(OUTPUT ${fw_table_dir}/plumb_table.h ${fw_table_dir}/plumb_model.h ${fw_table_dir}/table.json
   ${fw_table_dir}/plumb_outside.h ${fw_table_dir}/table_outside.json
   COMMAND ${CMAKE_COMMAND} -E make_directory ${fw_table_dir}
@@ -112,8 +113,7 @@ add_custom_command(OUTPUT ${fw_table_dir}/plumb_table.h ${fw_table_dir}/plumb_mo
   COMMAND plumb_cli calibrate ${fw_table_dir}/stand_outside.csv -o ${fw_table_dir}/table_outside.json
     --sensor-id outside --sigma 1.274e-4,1.223e-4,1.211e-4 --inc-accuracy 0.15
   COMMAND plumb_cli export ${fw_table_dir}/table_outside.json --format c-header --grid-method model
-    --prefix plumb_outside --grid-cols 720
-    -o ${fw_table_dir}/plumb_outside.h
+    --prefix plumb_outside -o ${fw_table_dir}/plumb_outside.h
   DEPENDS plumb_cli ${PROJECT_SOURCE_DIR}/examples/sensors/outside_model.json
   COMMENT "plumb simulate stand | calibrate | export --format c-header -> ${fw_table_dir}/plumb_table.h"
   VERBATIM)

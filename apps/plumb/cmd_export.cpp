@@ -41,7 +41,7 @@ namespace {
 struct ExportOptions {
   std::string table, format, output, prefix = "plumb_table", grid_method = "spline";
   double grid_u_step = 0.04;  // ln(theta) step of the grid's lines
-  int grid_cols = 360;        // toolface columns of the grid (every 1 deg)
+  int grid_cols = 0;          // toolface columns of the grid; 0: 360 (every 1 deg), 720 for a model with an open gate
   bool accept_edited_table = false;
 };
 
@@ -256,7 +256,7 @@ void run_export(const ExportOptions& o) {
     throw UsageError(fmt::format("--grid-u-step: {} is not in [0.001, 1]", o.grid_u_step));
   if (o.grid_method != "spline" && o.grid_method != "model")
     throw UsageError(fmt::format("--grid-method: '{}' is not one of spline, model", o.grid_method));
-  if (o.grid_cols < 8 || o.grid_cols > 1440)
+  if (o.grid_cols != 0 && (o.grid_cols < 8 || o.grid_cols > 1440))
     throw UsageError(fmt::format("--grid-cols: {} is not in [8, 1440]", o.grid_cols));
   const CalibrationTable table = load_table(o.table, o.accept_edited_table);
   const std::size_t rows = table.rows.size();
@@ -303,7 +303,19 @@ void run_export(const ExportOptions& o) {
     throw DataError(o.table, 0,
                     fmt::format("the firmware's triangulation refuses the table in float ({}, row {}, position {})",
                                 plumb_fw_error_name(rc), build->error_row, build->error_col));
-  const Grid grid = resample_grid(table, lib, o.grid_u_step, o.grid_cols);
+  // The default columns: every 1 deg; for the model with a residual (a row
+  // whose gate is open) every 0.5 deg, because the residual's spline has
+  // kinks in toolface that 360 columns follow only to 1.7e-3 deg
+  // (docs/firmware.md, Accuracy).
+  int grid_cols = o.grid_cols;
+  if (grid_cols == 0) {
+    const auto& rows_of = lib.residual_model();
+    const bool open_gate =
+        model && rows_of &&
+        std::any_of(rows_of->rows.begin(), rows_of->rows.end(), [](const ResidualModelRow& r) { return r.gate > 0; });
+    grid_cols = open_gate ? 720 : 360;
+  }
+  const Grid grid = resample_grid(table, lib, o.grid_u_step, grid_cols);
   plumb_fw_table g{};
   g.method = model ? PLUMB_FW_MODEL : PLUMB_FW_GRID;
   g.rows = grid.lines;
@@ -339,7 +351,9 @@ void add_export(CLI::App& app) {
                   "PREFIX_grid: spline (its correction on the grid) or model (the model method)")
       ->capture_default_str();
   cmd->add_option("--grid-u-step", o->grid_u_step, "grid step in ln(theta)")->capture_default_str();
-  cmd->add_option("--grid-cols", o->grid_cols, "grid columns in toolface")->capture_default_str();
+  cmd->add_option("--grid-cols", o->grid_cols,
+                  "grid columns in toolface, in [8, 1440] (default 360; 720 for --grid-method model when the "
+                  "residual's gate is open in a row)");
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->footer(
       "Writes static const plumb_fw_table PREFIX_triangulation and PREFIX_grid (the spline's correction on a\n"
