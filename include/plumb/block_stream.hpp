@@ -28,7 +28,10 @@ namespace plumb {
 
 struct BlockStreamOptions {
   unsigned threads = 1;                            ///< workers; 1: all in the calling thread
-  std::size_t block_bytes = std::size_t(1) << 20;  ///< a block's size before it is cut at a line end
+  /// A block's size before it is cut at a line end: 256 KiB, so that a
+  /// block, its output text and its parsed columns stay in one core's cache
+  /// (1 MiB took a tenth more CPU, docs/performance.md).
+  std::size_t block_bytes = std::size_t(1) << 18;
 };
 
 /// One block of the input: whole lines, each ended by '\n' except perhaps
