@@ -843,7 +843,6 @@ void write_las(std::ostream& out, const LasFile& las, const std::vector<LasAppen
     }
   }
   out.write(block.data(), static_cast<std::streamsize>(block.size()));
-  if (!out) throw DataError(las.file, 0, "cannot write the LAS file");
 }
 
 }  // namespace plumb

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
 #include <random>
 #include <vector>
 
@@ -63,9 +64,23 @@ void unlist_temp(int slot) {
   if (slot >= 0) live_slots[slot].state.store(0);
 }
 
+// The signals that remove the live temporary files: those that end a
+// program by default and that a user, a terminal, a pipe or `ulimit -f`
+// send to one that runs too long or writes too much.
+constexpr int cleanup_signals[] = {SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGXFSZ};
+
+sigset_t cleanup_signal_set() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : cleanup_signals) sigaddset(&set, sig);
+  return set;
+}
+
 // Async-signal-safe: atomic loads, unlink(2), signal(2), raise(3). The
 // first signal removes the files; one arriving meanwhile on another thread
-// waits for the first to end the program (the cleanup runs once).
+// waits for the first to end the program (the cleanup runs once). Once
+// HeldOutputs::publish() has taken `cleaning`, a handler on another thread
+// waits for the program to end by its exit status.
 extern "C" void remove_live_temps_and_reraise(int sig) {
   if (cleaning.test_and_set()) {
     for (;;) ::pause();
@@ -163,6 +178,41 @@ std::string follow_links(const std::string& path) {
     p = to.is_absolute() ? to : p.parent_path() / to;
   }
   throw DataError(path, 0, "cannot follow the symbolic link: too many levels of symbolic links");
+}
+
+/// The one failure message of a write to an output: `spooled` when what
+/// failed is the spool in TMPDIR.
+[[noreturn]] void throw_write_error(const std::string& path, int error_number, bool spooled) {
+  const std::string why = error_number ? ": " + reason(error_number) : std::string();
+  if (spooled) throw DataError(path, 0, "cannot write the temporary file in TMPDIR" + why);
+  throw DataError(path, 0, "write error" + why);
+}
+
+// ------------------------------------------------ the held renames
+
+/// A finished temporary file waiting for its rename (HeldOutputs::publish).
+struct HeldFile {
+  std::string path, final_path, temp_path;
+  int slot;
+};
+std::mutex held_mutex;
+bool holding = false;           ///< a HeldOutputs lives (guarded by held_mutex)
+std::vector<HeldFile> held;     ///< guarded by held_mutex
+
+/// Renames `temp_path` to `final_path`; DataError naming `path` on failure
+/// (the temporary file is then still there: the caller removes it).
+void rename_into_place(const std::string& temp_path, const std::string& final_path, const std::string& path) {
+  if (::rename(temp_path.c_str(), final_path.c_str()) != 0)
+    throw DataError(path, 0, fmt::format("cannot rename the finished output into place: {}", reason(errno)));
+}
+
+void remove_held() noexcept {
+  std::lock_guard<std::mutex> lock(held_mutex);
+  for (const HeldFile& h : held) {
+    ::unlink(h.temp_path.c_str());
+    unlist_temp(h.slot);
+  }
+  held.clear();
 }
 
 }  // namespace
@@ -303,13 +353,21 @@ AtomicOutput::~AtomicOutput() {
   if (!committed_) discard();
 }
 
-void AtomicOutput::commit() {
+void AtomicOutput::check_writes() const {
+  if (committed_ || !buf_) return;
+  if (buf_->error() || out_->bad()) throw_write_error(path_, buf_->error(), spooled_);
+}
+
+void AtomicOutput::commit() { finish(true); }
+
+void AtomicOutput::commit_now() { finish(false); }
+
+void AtomicOutput::finish(bool hold) {
   if (committed_) return;
   if (!buf_->flush_all() || out_->bad()) {
     const int e = buf_->error();
     discard();
-    if (spooled_) throw DataError(path_, 0, fmt::format("cannot write the temporary file in TMPDIR: {}", reason(e)));
-    throw DataError(path_, 0, fmt::format("write error: {}", reason(e)));
+    throw_write_error(path_, e, spooled_);
   }
   if (spooled_) {
     int to = STDOUT_FILENO;
@@ -340,13 +398,25 @@ void AtomicOutput::commit() {
   if (!buf_->close()) {
     const int e = buf_->error();
     discard();
-    throw DataError(path_, 0, fmt::format("write error: {}", reason(e)));
+    throw_write_error(path_, e, false);
   }
   buf_.reset();
-  if (::rename(temp_path_.c_str(), final_path_.c_str()) != 0) {
-    const int e = errno;
+  if (hold) {
+    std::lock_guard<std::mutex> lock(held_mutex);
+    if (holding) {
+      // Still listed in the registry: a signal before publish() removes it.
+      held.push_back({path_, final_path_, temp_path_, slot_});
+      slot_ = -1;
+      temp_path_.clear();
+      committed_ = true;
+      return;
+    }
+  }
+  try {
+    rename_into_place(temp_path_, final_path_, path_);
+  } catch (...) {
     discard();
-    throw DataError(path_, 0, fmt::format("cannot rename the finished output into place: {}", reason(e)));
+    throw;
   }
   unlist_temp(slot_);
   slot_ = -1;
@@ -354,15 +424,56 @@ void AtomicOutput::commit() {
   committed_ = true;
 }
 
+// ------------------------------------------------ HeldOutputs
+
+HeldOutputs::HeldOutputs() {
+  std::lock_guard<std::mutex> lock(held_mutex);
+  holding = true;
+}
+
+HeldOutputs::~HeldOutputs() {
+  remove_held();
+  std::lock_guard<std::mutex> lock(held_mutex);
+  holding = false;
+}
+
+void HeldOutputs::publish() {
+  std::vector<HeldFile> files;
+  {
+    std::lock_guard<std::mutex> lock(held_mutex);
+    files.swap(held);
+    holding = false;
+  }
+  if (files.empty()) return;
+  // From here the outcome is the exit status: a signal from now on stays
+  // pending until the program ends, and is then discarded.
+  const sigset_t set = cleanup_signal_set();
+  ::pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  if (cleaning.test_and_set()) {
+    for (;;) ::pause();  // a handler on another thread removes the files and ends the program
+  }
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    try {
+      rename_into_place(files[i].temp_path, files[i].final_path, files[i].path);
+    } catch (...) {
+      for (std::size_t k = i; k < files.size(); ++k) {
+        ::unlink(files[k].temp_path.c_str());
+        unlist_temp(files[k].slot);
+      }
+      throw;
+    }
+    unlist_temp(files[i].slot);
+  }
+}
+
 // ------------------------------------------------ signals and standard output
 
 void remove_temp_files_on_signals() {
   struct sigaction sa {};
   sa.sa_handler = remove_live_temps_and_reraise;
-  sigemptyset(&sa.sa_mask);
-  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) sigaddset(&sa.sa_mask, sig);
+  sa.sa_mask = cleanup_signal_set();
   sa.sa_flags = 0;
-  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGPIPE}) {
+  for (int sig : cleanup_signals) {
     struct sigaction old {};
     if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;  // nohup, a shell's &
     ::sigaction(sig, &sa, nullptr);

@@ -36,7 +36,7 @@ void run_angles(const AnglesOptions& o) {
   const FrameTextFormat format{o.log.digits, false, false};
   const FlagWords words("ok");
   if (block_path(o.log, in, average, 1)) {
-    write_csv_blocks(o.log, in, *writer, out.stream(), frames, nullptr, qc, format, words);
+    write_csv_blocks(o.log, in, *writer, out, frames, nullptr, qc, format, words);
     out.commit();
     print_messages(in);
     return;

@@ -119,7 +119,7 @@ void run_correct(const CorrectOptions& o) {
   const FrameTextFormat format{o.log.digits, true, with_sd};
   const FlagWords words("");
   if (block_path(o.log, in, average, o.smooth)) {
-    write_csv_blocks(o.log, in, *writer, out.stream(), frames, &corrector, qc, format, words);
+    write_csv_blocks(o.log, in, *writer, out, frames, &corrector, qc, format, words);
     out.commit();
     print_messages(in);
     return;

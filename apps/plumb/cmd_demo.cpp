@@ -68,7 +68,7 @@ class Steps {
     {  // written again after every step: it lists the steps run so far, whole
       AtomicOutput script(script_path_);
       script.stream() << script_;
-      script.commit();
+      script.commit_now();  // in place now: it lists the steps so far, whatever ends the demo
     }
     std::vector<std::string> argv{exe_};
     argv.insert(argv.end(), args.begin(), args.end());
@@ -82,7 +82,7 @@ class Steps {
     if (!stdout_path.empty()) {
       AtomicOutput out(stdout_path);
       out.stream() << r.out;
-      out.commit();
+      out.commit_now();  // in place now: a later step reads it (report --model)
     }
     std::cerr << fmt::format("{:6.1f} s\n",
                              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())

@@ -339,7 +339,7 @@ bool block_path(const LogOptions& o, const LogInput& in, std::optional<std::size
          smooth == 1;
 }
 
-void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
+void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, AtomicOutput& out,
                       const FrameReader& frames, const Corrector* corrector, const FrameQc& qc,
                       const FrameTextFormat& format, const FlagWords& words) {
   writer.finish();  // the notes and the header, written
@@ -351,10 +351,9 @@ void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std:
   job.format = format;
   job.words = &words;
   job.stream.threads = thread_count(o);
-  const std::string& name = o.output;
-  const std::size_t rows = correct_csv_blocks(*in.stream, job, [&out, &name](std::string_view text) {
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    if (!out) throw DataError(name, 0, "write error (device full?)");
+  const std::size_t rows = correct_csv_blocks(*in.stream, job, [&out](std::string_view text) {
+    out.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+    out.check_writes();
   });
   if (rows == 0) in.rows->fail(in.rows->header_line(), "header only: the file has no data rows");
 }

@@ -16,6 +16,7 @@
 #include "plumb/frame_text.hpp"
 #include "plumb/frames.hpp"
 #include "plumb/input_file.hpp"
+#include "plumb/output_file.hpp"
 #include "plumb/qc.hpp"
 #include "plumb/well_log.hpp"
 
@@ -113,9 +114,10 @@ unsigned thread_count(const LogOptions& o);
 /// row per frame, nothing smoothed.
 bool block_path(const LogOptions& o, const LogInput& in, std::optional<std::size_t> average, std::size_t smooth);
 /// The rows of a CSV input through correct_csv_blocks after the writer's
-/// header (closed and written here); a file without data rows is a
-/// DataError at its header line.
-void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, std::ostream& out,
+/// header (closed and written here) into `out`, each block's write checked
+/// (AtomicOutput::check_writes: a full disk stops the run with the system's
+/// reason); a file without data rows is a DataError at its header line.
+void write_csv_blocks(const LogOptions& o, LogInput& in, LogWriter& writer, AtomicOutput& out,
                       const FrameReader& frames, const Corrector* corrector, const FrameQc& qc,
                       const FrameTextFormat& format, const FlagWords& words);
 

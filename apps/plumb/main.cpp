@@ -3,9 +3,10 @@
 // line "plumb: usage: what"; a library parameter out of range is named by the
 // flag that sets it, apps/plumb/parameter_flags.cpp). Standard output is
 // checked here, once, at the end of every command: a write that failed there
-// (a full disk, /dev/full) is exit 1 like any other output's. SIGINT, SIGTERM,
-// SIGHUP and SIGPIPE remove the temporary files of unfinished outputs
-// (plumb/output_file.hpp).
+// (a full disk, /dev/full) is exit 1 like any other output's, and then no
+// output file is replaced: the renames of the outputs are the last step.
+// SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ remove the temporary files of
+// unfinished outputs (plumb/output_file.hpp).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -62,10 +63,15 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   plumb::remove_temp_files_on_signals();
   plumb::StandardOutput standard_output;
+  // The file outputs are renamed into place last, once the command and its
+  // standard output have succeeded (plumb/output_file.hpp): a failure
+  // anywhere, standard output included, leaves every existing file as it was.
+  plumb::HeldOutputs outputs;
   const int code = run(argc, argv);
-  if (code != 0) return code;  // its one line is printed
+  if (code != 0) return code;  // its one line is printed; ~HeldOutputs removes the temporary files
   try {
     standard_output.finish();
+    outputs.publish();  // the last step: from here a signal no longer ends plumb
   } catch (const plumb::DataError& e) {
     std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
     return 1;

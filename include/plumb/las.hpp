@@ -225,7 +225,10 @@ LasFile read_las(std::istream& in, const std::string& file);
 /// the 2.0 order, a NULL item added when the input has none), then every
 /// input curve's values as read and the appended curves' values. Throws
 /// ParameterError("appended", ...) when an appended curve has the wrong
-/// number of values or a mnemonic or unit LAS cannot hold.
+/// number of values or a mnemonic or unit LAS cannot hold. A failed write is
+/// left in `out`'s state for the caller, who knows the output's name (`las`
+/// names the file read; plumb's outputs report a failure with the output's
+/// name and the system's reason, plumb/output_file.hpp).
 void write_las(std::ostream& out, const LasFile& las, const std::vector<LasAppendedCurve>& appended);
 
 }  // namespace plumb

@@ -12,10 +12,16 @@
 // or nothing. Every write, the flush and the close are checked: a failure is
 // a DataError naming the output and the system's reason.
 //
+// While a HeldOutputs lives (one, in main), commit() does all of that but
+// the rename, and the renames wait for HeldOutputs::publish(), the program's
+// last step once standard output has been written and checked: a command
+// that fails at any point, its standard output included, replaces nothing.
+//
 // A temporary file with a name is listed, from its creation to its rename,
 // in one registry of live temporary paths; remove_temp_files_on_signals()
-// makes SIGINT, SIGTERM, SIGHUP and SIGPIPE remove them before the signal
-// ends the program as it would have (the exit status still says which signal).
+// makes SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ remove them before the
+// signal ends the program as it would have (the exit status still says which
+// signal). From the start of publish() these signals no longer end it.
 #pragma once
 
 #include <memory>
@@ -72,11 +78,22 @@ class AtomicOutput {
   const std::string& temp_path() const noexcept { return temp_path_; }
   /// Flushes and renames the temporary file into place (or writes the spool
   /// to standard output, the device or the pipe). DataError on a failure;
-  /// the previous content of a regular file is then untouched.
+  /// the previous content of a regular file is then untouched. While a
+  /// HeldOutputs lives, the file is flushed, closed and checked now and
+  /// renamed by HeldOutputs::publish().
   void commit();
+  /// commit(), the rename done now even while a HeldOutputs lives: for a file
+  /// read again before the command ends (plumb demo's steps read the files
+  /// the earlier steps made).
+  void commit_now();
+  /// DataError "write error: REASON" (the system's reason of the first
+  /// failed write) when a write to stream() has failed; nothing otherwise.
+  /// For a writer that checks the stream as it goes.
+  void check_writes() const;
 
  private:
   void discard() noexcept;
+  void finish(bool hold);
   std::string path_;
   std::string final_path_;  ///< path_ with a symbolic link followed
   std::string temp_path_;
@@ -87,12 +104,30 @@ class AtomicOutput {
   bool committed_ = false;
 };
 
-/// Installs the handler of SIGINT, SIGTERM, SIGHUP and SIGPIPE that removes
-/// every live temporary file of an AtomicOutput, then ends the program by
-/// the same signal at its default action. A signal that is ignored (as
-/// nohup ignores SIGHUP) stays ignored. Call once, from main, before any
-/// output is opened.
+/// Installs the handler of SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ (a
+/// file larger than `ulimit -f`) that removes every live temporary file of an
+/// AtomicOutput, then ends the program by the same signal at its default
+/// action. A signal that is ignored (as nohup ignores SIGHUP) stays ignored.
+/// Call once, from main, before any output is opened.
 void remove_temp_files_on_signals();
+
+/// The renames of the file outputs, held back to the end of the program (see
+/// above). One, in main, made before any output is opened.
+class HeldOutputs {
+ public:
+  HeldOutputs();
+  HeldOutputs(const HeldOutputs&) = delete;
+  HeldOutputs& operator=(const HeldOutputs&) = delete;
+  ~HeldOutputs();  ///< removes the temporary files of the outputs not published
+  /// Renames every held output into place, in the order they were committed:
+  /// the program's last step. It first blocks the signals of
+  /// remove_temp_files_on_signals() for good (one that arrives from then on
+  /// is never delivered: the program ends by its exit status, which says
+  /// what became of the outputs); a handler already running on another
+  /// thread ends the program first. DataError when a rename fails: the
+  /// outputs renamed before it stay in place, the others are removed.
+  void publish();
+};
 
 /// Standard output, checked: while it lives, std::cout writes through an
 /// FdBuffer on descriptor 1 (every write(2) checked, the reason of a failure
