@@ -2,10 +2,11 @@
 // (apps/plumb: the app of add_commands, as main() builds it). The input is a
 // command line, one argument per line: "correct\nin.csv\n--table\nt.json".
 //
-// Only the parsing runs: the app's own parse-complete callback, which CLI11
+// Only the parsing runs: the app's parse-complete callback, which CLI11
 // calls once every option is converted and checked and before any command's
 // callback (the command's work: files read and written, a model run, a
-// simulation), ends the parse with ParsedOnly. (Removing the commands'
+// simulation), makes the checks across the file options main's makes there
+// (check_file_options) and ends the parse with ParsedOnly. (Removing the commands'
 // callbacks instead would free the options they own: each command's options
 // live in a shared_ptr its callback holds.)
 // The target therefore checks what turns the arguments into a command's
@@ -19,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_options.hpp"
 #include "commands.hpp"
 #include "fuzz_check.hpp"
 #include "parameter_flags.hpp"
@@ -43,7 +45,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   CLI::App app{"plumb"};
   plumb::cli::add_commands(app);
-  app.parse_complete_callback([] { throw ParsedOnly{}; });
+  app.parse_complete_callback([&app] {
+    plumb::cli::check_file_options(app);
+    throw ParsedOnly{};
+  });
   try {
     app.parse(static_cast<int>(args.size()), argv.data());
     plumb::fuzz::fuzz_check(false, "the parse went on past the parse-complete callback");

@@ -609,7 +609,7 @@ class LasLogWriter final : public LogWriter {
     las_.sections.push_back(c);
     if (const auto* csv = dynamic_cast<const csv::Reader*>(&source)) {
       LasSection o{'O', "~Other information", 0, {}, {}};
-      o.lines.push_back(fmt::format("Written by plumb from the CSV file {}.", source.file()));
+      o.lines.push_back(other_line(fmt::format("Written by plumb from the CSV file {}.", source.file())));
       for (const auto& comment : csv->leading_comments()) o.lines.push_back(other_line(comment));
       las_.sections.push_back(o);
     }

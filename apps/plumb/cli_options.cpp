@@ -39,6 +39,48 @@ CLI::Validator whole_number(std::uint64_t max) {
       "");
 }
 
+namespace {
+// The names of the validators that mark a file option (check_file_options finds them by it).
+constexpr const char* input_file_mark = "plumb input file";
+constexpr const char* output_file_mark = "plumb output file";
+
+CLI::Option* file_option(CLI::Option* option, const char* mark) {
+  return option->check(CLI::Validator(
+      [](std::string& name) -> std::string { return name.empty() ? "'': an empty file name" : std::string(); }, "",
+      mark));
+}
+
+bool has_mark(CLI::Option* option, const char* mark) {
+  try {
+    return option->get_validator(mark) != nullptr;
+  } catch (const CLI::OptionNotFound&) {
+    return false;
+  }
+}
+
+// The given input options of `app` and of its subcommands on the command line, with "-" as a value.
+void standard_input_options(CLI::App& app, std::vector<std::string>& names) {
+  for (CLI::Option* option : app.get_options()) {
+    if (option->count() == 0 || !has_mark(option, input_file_mark)) continue;
+    for (const std::string& value : option->results())
+      if (value == "-") names.push_back(option->get_name());
+  }
+  for (CLI::App* sub : app.get_subcommands()) standard_input_options(*sub, names);
+}
+}  // namespace
+
+CLI::Option* input_file(CLI::Option* option) { return file_option(option, input_file_mark); }
+
+CLI::Option* output_file(CLI::Option* option) { return file_option(option, output_file_mark); }
+
+void check_file_options(CLI::App& app) {
+  std::vector<std::string> names;
+  standard_input_options(app, names);
+  if (names.size() >= 2)
+    throw UsageError(fmt::format("{} and {} both read standard input ('-'): at most one input can", names[0],
+                                 names[1]));
+}
+
 void add_accept_edited_table(CLI::App& cmd, bool& accept) {
   cmd.add_flag("--accept-edited-table", accept,
                "use a table whose content digest does not match (edited since plumb wrote it); the outputs record it");

@@ -21,6 +21,19 @@ Vec3<double> parse_triple(const std::string& option, const std::string& text);
 /// named by its flag).
 CLI::Validator whole_number(std::uint64_t max = UINT64_MAX);
 
+/// Marks an option or a positional as a file plumb reads ("-": standard
+/// input): an empty name is a usage error, "--noise: '': an empty file
+/// name", never taken for "-" or for the option left out; two inputs of a
+/// command line that are both "-" are a usage error (check_file_options).
+CLI::Option* input_file(CLI::Option* option);
+/// The same for a file (or the demo's directory) plumb writes ("-": standard
+/// output).
+CLI::Option* output_file(CLI::Option* option);
+/// The check of the command line's file options across options (two inputs
+/// that both read standard input); made the root's parse-complete callback by
+/// add_commands, so that it runs before any command. UsageError.
+void check_file_options(CLI::App& app);
+
 /// Adds --accept-edited-table to a command that reads a table.
 void add_accept_edited_table(CLI::App& cmd, bool& accept);
 

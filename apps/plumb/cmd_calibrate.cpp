@@ -89,7 +89,7 @@ void run_calibrate(const CalibrateOptions& o) {
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return;
   }
-  std::cout << fmt::format("table {}: {} rows x {} roll positions, reference tilt {} at {:.4f} deg\n", o.output,
+  std::cout << fmt::format("table {}: {} rows x {} roll positions, reference tilt {} at {:.4f} deg\n", one_line(o.output),
                            table.rows.size(), table.rows.front().nodes.size(), table.reference_tilt,
                            table.reference_inc_deg);
   std::cout << "  tilt   inc_deg   P_max_deg\n";
@@ -115,9 +115,9 @@ void run_calibrate(const CalibrateOptions& o) {
 void add_calibrate(CLI::App& app) {
   auto o = std::make_shared<CalibrateOptions>();
   auto* cmd = app.add_subcommand("calibrate", "Build the table of toolface errors from a stand file (paper eq. 5)");
-  cmd->add_option("stand", o->input, "stand CSV: station,tilt,roll,gx,gy,gz (docs/formats.md); - for stdin")
+  input_file(cmd->add_option("stand", o->input, "stand CSV: station,tilt,roll,gx,gy,gz (docs/formats.md); - for stdin"))
       ->required();
-  cmd->add_option("-o,--output", o->output, "table JSON to write")->required();
+  output_file(cmd->add_option("-o,--output", o->output, "table JSON to write"))->required();
   cmd->add_option("--average", o->average, "rows per position: the first N of each station (0: all rows)")
       ->check(whole_number())
       ->capture_default_str();

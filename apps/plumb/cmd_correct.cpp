@@ -186,7 +186,7 @@ void run_correct(const CorrectOptions& o) {
 void add_correct(CLI::App& app) {
   auto o = std::make_shared<CorrectOptions>();
   auto* cmd = app.add_subcommand("correct", "Correct toolface by the table, then azimuth from it (eq. 3)");
-  cmd->add_option("table", o->table, "table JSON from plumb calibrate")->required();
+  input_file(cmd->add_option("table", o->table, "table JSON from plumb calibrate"))->required();
   add_log_options(*cmd, o->log);
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->add_option("--method", o->method,

@@ -24,6 +24,7 @@
 #include "plumb/output_file.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/process.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
 
@@ -166,7 +167,7 @@ void run_demo(const DemoOptions& o) {
   const MethodLimits& limits = *table.limits;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::cout << fmt::format("plumb demo: done in {:.1f} s; the report is {}\n", secs,
-                           fs::absolute(f("report.html")).string());
+                           one_line(fs::absolute(f("report.html")).string()));
   std::cout << fmt::format("  dead zone theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n", limits.inc_lim_deg,
                            limits.inc_min_deg ? fmt::format("{:.4f} deg", *limits.inc_min_deg) : std::string("none"));
   std::cout << fmt::format(
@@ -185,7 +186,7 @@ void run_demo(const DemoOptions& o) {
     for (const MethodBand& m : b.methods) line += fmt::format(" {:7.4f} {:>7}", m.tf.mean, ratio(m.tf_to_limit));
     std::cout << line << "\n";
   }
-  std::cout << "  every step can be re-run by hand: " << f("commands.sh") << "\n";
+  std::cout << "  every step can be re-run by hand: " << one_line(f("commands.sh")) << "\n";
 }
 
 }  // namespace
@@ -193,7 +194,7 @@ void run_demo(const DemoOptions& o) {
 void add_demo(CLI::App& app) {
   auto o = std::make_shared<DemoOptions>();
   auto* cmd = app.add_subcommand("demo", "The whole method on a virtual inclinometer, into DIR/report.html");
-  cmd->add_option("-o,--output", o->dir, "output directory")->capture_default_str();
+  output_file(cmd->add_option("-o,--output", o->dir, "output directory"))->capture_default_str();
   cmd->add_option("--seed", o->seed, "seed of every simulated record; the stand uses N + 1, the check N + 2")
       ->check(whole_number(UINT64_MAX - 2))
       ->capture_default_str();

@@ -75,7 +75,7 @@ void run_evaluate(const EvaluateOptions& o) {
     std::cerr << fmt::format(
         "plumb: note: {} has no t column: each check row is taken as a frame of the noise record's N = {} raw "
         "samples for the model's noise limit (--row-samples to say otherwise)\n",
-        in.name(), noise->record->average);
+        one_line(in.name()), noise->record->average);
 
   if (!o.positions.empty()) {
     AtomicOutput out(o.positions);
@@ -158,10 +158,10 @@ void run_evaluate(const EvaluateOptions& o) {
     std::cout << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return;
   }
-  std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", o.table, o.input,
+  std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", one_line(o.table), one_line(o.input),
                            methods.front());
-  if (!table.accepted_edit.empty()) std::cout << "warning: " << table.accepted_edit << "\n";
-  std::cout << fmt::format("noise limit (the error a perfect correction would leave): {}\n", limit_source);
+  if (!table.accepted_edit.empty()) std::cout << "warning: " << one_line(table.accepted_edit) << "\n";
+  std::cout << fmt::format("noise limit (the error a perfect correction would leave): {}\n", one_line(limit_source));
   if (!ev.noise_model_note.empty()) std::cout << "  model: " << ev.noise_model_note << "\n";
   std::cout << "  band              n   inc_deg | tf raw mean/max   corr mean/max   ratio  limit clean/model  "
                "corr/lim | azi raw mean/max  corr mean/max   ratio  limit clean/model  corr/lim\n";
@@ -191,9 +191,9 @@ void run_evaluate(const EvaluateOptions& o) {
 void add_evaluate(CLI::App& app) {
   auto o = std::make_shared<EvaluateOptions>();
   auto* cmd = app.add_subcommand("evaluate", "Raw vs corrected toolface and azimuth errors on check positions");
-  cmd->add_option("table", o->table, "table JSON")->required();
-  cmd->add_option("check", o->input,
-                  "check CSV: station,gx..bz,set_inc,set_tf,set_azi[,tilt][,t][,gx_clean..bz_clean]; - for stdin")
+  input_file(cmd->add_option("table", o->table, "table JSON"))->required();
+  input_file(cmd->add_option("check", o->input,
+                  "check CSV: station,gx..bz,set_inc,set_tf,set_azi[,tilt][,t][,gx_clean..bz_clean]; - for stdin"))
       ->required();
   cmd->add_option("--method", o->methods,
                   "spline, triangulation or linear; several, comma separated, are compared (the first is the "
@@ -203,9 +203,9 @@ void add_evaluate(CLI::App& app) {
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row: inverse_sine, linear_log, hold")
       ->capture_default_str();
   cmd->add_option("--axes", o->axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");
-  cmd->add_option("--noise", o->noise,
+  input_file(cmd->add_option("--noise", o->noise,
                   "NOISE.json (plumb noise): the noise limit from the noise model, with the sigma of each check "
-                  "position's averaging from the record's sweep");
+                  "position's averaging from the record's sweep"));
   cmd->add_option("--sigma", o->sigma,
                   "instead of --noise: accelerometer sd SX,SY,SZ of a check position's mean reading, normalised");
   cmd->add_option("--mag-sigma", o->mag_sigma, "with --sigma: magnetometer sd of the mean reading (default: none)");
@@ -213,7 +213,7 @@ void add_evaluate(CLI::App& app) {
                   "with --noise: raw samples averaged into each check row (default: t step / the record's period, "
                   "else the record's N)")
       ->check(whole_number());
-  cmd->add_option("-o,--positions", o->positions, "also write every position's errors to this CSV (first method)");
+  output_file(cmd->add_option("-o,--positions", o->positions, "also write every position's errors to this CSV (first method)"));
   cmd->add_flag("--json", o->json, "print the bands as JSON");
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->callback([o] { run_evaluate(*o); });

@@ -343,9 +343,9 @@ void run_export(const ExportOptions& o) {
 void add_export(CLI::App& app) {
   auto o = std::make_shared<ExportOptions>();
   auto* cmd = app.add_subcommand("export", "Write the table for the firmware corrector as a C header");
-  cmd->add_option("table", o->table, "table JSON")->required();
+  input_file(cmd->add_option("table", o->table, "table JSON"))->required();
   cmd->add_option("--format", o->format, "output format: c-header")->required();
-  cmd->add_option("-o,--output", o->output, "header to write; - for stdout")->required();
+  output_file(cmd->add_option("-o,--output", o->output, "header to write; - for stdout"))->required();
   cmd->add_option("--prefix", o->prefix, "C name of the tables; macros are its upper case")->capture_default_str();
   cmd->add_option("--grid-method", o->grid_method,
                   "PREFIX_grid: spline (its correction on the grid) or model (the model method)")

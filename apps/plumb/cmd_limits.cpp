@@ -14,6 +14,7 @@
 #include "plumb/input_file.hpp"
 #include "plumb/limits.hpp"
 #include "plumb/noise.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
 
@@ -57,7 +58,7 @@ void run_limits(const LimitsOptions& o) {
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return;
   }
-  if (!table.accepted_edit.empty()) std::cout << "warning: " << table.accepted_edit << "\n";
+  if (!table.accepted_edit.empty()) std::cout << "warning: " << one_line(table.accepted_edit) << "\n";
   std::cout << fmt::format("dead zone (eq. 7): theta_lim = |{}| + 2 x {:.5f} = {:.4f} deg\n", l.inc_accuracy_deg,
                            l.sigma_inc_deg, l.inc_lim_deg);
   if (l.inc_min_deg)
@@ -88,17 +89,17 @@ void run_limits(const LimitsOptions& o) {
 void add_limits(CLI::App& app) {
   auto o = std::make_shared<LimitsOptions>();
   auto* cmd = app.add_subcommand("limits", "Dead zone (eq. 7) and applicability (eq. 9) of the correction");
-  cmd->add_option("table", o->table, "table JSON")->required();
+  input_file(cmd->add_option("table", o->table, "table JSON"))->required();
   cmd->add_option("--sigma", o->sigma, "noise sd per axis SX,SY,SZ, normalised units, after averaging");
-  cmd->add_option("--noise", o->noise, "noise figures from plumb noise -o NOISE.json");
+  input_file(cmd->add_option("--noise", o->noise, "noise figures from plumb noise -o NOISE.json"));
   cmd->add_option("--mu", o->mu, "noise mean per axis (with --sigma)")->capture_default_str();
   cmd->add_option("--inc-accuracy", o->inc_accuracy_deg,
                   "permitted absolute inclination error of the tool (passport), deg")
       ->required();
-  cmd->add_option("-o,--output", o->output, "write the table with the limits stored in it");
+  output_file(cmd->add_option("-o,--output", o->output, "write the table with the limits stored in it"));
   cmd->add_flag("--json", o->json, "print {\"inc_lim_deg\",\"inc_min_deg\",...} as JSON");
-  cmd->add_option("--stand", o->stand,
-                  "the stand CSV the table was built from: refused unless its SHA-256 is the table's source_sha256");
+  input_file(cmd->add_option("--stand", o->stand,
+                  "the stand CSV the table was built from: refused unless its SHA-256 is the table's source_sha256"));
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->callback([o] { run_limits(*o); });
 }

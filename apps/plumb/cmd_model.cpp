@@ -125,7 +125,7 @@ void add_model(CLI::App& app) {
   auto o = std::make_shared<ModelCliOptions>();
   auto* cmd = app.add_subcommand("model", "Spread of toolface, inclination and azimuth caused by sensor noise");
   cmd->add_option("--sigma", o->sigma, "noise sd per accelerometer axis SX,SY,SZ, normalised units, after averaging");
-  cmd->add_option("--noise", o->noise, "take the sigmas from plumb noise -o NOISE.json instead of --sigma");
+  input_file(cmd->add_option("--noise", o->noise, "take the sigmas from plumb noise -o NOISE.json instead of --sigma"));
   cmd->add_option("--mu", o->mu, "noise mean per axis MX,MY,MZ (default 0,0,0)");
   cmd->add_option("--samples", o->model.samples,
                   fmt::format("Monte Carlo draws per (inclination, toolface) point, 2 to {}", max_model_draws))
@@ -146,7 +146,7 @@ void add_model(CLI::App& app) {
   cmd->add_option("--dip", o->model.dip_deg, "magnetic dip for sigma_azi, deg")->capture_default_str();
   cmd->add_option("--mag-sigma", o->mag_sigma, "magnetometer noise SX,SY,SZ (normalised); default noise-free");
   cmd->add_flag("--json", o->json, "print the result as JSON on stdout");
-  cmd->add_option("-o,--output", o->output, "also write the rows as CSV (- for stdout)");
+  output_file(cmd->add_option("-o,--output", o->output, "also write the rows as CSV (- for stdout)"));
   cmd->footer(
       "sigma_tf is the RMS of the wrapped toolface deviation from its circular mean (the paper's SKO),\n"
       "circ_sd_tf is sqrt(-2 ln R); sigma_inc the sd of inclination; sigma_azi as sigma_tf for the azimuth\n"

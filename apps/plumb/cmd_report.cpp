@@ -23,14 +23,14 @@ struct ReportOptions {
 void add_report(CLI::App& app) {
   auto o = std::make_shared<ReportOptions>();
   auto* cmd = app.add_subcommand("report", "The calibration report (paper Figs. 1-7) from your own artifacts, as HTML");
-  cmd->add_option("table", o->files.table_path, "table JSON (plumb calibrate; with limits from plumb limits -o)")
+  input_file(cmd->add_option("table", o->files.table_path, "table JSON (plumb calibrate; with limits from plumb limits -o)"))
       ->required();
-  cmd->add_option("--noise", o->files.noise_path, "NOISE.json from plumb noise -o")->required();
-  cmd->add_option("--stand", o->files.stand_path,
-                  "the stand CSV the table was built from (its SHA-256 must be the table's source_sha256)")
+  input_file(cmd->add_option("--noise", o->files.noise_path, "NOISE.json from plumb noise -o"))->required();
+  input_file(cmd->add_option("--stand", o->files.stand_path,
+                  "the stand CSV the table was built from (its SHA-256 must be the table's source_sha256)"))
       ->required();
-  cmd->add_option("--check", o->files.check_path, "check CSV with set_inc,set_tf,set_azi")->required();
-  cmd->add_option("--model", o->files.model_path, "plumb model --json output; default: run the model here");
+  input_file(cmd->add_option("--check", o->files.check_path, "check CSV with set_inc,set_tf,set_azi"))->required();
+  input_file(cmd->add_option("--model", o->files.model_path, "plumb model --json output; default: run the model here"));
   cmd->add_option("--method", o->method,
                   "correction method of Figs. 5-7: spline, triangulation, linear or model (every method is compared "
                   "beside it); default: the table's recorded default, spline for a table without one");
@@ -38,7 +38,7 @@ void add_report(CLI::App& app) {
   cmd->add_option("--seed", o->report.seed, "Monte Carlo seed (without --model)")
       ->check(whole_number())
       ->capture_default_str();
-  cmd->add_option("-o,--output", o->output, "report HTML to write")->capture_default_str();
+  output_file(cmd->add_option("-o,--output", o->output, "report HTML to write"))->capture_default_str();
   add_accept_edited_table(*cmd, o->files.accept_edited_table);
   cmd->callback([o] {
     if (!o->method.empty()) o->report.method = parse_method(o->method);

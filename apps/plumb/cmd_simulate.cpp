@@ -37,12 +37,12 @@ SensorModel load_sensor(const CommonOptions& c) {
 }
 
 void add_common(CLI::App* cmd, CommonOptions& c, const char* output_help) {
-  cmd->add_option("--sensor", c.sensor_file, "sensor file (JSON, docs/simulator.md); default: the built-in sensor");
+  input_file(cmd->add_option("--sensor", c.sensor_file, "sensor file (JSON, docs/simulator.md); default: the built-in sensor"));
   cmd->add_option("--seed", c.seed, "random seed; the same seed gives the same bytes")
       ->check(whole_number())
       ->capture_default_str();
   cmd->add_flag("--ideal", c.ideal, "switch every sensor error and noise off (site and sample period kept)");
-  cmd->add_option("-o,--output", c.output, output_help)->capture_default_str();
+  output_file(cmd->add_option("-o,--output", c.output, output_help))->capture_default_str();
 }
 
 void write_vec(csv::RowWriter& w, const Vec3<double>& v) {
@@ -295,9 +295,9 @@ void add_survey(CLI::App* sim) {
 void add_sensor(CLI::App* sim) {
   auto c = std::make_shared<CommonOptions>();
   auto* cmd = sim->add_subcommand("sensor", "write the sensor file (the built-in default, or --sensor checked)");
-  cmd->add_option("--sensor", c->sensor_file, "sensor file to read and check; default: the built-in sensor");
+  input_file(cmd->add_option("--sensor", c->sensor_file, "sensor file to read and check; default: the built-in sensor"));
   cmd->add_flag("--ideal", c->ideal, "zero every error and noise term");
-  cmd->add_option("-o,--output", c->output, "sensor JSON; - for stdout")->capture_default_str();
+  output_file(cmd->add_option("-o,--output", c->output, "sensor JSON; - for stdout"))->capture_default_str();
   cmd->callback([c] {
     const SensorModel s = load_sensor(*c);
     AtomicOutput out(c->output);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "cli_options.hpp"
 #include "plumb/version.hpp"
 
 namespace plumb::cli {
@@ -21,6 +22,8 @@ void add_commands(CLI::App& app) {
   add_model(app);
   add_noise(app);
   add_simulate(app);
+  // Before any command runs: the checks across its file options.
+  app.parse_complete_callback([&app] { check_file_options(app); });
 }
 
 }  // namespace plumb::cli

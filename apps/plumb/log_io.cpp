@@ -22,9 +22,9 @@
 namespace plumb::cli {
 
 void add_log_options(CLI::App& cmd, LogOptions& o) {
-  cmd.add_option("input", o.input, "samples CSV or LAS well log (gx,gy,gz required; bx,by,bz for azimuth); - for stdin")
+  input_file(cmd.add_option("input", o.input, "samples CSV or LAS well log (gx,gy,gz required; bx,by,bz for azimuth); - for stdin"))
       ->required();
-  cmd.add_option("-o,--output", o.output, "output CSV or LAS; - for stdout")->capture_default_str();
+  output_file(cmd.add_option("-o,--output", o.output, "output CSV or LAS; - for stdout"))->capture_default_str();
   cmd.add_option("--input-format", o.input_format,
                  "las or csv (default: by the input's extension, .las or .csv; else by its content)")
       ->check(CLI::IsMember({"las", "csv"}));

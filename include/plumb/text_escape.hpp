@@ -8,12 +8,14 @@
 
 namespace plumb {
 
-/// `text` as one line: a line feed written as the two characters "\n", a
-/// carriage return as "\r", every other control character (U+0000 to
-/// U+001F but the tab, and U+007F) as "\xNN"; everything else as it is.
+/// `text` as one line of UTF-8 text: a line feed written as the two
+/// characters "\n", a carriage return as "\r", every other control character
+/// (U+0000 to U+001F but the tab, and U+007F) and every byte that is not part
+/// of well-formed UTF-8 (a file name in another encoding) as "\xNN";
+/// everything else as it is.
 std::string one_line(std::string_view text);
 
-/// True when `text` holds a character one_line() would rewrite.
+/// True when `text` holds something one_line() would rewrite.
 bool has_control_characters(std::string_view text);
 
 /// True when `text` is well-formed UTF-8 (RFC 3629: no overlong form, no
