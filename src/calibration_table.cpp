@@ -258,8 +258,12 @@ std::string table_to_json(const CalibrationTable& t) {
   if (t.default_method) j["default_method"] = default_method_to_json(*t.default_method);
   if (t.stand_g_total) j["made"]["stand_g_total"] = *t.stand_g_total;
   if (!t.accepted_edit.empty()) j["made"]["accepted_edit"] = t.accepted_edit;
-  // The content digest over everything above (docs/formats.md, "Content digest").
-  j["made"]["content_sha256"] = sha256_hex(detail::canonical_json(j));
+  // The content digest over everything above (docs/formats.md, "Content
+  // digest"), computed as every reader computes it: from the text written,
+  // parsed again. Text that is not UTF-8 (a file name) is written as U+FFFD,
+  // and the digest is of what a reader reads, not of the bytes before.
+  j["made"]["content_sha256"] =
+      table_content_sha256(j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), "the table written");
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
