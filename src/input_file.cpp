@@ -5,13 +5,45 @@
 
 #include <filesystem>
 #include <fstream>
+#include <exception>
 #include <iostream>
+#include <mutex>
 
 #include "plumb/error.hpp"
 
 namespace plumb {
 
-Input::Input(const std::string& path) : name_(path) {
+namespace {
+// Main's thread only reads it, once the exception is caught; every thread
+// sets it (the last set wins): one slot, guarded.
+std::mutex left_mutex;
+std::string left_by_exception;
+bool left_set = false;
+}  // namespace
+
+std::string input_left_by_exception() {
+  std::lock_guard<std::mutex> lock(left_mutex);
+  return left_by_exception;
+}
+
+Input::~Input() {
+  if (std::uncaught_exceptions() <= uncaught_at_open_) return;
+  // The first Input the unwinding closes is the innermost: the most precise name.
+  std::lock_guard<std::mutex> lock(left_mutex);
+  if (left_set) return;
+  try {
+    left_by_exception = name_;
+    left_set = true;
+  } catch (...) {  // no memory for the name's copy: none is named
+  }
+}
+
+Input::Input(const std::string& path) : name_(path), uncaught_at_open_(std::uncaught_exceptions()) {
+  {
+    std::lock_guard<std::mutex> lock(left_mutex);
+    left_by_exception.clear();
+    left_set = false;
+  }
   if (path.empty()) throw DataError("''", 0, "an empty file name: name the input, or give - for standard input");
   if (path == "-") {
     in_ = &std::cin;

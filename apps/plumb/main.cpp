@@ -11,11 +11,14 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "parameter_flags.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/output_file.hpp"
 #include "plumb/text_escape.hpp"
 
@@ -50,6 +53,14 @@ int run(int argc, char** argv) {
     return 2;
   } catch (const plumb::DataError& e) {
     std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // The stack is unwound: what the command held is freed, the message can be made.
+    const std::string file = plumb::input_left_by_exception();
+    const std::string what =
+        "out of memory: the command needs more than the process may use (the machine's memory, or ulimit -v)";
+    std::cerr << "plumb: error: " << (file.empty() ? what : plumb::one_line(plumb::DataError(file, 0, what).what()))
+              << "\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";

@@ -13,9 +13,14 @@
 namespace plumb {
 
 /// Opens `path` for reading ("-" = standard input) and keeps the stream.
+/// An input left by an exception (it is closed while the exception unwinds
+/// the stack) is remembered: input_left_by_exception().
 class Input {
  public:
   explicit Input(const std::string& path);
+  Input(const Input&) = delete;
+  Input& operator=(const Input&) = delete;
+  ~Input();
   std::istream& stream() noexcept { return *in_; }
   const std::string& name() const noexcept { return name_; }
 
@@ -23,7 +28,14 @@ class Input {
   std::string name_;
   std::unique_ptr<std::istream> owned_;
   std::istream* in_ = nullptr;
+  int uncaught_at_open_;
 };
+
+/// The name of the innermost Input that was open when the last exception
+/// left it (empty when none, or when an Input was opened since): the file
+/// being read or processed when, say, memory ran out, for a message that
+/// names it (main: "plumb: error: big.csv: out of memory ...").
+std::string input_left_by_exception();
 
 /// The longest line any reader takes (CSV, LAS, the stand file): 64 MiB. A
 /// longer one (an endless stream without line ends, /dev/zero) is a
