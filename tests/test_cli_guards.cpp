@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -378,6 +379,135 @@ TEST(ReadLineBounded, ReadsTheLinesStdGetlineReads) {
   EXPECT_GT(line.size(), 2 * chunk);
   EXPECT_LE(line.size(), 3 * chunk);
 }
+
+// File names: an empty one, for every file option and positional, is a
+// usage error naming it (never taken for '-' or for the option left out);
+// two inputs that both read standard input are one too. Nothing is written.
+const std::vector<Case> kFileNameCases = {
+    {"empty_limits_stand",
+     {"limits", "@table.json", "--inc-accuracy", "0.15", "--sigma", "1e-4,1e-4,1e-4", "--stand", "", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --stand: '': an empty file name)"},
+    {"empty_limits_noise",
+     {"limits", "@table.json", "--inc-accuracy", "0.15", "--noise", "", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --noise: '': an empty file name)"},
+    {"empty_limits_output",
+     {"limits", "@table.json", "--inc-accuracy", "0.15", "--noise", "@noise.json", "-o", ""},
+     2,
+     R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_simulate_sensor",
+     {"simulate", "stand", "--sensor", "", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --sensor: '': an empty file name)"},
+    {"empty_simulate_output", {"simulate", "check", "-o", ""}, 2, R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_evaluate_positions",
+     {"evaluate", "@table.json", "@stand.csv", "-o", ""},
+     2,
+     R"(plumb: usage: --positions: '': an empty file name)"},
+    {"empty_evaluate_check", {"evaluate", "@table.json", ""}, 2, R"(plumb: usage: check: '': an empty file name)"},
+    {"empty_evaluate_noise",
+     {"evaluate", "@table.json", "@stand.csv", "--noise", "", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --noise: '': an empty file name)"},
+    {"empty_model_output",
+     {"model", "--sigma", "1e-4,1e-4,1e-4", "--inc", "1", "--samples", "10", "-o", ""},
+     2,
+     R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_model_noise", {"model", "--noise", "", "-o", "OUT"}, 2, R"(plumb: usage: --noise: '': an empty file name)"},
+    {"empty_report_model",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv", "--model",
+      "", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --model: '': an empty file name)"},
+    {"empty_report_check",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --check: '': an empty file name)"},
+    {"empty_report_output",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv", "-o", ""},
+     2,
+     R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_demo_directory", {"demo", "-o", ""}, 2, R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_calibrate_stand", {"calibrate", "", "-o", "OUT"}, 2, R"(plumb: usage: stand: '': an empty file name)"},
+    {"empty_calibrate_output", {"calibrate", "@stand.csv", "-o", ""}, 2, R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_noise_input", {"noise", "", "-o", "OUT"}, 2, R"(plumb: usage: input: '': an empty file name)"},
+    {"empty_noise_output", {"noise", "@stat.csv", "-o", ""}, 2, R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_export_table",
+     {"export", "", "--format", "c-header", "-o", "OUT"},
+     2,
+     R"(plumb: usage: table: '': an empty file name)"},
+    {"empty_export_output",
+     {"export", "@table.json", "--format", "c-header", "-o", ""},
+     2,
+     R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_correct_input", {"correct", "@table.json", "", "-o", "OUT"}, 2, R"(plumb: usage: input: '': an empty file name)"},
+    {"empty_angles_output", {"angles", "@survey.csv", "-o", ""}, 2, R"(plumb: usage: --output: '': an empty file name)"},
+    {"stdin_twice_correct",
+     {"correct", "-", "-", "-o", "OUT"},
+     2,
+     R"(plumb: usage: table and input both read standard input \('-'\): at most one input can)"},
+    {"stdin_twice_evaluate",
+     {"evaluate", "-", "-", "-o", "OUT"},
+     2,
+     R"(plumb: usage: table and check both read standard input \('-'\): at most one input can)"},
+    {"stdin_twice_limits",
+     {"limits", "-", "--noise", "-", "--inc-accuracy", "0.15", "-o", "OUT"},
+     2,
+     R"(plumb: usage: table and --noise both read standard input \('-'\): at most one input can)"},
+    {"stdin_twice_report",
+     {"report", "-", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "-", "-o", "OUT"},
+     2,
+     R"(plumb: usage: table and --check both read standard input \('-'\): at most one input can)"},
+};
+
+class FileNameCase : public Guards, public ::testing::WithParamInterface<Case> {};
+
+TEST_P(FileNameCase, IsAUsageErrorAndWritesNothing) {
+  const Case& c = GetParam();
+  TempDir out_dir;
+  const std::string out = out_dir.file("out");
+  std::vector<std::string> args;
+  for (const std::string& a : c.args) args.push_back(a == "OUT" ? out : !a.empty() && a[0] == '@' ? f(a.substr(1)) : a);
+  const auto r = run_plumb(args, read_file(f("stand.csv")));  // standard input would read as a stand
+  EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+  EXPECT_TRUE(std::regex_match(r.err, std::regex(std::string(c.message) + "\n"))) << r.err;
+  EXPECT_TRUE(plumb::test::list_dir(out_dir.path()).empty()) << "an output was left";
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Hostile, FileNameCase, ::testing::ValuesIn(kFileNameCases),
+                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+
+// One standard input is still taken (a table on standard input, the rest files).
+TEST_F(Guards, OneInputOnStandardInputIsTaken) {
+  const auto r = run_plumb({"limits", "-", "--noise", f("noise.json"), "--inc-accuracy", "0.15"}, read_file(f("table.json")));
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+#ifndef PLUMB_TEST_UNDER_ASAN
+// Out of memory under an address-space limit (ulimit -v): one line naming
+// the input being processed, exit 1, no output left (64 threads' blocks do
+// not fit in 100 MB).
+TEST_F(Guards, OutOfMemoryNamesTheInputAndIsExitOne) {
+  TempDir d;
+  const std::string big = d.file("big.csv");
+  {
+    std::ofstream out(big, std::ios::binary);
+    out << "gx,gy,gz\n";
+    for (int i = 0; i < 1'000'000; ++i) out << "0.0" << i % 97 << ",0.02,9.81\n";
+  }
+  const std::string prev = d.write("prev.csv", "previous\n");
+  const auto r = plumb::run_process({"/bin/sh", "-c", "ulimit -v 100000 && exec \"$0\" \"$@\"", PLUMB_EXE, "angles",
+                                     big, "--threads", "64", "-o", prev});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err, "plumb: error: " + big +
+                       ": out of memory: the command needs more than the process may use (the machine's memory, or "
+                       "ulimit -v)\n");
+  EXPECT_EQ(read_file(prev), "previous\n");
+  EXPECT_EQ(plumb::test::list_dir(d.path()), (std::vector<std::string>{"big.csv", "prev.csv"}));
+}
+#endif  // PLUMB_TEST_UNDER_ASAN
 
 TEST(ReadWhole, RefusesAFileLargerThanItsCapAndALineLongerThanItsCap) {
   TempDir dir;

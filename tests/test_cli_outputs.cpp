@@ -11,10 +11,12 @@
 #include <signal.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +28,8 @@
 
 #include "cli_runner.hpp"
 #include "plumb/output_file.hpp"
+#include "plumb/process.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::test {
 namespace {
@@ -165,10 +169,59 @@ TEST_F(CliOutputs, WriteErrorsOnEveryOutputAreExitOne) {
        "",
        1,
        "/dev/full: write error"},
-      // Messages that name the file, never '-' for a name that is not one.
-      {"-o ''", {"angles", "{in}/stationary.csv", "-o", ""}, "", 1, "^plumb: error: '': an empty file name"},
-      {"input ''", {"angles", ""}, "", 1, "^plumb: error: '': an empty file name"},
-      {"table ''", {"correct", "", "{in}/stationary.csv", "-o", "{out}/prev"}, "", 1, "^plumb: error: '': "},
+      // A failed write on standard output replaces no file output: the
+      // renames are the last step, after standard output is checked.
+      {"noise -o FILE > full",
+       {"noise", "{in}/stationary.csv", "--average", "10", "-o", "{out}/prev"},
+       "/dev/full",
+       1,
+       "^plumb: error: -: write error on standard output: No space left on device\n$"},
+      {"noise -o FILE --json > full",
+       {"noise", "{in}/stationary.csv", "--average", "10", "-o", "{out}/prev", "--json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"calibrate -o FILE > full", {"calibrate", "{in}/stand.csv", "-o", "{out}/prev"}, "/dev/full", 1, "standard output"},
+      {"calibrate -o FILE --json > full",
+       {"calibrate", "{in}/stand.csv", "-o", "{out}/prev", "--json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"model -o FILE > full",
+       {"model", "--noise", "{in}/noise.json", "--samples", "50", "--inc", "1:2:1", "-o", "{out}/prev"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"model -o FILE --json > full",
+       {"model", "--noise", "{in}/noise.json", "--samples", "50", "--inc", "1:2:1", "-o", "{out}/prev", "--json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"evaluate -o FILE > full",
+       {"evaluate", "{in}/table.json", "{in}/check.csv", "-o", "{out}/prev"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"evaluate -o FILE --json > full",
+       {"evaluate", "{in}/table.json", "{in}/check.csv", "-o", "{out}/prev", "--json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"limits -o FILE > full",
+       {"limits", "{in}/table.json", "--noise", "{in}/noise.json", "--inc-accuracy", "0.15", "-o", "{out}/prev"},
+       "/dev/full",
+       1,
+       "standard output"},
+      {"limits -o FILE --json > full",
+       {"limits", "{in}/table.json", "--noise", "{in}/noise.json", "--inc-accuracy", "0.15", "-o", "{out}/prev",
+        "--json"},
+       "/dev/full",
+       1,
+       "standard output"},
+      // An empty name is a usage error naming the option, never '-'.
+      {"-o ''", {"angles", "{in}/stationary.csv", "-o", ""}, "", 2, "^plumb: usage: --output: '': an empty file name\n$"},
+      {"input ''", {"angles", ""}, "", 2, "^plumb: usage: input: '': an empty file name\n$"},
+      {"table ''", {"correct", "", "{in}/stationary.csv", "-o", "{out}/prev"}, "", 2, "^plumb: usage: table: '': "},
       {"-o a directory", {"angles", "{in}/stationary.csv", "-o", "{out}"}, "", 1, "is a directory"},
       {"-o in a missing directory",
        {"angles", "{in}/stationary.csv", "-o", "{out}/no/such.csv"},
@@ -402,6 +455,197 @@ TEST_F(CliOutputs, SignalsRemoveTheTemporaryFile) {
       EXPECT_EQ(list_dir(out.path()), std::vector<std::string>{"out.csv"});
     }
   }
+}
+
+/// A CSV of `rows` triads, written by the test (plumb reads it as any survey).
+std::string write_big_csv(const TempDir& d, const std::string& name, int rows) {
+  const std::string path = d.file(name);
+  std::ofstream out(path, std::ios::binary);
+  out << "gx,gy,gz\n";
+  for (int i = 0; i < rows; ++i) out << "0.0" << i % 97 << ",0.02,9.81\n";
+  return path;
+}
+
+// A file larger than `ulimit -f`: SIGXFSZ removes the temporary file like the
+// other signals; with SIGXFSZ ignored the write fails with EFBIG, given with
+// the system's reason on the block path (CSV to CSV), the frame path (LAS)
+// and simulate alike. The limit is the kernel's (setrlimit through sh).
+TEST_F(CliOutputs, FileSizeLimitRemovesTheTemporaryFile) {
+  TempDir in;
+  const std::string big = write_big_csv(in, "big.csv", 200'000);
+  const std::vector<std::vector<std::string>> runs = {
+      {"angles", big, "--threads", "2", "-o"},
+      {"angles", big, "--format", "las", "-o"},
+      {"simulate", "stationary", "--duration", "600", "-o"},
+  };
+  for (const auto& run : runs) {
+    for (const bool ignored : {false, true}) {
+      SCOPED_TRACE(run.front() + " " + run[2] + (ignored ? ", SIGXFSZ ignored" : ""));
+      TempDir out;
+      const std::string prev = out.write("prev", "previous\n");
+      // ulimit -f counts 512-byte blocks in dash and bash's POSIX mode: 64 KiB here.
+      std::vector<std::string> argv = {"/bin/sh", "-c",
+                                       std::string(ignored ? "trap '' XFSZ; " : "") + "ulimit -f 128 && exec \"$0\" \"$@\"",
+                                       plumb_executable()};
+      argv.insert(argv.end(), run.begin(), run.end());
+      argv.push_back(prev);
+      const ProcessResult r = run_process(argv);
+      if (ignored) {
+        EXPECT_EQ(r.exit_code, 1) << r.err;
+        EXPECT_EQ(r.err, "plumb: error: " + prev + ": write error: File too large\n");
+      } else {
+        EXPECT_EQ(r.signal, SIGXFSZ) << "exit " << r.exit_code << ": " << r.err;
+      }
+      EXPECT_EQ(read_file(prev), "previous\n");
+      EXPECT_EQ(list_dir(out.path()), std::vector<std::string>{"prev"});
+    }
+  }
+}
+
+// The outcome of a signal is the outcome for the output: a run that a
+// signal ends has not replaced the file; a run that replaced it exits 0
+// (its renames are the last step, after which the signals are held
+// pending). SIGTERM at times around the end of a run, measured first.
+TEST_F(CliOutputs, ASignalNearTheEndNeverEndsARunThatReplacedTheFile) {
+  TempDir in;
+  const std::string big = write_big_csv(in, "big.csv", 1'000'000);
+  const std::vector<std::string> run = {"correct", f("table.json"), big, "--threads", "2", "-o"};
+  TempDir ref;
+  std::vector<std::string> args = run;
+  args.push_back(ref.file("want.csv"));
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(run_plumb_io(args, "").exit_code, 0);
+  const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  const auto want_size = fs::file_size(ref.file("want.csv"));
+  int ended = 0, finished = 0;
+  for (int k = 0; k <= 16; ++k) {
+    const int at = static_cast<int>(ms * (0.6 + 0.05 * k));
+    SCOPED_TRACE("SIGTERM after " + std::to_string(at) + " ms of " + std::to_string(static_cast<int>(ms)));
+    TempDir out;
+    const std::string prev = out.write("out.csv", "previous\n");
+    args = run;
+    args.push_back(prev);
+    const CliResult r = run_plumb_io(args, "", SIGTERM, at);
+    if (r.signal == SIGTERM) {
+      ++ended;
+      EXPECT_EQ(read_file(prev), "previous\n");
+    } else {
+      ++finished;
+      EXPECT_EQ(r.exit_code, 0) << r.err;
+      EXPECT_EQ(fs::file_size(prev), want_size);
+    }
+    EXPECT_EQ(list_dir(out.path()), std::vector<std::string>{"out.csv"});
+  }
+  EXPECT_EQ(ended + finished, 17);
+}
+
+// The same, in the process: a held output is in place only after
+// publish(); a signal before it leaves the previous file and no temporary
+// file; one after it is never delivered (the program ends by its status).
+TEST(HeldOutputs, RenamesLastAndASignalAfterThemIsNotDelivered) {
+  for (const bool after : {false, true}) {
+    SCOPED_TRACE(after ? "SIGTERM after publish()" : "SIGTERM before publish()");
+    TempDir d;
+    const std::string target = d.write("out.csv", "previous\n");
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      remove_temp_files_on_signals();
+      HeldOutputs held;
+      {
+        AtomicOutput out(target);
+        out.stream() << "new\n";
+        out.commit();
+      }
+      if (read_file(target) != "previous\n") ::_exit(3);  // renamed before publish()
+      if (!after) ::raise(SIGTERM);
+      held.publish();
+      ::raise(SIGTERM);
+      ::_exit(0);
+    }
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    if (after) {
+      ASSERT_TRUE(WIFEXITED(status)) << "signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+      EXPECT_EQ(WEXITSTATUS(status), 0);
+      EXPECT_EQ(read_file(target), "new\n");
+    } else {
+      ASSERT_TRUE(WIFSIGNALED(status)) << "exit " << (WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+      EXPECT_EQ(WTERMSIG(status), SIGTERM);
+      EXPECT_EQ(read_file(target), "previous\n");
+    }
+    EXPECT_EQ(list_dir(d.path()), std::vector<std::string>{"out.csv"});
+  }
+  // Without a HeldOutputs (a program of the library's own) commit() renames at once.
+  TempDir d;
+  AtomicOutput out(d.file("now.csv"));
+  out.stream() << "now\n";
+  out.commit();
+  EXPECT_EQ(read_file(d.file("now.csv")), "now\n");
+}
+
+// A stand file whose name is not UTF-8: the table stores it as U+FFFD and
+// seals what it stores, so that plumb reads its own table back.
+TEST_F(CliOutputs, ATableFromAStandNamedInAnotherEncodingReadsBack) {
+  TempDir d;
+  const std::string stand = d.file("st\xff\xfe.csv");
+  fs::copy_file(f("stand.csv"), stand);
+  const std::string table = d.file("t.json");
+  CliResult r = run_plumb_io({"calibrate", stand, "-o", table}, "/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(read_file(table).find("st\xef\xbf\xbd\xef\xbf\xbd.csv"), std::string::npos);
+  r = run_plumb_io({"correct", table, f("stationary.csv"), "-o", d.file("c.csv")}, "");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run_plumb_io({"limits", table, "--noise", f("noise.json"), "--inc-accuracy", "0.15", "--stand", stand, "-o",
+                    d.file("t2.json")},
+                   "/dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = run_plumb_io({"evaluate", d.file("t2.json"), f("check.csv")}, "/dev/null");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// A line feed and bytes that are not UTF-8 in a file name: the LAS ~O line
+// that names the input and the noise report's first line hold it escaped,
+// as one line of UTF-8 (one_line), and plumb reads the LAS back.
+TEST_F(CliOutputs, FileNamesAreEscapedInLasAndTextReports) {
+  TempDir d;
+  const std::string input = d.file("su\nrvey\xff.csv");
+  fs::copy_file(f("stationary.csv"), input);
+  const std::string escaped = d.path().string() + "/su\\nrvey\\xff.csv";
+  for (const bool corrected : {false, true}) {
+    SCOPED_TRACE(corrected ? "correct" : "angles");
+    const std::string las = d.file(corrected ? "c.las" : "a.las");
+    const CliResult r = corrected ? run_plumb_io({"correct", f("table.json"), input, "-o", las}, "")
+                                  : run_plumb_io({"angles", input, "-o", las}, "");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string text = read_file(las);
+    EXPECT_NE(text.find("\nWritten by plumb from the CSV file " + escaped + ".\n"), std::string::npos) << text;
+    EXPECT_TRUE(is_valid_utf8(text));
+    EXPECT_EQ(run_plumb_io({"angles", las, "-o", d.file("again.csv")}, "").exit_code, 0);
+  }
+  const CliResult n = run_plumb_io({"noise", input, "--average", "10"}, "");
+  ASSERT_EQ(n.exit_code, 0) << n.err;
+  EXPECT_EQ(n.out.rfind(escaped + ": ", 0), 0u) << n.out.substr(0, 200);
+  EXPECT_TRUE(is_valid_utf8(n.out));
+}
+
+// one_line against hand-written escapes: control characters, and each byte
+// of what is not well-formed UTF-8 (a stray continuation byte, a truncated
+// sequence, an overlong form, a surrogate, above U+10FFFF) as \xNN, while
+// well-formed characters of 2, 3 and 4 bytes stay.
+TEST(OneLine, EscapesControlCharactersAndBytesThatAreNotUtf8) {
+  EXPECT_EQ(one_line("plain name.csv"), "plain name.csv");
+  EXPECT_EQ(one_line("a\nb\rc\x01\x7f\td"), "a\\nb\\rc\\x01\\x7f\td");
+  EXPECT_EQ(one_line("\xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80"), "\xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80");
+  EXPECT_EQ(one_line("st\xff\xfe.csv"), "st\\xff\\xfe.csv");
+  EXPECT_EQ(one_line("\x80x"), "\\x80x");
+  EXPECT_EQ(one_line("end\xe2\x82"), "end\\xe2\\x82");
+  EXPECT_EQ(one_line("\xc0\xaf"), "\\xc0\\xaf");
+  EXPECT_EQ(one_line("\xed\xa0\x80"), "\\xed\\xa0\\x80");
+  EXPECT_EQ(one_line("\xf4\x90\x80\x80"), "\\xf4\\x90\\x80\\x80");
+  EXPECT_TRUE(has_control_characters("\xff"));
+  EXPECT_FALSE(has_control_characters("\xc3\xa9"));
 }
 
 TEST(AtomicOutput, UncommittedOutputLeavesNothing) {
