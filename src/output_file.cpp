@@ -196,8 +196,8 @@ struct HeldFile {
   int slot;
 };
 std::mutex held_mutex;
-bool holding = false;           ///< a HeldOutputs lives (guarded by held_mutex)
-std::vector<HeldFile> held;     ///< guarded by held_mutex
+bool holding = false;        ///< a HeldOutputs lives (guarded by held_mutex)
+std::vector<HeldFile> held;  ///< guarded by held_mutex
 
 /// Renames `temp_path` to `final_path`; DataError naming `path` on failure
 /// (the temporary file is then still there: the caller removes it).

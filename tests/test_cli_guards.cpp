@@ -430,7 +430,10 @@ const std::vector<Case> kFileNameCases = {
      R"(plumb: usage: --output: '': an empty file name)"},
     {"empty_demo_directory", {"demo", "-o", ""}, 2, R"(plumb: usage: --output: '': an empty file name)"},
     {"empty_calibrate_stand", {"calibrate", "", "-o", "OUT"}, 2, R"(plumb: usage: stand: '': an empty file name)"},
-    {"empty_calibrate_output", {"calibrate", "@stand.csv", "-o", ""}, 2, R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_calibrate_output",
+     {"calibrate", "@stand.csv", "-o", ""},
+     2,
+     R"(plumb: usage: --output: '': an empty file name)"},
     {"empty_noise_input", {"noise", "", "-o", "OUT"}, 2, R"(plumb: usage: input: '': an empty file name)"},
     {"empty_noise_output", {"noise", "@stat.csv", "-o", ""}, 2, R"(plumb: usage: --output: '': an empty file name)"},
     {"empty_export_table",
@@ -441,8 +444,14 @@ const std::vector<Case> kFileNameCases = {
      {"export", "@table.json", "--format", "c-header", "-o", ""},
      2,
      R"(plumb: usage: --output: '': an empty file name)"},
-    {"empty_correct_input", {"correct", "@table.json", "", "-o", "OUT"}, 2, R"(plumb: usage: input: '': an empty file name)"},
-    {"empty_angles_output", {"angles", "@survey.csv", "-o", ""}, 2, R"(plumb: usage: --output: '': an empty file name)"},
+    {"empty_correct_input",
+     {"correct", "@table.json", "", "-o", "OUT"},
+     2,
+     R"(plumb: usage: input: '': an empty file name)"},
+    {"empty_angles_output",
+     {"angles", "@survey.csv", "-o", ""},
+     2,
+     R"(plumb: usage: --output: '': an empty file name)"},
     {"stdin_twice_correct",
      {"correct", "-", "-", "-o", "OUT"},
      2,
@@ -481,7 +490,8 @@ INSTANTIATE_TEST_SUITE_P(Hostile, FileNameCase, ::testing::ValuesIn(kFileNameCas
 
 // One standard input is still taken (a table on standard input, the rest files).
 TEST_F(Guards, OneInputOnStandardInputIsTaken) {
-  const auto r = run_plumb({"limits", "-", "--noise", f("noise.json"), "--inc-accuracy", "0.15"}, read_file(f("table.json")));
+  const auto r =
+      run_plumb({"limits", "-", "--noise", f("noise.json"), "--inc-accuracy", "0.15"}, read_file(f("table.json")));
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 

@@ -181,7 +181,11 @@ TEST_F(CliOutputs, WriteErrorsOnEveryOutputAreExitOne) {
        "/dev/full",
        1,
        "standard output"},
-      {"calibrate -o FILE > full", {"calibrate", "{in}/stand.csv", "-o", "{out}/prev"}, "/dev/full", 1, "standard output"},
+      {"calibrate -o FILE > full",
+       {"calibrate", "{in}/stand.csv", "-o", "{out}/prev"},
+       "/dev/full",
+       1,
+       "standard output"},
       {"calibrate -o FILE --json > full",
        {"calibrate", "{in}/stand.csv", "-o", "{out}/prev", "--json"},
        "/dev/full",
@@ -219,7 +223,11 @@ TEST_F(CliOutputs, WriteErrorsOnEveryOutputAreExitOne) {
        1,
        "standard output"},
       // An empty name is a usage error naming the option, never '-'.
-      {"-o ''", {"angles", "{in}/stationary.csv", "-o", ""}, "", 2, "^plumb: usage: --output: '': an empty file name\n$"},
+      {"-o ''",
+       {"angles", "{in}/stationary.csv", "-o", ""},
+       "",
+       2,
+       "^plumb: usage: --output: '': an empty file name\n$"},
       {"input ''", {"angles", ""}, "", 2, "^plumb: usage: input: '': an empty file name\n$"},
       {"table ''", {"correct", "", "{in}/stationary.csv", "-o", "{out}/prev"}, "", 2, "^plumb: usage: table: '': "},
       {"-o a directory", {"angles", "{in}/stationary.csv", "-o", "{out}"}, "", 1, "is a directory"},
@@ -484,9 +492,9 @@ TEST_F(CliOutputs, FileSizeLimitRemovesTheTemporaryFile) {
       TempDir out;
       const std::string prev = out.write("prev", "previous\n");
       // ulimit -f counts 512-byte blocks in dash and bash's POSIX mode: 64 KiB here.
-      std::vector<std::string> argv = {"/bin/sh", "-c",
-                                       std::string(ignored ? "trap '' XFSZ; " : "") + "ulimit -f 128 && exec \"$0\" \"$@\"",
-                                       plumb_executable()};
+      std::vector<std::string> argv = {
+          "/bin/sh", "-c", std::string(ignored ? "trap '' XFSZ; " : "") + "ulimit -f 128 && exec \"$0\" \"$@\"",
+          plumb_executable()};
       argv.insert(argv.end(), run.begin(), run.end());
       argv.push_back(prev);
       const ProcessResult r = run_process(argv);
@@ -637,7 +645,8 @@ TEST_F(CliOutputs, FileNamesAreEscapedInLasAndTextReports) {
 TEST(OneLine, EscapesControlCharactersAndBytesThatAreNotUtf8) {
   EXPECT_EQ(one_line("plain name.csv"), "plain name.csv");
   EXPECT_EQ(one_line("a\nb\rc\x01\x7f\td"), "a\\nb\\rc\\x01\\x7f\td");
-  EXPECT_EQ(one_line("\xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80"), "\xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80");
+  EXPECT_EQ(one_line("\xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80"),
+            "\xc3\xa9t\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80");
   EXPECT_EQ(one_line("st\xff\xfe.csv"), "st\\xff\\xfe.csv");
   EXPECT_EQ(one_line("\x80x"), "\\x80x");
   EXPECT_EQ(one_line("end\xe2\x82"), "end\\xe2\\x82");

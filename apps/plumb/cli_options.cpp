@@ -77,8 +77,8 @@ void check_file_options(CLI::App& app) {
   std::vector<std::string> names;
   standard_input_options(app, names);
   if (names.size() >= 2)
-    throw UsageError(fmt::format("{} and {} both read standard input ('-'): at most one input can", names[0],
-                                 names[1]));
+    throw UsageError(
+        fmt::format("{} and {} both read standard input ('-'): at most one input can", names[0], names[1]));
 }
 
 void add_accept_edited_table(CLI::App& cmd, bool& accept) {

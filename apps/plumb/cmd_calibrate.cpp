@@ -89,8 +89,8 @@ void run_calibrate(const CalibrateOptions& o) {
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return;
   }
-  std::cout << fmt::format("table {}: {} rows x {} roll positions, reference tilt {} at {:.4f} deg\n", one_line(o.output),
-                           table.rows.size(), table.rows.front().nodes.size(), table.reference_tilt,
+  std::cout << fmt::format("table {}: {} rows x {} roll positions, reference tilt {} at {:.4f} deg\n",
+                           one_line(o.output), table.rows.size(), table.rows.front().nodes.size(), table.reference_tilt,
                            table.reference_inc_deg);
   std::cout << "  tilt   inc_deg   P_max_deg\n";
   for (const auto& r : table.rows)

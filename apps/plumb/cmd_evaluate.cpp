@@ -158,8 +158,8 @@ void run_evaluate(const EvaluateOptions& o) {
     std::cout << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return;
   }
-  std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", one_line(o.table), one_line(o.input),
-                           methods.front());
+  std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", one_line(o.table),
+                           one_line(o.input), methods.front());
   if (!table.accepted_edit.empty()) std::cout << "warning: " << one_line(table.accepted_edit) << "\n";
   std::cout << fmt::format("noise limit (the error a perfect correction would leave): {}\n", one_line(limit_source));
   if (!ev.noise_model_note.empty()) std::cout << "  model: " << ev.noise_model_note << "\n";
@@ -192,8 +192,9 @@ void add_evaluate(CLI::App& app) {
   auto o = std::make_shared<EvaluateOptions>();
   auto* cmd = app.add_subcommand("evaluate", "Raw vs corrected toolface and azimuth errors on check positions");
   input_file(cmd->add_option("table", o->table, "table JSON"))->required();
-  input_file(cmd->add_option("check", o->input,
-                  "check CSV: station,gx..bz,set_inc,set_tf,set_azi[,tilt][,t][,gx_clean..bz_clean]; - for stdin"))
+  input_file(
+      cmd->add_option("check", o->input,
+                      "check CSV: station,gx..bz,set_inc,set_tf,set_azi[,tilt][,t][,gx_clean..bz_clean]; - for stdin"))
       ->required();
   cmd->add_option("--method", o->methods,
                   "spline, triangulation or linear; several, comma separated, are compared (the first is the "
@@ -203,9 +204,10 @@ void add_evaluate(CLI::App& app) {
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row: inverse_sine, linear_log, hold")
       ->capture_default_str();
   cmd->add_option("--axes", o->axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");
-  input_file(cmd->add_option("--noise", o->noise,
-                  "NOISE.json (plumb noise): the noise limit from the noise model, with the sigma of each check "
-                  "position's averaging from the record's sweep"));
+  input_file(
+      cmd->add_option("--noise", o->noise,
+                      "NOISE.json (plumb noise): the noise limit from the noise model, with the sigma of each check "
+                      "position's averaging from the record's sweep"));
   cmd->add_option("--sigma", o->sigma,
                   "instead of --noise: accelerometer sd SX,SY,SZ of a check position's mean reading, normalised");
   cmd->add_option("--mag-sigma", o->mag_sigma, "with --sigma: magnetometer sd of the mean reading (default: none)");
@@ -213,7 +215,8 @@ void add_evaluate(CLI::App& app) {
                   "with --noise: raw samples averaged into each check row (default: t step / the record's period, "
                   "else the record's N)")
       ->check(whole_number());
-  output_file(cmd->add_option("-o,--positions", o->positions, "also write every position's errors to this CSV (first method)"));
+  output_file(
+      cmd->add_option("-o,--positions", o->positions, "also write every position's errors to this CSV (first method)"));
   cmd->add_flag("--json", o->json, "print the bands as JSON");
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->callback([o] { run_evaluate(*o); });

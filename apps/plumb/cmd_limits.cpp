@@ -98,8 +98,9 @@ void add_limits(CLI::App& app) {
       ->required();
   output_file(cmd->add_option("-o,--output", o->output, "write the table with the limits stored in it"));
   cmd->add_flag("--json", o->json, "print {\"inc_lim_deg\",\"inc_min_deg\",...} as JSON");
-  input_file(cmd->add_option("--stand", o->stand,
-                  "the stand CSV the table was built from: refused unless its SHA-256 is the table's source_sha256"));
+  input_file(cmd->add_option(
+      "--stand", o->stand,
+      "the stand CSV the table was built from: refused unless its SHA-256 is the table's source_sha256"));
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->callback([o] { run_limits(*o); });
 }

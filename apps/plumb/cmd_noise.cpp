@@ -84,8 +84,8 @@ void run_noise(const NoiseCliOptions& o) {
     return;
   }
   if (o.output == "-") return;
-  std::cout << fmt::format("{}: {} samples, period {:.6g} s ({}), {:.4g} s long\n", one_line(r.source), r.samples, r.period_s,
-                           r.period_from, double(r.samples) * r.period_s);
+  std::cout << fmt::format("{}: {} samples, period {:.6g} s ({}), {:.4g} s long\n", one_line(r.source), r.samples,
+                           r.period_s, r.period_from, double(r.samples) * r.period_s);
   print_triad(std::cout, "accelerometer", r.accel, r);
   if (r.mag) print_triad(std::cout, "magnetometer", *r.mag, r);
 }
@@ -95,7 +95,8 @@ void add_noise(CLI::App& app) {
   auto o = std::make_shared<NoiseCliOptions>();
   auto* cmd =
       app.add_subcommand("noise", "Noise of the sensors from a stationary record: sigma, normality, Allan deviation");
-  input_file(cmd->add_option("input", o->input, "stationary samples CSV (gx,gy,gz; bx,by,bz and t optional); - for stdin"))
+  input_file(
+      cmd->add_option("input", o->input, "stationary samples CSV (gx,gy,gz; bx,by,bz and t optional); - for stdin"))
       ->required();
   // analyze_noise checks --average >= 1 and --period (ParameterError).
   cmd->add_option("--average", o->average, "N samples per frame for the statistics")
@@ -104,7 +105,8 @@ void add_noise(CLI::App& app) {
   cmd->add_option("--period", o->period_s,
                   fmt::format("sample period, s (default: from the t column, else {})", paper::sample_period_s));
   cmd->add_flag("--json", o->json, "print NOISE.json on stdout instead of the text report");
-  output_file(cmd->add_option("-o,--output", o->output, "write NOISE.json (schema plumb.noise, version 1) for model and limits"));
+  output_file(cmd->add_option("-o,--output", o->output,
+                              "write NOISE.json (schema plumb.noise, version 1) for model and limits"));
   cmd->footer(
       "Each triad is divided by the record's mean magnitude (normalised units, as in the paper's eq. 4).\n"
       "sigma is the sd of frames of N samples; A*^2 is Anderson-Darling with estimated mean and variance\n"

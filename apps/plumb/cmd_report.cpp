@@ -23,11 +23,12 @@ struct ReportOptions {
 void add_report(CLI::App& app) {
   auto o = std::make_shared<ReportOptions>();
   auto* cmd = app.add_subcommand("report", "The calibration report (paper Figs. 1-7) from your own artifacts, as HTML");
-  input_file(cmd->add_option("table", o->files.table_path, "table JSON (plumb calibrate; with limits from plumb limits -o)"))
+  input_file(
+      cmd->add_option("table", o->files.table_path, "table JSON (plumb calibrate; with limits from plumb limits -o)"))
       ->required();
   input_file(cmd->add_option("--noise", o->files.noise_path, "NOISE.json from plumb noise -o"))->required();
   input_file(cmd->add_option("--stand", o->files.stand_path,
-                  "the stand CSV the table was built from (its SHA-256 must be the table's source_sha256)"))
+                             "the stand CSV the table was built from (its SHA-256 must be the table's source_sha256)"))
       ->required();
   input_file(cmd->add_option("--check", o->files.check_path, "check CSV with set_inc,set_tf,set_azi"))->required();
   input_file(cmd->add_option("--model", o->files.model_path, "plumb model --json output; default: run the model here"));

@@ -37,7 +37,8 @@ SensorModel load_sensor(const CommonOptions& c) {
 }
 
 void add_common(CLI::App* cmd, CommonOptions& c, const char* output_help) {
-  input_file(cmd->add_option("--sensor", c.sensor_file, "sensor file (JSON, docs/simulator.md); default: the built-in sensor"));
+  input_file(cmd->add_option("--sensor", c.sensor_file,
+                             "sensor file (JSON, docs/simulator.md); default: the built-in sensor"));
   cmd->add_option("--seed", c.seed, "random seed; the same seed gives the same bytes")
       ->check(whole_number())
       ->capture_default_str();
@@ -295,7 +296,8 @@ void add_survey(CLI::App* sim) {
 void add_sensor(CLI::App* sim) {
   auto c = std::make_shared<CommonOptions>();
   auto* cmd = sim->add_subcommand("sensor", "write the sensor file (the built-in default, or --sensor checked)");
-  input_file(cmd->add_option("--sensor", c->sensor_file, "sensor file to read and check; default: the built-in sensor"));
+  input_file(
+      cmd->add_option("--sensor", c->sensor_file, "sensor file to read and check; default: the built-in sensor"));
   cmd->add_flag("--ideal", c->ideal, "zero every error and noise term");
   output_file(cmd->add_option("-o,--output", c->output, "sensor JSON; - for stdout"))->capture_default_str();
   cmd->callback([c] {

@@ -22,7 +22,8 @@
 namespace plumb::cli {
 
 void add_log_options(CLI::App& cmd, LogOptions& o) {
-  input_file(cmd.add_option("input", o.input, "samples CSV or LAS well log (gx,gy,gz required; bx,by,bz for azimuth); - for stdin"))
+  input_file(cmd.add_option("input", o.input,
+                            "samples CSV or LAS well log (gx,gy,gz required; bx,by,bz for azimuth); - for stdin"))
       ->required();
   output_file(cmd.add_option("-o,--output", o.output, "output CSV or LAS; - for stdout"))->capture_default_str();
   cmd.add_option("--input-format", o.input_format,
