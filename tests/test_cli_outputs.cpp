@@ -533,7 +533,10 @@ TEST_F(CliOutputs, ASignalNearTheEndNeverEndsARunThatReplacedTheFile) {
     const std::string prev = out.write("out.csv", "previous\n");
     args = run;
     args.push_back(prev);
-    const CliResult r = run_plumb_io(args, "", SIGTERM, at);
+    const auto start = std::chrono::steady_clock::now();
+    const CliResult r = run_plumb_io(args, "", SIGTERM, [&] {
+      return std::chrono::steady_clock::now() - start >= std::chrono::milliseconds(at);
+    });
     if (r.signal == SIGTERM) {
       ++ended;
       EXPECT_EQ(read_file(prev), "previous\n");
