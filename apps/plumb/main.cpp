@@ -3,18 +3,22 @@
 // line "plumb: usage: what"; a library parameter out of range is named by the
 // flag that sets it, apps/plumb/parameter_flags.cpp). Standard output is
 // checked here, once, at the end of every command: a write that failed there
-// (a full disk, /dev/full) is exit 1 like any other output's. SIGINT, SIGTERM,
-// SIGHUP and SIGPIPE remove the temporary files of unfinished outputs
-// (plumb/output_file.hpp).
+// (a full disk, /dev/full) is exit 1 like any other output's, and then no
+// output file is replaced: the renames of the outputs are the last step.
+// SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ remove the temporary files of
+// unfinished outputs (plumb/output_file.hpp).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <new>
+#include <string>
 
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "parameter_flags.hpp"
 #include "plumb/error.hpp"
+#include "plumb/input_file.hpp"
 #include "plumb/output_file.hpp"
 #include "plumb/text_escape.hpp"
 
@@ -50,6 +54,14 @@ int run(int argc, char** argv) {
   } catch (const plumb::DataError& e) {
     std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
     return 1;
+  } catch (const std::bad_alloc&) {
+    // The stack is unwound: what the command held is freed, the message can be made.
+    const std::string file = plumb::input_left_by_exception();
+    const std::string what =
+        "out of memory: the command needs more than the process may use (the machine's memory, or ulimit -v)";
+    std::cerr << "plumb: error: " << (file.empty() ? what : plumb::one_line(plumb::DataError(file, 0, what).what()))
+              << "\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
     return 1;
@@ -62,10 +74,15 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   plumb::remove_temp_files_on_signals();
   plumb::StandardOutput standard_output;
+  // The file outputs are renamed into place last, once the command and its
+  // standard output have succeeded (plumb/output_file.hpp): a failure
+  // anywhere, standard output included, leaves every existing file as it was.
+  plumb::HeldOutputs outputs;
   const int code = run(argc, argv);
-  if (code != 0) return code;  // its one line is printed
+  if (code != 0) return code;  // its one line is printed; ~HeldOutputs removes the temporary files
   try {
     standard_output.finish();
+    outputs.publish();  // the last step: from here a signal no longer ends plumb
   } catch (const plumb::DataError& e) {
     std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
     return 1;
