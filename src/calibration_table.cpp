@@ -85,7 +85,13 @@ CalibrationTable build_table(const std::vector<StandPosition>& positions, const 
     if (!g) fail(p.line, fmt::format("station '{}': mean gravity reading has zero length", p.station));
     const auto tf = toolface_rad(*g);
     if (!tf) fail(p.line, fmt::format("station '{}': the reading is exactly vertical, it has no toolface", p.station));
-    by_tilt[p.tilt].push_back({&p, rad_to_deg(inclination_rad(*g)), rad_to_deg(*tf)});
+    const double inc_deg = rad_to_deg(inclination_rad(*g));
+    // A table's nodes lie in (0, 90) deg (the node grid refuses others).
+    if (!(inc_deg < 90.0))
+      fail(p.line, fmt::format("station '{}': the mean reading is at {:.4f} deg inclination; a stand position must be "
+                               "below 90 deg",
+                               p.station, inc_deg));
+    by_tilt[p.tilt].push_back({&p, inc_deg, rad_to_deg(*tf)});
   }
   if (by_tilt.size() < 2)
     fail(0, fmt::format("the stand file has {} tilt(s); a table needs the reference tilt and at least one below it",

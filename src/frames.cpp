@@ -7,8 +7,12 @@
 #include <map>
 
 #include "plumb/error.hpp"
+#include "triad_overflow.hpp"
 
 namespace plumb {
+
+using detail::magnitude_overflow_message;
+using detail::magnitude_overflows;
 
 FrameReader::FrameReader(RowSource& reader, const AxisMap& axes, std::size_t average, bool need_magnetic)
     : reader_(reader), average_(average) {
@@ -54,13 +58,28 @@ void FrameReader::check_magnitudes(std::size_t line, const TriadBlock& triads, c
                                    std::size_t i) const {
   const auto refuse = [&](std::size_t first, const char* what) {
     const auto& names = reader_.header();
-    reader_.fail(line, fmt::format("{} reading {},{},{}: its magnitude overflows (more than 1.8e308)", what,
-                                   names[col_[first]], names[col_[first + 1]], names[col_[first + 2]]));
+    reader_.fail(line,
+                 magnitude_overflow_message(what, names[col_[first]], names[col_[first + 1]], names[col_[first + 2]]));
   };
   if (std::isnan(results.inc_deg[i])) refuse(0, "gravity");
   if (triads.has_magnetic() && std::isnan(results.b_total[i]) &&
       std::isinf(std::hypot(triads.bx[i], triads.by[i], triads.bz[i])))
     refuse(3, "magnetometer");
+}
+
+void FrameReader::check_sum(std::size_t line, const std::vector<double>& sum) const {
+  // The triads are mean_cols_[0..5]; a sum that overflows is refused at the
+  // row that made it overflow (the row's own reading, or the frame's total).
+  const auto& names = reader_.header();
+  for (std::size_t first = 0; first < (has_b_ ? 6u : 3u); first += 3)
+    if (magnitude_overflows(sign_[first] * sum[first], sign_[first + 1] * sum[first + 1],
+                            sign_[first + 2] * sum[first + 2]))
+      reader_.fail(line, magnitude_overflow_message(first == 0 ? "gravity" : "magnetometer", names[col_[first]],
+                                                    names[col_[first + 1]], names[col_[first + 2]]));
+  for (std::size_t i = has_b_ ? 6u : 3u; i < sum.size(); ++i)
+    if (!std::isfinite(sum[i]))
+      reader_.fail(line, fmt::format("column '{}': the frame's sum of values overflows (more than 1.8e308)",
+                                     names[mean_cols_[i]]));
 }
 
 bool FrameReader::read_row() {
@@ -108,6 +127,7 @@ bool FrameReader::next(Frame& frame) {
   std::size_t target = average_;  // with AutoAverage: the inclined count until the inclination is known
   do {
     for (std::size_t i = 0; i < mean_cols_.size(); ++i) sum[i] += reader_.number(pending_, mean_cols_[i]);
+    check_sum(pending_.line, sum);
     if (frame.count++ == 0) {
       // The frame keeps the first row's text; swapping instead of copying lets
       // the reader refill the frame's old strings (no copy, no allocation).
@@ -176,8 +196,16 @@ std::vector<StationMean> read_station_means(RowSource& reader, const AxisMap& ax
                                           "station must be one position",
                                           label, constant_columns[i], row.fields[c_const[i]], m.constants[i], m.line));
     if (average > 0 && m.samples >= average) continue;
+    auto& sum = sums[it->second];
     for (std::size_t k = 0; k < n_channels; ++k)
-      sums[it->second][k] += axes.channel[k].sign * reader.unit_factor(col[k]) * reader.number(row, col[k]);
+      sum[k] += axes.channel[k].sign * reader.unit_factor(col[k]) * reader.number(row, col[k]);
+    // A sum that overflows (the row's own reading, or the station's total) is
+    // refused at the row that made it overflow.
+    for (std::size_t first = 0; first < n_channels; first += 3)
+      if (magnitude_overflows(sum[first], sum[first + 1], sum[first + 2]))
+        reader.fail(row.line,
+                    magnitude_overflow_message(first == 0 ? "gravity" : "magnetometer", reader.header()[col[first]],
+                                               reader.header()[col[first + 1]], reader.header()[col[first + 2]]));
     ++m.samples;
   }
   if (out.empty()) reader.fail(reader.header_line(), "header only: the file has no data rows");

@@ -19,6 +19,7 @@
 #include "plumb/input_file.hpp"
 #include "plumb/output_file.hpp"
 #include "plumb/paper.hpp"
+#include "triad_overflow.hpp"
 
 namespace plumb {
 
@@ -200,12 +201,12 @@ StationaryRecord read_stationary_csv(std::istream& in, const std::string& name) 
     for (int a = 0; a < 3; ++a) r.g[a].push_back(reader.number(row, gc[a]));
     G = {r.g[0].back(), r.g[1].back(), r.g[2].back()};
     if (!(norm(G) > 0)) reader.fail(row.line, "gravity reading gx,gy,gz has zero length");
-    if (!std::isfinite(norm(G)))
-      reader.fail(row.line, "gravity reading gx,gy,gz: its magnitude overflows (more than 1.8e308)");
+    if (detail::magnitude_overflows(G.x, G.y, G.z))
+      reader.fail(row.line, detail::magnitude_overflow_message("gravity", "gx", "gy", "gz"));
     if (r.b) {
       for (int a = 0; a < 3; ++a) (*r.b)[a].push_back(reader.number(row, *bc[a]));
-      if (!std::isfinite(norm(Vec3<double>{(*r.b)[0].back(), (*r.b)[1].back(), (*r.b)[2].back()})))
-        reader.fail(row.line, "magnetometer reading bx,by,bz: its magnitude overflows (more than 1.8e308)");
+      if (detail::magnitude_overflows((*r.b)[0].back(), (*r.b)[1].back(), (*r.b)[2].back()))
+        reader.fail(row.line, detail::magnitude_overflow_message("magnetometer", "bx", "by", "bz"));
     }
     if (tc) {
       const double tv = reader.number(row, *tc);

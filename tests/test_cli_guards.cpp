@@ -57,6 +57,38 @@ class Guards : public ::testing::Test {
     ASSERT_NE(at, std::string::npos);
     dir_->write("sensor_1e999.json", std::string(sensor).replace(at, 20, "\"gravity_mps2\": 1e999"));
     dir_->write("sensor_1e308.json", std::string(sensor).replace(at, 20, "\"gravity_mps2\": 1e308"));
+    // Line 9 (the third data row; simulate writes 5 comment lines and the
+    // header) with a triad that overflows, or one huge component.
+    const auto edit_line_9 = [](const std::string& text, const std::string& triad) {
+      std::vector<std::string> lines;
+      std::istringstream in(text);
+      for (std::string line; std::getline(in, line);) lines.push_back(line);
+      EXPECT_EQ(lines.at(5).rfind("station,tilt,roll,t,gx,gy,gz,", 0), 0u);
+      std::vector<std::string> fields;
+      std::istringstream row(lines.at(8));
+      for (std::string field; std::getline(row, field, ',');) fields.push_back(field);
+      const std::size_t comma = triad.find(',');
+      fields.at(4) = triad.substr(0, comma);
+      fields.at(5) = triad.substr(comma + 1, triad.find(',', comma + 1) - comma - 1);
+      fields.at(6) = triad.substr(triad.rfind(',') + 1);
+      std::string out;
+      for (std::size_t i = 0; i < lines.size(); ++i) {
+        if (i != 8) {
+          out += lines[i] + "\n";
+          continue;
+        }
+        for (std::size_t k = 0; k < fields.size(); ++k) out += (k ? "," : "") + fields[k];
+        out += "\n";
+      }
+      return out;
+    };
+    const std::string stand = read_file(f("stand.csv"));
+    dir_->write("stand_overflow.csv", edit_line_9(stand, "1.5e308,1.5e308,1.5e308"));
+    dir_->write("stand_horizontal.csv", edit_line_9(stand, "1e308,0.04,9.81"));
+    // Rows of 1e308 each: each |G| = 1.7e308 is finite, the sum of two is not.
+    std::string big_rows = header;
+    for (int i = 0; i < 16; ++i) big_rows += fmt::format("{},{},1e308,1e308,1e308,1,2,3\n", 0.2 * i, i);
+    dir_->write("sum_overflow.csv", big_rows);
     auto noise = nlohmann::json::parse(read_file(f("noise.json")));
     noise["accelerometer"]["axes"][1].erase("sigma");
     dir_->write("noise_missing.json", noise.dump(1));
@@ -104,6 +136,33 @@ const std::vector<Case> kCases = {
      {"correct", "@table.json", "@b_overflow.csv", "--threads", "2", "-o", "OUT"},
      1,
      R"((.*\n)?plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
+    // Stand and check files (station means) and averaged frames share the
+    // message; the row that makes a sum overflow is the line named.
+    {"gravity_norm_overflows_stand",
+     {"calibrate", "@stand_overflow.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*stand_overflow\.csv:9: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"gravity_norm_overflows_stand_averaged",
+     {"calibrate", "@stand_overflow.csv", "--average", "5", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*stand_overflow\.csv:9: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"gravity_norm_overflows_check",
+     {"evaluate", "@table.json", "@stand_overflow.csv", "--noise", "@noise.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*stand_overflow\.csv:9: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"gravity_norm_overflows_report_check",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand_overflow.csv",
+      "-o", "OUT"},
+     1,
+     R"(plumb: error: .*stand_overflow\.csv:9: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"stand_station_horizontal",
+     {"calibrate", "@stand_horizontal.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*stand_horizontal\.csv:7: station 'T0R00': the mean reading is at 90\.0000 deg inclination; a stand position must be below 90 deg)"},
+    {"gravity_sum_overflows_averaged",
+     {"angles", "@sum_overflow.csv", "--average", "5", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*sum_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
     {"two_signs_in_a_reading", {"angles", "@plusminus.csv", "-o", "OUT"}, 1, R"(.*plusminus\.csv:2: column 'gx'.*)"},
     {"limits_sigma_beyond_one",
      {"limits", "@table.json", "--sigma", "1e300,1e-4,1e-4", "--inc-accuracy", "0.15", "-o", "OUT"},

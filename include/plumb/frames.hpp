@@ -85,6 +85,9 @@ class FrameReader {
 
  private:
   bool read_row();
+  /// Refuses (DataError at `line`) a frame whose running sum of a triad's
+  /// magnitude, or of another mean column, overflows a double.
+  void check_sum(std::size_t line, const std::vector<double>& sum) const;
   unsigned null_mask(const csv::Row& row) const;
   RowSource& reader_;
   std::size_t average_;
