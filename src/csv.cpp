@@ -105,11 +105,7 @@ std::optional<std::vector<std::string>> split_line(std::string_view line) {
 std::optional<double> parse_number(std::string_view text) {
   if (double v; decimal::read_plain(text, v)) return v;
   text = trim(text);
-  if (!text.empty() && text.front() == '+') {
-    text.remove_prefix(1);
-    if (!text.empty() && (text.front() == '-' || text.front() == '+')) return std::nullopt;  // "+-0.1": two signs
-  }
-  if (text.empty()) return std::nullopt;
+  if (!decimal::drop_plus(text) || text.empty()) return std::nullopt;
   // Only plain decimal text is data: from_chars in the general format reads
   // no hexadecimal, and "inf", "nan" (which it reads) are refused as not
   // finite below.

@@ -200,7 +200,7 @@ constexpr std::array<unsigned char, 256> data_classes = [] {
 unsigned char data_class(char c) { return data_classes[static_cast<unsigned char>(c)]; }
 
 // The number a LAS value stands for: what std::from_chars reads (after an
-// optional '+'), finite. The common case of a log, a plain decimal "-12.345"
+// optional '+' not followed by another sign), finite. The common case of a log, a plain decimal "-12.345"
 // of at most 15 digits, is read directly (decimal::read_plain).
 [[gnu::noinline]] std::optional<double> parse_other_number(std::string_view s) {
   double v = 0;
@@ -210,7 +210,7 @@ unsigned char data_class(char c) { return data_classes[static_cast<unsigned char
 }
 
 inline std::optional<double> parse_number(std::string_view s) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (!decimal::drop_plus(s)) return std::nullopt;
   if (double v; decimal::read_plain(s, v)) return v;
   return parse_other_number(s);
 }

@@ -43,4 +43,13 @@ inline bool read_plain(std::string_view s, double& value) {
   return true;
 }
 
+/// Drops one leading '+' from `s` (std::from_chars reads none); false when
+/// another sign follows it: "+-1" and "++1" are not numbers (from_chars
+/// itself refuses "-+1" and "--1"). The CSV and LAS readers' one rule.
+inline bool drop_plus(std::string_view& s) {
+  if (s.empty() || s.front() != '+') return true;
+  s.remove_prefix(1);
+  return s.empty() || (s.front() != '-' && s.front() != '+');
+}
+
 }  // namespace plumb::decimal

@@ -225,4 +225,33 @@ TEST(CliLasHostile, BrokenFilesFailInOneLineAndLeaveNothing) {
     EXPECT_NE(e.path().filename().string().front(), '.') << e.path() << " left behind";
 }
 
+// Two signs ("+-1") are not a number in a LAS file, as in a CSV file: a
+// curve value, an index value and the NULL value alike (the row of kRows
+// starts at line 19, the NULL item is line 8).
+TEST(CliLasHostile, TwoSignsAreNotANumber) {
+  TempDir dir;
+  struct Bad {
+    std::string text, message;
+  };
+  const std::vector<Bad> bad = {
+      {las_text(" NULL. -999.25 : NULL\n", {"1000.0 +-0.3 1.15 9.73 -13270.5 -2912.4 48076.1 50.0"}),
+       ":19: curve ACCX: value '+-0.3' is not a number (nor the NULL value)"},
+      {las_text(" NULL. -999.25 : NULL\n", {"1000.0 0.3 1.15 ++9.73 -13270.5 -2912.4 48076.1 50.0"}),
+       ":19: curve ACCZ: value '++9.73' is not a number (nor the NULL value)"},
+      {las_text(" NULL. -999.25 : NULL\n", {"+-1000.0 0.3 1.15 9.73 -13270.5 -2912.4 48076.1 50.0"}),
+       ":19: index DEPT value '+-1000.0' is not a number"},
+      {las_text(" NULL. +-999.25 : NULL\n", kRows), ":8: NULL value '+-999.25' is not a number"},
+  };
+  for (std::size_t k = 0; k < bad.size(); ++k) {
+    const std::string in = dir.write("pm" + std::to_string(k) + ".las", bad[k].text);
+    const std::string out = dir.file("out" + std::to_string(k) + ".las");
+    const auto r = run_plumb({"angles", in, "--suffix", "_P", "-o", out});
+    EXPECT_EQ(r.exit_code, 1) << k << ": " << r.err;
+    // The error is the last line (a warning about STOP may come first).
+    const std::string last = r.err.substr(r.err.rfind('\n', r.err.size() - 2) + 1);
+    EXPECT_EQ(last, "plumb: error: " + in + bad[k].message + "\n") << k << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << k;
+  }
+}
+
 }  // namespace

@@ -1,6 +1,6 @@
 // LasFile::numbers() reads a plain decimal ("-0.123456") by its own fast
 // path; every text must give what std::from_chars gives (after one optional
-// '+', the whole text, finite), bit for bit, and every other text must be
+// '+' that no other sign follows, the whole text, finite), bit for bit, and every other text must be
 // refused. The truth here is std::from_chars itself, over texts drawn at
 // random: decimals of 1 to 17 digits with and without a point and a sign,
 // strings of number characters and junk, and decimals with one byte damaged.
@@ -23,7 +23,10 @@ namespace plumb {
 namespace {
 
 std::optional<double> from_chars_number(std::string_view s) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  if (!s.empty() && s.front() == '+') {
+    s.remove_prefix(1);
+    if (!s.empty() && (s.front() == '+' || s.front() == '-')) return std::nullopt;  // two signs: "+-1"
+  }
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
@@ -48,6 +51,8 @@ std::vector<std::string> texts() {
                                   "-0.0",
                                   "+1.5",
                                   "+-1.5",
+                                  "++1.5",
+                                  "+-0",
                                   "1.",
                                   ".5",
                                   "-.5",
