@@ -17,8 +17,10 @@
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
 #include "plumb/input_file.hpp"
+#include "plumb/noise_model.hpp"
 #include "plumb/output_file.hpp"
 #include "plumb/paper.hpp"
+#include "plumb/sensor.hpp"
 #include "triad_overflow.hpp"
 
 namespace plumb {
@@ -248,6 +250,23 @@ std::array<std::vector<double>, 3> normalize_by_mean_magnitude(const std::array<
 }
 }  // namespace
 
+namespace {
+// A measured noise sd that plumb model and limits (and this file's reader)
+// would refuse is refused here, naming the record: a noise-free record
+// (simulate --ideal) shows no noise at all.
+void check_measured_sd(const std::string& source, const TriadNoise& t) {
+  for (const auto& axis : t.axes) {
+    if (axis.sigma == 0)
+      throw DataError(source, 0,
+                      fmt::format("the record shows no noise: the sd of {} is 0 (a noise-free record has no noise to "
+                                  "measure)",
+                                  axis.name));
+    if (const std::string problem = noise_sd_problem(axis.sigma); !problem.empty())
+      throw DataError(source, 0, fmt::format("the noise sd of {} {}", axis.name, problem));
+  }
+}
+}  // namespace
+
 NoiseReport analyze_noise(const StationaryRecord& rec, const NoiseOptions& o) {
   if (o.average < 1) throw ParameterError("average", "the number of samples per frame must be at least 1, got 0");
   NoiseReport r;
@@ -256,12 +275,13 @@ NoiseReport analyze_noise(const StationaryRecord& rec, const NoiseOptions& o) {
   r.average = o.average;
   r.frames = r.samples / o.average;
   if (o.period_s) {
-    if (!(std::isfinite(*o.period_s) && *o.period_s > 0))
-      throw ParameterError("period_s", "the sample period must be a finite number of seconds > 0, got " +
-                                           csv::format_number(*o.period_s));
+    if (const std::string problem = sample_period_problem(*o.period_s); !problem.empty())
+      throw ParameterError("period_s", "the sample period " + problem);
     r.period_s = *o.period_s;
     r.period_from = "option";
   } else if (rec.period_s) {
+    if (const std::string problem = sample_period_problem(*rec.period_s); !problem.empty())
+      throw DataError(rec.source, 0, "column 't': the sample period (the median step) " + problem);
     r.period_s = *rec.period_s;
     r.period_from = "t column";
   } else {
@@ -277,12 +297,14 @@ NoiseReport analyze_noise(const StationaryRecord& rec, const NoiseOptions& o) {
   const auto g = normalize_by_mean_magnitude(rec.g, mag);
   r.accel = analyze_triad(g, o.average, r.period_s, {"gx", "gy", "gz"});
   r.accel.magnitude_mean = mag;
+  check_measured_sd(rec.source, r.accel);
   if (rec.b) {
     double bmag = 0;
     const auto b = normalize_by_mean_magnitude(*rec.b, bmag);
     if (!(bmag > 0)) throw DataError(rec.source, 0, "magnetometer readings bx,by,bz are all zero");
     r.mag = analyze_triad(b, o.average, r.period_s, {"bx", "by", "bz"});
     r.mag->magnitude_mean = bmag;
+    check_measured_sd(rec.source, *r.mag);
   }
   return r;
 }
@@ -439,7 +461,8 @@ NoiseReport noise_from_json(const std::string& text, const std::string& file) {
   r.source = root["source"].text();
   r.samples = root["samples"].count();
   r.period_s = root["period_s"].number();
-  if (!(r.period_s > 0)) root["period_s"].fail(fmt::format("the sample period must be > 0 s, got {}", r.period_s));
+  if (const std::string problem = sample_period_problem(r.period_s); !problem.empty())
+    root["period_s"].fail("the sample period " + problem);
   r.period_from = root["period_from"].text();
   if (r.period_from != "t column" && r.period_from != "option" && r.period_from != "default")
     root["period_from"].fail(
@@ -449,12 +472,19 @@ NoiseReport noise_from_json(const std::string& text, const std::string& file) {
   r.average = root["average"].count();
   if (r.average < 1) root["average"].fail("the samples per frame must be at least 1, got 0");
   r.frames = root["frames"].count();
+  // The sds in the range plumb model and limits take (noise_sd_problem): a
+  // bad one is this file's error, not an option's.
+  const auto check_sd = [](const TriadNoise& t, const JsonField& triad) {
+    for (std::size_t a = 0; a < 3; ++a)
+      if (const std::string problem = noise_sd_problem(t.axes[a].sigma); !problem.empty())
+        triad["axes"][a]["sigma"].fail("the noise sd " + problem);
+  };
   r.accel = triad_from_json(root["accelerometer"]);
-  for (std::size_t a = 0; a < 3; ++a)
-    if (!(r.accel.axes[a].sigma > 0))
-      root["accelerometer"]["axes"][a]["sigma"].fail(
-          fmt::format("the noise sigma must be > 0, got {}", r.accel.axes[a].sigma));
-  if (const auto mag = root.find("magnetometer")) r.mag = triad_from_json(*mag);
+  check_sd(r.accel, root["accelerometer"]);
+  if (const auto mag = root.find("magnetometer")) {
+    r.mag = triad_from_json(*mag);
+    check_sd(*r.mag, *mag);
+  }
   return r;
 }
 

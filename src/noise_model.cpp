@@ -474,21 +474,28 @@ void parallel_points(std::size_t n, unsigned threads, Fn fn) {
 
 }  // namespace
 
+std::string noise_sd_problem(double v) {
+  // At most 1: a noise sd of the whole reading leaves no direction to speak
+  // of, and the first order sigma_inc = sigma (rad) is meaningless long
+  // before; at least min_model_sigma: the noise must survive the rounding.
+  if (v >= min_model_sigma && v <= max_model_sigma) return {};
+  return fmt::format("must be in [{:g}, {:g}] (a fraction of the reading's magnitude), got {}", min_model_sigma,
+                     max_model_sigma, str(v));
+}
+
 void validate(const ModelOptions& o) {
   auto check_sigma = [](const Vec3<double>& s, const char* parameter, const char* what) {
-    for (double v : {s.x, s.y, s.z}) {
-      // At most 1: a noise sd of the whole reading leaves no direction to
-      // speak of, and the first order sigma_inc = sigma (rad) is meaningless long before.
-      if (!(positive_finite(v) && v <= max_model_sigma))
-        throw ParameterError(parameter, std::string("every noise sd of the ") + what +
-                                            " must be in (0, 1] (a fraction of the reading's magnitude), got " +
-                                            str(v));
-    }
+    for (double v : {s.x, s.y, s.z})
+      if (const std::string problem = noise_sd_problem(v); !problem.empty())
+        throw ParameterError(parameter, std::string("every noise sd of the ") + what + " " + problem);
   };
   check_sigma(o.sigma, "sigma", "accelerometer");
   if (o.mag_sigma) check_sigma(*o.mag_sigma, "mag_sigma", "magnetometer");
   for (double v : {o.mu.x, o.mu.y, o.mu.z}) {
-    if (!std::isfinite(v)) throw ParameterError("mu", "every noise mean must be finite, got " + str(v));
+    if (!(std::abs(v) <= max_model_mean))
+      throw ParameterError("mu", fmt::format("every noise mean must be in [-{0:g}, {0:g}] (a fraction of the "
+                                             "reading's magnitude), got {1}",
+                                             max_model_mean, str(v)));
   }
   if (o.samples < 2 || o.samples > max_model_draws)
     throw ParameterError("samples", "the number of draws per point must be from 2 to " +

@@ -256,6 +256,11 @@ void pretty(const nlohmann::ordered_json& j, int indent, std::string& out) {
 
 }  // namespace
 
+std::string sample_period_problem(double s) {
+  if (s >= min_sample_period_s && s <= max_sample_period_s) return {};
+  return fmt::format("must be in [{:g}, {:g}] s, got {} s", min_sample_period_s, max_sample_period_s, s);
+}
+
 SensorModel sensor_from_json(std::string_view text, const std::string& file) {
   // The shared reader: syntax errors, numbers out of range (1e999) and a
   // nesting too deep, each at its file and line.
@@ -276,15 +281,18 @@ SensorModel sensor_from_json(std::string_view text, const std::string& file) {
     s.name = doc.at("name").get<std::string>();
   }
   s.sample_period_s = r.required_number(doc, "sample_period_s", "sample_period_s");
-  if (!(s.sample_period_s > 0.0)) r.fail("sample_period_s", fmt::format("must be > 0, got {}", s.sample_period_s));
+  if (const std::string problem = sample_period_problem(s.sample_period_s); !problem.empty())
+    r.fail("sample_period_s", problem);
   const json& site = r.object(doc, "site", "site");
   r.only_keys(site, "site", {"gravity_mps2", "field_nT", "dip_deg"});
   s.site.gravity_mps2 = r.required_number(site, "gravity_mps2", "site.gravity_mps2");
   s.site.field_nT = r.required_number(site, "field_nT", "site.field_nT");
   s.site.dip_deg = r.required_number(site, "dip_deg", "site.dip_deg");
-  if (!(s.site.gravity_mps2 > 0.0))
-    r.fail("site.gravity_mps2", fmt::format("must be > 0, got {}", s.site.gravity_mps2));
-  if (!(s.site.field_nT > 0.0)) r.fail("site.field_nT", fmt::format("must be > 0, got {}", s.site.field_nT));
+  if (!(s.site.gravity_mps2 > 0.0 && s.site.gravity_mps2 <= max_site_gravity_mps2))
+    r.fail("site.gravity_mps2",
+           fmt::format("must be in (0, {:g}] m/s^2, got {}", max_site_gravity_mps2, s.site.gravity_mps2));
+  if (!(s.site.field_nT > 0.0 && s.site.field_nT <= max_site_field_nT))
+    r.fail("site.field_nT", fmt::format("must be in (0, {:g}] nT, got {}", max_site_field_nT, s.site.field_nT));
   if (!(std::abs(s.site.dip_deg) < 90.0))
     r.fail("site.dip_deg", fmt::format("must lie in (-90, 90), got {}", s.site.dip_deg));
   s.accelerometer = r.triad(doc, "accelerometer", "accelerometer");

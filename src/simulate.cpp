@@ -66,8 +66,14 @@ void check_finite(double v, const char* parameter, const char* what) {
   require(std::isfinite(v), parameter, fmt::format("{} must be finite, got {}", what, v));
 }
 
+// A setting error or jitter sd of a stand, deg: at most 10 deg (an indexed
+// stand repeats to hundredths of a degree; beyond 10 deg the settings of
+// neighbouring positions overlap and, near 0 deg, half of them would fall
+// outside (0, 180) and be set to the nominal value instead).
+constexpr double max_setting_sd_deg = 10.0;
 void check_sd(double sd, const char* parameter, const char* what) {
-  require(std::isfinite(sd) && sd >= 0.0, parameter, fmt::format("{} must be finite and >= 0, got {}", what, sd));
+  require(sd >= 0.0 && sd <= max_setting_sd_deg, parameter,
+          fmt::format("{} must be in [0, {:g}] deg, got {}", what, max_setting_sd_deg, sd));
 }
 
 // A plan's size, counted in doubles before anything is allocated (a product
@@ -133,9 +139,10 @@ double NormalSource::normal() {
 }
 
 VirtualSensor::VirtualSensor(const SensorModel& model, std::uint64_t seed)
-    : model_(model), rng_(seed_stream(seed, sensor_stream)), period_us_(std::llround(model.sample_period_s * 1e6)) {
-  require(std::isfinite(model.sample_period_s) && period_us_ >= 1, "sample_period_s",
-          fmt::format("the raw sample period {} s is below 1 microsecond", model.sample_period_s));
+    : model_(model), rng_(seed_stream(seed, sensor_stream)) {
+  const std::string problem = sample_period_problem(model.sample_period_s);
+  require(problem.empty(), "sample_period_s", "the raw sample period " + problem);
+  period_us_ = std::llround(model.sample_period_s * 1e6);
   // Start the Gauss-Markov processes in their stationary distribution.
   for (int i = 0; i < 3; ++i) gm_a_[i] = model_.accelerometer.gm_sigma[i] * rng_.normal();
   for (int i = 0; i < 3; ++i) gm_b_[i] = model_.magnetometer.gm_sigma[i] * rng_.normal();
@@ -249,7 +256,8 @@ std::vector<StandRow> simulate_stand(const SensorModel& model, const StandPlan& 
   for (double inc : plan.incs_deg) check_inc(inc, "incs_deg", "the stand's inclination setting");
   require(plan.n_rolls >= 1, "n_rolls",
           fmt::format("the stand needs at least 1 roll position per inclination, got {}", plan.n_rolls));
-  check_finite(plan.roll_step_deg, "roll_step_deg", "the roll step");
+  require(std::abs(plan.roll_step_deg) <= 360.0, "roll_step_deg",
+          fmt::format("the roll step must be in [-360, 360] deg, got {}", plan.roll_step_deg));
   check_finite(plan.roll_offset_deg, "roll_offset_deg", "the toolface of roll position 0");
   check_finite(plan.azimuth_deg, "azimuth_deg", "the azimuth of the stand's tilt plane");
   check_common(plan.samples_per_position, plan.frame_samples, plan.settle_s, plan.tilt_change_s,
@@ -312,8 +320,7 @@ std::vector<StandRow> simulate_check(const SensorModel& model, const CheckPlan& 
 
 std::vector<TimedSample> simulate_stationary(const SensorModel& model, const StationaryPlan& plan, std::uint64_t seed) {
   const Orientation& o = plan.orientation;
-  require(std::isfinite(o.inc_deg) && o.inc_deg >= 0.0 && o.inc_deg <= 180.0, "orientation.inc_deg",
-          fmt::format("the record's inclination {} deg is outside [0, 180]", o.inc_deg));
+  check_inc(o.inc_deg, "orientation.inc_deg", "the record's inclination");
   check_finite(o.tf_deg, "orientation.tf_deg", "the record's toolface");
   check_finite(o.azi_deg, "orientation.azi_deg", "the record's azimuth");
   require(std::isfinite(plan.duration_s) && plan.duration_s > 0.0, "duration_s",

@@ -90,8 +90,26 @@ class Guards : public ::testing::Test {
     for (int i = 0; i < 16; ++i) big_rows += fmt::format("{},{},1e308,1e308,1e308,1,2,3\n", 0.2 * i, i);
     dir_->write("sum_overflow.csv", big_rows);
     auto noise = nlohmann::json::parse(read_file(f("noise.json")));
+    // A sd out of range in a NOISE.json: the file's error, not --sigma's.
+    for (const auto& [name, sd] : {std::pair<const char*, double>{"noise_sd_2.json", 2.0}, {"noise_sd_tiny.json", 1e-300}}) {
+      auto bad = noise;
+      for (int a = 0; a < 3; ++a) {
+        bad["accelerometer"]["axes"][a]["sigma"] = sd;
+        bad["accelerometer"]["sigma"][a] = sd;
+      }
+      dir_->write(name, bad.dump(1));
+    }
+    auto bad_period = noise;
+    bad_period["period_s"] = 1e300;
+    dir_->write("noise_period.json", bad_period.dump(1));
     noise["accelerometer"]["axes"][1].erase("sigma");
     dir_->write("noise_missing.json", noise.dump(1));
+    const auto period_at = sensor.find("\"sample_period_s\": ");
+    ASSERT_NE(period_at, std::string::npos);
+    const auto period_end = sensor.find(',', period_at);
+    dir_->write("sensor_period.json",
+                std::string(sensor).replace(period_at, period_end - period_at, "\"sample_period_s\": 1e300"));
+    run({"simulate", "stationary", "--ideal", "--duration", "20", "-o", f("ideal.csv")});
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -167,11 +185,92 @@ const std::vector<Case> kCases = {
     {"limits_sigma_beyond_one",
      {"limits", "@table.json", "--sigma", "1e300,1e-4,1e-4", "--inc-accuracy", "0.15", "-o", "OUT"},
      2,
-     R"(plumb: usage: --sigma: .*\(0, 1\].*)"},
+     R"(plumb: usage: --sigma: .*\[1e-12, 1\].*)"},
     {"simulate_gravity_overflows",
      {"simulate", "survey", "--length", "1", "--sensor", "@sensor_1e308.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*sensor_1e308\.json: field 'site\.gravity_mps2': must be in \(0, 1000\] m/s\^2, got 1e\+308)"},
+    // A bad value in a file is that file's error (exit 1, the file and the
+    // field), not an option's; one range per quantity (noise_sd_problem,
+    // sample_period_problem) for the option and the file alike.
+    {"noise_file_sd_beyond_one_model",
+     {"model", "--noise", "@noise_sd_2.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*noise_sd_2\.json: field 'accelerometer\.axes\[0\]\.sigma': the noise sd must be in \[1e-12, 1\] \(a fraction of the reading's magnitude\), got 2)"},
+    {"noise_file_sd_beyond_one_limits",
+     {"limits", "@table.json", "--noise", "@noise_sd_2.json", "--inc-accuracy", "0.15", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*noise_sd_2\.json: field 'accelerometer\.axes\[0\]\.sigma': the noise sd must be .*)"},
+    {"noise_file_sd_tiny_report",
+     {"report", "@table.json", "--noise", "@noise_sd_tiny.json", "--stand", "@stand.csv", "--check", "@stand.csv",
+      "-o", "OUT"},
+     1,
+     R"(plumb: error: .*noise_sd_tiny\.json: field 'accelerometer\.axes\[0\]\.sigma': the noise sd must be in \[1e-12, 1\] .*got 1e-300)"},
+    {"noise_file_period_huge",
+     {"model", "--noise", "@noise_period.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*noise_period\.json: field 'period_s': the sample period must be in \[1e-06, 86400\] s, got 1e\+300 s)"},
+    {"sensor_period_huge",
+     {"simulate", "stand", "--sensor", "@sensor_period.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*sensor_period\.json: field 'sample_period_s': must be in \[1e-06, 86400\] s, got 1e\+300 s)"},
+    {"sensor_gravity_huge_stand",
+     {"simulate", "stand", "--sensor", "@sensor_1e308.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*sensor_1e308\.json: field 'site\.gravity_mps2': must be in \(0, 1000\] m/s\^2, got 1e\+308)"},
+    {"sensor_gravity_huge_sensor",
+     {"simulate", "sensor", "--sensor", "@sensor_1e308.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*sensor_1e308\.json: field 'site\.gravity_mps2': .*)"},
+    {"roll_step_huge",
+     {"simulate", "stand", "--roll-step", "1e308", "-o", "OUT"},
      2,
-     R"(plumb: usage: --sensor: .*not finite.*)"},
+     R"(plumb: usage: --roll-step: the roll step must be in \[-360, 360\] deg, got 1e\+308)"},
+    {"roll_jitter_huge",
+     {"simulate", "stand", "--roll-jitter", "1e308", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --roll-jitter: the sd of the roll jitter must be in \[0, 10\] deg, got 1e\+308)"},
+    {"inc_error_huge",
+     {"simulate", "stand", "--inc-error", "1e308", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --inc-error: the sd of the inclination setting error must be in \[0, 10\] deg, got 1e\+308)"},
+    {"tf_jitter_huge",
+     {"simulate", "check", "--tf-jitter", "11", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --tf-jitter: the sd of the toolface jitter must be in \[0, 10\] deg, got 11)"},
+    {"stationary_inc_zero",
+     {"simulate", "stationary", "--inc", "0", "--duration", "1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --inc: the record's inclination 0 deg is outside \(0, 180\))"},
+    {"stationary_inc_180",
+     {"simulate", "stationary", "--inc", "180", "--duration", "1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --inc: the record's inclination 180 deg is outside \(0, 180\))"},
+    // Ranges that keep every number plumb writes finite and readable by plumb.
+    {"model_mu_huge",
+     {"model", "--sigma", "1e-4,1e-4,1e-4", "--mu", "1e308,0,0", "--inc", "1", "--samples", "100", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --mu: every noise mean must be in \[-0\.1, 0\.1\] \(a fraction of the reading's magnitude\), got 1e\+308)"},
+    {"model_sigma_below_rounding",
+     {"model", "--sigma", "1e-20,1e-4,1e-4", "--inc", "1", "--samples", "100", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --sigma: every noise sd of the accelerometer must be in \[1e-12, 1\] .*)"},
+    {"limits_sigma_below_rounding",
+     {"limits", "@table.json", "--sigma", "1e-300,1e-300,1e-300", "--inc-accuracy", "0", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --sigma: every noise sd of the accelerometer must be in \[1e-12, 1\] .*)"},
+    {"calibrate_sigma_below_rounding",
+     {"calibrate", "@stand.csv", "--sigma", "1e-300,1e-300,1e-300", "--inc-accuracy", "0", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --sigma: every noise sd of the accelerometer must be in \[1e-12, 1\] .*)"},
+    {"noise_period_huge",
+     {"noise", "@stat.csv", "--period", "1e308", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --period: the sample period must be in \[1e-06, 86400\] s, got 1e\+308 s)"},
+    {"noise_of_an_ideal_record",
+     {"noise", "@ideal.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*ideal\.csv: the record shows no noise: the sd of gx is 0 \(a noise-free record has no noise to measure\))"},
     // Sizes counted before they are allocated.
     {"md_step_tiny",
      {"simulate", "survey", "--md-step", "1e-300", "-o", "OUT"},

@@ -208,7 +208,7 @@ TEST(CliNoise, TextReportNamesTheFloorAndBadInputExitsOne) {
   EXPECT_EQ(zero.err, "plumb: usage: --average: the number of samples per frame must be at least 1, got 0\n");
   const auto period = run_plumb({"noise", rec, "--period", "0"});
   EXPECT_EQ(period.exit_code, 2);
-  EXPECT_EQ(period.err, "plumb: usage: --period: the sample period must be a finite number of seconds > 0, got 0\n");
+  EXPECT_EQ(period.err, "plumb: usage: --period: the sample period must be in [1e-06, 86400] s, got 0 s\n");
   const auto short_record = run_plumb({"noise", rec, "--average", "5000"});
   EXPECT_EQ(short_record.exit_code, 1);
   EXPECT_NE(short_record.err.find("at least 8 are needed (average fewer samples per frame)"), std::string::npos)

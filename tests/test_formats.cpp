@@ -218,7 +218,8 @@ TEST(NoiseFile, WrongTypeOrValueNamesFileAndField) {
   EXPECT_NE(read(with(text, "/accelerometer/sigma/0", 2 * sx)).find("noise.json: field 'accelerometer.sigma[0]': "),
             std::string::npos);
   EXPECT_EQ(read(with(with(text, "/accelerometer/axes/0/sigma", 0.0), "/accelerometer/sigma/0", 0.0)),
-            "noise.json: field 'accelerometer.axes[0].sigma': the noise sigma must be > 0, got 0");
+            "noise.json: field 'accelerometer.axes[0].sigma': the noise sd must be in [1e-12, 1] (a fraction of the "
+            "reading's magnitude), got 0");
 }
 
 TEST(NoiseFile, NumberOutOfRangeNamesFileAndField) {

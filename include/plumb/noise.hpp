@@ -149,7 +149,10 @@ TriadNoise analyze_triad(const std::array<std::vector<double>, 3>& normalized, s
 
 /// The whole characterization. DataError (file level) when the record has
 /// fewer than 8 frames of `average` samples; ParameterError ("average",
-/// "period_s") when average < 1 or the period is not finite and > 0.
+/// "period_s") when average < 1 or the period is outside [1e-6, 86400] s;
+/// DataError when a measured sigma is outside [min_model_sigma,
+/// max_model_sigma] (a noise-free record shows no noise) or the t column's
+/// median step is outside the period range.
 NoiseReport analyze_noise(const StationaryRecord& record, const NoiseOptions& options);
 
 // ---- NOISE.json: schema "plumb.noise", version 1 (docs/formats.md lists the
@@ -164,7 +167,8 @@ void write_noise_file(const std::string& path, const NoiseReport& report);
 /// Parses a whole document: every key written by write_noise_json is
 /// required (`magnetometer` only when present); numbers finite, counts JSON
 /// integers >= 0, the triads' `sigma` and `mean` equal to their axes', the
-/// accelerometer's sigmas > 0. A DataError names `file` and the field
+/// sigmas in [min_model_sigma, max_model_sigma], period_s in the sample
+/// period range (sample_period_problem). A DataError names `file` and the field
 /// ("field 'accelerometer.axes[1].sigma': missing"); a JSON syntax error the line.
 NoiseReport noise_from_json(const std::string& text, const std::string& file);
 /// Reads a NOISE.json file ("-" = standard input) by noise_from_json.

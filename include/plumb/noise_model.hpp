@@ -45,6 +45,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "plumb/angles.hpp"
@@ -61,12 +62,28 @@ inline constexpr std::size_t max_model_toolfaces = 100000;
 inline constexpr unsigned max_model_threads = 64;
 /// Largest noise sd (sigma, mag_sigma), a fraction of |G| or |B|.
 inline constexpr double max_model_sigma = 1.0;
+/// Smallest noise sd: 1e-12 of the reading is 10^4 times a double's rounding
+/// of a unit reading (1.1e-16), so that a reading plus its noise keeps four
+/// digits of the noise. Below about 1e-16 the noise vanishes in that rounding
+/// (the model's sigma_tf comes out 12% low at 1e-18 and sigma_inc 0 at 1e-20)
+/// and the limits derived from it contradict each other.
+inline constexpr double min_model_sigma = 1e-12;
+/// Largest |noise mean| per axis (mu), a fraction of the reading: a bias of
+/// a tenth of |G| is no noise mean of a working sensor, and it keeps the
+/// biased reading (|mu| <= 0.18) away from zero length.
+inline constexpr double max_model_mean = 0.1;
+/// The one range check of a noise sd (--sigma, --mag-sigma, a NOISE.json's
+/// sigmas, what plumb noise measures): empty when `v` is in
+/// [min_model_sigma, max_model_sigma], else what is wrong, to follow "the
+/// noise sd ...": "must be in [1e-12, 1] (a fraction of the reading's
+/// magnitude), got 2".
+std::string noise_sd_problem(double v);
 
 /// What the model is run with. Noise figures are in normalized units (a
 /// fraction of |G|), after whatever averaging produced them.
 struct ModelOptions {
   Vec3<double> sigma{};                      ///< noise sd per accelerometer axis, > 0, finite
-  Vec3<double> mu{};                         ///< noise mean per axis (paper: ~0)
+  Vec3<double> mu{};                         ///< noise mean per axis (paper: ~0), |mu| <= max_model_mean
   std::optional<Vec3<double>> mag_sigma;     ///< magnetometer noise sd per axis (normalized); none = noise-free
   std::size_t samples = paper::model_draws;  ///< draws per (theta, phi) point, 2 to max_model_draws
   double tf_step_deg = 10.0;                 ///< toolface grid 0, step, ... < 360; in (0, 360]

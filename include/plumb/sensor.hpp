@@ -45,17 +45,33 @@ struct TriadModel {
   double gm_tau_s = 0.0;                                ///< Gauss-Markov correlation time, s (> 0 if gm used)
 };
 
+/// The ranges of a sample period (a sensor file's, a record's t column, plumb
+/// noise --period, a NOISE.json's): 1 microsecond (the simulator's clock) to
+/// one day (no inclinometer samples more slowly; a longer period makes the
+/// record's Allan taus and length meaningless and, near 1e308 s, infinite).
+inline constexpr double min_sample_period_s = 1e-6;
+inline constexpr double max_sample_period_s = 86400.0;
+/// The one range check of a sample period: empty when `s` lies in
+/// [min_sample_period_s, max_sample_period_s], else what is wrong, to follow
+/// "the sample period ...": "must be in [1e-06, 86400] s, got 1e+300 s".
+std::string sample_period_problem(double s);
+/// The largest site gravity (m/s^2) and field (nT) of a sensor file: 100
+/// times the Earth's (9.8 m/s^2, at most 65000 nT), far beyond any site, and
+/// small enough that the sum of a frame's raw samples stays finite.
+inline constexpr double max_site_gravity_mps2 = 1000.0;
+inline constexpr double max_site_field_nT = 1e7;
+
 /// The site: gravity and the geomagnetic field (NED: field north and down).
 struct SiteModel {
-  double gravity_mps2 = 9.81;  ///< |g|, m/s^2, > 0
-  double field_nT = 50000.0;   ///< total geomagnetic field |B|, nT, > 0
+  double gravity_mps2 = 9.81;  ///< |g|, m/s^2, in (0, max_site_gravity_mps2]
+  double field_nT = 50000.0;   ///< total geomagnetic field |B|, nT, in (0, max_site_field_nT]
   double dip_deg = 70.0;       ///< magnetic dip, positive down, in (-90, 90)
 };
 
 /// A whole virtual inclinometer at its site.
 struct SensorModel {
   std::string name = "ideal";
-  double sample_period_s = paper::sample_period_s;  ///< raw sample period, s, > 0
+  double sample_period_s = paper::sample_period_s;  ///< raw sample period, s (sample_period_problem)
   SiteModel site;
   TriadModel accelerometer;
   TriadModel magnetometer;

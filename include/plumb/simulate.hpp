@@ -146,11 +146,11 @@ inline constexpr double max_simulated_samples = 1e9;
 /// positions and tilt_change_s between tilts.
 struct StandPlan {
   std::vector<double> incs_deg = std::vector<double>(paper::stand_incs_deg.begin(), paper::stand_incs_deg.end());
-  double roll_step_deg = paper::roll_step_deg;
+  double roll_step_deg = paper::roll_step_deg;  ///< in [-360, 360]
   int n_rolls = paper::stand_rolls;
   double roll_offset_deg = 0.0;
   double azimuth_deg = 0.0;
-  double inc_setting_error_deg = 0.01;
+  double inc_setting_error_deg = 0.01;  ///< sd, deg, in [0, 10] (as every setting sd)
   double roll_jitter_deg = 0.02;
   std::size_t samples_per_position = paper::frames_per_stand_position;  ///< rows per position
   std::size_t frame_samples = paper::samples_per_frame;                 ///< raw samples averaged into each row
@@ -201,7 +201,7 @@ struct TimedSample {
   RawSample reading;
 };
 
-/// Throws ParameterError on an orientation outside [0, 180] deg of
+/// Throws ParameterError on an orientation outside (0, 180) deg of
 /// inclination or a duration shorter than one sample.
 std::vector<TimedSample> simulate_stationary(const SensorModel& model, const StationaryPlan& plan, std::uint64_t seed);
 
