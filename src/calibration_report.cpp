@@ -219,10 +219,13 @@ NoiseCurves noise_curves(const ModelRun& run, const ModelOptions& model, const s
 }
 
 Figure toolface_noise_figure(const NoiseCurves& c) {
-  Panel p = panel("", axis("inclination (deg)", true), axis("<sigma_tf> (deg)", true),
-                  {Series{"Monte Carlo", c.inc_deg, c.sigma_tf_deg, Style::points},
-                   Series{"first-order sigma/sin(theta)", c.inc_deg, c.first_order_tf_deg, Style::lines},
-                   Series{"exact projected normal", c.exact_inc_deg, c.exact_tf_deg, Style::lines}});
+  std::vector<Series> series = {Series{"Monte Carlo", c.inc_deg, c.sigma_tf_deg, Style::points},
+                                Series{"first-order sigma/sin(theta)", c.inc_deg, c.first_order_tf_deg, Style::lines}};
+  // The closed form is drawn where first order fails; a model whose
+  // inclinations all lie where it holds (--inc 10:20:1) has no such points.
+  if (!c.exact_inc_deg.empty())
+    series.push_back(Series{"exact projected normal", c.exact_inc_deg, c.exact_tf_deg, Style::lines});
+  Panel p = panel("", axis("inclination (deg)", true), axis("<sigma_tf> (deg)", true), std::move(series));
   return figure("fig1", "Toolface noise against inclination (paper Fig. 1)",
                 "Mean over toolface of the RMS toolface deviation caused by the accelerometer "
                 "noise. First order fails as the inclination goes to 0; the projected-normal "

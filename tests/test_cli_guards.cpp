@@ -476,6 +476,24 @@ TEST_F(Guards, ModelDrawsBeyondTheMemoryLimitAreAUsageError) {
 // The noise of a record does not depend on its unit: the same record times
 // 1e200 or 1e-200 gives the same normalised sigma (no square overflows, no
 // magnitude underflows).
+// plumb reports on its own model output, whatever inclinations it was run
+// at: where first order holds at every inclination the figure has no
+// closed-form points to draw, which is no error.
+TEST_F(Guards, ReportTakesEveryModelOutputOfPlumb) {
+  for (const char* inc : {"1:2:0.5", "10:20:1", "0.5:2:0.5"}) {
+    TempDir out;
+    const std::string model = out.file("model.json");
+    const auto m = run_plumb({"model", "--noise", f("noise.json"), "--inc", inc, "--samples", "200", "--json"});
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    out.write("model.json", m.out);
+    const std::string html = out.file("report.html");
+    const auto r = run_plumb({"report", f("table.json"), "--noise", f("noise.json"), "--stand", f("stand.csv"),
+                              "--check", f("stand.csv"), "--model", model, "-o", html});
+    EXPECT_EQ(r.exit_code, 0) << inc << ": " << r.err;
+    EXPECT_TRUE(fs::exists(html)) << inc;
+  }
+}
+
 TEST_F(Guards, NoiseOfAScaledRecordIsTheNoiseOfTheRecord) {
   const std::string text = read_file(f("stat.csv"));
   auto scaled = [&](double k) {
