@@ -65,7 +65,9 @@ bool read_line_bounded(std::istream& in, std::string& line, std::size_t max_byte
   // istream::getline into a buffer, chunk by chunk: std::getline would hold
   // an endless line whole.
   line.clear();
-  char chunk[1 << 16];
+  // A small chunk on the stack (plumb runs in a 100 KiB stack, docs/cli.md);
+  // a longer line takes more rounds, each appended.
+  char chunk[1 << 12];
   while (true) {
     in.getline(chunk, sizeof chunk);
     const auto n = static_cast<std::size_t>(in.gcount());
@@ -92,14 +94,15 @@ std::string read_whole(const std::string& path, std::size_t max_bytes, std::size
 std::string read_whole(std::istream& stream, const std::string& path, std::size_t max_bytes, std::size_t max_line) {
   std::string text;
   std::size_t line_start = 0, line = 1;
-  char chunk[1 << 16];
+  constexpr std::size_t chunk = std::size_t{1} << 16;  // read into the string itself, not the stack
   while (stream) {
-    stream.read(chunk, sizeof chunk);
-    const auto n = static_cast<std::size_t>(stream.gcount());
-    if (text.size() + n > max_bytes)
-      throw DataError(path, 0, fmt::format("larger than {} MiB, the most a file read whole may hold", max_bytes >> 20));
     const std::size_t old = text.size();
-    text.append(chunk, n);
+    text.resize(old + chunk);
+    stream.read(text.data() + old, static_cast<std::streamsize>(chunk));
+    const auto n = static_cast<std::size_t>(stream.gcount());
+    text.resize(old + n);
+    if (text.size() > max_bytes)
+      throw DataError(path, 0, fmt::format("larger than {} MiB, the most a file read whole may hold", max_bytes >> 20));
     if (max_line != SIZE_MAX) {
       for (std::size_t i = old; i < text.size(); ++i)
         if (text[i] == '\n') {

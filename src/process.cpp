@@ -13,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <vector>
 
 extern char** environ;
 
@@ -178,7 +179,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, std::string_view
     ::fcntl(in.write.get(), F_SETFL, ::fcntl(in.write.get(), F_GETFL) | O_NONBLOCK);
     std::size_t written = 0;
     if (input.empty()) in.write.close();
-    std::array<char, 65536> buffer;
+    std::vector<char> buffer(65536);  // on the heap: plumb runs in a 100 KiB stack (docs/cli.md)
     while (out.read.open() || err.read.open()) {
       std::array<pollfd, 3> fds{};
       nfds_t n = 0;

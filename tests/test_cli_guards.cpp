@@ -471,6 +471,42 @@ TEST_F(Guards, ModelDrawsBeyondTheMemoryLimitAreAUsageError) {
   EXPECT_NE(r.err.find("plumb: usage: --samples: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("GB this process may use"), std::string::npos) << r.err;
 }
+// plumb needs no more than a 100 KiB stack (docs/cli.md): the commands that
+// stream a log (row path, block path with worker threads, LAS output) and
+// the others write what they write with the default stack. (Under ASan the
+// frames are larger by design: normal build only.)
+TEST_F(Guards, EveryCommandRunsInA100KiBStack) {
+  const std::vector<std::vector<std::string>> commands = {
+      {"angles", f("survey.csv"), "--threads", "1"},
+      {"angles", f("survey.csv"), "--threads", "2"},
+      {"angles", f("survey.csv"), "--average", "5", "--format", "las"},
+      {"correct", f("table.json"), f("survey.csv"), "--threads", "1"},
+      {"correct", f("table.json"), f("survey.csv"), "--threads", "2", "--smooth", "3"},
+      {"calibrate", f("stand.csv"), "-o", "-"},
+      {"noise", f("stat.csv")},
+      {"model", "--noise", f("noise.json"), "--inc", "1:3:1", "--samples", "1000"},
+      {"limits", f("table.json"), "--noise", f("noise.json"), "--inc-accuracy", "0.15"},
+      {"evaluate", f("table.json"), f("stand.csv")},
+      {"export", f("table.json"), "--format", "c-header", "-o", "-"},
+      {"simulate", "stand", "--samples", "2"},
+  };
+  for (const auto& args : commands) {
+    std::vector<std::string> argv = {"/bin/sh", "-c", "ulimit -s " + std::string("$1") + " && shift && exec \"$0\" \"$@\"",
+                                     PLUMB_EXE};
+    const auto run = [&](const char* stack) {
+      std::vector<std::string> a = argv;
+      a.push_back(stack);
+      a.insert(a.end(), args.begin(), args.end());
+      return plumb::run_process(a);
+    };
+    const auto big = run("unlimited"), small = run("100");
+    ASSERT_EQ(big.exit_code, 0) << args[0] << ": " << big.err;
+    EXPECT_EQ(small.signal, 0) << args[0];
+    EXPECT_EQ(small.exit_code, 0) << args[0] << ": " << small.err;
+    EXPECT_EQ(small.out, big.out) << args[0];
+  }
+}
+
 #endif  // PLUMB_TEST_UNDER_ASAN
 
 // The noise of a record does not depend on its unit: the same record times

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include "cli_options.hpp"
 #include "plumb/correction.hpp"
@@ -76,13 +77,15 @@ class PrefixedBuffer final : public std::streambuf {
  private:
   int_type underflow() override {
     const std::streamsize n = rest_.sgetn(block_.data(), static_cast<std::streamsize>(block_.size()));
+    // (block_ is on the heap: a PrefixedBuffer is a local of the commands,
+    // and plumb runs in a 100 KiB stack, docs/cli.md.)
     if (n <= 0) return traits_type::eof();
     setg(block_.data(), block_.data(), block_.data() + n);
     return traits_type::to_int_type(block_[0]);
   }
   std::string prefix_;
   std::streambuf& rest_;
-  std::array<char, 1 << 16> block_{};
+  std::vector<char> block_ = std::vector<char>(std::size_t{1} << 16);
 };
 
 LogFormat input_format(const LogOptions& o) {

@@ -17,6 +17,7 @@
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <vector>
 
 #include "plumb/correction.hpp"
 #include "plumb/csv.hpp"
@@ -47,7 +48,10 @@ class FlagWords {
   }
 
  private:
-  std::array<std::string, (1u << std::tuple_size_v<decltype(correction_flags)>)> words_;
+  // 2048 strings (64 KiB) on the heap: a FlagWords is a local of the
+  // commands, and plumb runs in a 100 KiB stack (docs/cli.md).
+  std::vector<std::string> words_ =
+      std::vector<std::string>(std::size_t{1} << std::tuple_size_v<decltype(correction_flags)>);
 };
 
 /// What a frame's computed columns are.
