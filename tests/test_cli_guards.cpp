@@ -530,6 +530,41 @@ TEST_F(Guards, ReportTakesEveryModelOutputOfPlumb) {
   }
 }
 
+// An output that is one of the command's inputs would replace it: refused
+// up front (exit 2), the input untouched, as angles does (one check,
+// refuse_output_over_input).
+TEST_F(Guards, AnOutputThatIsAnInputIsRefused) {
+  struct OverInput {
+    std::string input;                         // fixture file copied, then given as -o too
+    std::vector<std::string> before, after;  // arguments around the copy
+    std::string option, what;
+  };
+  const std::vector<OverInput> cases = {
+      {"stand.csv", {"calibrate"}, {}, "-o", "stand file"},
+      {"stat.csv", {"noise"}, {}, "-o", "record"},
+      {"stand.csv", {"evaluate", f("table.json")}, {}, "-o", "check file"},
+      {"table.json", {"evaluate"}, {f("stand.csv")}, "-o", "table"},
+      {"table.json", {"export"}, {"--format", "c-header"}, "-o", "table"},
+      {"table.json", {"correct"}, {f("survey.csv")}, "-o", "table"},
+  };
+  for (const OverInput& c : cases) {
+    TempDir dir;
+    const std::string text = read_file(f(c.input));
+    const std::string in = dir.write(c.input, text);
+    std::vector<std::string> args = c.before;
+    args.push_back(in);
+    args.insert(args.end(), c.after.begin(), c.after.end());
+    args.push_back(c.option);
+    args.push_back(in);
+    const auto r = run_plumb(args);
+    EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.err;
+    EXPECT_EQ(r.err, "plumb: usage: -o " + in + " is the input: the output would replace the " + c.what +
+                         " it is made from\n")
+        << args[0];
+    EXPECT_EQ(read_file(in), text) << args[0] << ": the input is untouched";
+  }
+}
+
 TEST_F(Guards, NoiseOfAScaledRecordIsTheNoiseOfTheRecord) {
   const std::string text = read_file(f("stat.csv"));
   auto scaled = [&](double k) {

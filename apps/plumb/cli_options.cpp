@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cstdint>
+#include <filesystem>
 #include <iostream>
 #include <vector>
 
@@ -12,6 +13,13 @@
 #include "plumb/error.hpp"
 
 namespace plumb::cli {
+
+void refuse_output_over_input(const std::string& input, const std::string& output, const char* what) {
+  std::error_code ec;
+  if (input != "-" && output != "-" && !input.empty() && !output.empty() &&
+      std::filesystem::equivalent(input, output, ec))
+    throw UsageError(fmt::format("-o {} is the input: the output would replace the {} it is made from", output, what));
+}
 
 Vec3<double> parse_triple(const std::string& option, const std::string& text) {
   const auto fields = csv::split_line(text);

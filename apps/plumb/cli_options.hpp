@@ -33,6 +33,10 @@ CLI::Option* output_file(CLI::Option* option);
 /// that both read standard input); made the root's parse-complete callback by
 /// add_commands, so that it runs before any command. UsageError.
 void check_file_options(CLI::App& app);
+/// UsageError when `output` (-o) is the same file as `input` (the `what`
+/// it is made from: "log", "stand file"): writing it would replace its own
+/// input. "-" and files that do not exist yet are never the same.
+void refuse_output_over_input(const std::string& input, const std::string& output, const char* what);
 
 /// Adds --accept-edited-table to a command that reads a table.
 void add_accept_edited_table(CLI::App& cmd, bool& accept);

@@ -41,6 +41,7 @@ void run_calibrate(const CalibrateOptions& o) {
   if (!is_valid_utf8(o.sensor_id)) throw UsageError("--sensor-id: not valid UTF-8 text");
   const Extrapolation below = parse_extrapolation(o.extrapolate);
   const AxisMap axes = AxisMap::parse(o.axes);
+  refuse_output_over_input(o.input, o.output, "stand file");
   const std::string bytes = read_whole(o.input, SIZE_MAX, max_line_bytes);
   std::istringstream in(bytes);
   const auto positions = read_stand_positions(in, o.input, o.average, axes);

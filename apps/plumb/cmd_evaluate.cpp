@@ -42,6 +42,8 @@ void run_evaluate(const EvaluateOptions& o) {
   if (!o.noise.empty() && !o.sigma.empty()) throw UsageError("give at most one of --noise and --sigma");
   if (!o.mag_sigma.empty() && o.sigma.empty()) throw UsageError("--mag-sigma goes with --sigma");
   if (o.row_samples && o.noise.empty()) throw UsageError("--row-samples goes with --noise");
+  refuse_output_over_input(o.input, o.positions, "check file");
+  refuse_output_over_input(o.table, o.positions, "table");
   const AxisMap axes = AxisMap::parse(o.axes);
   const CalibrationTable table = load_table(o.table, o.accept_edited_table);
   const std::vector<std::string> methods =
