@@ -85,12 +85,16 @@ Crossings find_crossings(const std::function<double(double)>& f, double from, do
 
 }  // namespace
 
-LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_deg, double sigma_inc_deg,
-                           const std::function<double(double)>& sigma_tf_deg, double search_from_deg) {
+void validate_inc_accuracy(double inc_accuracy_deg) {
   if (!(std::isfinite(inc_accuracy_deg) && inc_accuracy_deg >= 0))
     throw ParameterError("inc_accuracy_deg",
                          fmt::format("the permitted inclination error must be a finite number of degrees >= 0, got {}",
                                      inc_accuracy_deg));
+}
+
+LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_deg, double sigma_inc_deg,
+                           const std::function<double(double)>& sigma_tf_deg, double search_from_deg) {
+  validate_inc_accuracy(inc_accuracy_deg);
   LimitsResult out;
   out.inc_lim_deg = dead_zone_deg(inc_accuracy_deg, sigma_inc_deg);
   const PmaxCurve pmax(table);

@@ -27,7 +27,7 @@ namespace plumb {
 
 namespace {
 
-constexpr std::size_t min_frames = 8;  ///< Stephens' case-3 table holds for n >= 8
+constexpr std::size_t min_frames = min_noise_frames;
 constexpr double floor_excess = 0.25;  ///< departure from the white line counted as a floor
 
 double mean_of(std::span<const double> v) {

@@ -318,19 +318,26 @@ std::vector<StandRow> simulate_check(const SensorModel& model, const CheckPlan& 
   return rows;
 }
 
-std::vector<TimedSample> simulate_stationary(const SensorModel& model, const StationaryPlan& plan, std::uint64_t seed) {
+void validate(const SensorModel& model, const StationaryPlan& plan) {
   const Orientation& o = plan.orientation;
   check_inc(o.inc_deg, "orientation.inc_deg", "the record's inclination");
   check_finite(o.tf_deg, "orientation.tf_deg", "the record's toolface");
   check_finite(o.azi_deg, "orientation.azi_deg", "the record's azimuth");
   require(std::isfinite(plan.duration_s) && plan.duration_s > 0.0, "duration_s",
           fmt::format("the record's length must be > 0 s, got {} s", plan.duration_s));
+  const std::string period = sample_period_problem(model.sample_period_s);
+  require(period.empty(), "sample_period_s", "the raw sample period " + period);
   check_size(plan.duration_s / model.sample_period_s, 1.0, "duration_s", "duration_s");
-  VirtualSensor sensor(model, seed);
-  const std::int64_t n = std::llround(plan.duration_s * 1e6) / sensor.sample_period_us();
-  require(n >= 1, "duration_s",
+  require(std::llround(plan.duration_s * 1e6) / std::llround(model.sample_period_s * 1e6) >= 1, "duration_s",
           fmt::format("the record's length {} s is shorter than one sample period ({} s)", plan.duration_s,
                       model.sample_period_s));
+}
+
+std::vector<TimedSample> simulate_stationary(const SensorModel& model, const StationaryPlan& plan, std::uint64_t seed) {
+  validate(model, plan);
+  const Orientation& o = plan.orientation;
+  VirtualSensor sensor(model, seed);
+  const std::int64_t n = std::llround(plan.duration_s * 1e6) / sensor.sample_period_us();
   const Orientation set{o.inc_deg, wrap_360(o.tf_deg), wrap_360(o.azi_deg)};
   std::vector<TimedSample> out;
   out.reserve(static_cast<std::size_t>(n));

@@ -20,10 +20,13 @@
 #include "plumb/error.hpp"
 #include "plumb/evaluation.hpp"
 #include "plumb/input_file.hpp"
+#include "plumb/limits.hpp"
 #include "plumb/noise.hpp"
 #include "plumb/output_file.hpp"
 #include "plumb/paper.hpp"
 #include "plumb/process.hpp"
+#include "plumb/sensor.hpp"
+#include "plumb/simulate.hpp"
 #include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
@@ -113,6 +116,18 @@ Evaluation evaluation_of(const CalibrationTable& table, const std::string& table
 
 void run_demo(const DemoOptions& o) {
   namespace fs = std::filesystem;
+  // The steps' options are checked before the first step runs (by the
+  // library's own checks): a bad one is a usage error that leaves nothing.
+  StationaryPlan record;
+  record.duration_s = o.duration_s;
+  validate(default_sensor(), record);
+  validate_inc_accuracy(o.inc_accuracy_deg);
+  const double min_duration_s = double(min_noise_frames * paper::samples_per_frame) * default_sensor().sample_period_s;
+  if (!(o.duration_s >= min_duration_s))
+    throw UsageError(
+        fmt::format("--duration: the noise step needs {} frames of {} samples, a record of at least "
+                    "{:g} s; got {} s",
+                    min_noise_frames, paper::samples_per_frame, min_duration_s, o.duration_s));
   std::error_code ec;
   fs::create_directories(o.dir, ec);
   if (ec) throw DataError(o.dir, 0, "cannot create the output directory: " + ec.message());

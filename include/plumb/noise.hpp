@@ -126,6 +126,10 @@ struct StationaryRecord {
 /// optional, increasing). DataError names file, line, column, value.
 StationaryRecord read_stationary_csv(std::istream& in, const std::string& name);
 
+/// Fewest frames analyze_noise takes (Stephens' case-3 table of the
+/// Anderson-Darling test holds for n >= 8).
+inline constexpr std::size_t min_noise_frames = 8;
+
 struct NoiseOptions {
   std::size_t average = paper::samples_per_frame;  ///< N samples per frame, >= 1
   std::optional<double> period_s;                  ///< sample period; default: from t, else paper::sample_period_s

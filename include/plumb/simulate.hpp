@@ -202,7 +202,11 @@ struct TimedSample {
 };
 
 /// Throws ParameterError on an orientation outside (0, 180) deg of
-/// inclination or a duration shorter than one sample.
+/// inclination, a duration that is not > 0, makes more rows than
+/// max_simulated_rows or is shorter than one sample (what
+/// simulate_stationary checks first, for a caller that checks before it runs).
+void validate(const SensorModel& model, const StationaryPlan& plan);
+/// The record; validate(model, plan) first.
 std::vector<TimedSample> simulate_stationary(const SensorModel& model, const StationaryPlan& plan, std::uint64_t seed);
 
 /// A logged near-vertical run: the tool moves down at md_step_m per frame,
