@@ -13,7 +13,10 @@ std::string format_location(const std::string& file, std::size_t line, const std
   // A file name is shown as one line (a newline in it would break the
   // message in two).
   const std::string name = file.empty() ? std::string("-") : one_line(file);
-  return line > 0 ? fmt::format("{}:{}: {}", name, line, message) : fmt::format("{}: {}", name, message);
+  // So is the message: a NUL from the input (a JSON string "a\u0000b")
+  // would cut what() short, a newline break it.
+  const std::string what = one_line(message);
+  return line > 0 ? fmt::format("{}:{}: {}", name, line, what) : fmt::format("{}: {}", name, what);
 }
 }  // namespace
 

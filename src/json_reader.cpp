@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <set>
 
 #include "plumb/error.hpp"
 
@@ -39,11 +41,15 @@ class PathTracker {
   bool string(json::string_t&) { return value(); }
   bool binary(json::binary_t&) { return value(); }
   bool start_object(std::size_t) {
-    stack_.push_back({false, 0, {}});
+    stack_.push_back({false, 0, {}, {}});
     return true;
   }
   bool key(json::string_t& k) {
     stack_.back().key = k;
+    if (!stack_.back().keys.insert(k).second) {  // a key an object already has: the document is ambiguous
+      duplicate_ = path();
+      return false;
+    }
     return true;
   }
   bool end_object() {
@@ -51,7 +57,7 @@ class PathTracker {
     return value();
   }
   bool start_array(std::size_t) {
-    stack_.push_back({true, 0, {}});
+    stack_.push_back({true, 0, {}, {}});
     return true;
   }
   bool end_array() {
@@ -67,12 +73,14 @@ class PathTracker {
 
   std::size_t position_ = 0;
   std::string message_, path_;
+  std::optional<std::string> duplicate_;  ///< the path of a key given twice in one object
 
  private:
   struct Level {
     bool array;
     std::size_t index;
     std::string key;
+    std::set<std::string> keys;  ///< an object's keys so far
   };
   bool value() {
     if (!stack_.empty() && stack_.back().array) ++stack_.back().index;
@@ -123,7 +131,14 @@ json parse_json(const std::string& text, const std::string& file) {
     throw DataError(file, line_of_byte(text, at),
                     fmt::format("JSON nested more than {} levels deep (arrays and objects)", max_json_depth));
   try {
-    return json::parse(text);
+    json doc = json::parse(text);
+    // nlohmann keeps the last of two equal keys; plumb refuses the document
+    // (which value was meant?).
+    PathTracker keys;
+    json::sax_parse(text, &keys);
+    if (keys.duplicate_)
+      throw DataError(file, 0, fmt::format("field '{}': the key is given twice in its object", *keys.duplicate_));
+    return doc;
   } catch (const json::parse_error& e) {
     std::string what = e.what();
     const auto pos = what.find("parse error");
@@ -206,6 +221,7 @@ long long JsonField::integer() const {
 
 std::uint64_t JsonField::count() const {
   if (value_->is_number_unsigned()) return value_->get<std::uint64_t>();
+  if (value_->is_number_integer() && value_->get<long long>() == 0) return 0;  // -0 is 0
   if (value_->is_number_integer()) fail(fmt::format("expected an integer >= 0, got {}", value_->get<long long>()));
   fail("expected an integer >= 0");
 }

@@ -110,6 +110,18 @@ class Guards : public ::testing::Test {
     dir_->write("sensor_period.json",
                 std::string(sensor).replace(period_at, period_end - period_at, "\"sample_period_s\": 1e300"));
     run({"simulate", "stationary", "--ideal", "--duration", "20", "-o", f("ideal.csv")});
+    // A table with one edit each (read with --accept-edited-table).
+    const std::string table = read_file(f("table.json"));
+    const auto edited = [&](const std::string& name, const std::string& from, const std::string& to) {
+      const auto at = table.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      dir_->write(name, std::string(table).replace(at, from.size(), to));
+    };
+    edited("table_dup.json", "\"average\": 0,", "\"average\": 0, \"average\": 5,");
+    edited("table_nul.json", "\"schema\": \"plumb.calibration_table\"", "\"schema\": \"plumb\\u0000table\"");
+    edited("table_v10.json", "\"version\": 1\n", "\"version\": 1.0\n");
+    edited("table_v1e0.json", "\"version\": 1\n", "\"version\": 1e0\n");
+    edited("table_avg_m0.json", "\"average\": 0,", "\"average\": -0,");
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -271,6 +283,24 @@ const std::vector<Case> kCases = {
      {"noise", "@ideal.csv", "-o", "OUT"},
      1,
      R"(plumb: error: .*ideal\.csv: the record shows no noise: the sd of gx is 0 \(a noise-free record has no noise to measure\))"},
+    // JSON: a key given twice, a NUL in a string, an integer written as a
+    // float (1.0 and 1e0 alike).
+    {"json_duplicate_key",
+     {"correct", "@table_dup.json", "@survey.csv", "--accept-edited-table", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*table_dup\.json: field 'made\.average': the key is given twice in its object)"},
+    {"json_nul_in_a_string",
+     {"correct", "@table_nul.json", "@survey.csv", "--accept-edited-table", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*table_nul\.json: field 'schema': expected "plumb\.calibration_table", got "plumb\\x00table")"},
+    {"json_version_1_0",
+     {"correct", "@table_v10.json", "@survey.csv", "--accept-edited-table", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*table_v10\.json: field 'version': expected an integer)"},
+    {"json_version_1e0",
+     {"correct", "@table_v1e0.json", "@survey.csv", "--accept-edited-table", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*table_v1e0\.json: field 'version': expected an integer)"},
     // demo checks every step's options before the first step runs.
     {"demo_duration_zero",
      {"demo", "--duration", "0", "-o", "OUT"},
@@ -576,6 +606,17 @@ TEST_F(Guards, AnOutputThatIsAnInputIsRefused) {
         << args[0];
     EXPECT_EQ(read_file(in), text) << args[0] << ": the input is untouched";
   }
+}
+
+// -0 is the integer 0 (JSON has no negative zero integer to refuse).
+TEST_F(Guards, MinusZeroIsZeroInATable) {
+  const auto a = run_plumb({"correct", f("table_avg_m0.json"), f("survey.csv"), "--accept-edited-table"});
+  EXPECT_EQ(a.exit_code, 0) << a.err;
+  const auto b = run_plumb({"correct", f("table.json"), f("survey.csv")});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  // The same rows (the comments name the table file).
+  const auto data = [](const std::string& text) { return text.substr(text.find("\nmd,")); };
+  EXPECT_EQ(data(a.out), data(b.out));
 }
 
 TEST_F(Guards, NoiseOfAScaledRecordIsTheNoiseOfTheRecord) {
