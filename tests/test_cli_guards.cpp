@@ -89,6 +89,12 @@ class Guards : public ::testing::Test {
     std::string big_rows = header;
     for (int i = 0; i < 16; ++i) big_rows += fmt::format("{},{},1e308,1e308,1e308,1,2,3\n", 0.2 * i, i);
     dir_->write("sum_overflow.csv", big_rows);
+    // Depths of 1e308: each finite, the sum of a frame's two is not.
+    dir_->write("md_overflow.csv", header + "1e308,0,0.01,0.02,9.81,1,2,3\n1.5e308,1,0.01,0.02,9.81,1,2,3\n");
+    // A t column stepping 1e299 s: a sample period beyond one day.
+    std::string slow = "t,gx,gy,gz\n";
+    for (int i = 0; i < 10; ++i) slow += fmt::format("{}e299,0.01,0.02,{}\n", i, 9.81 + 1e-4 * (i % 3));
+    dir_->write("slow.csv", slow);
     auto noise = nlohmann::json::parse(read_file(f("noise.json")));
     // A sd out of range in a NOISE.json: the file's error, not --sigma's.
     for (const auto& [name, sd] : {std::pair<const char*, double>{"noise_sd_2.json", 2.0}, {"noise_sd_tiny.json", 1e-300}}) {
@@ -193,6 +199,14 @@ const std::vector<Case> kCases = {
      {"angles", "@sum_overflow.csv", "--average", "5", "-o", "OUT"},
      1,
      R"(plumb: error: .*sum_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"depth_sum_overflows_averaged",
+     {"angles", "@md_overflow.csv", "--average", "2", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*md_overflow\.csv:3: column 'md': the frame's sum of values overflows \(more than 1\.8e308\))"},
+    {"noise_t_column_period_huge",
+     {"noise", "@slow.csv", "--average", "1", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*slow\.csv: column 't': the sample period \(the median step\) must be in \[1e-06, 86400\] s, got 1e\+299 s)"},
     {"two_signs_in_a_reading", {"angles", "@plusminus.csv", "-o", "OUT"}, 1, R"(.*plusminus\.csv:2: column 'gx'.*)"},
     {"limits_sigma_beyond_one",
      {"limits", "@table.json", "--sigma", "1e300,1e-4,1e-4", "--inc-accuracy", "0.15", "-o", "OUT"},
