@@ -86,10 +86,12 @@ Crossings find_crossings(const std::function<double(double)>& f, double from, do
 }  // namespace
 
 void validate_inc_accuracy(double inc_accuracy_deg) {
-  if (!(std::isfinite(inc_accuracy_deg) && inc_accuracy_deg >= 0))
-    throw ParameterError("inc_accuracy_deg",
-                         fmt::format("the permitted inclination error must be a finite number of degrees >= 0, got {}",
-                                     inc_accuracy_deg));
+  // At most 10 deg: a dead zone (eq. 7) wider than that leaves nothing of
+  // the table's range (reference row at 16 deg) to correct.
+  if (!(inc_accuracy_deg >= 0 && inc_accuracy_deg <= 10))
+    throw ParameterError(
+        "inc_accuracy_deg",
+        fmt::format("the permitted inclination error must be in [0, 10] deg, got {}", inc_accuracy_deg));
 }
 
 LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_deg, double sigma_inc_deg,

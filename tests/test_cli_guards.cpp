@@ -97,7 +97,8 @@ class Guards : public ::testing::Test {
     dir_->write("slow.csv", slow);
     auto noise = nlohmann::json::parse(read_file(f("noise.json")));
     // A sd out of range in a NOISE.json: the file's error, not --sigma's.
-    for (const auto& [name, sd] : {std::pair<const char*, double>{"noise_sd_2.json", 2.0}, {"noise_sd_tiny.json", 1e-300}}) {
+    for (const auto& [name, sd] :
+         {std::pair<const char*, double>{"noise_sd_2.json", 2.0}, {"noise_sd_tiny.json", 1e-300}}) {
       auto bad = noise;
       for (int a = 0; a < 3; ++a) {
         bad["accelerometer"]["axes"][a]["sigma"] = sd;
@@ -152,22 +153,34 @@ const std::vector<Case> kCases = {
     // Numbers that overflow.
     // The block path (CSV to CSV, one or two threads) and the frame path
     // (here a LAS output) share one check (FrameReader::check_magnitudes).
-    {"gravity_norm_overflows_angles", {"angles", "@g_overflow.csv", "--threads", "1", "-o", "OUT"}, 1, R"(plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"gravity_norm_overflows_angles",
+     {"angles", "@g_overflow.csv", "--threads", "1", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
     {"gravity_norm_overflows_blocks",
      {"angles", "@g_overflow.csv", "--threads", "2", "-o", "OUT"},
      1,
      R"(plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
-    {"gravity_norm_overflows_frames", {"angles", "@g_overflow.csv", "--format", "las", "-o", "OUT"}, 1, R"(plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"gravity_norm_overflows_frames",
+     {"angles", "@g_overflow.csv", "--format", "las", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
     {"gravity_norm_overflows_correct",
      {"correct", "@table.json", "@g_overflow.csv", "-o", "OUT"},
      1,
      R"((.*\n)?plumb: error: .*g_overflow\.csv:3: gravity reading gx,gy,gz: its magnitude overflows \(more than 1\.8e308\))"},
-    {"magnetometer_norm_overflows_angles", {"angles", "@b_overflow.csv", "--threads", "1", "-o", "OUT"}, 1, R"(plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"magnetometer_norm_overflows_angles",
+     {"angles", "@b_overflow.csv", "--threads", "1", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
     {"magnetometer_norm_overflows_blocks",
      {"angles", "@b_overflow.csv", "--threads", "2", "-o", "OUT"},
      1,
      R"(plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
-    {"magnetometer_norm_overflows_frames", {"angles", "@b_overflow.csv", "--format", "las", "-o", "OUT"}, 1, R"(plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
+    {"magnetometer_norm_overflows_frames",
+     {"angles", "@b_overflow.csv", "--format", "las", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*b_overflow\.csv:3: magnetometer reading bx,by,bz: its magnitude overflows \(more than 1\.8e308\))"},
     {"magnetometer_norm_overflows_correct",
      {"correct", "@table.json", "@b_overflow.csv", "--threads", "2", "-o", "OUT"},
      1,
@@ -228,8 +241,8 @@ const std::vector<Case> kCases = {
      1,
      R"(plumb: error: .*noise_sd_2\.json: field 'accelerometer\.axes\[0\]\.sigma': the noise sd must be .*)"},
     {"noise_file_sd_tiny_report",
-     {"report", "@table.json", "--noise", "@noise_sd_tiny.json", "--stand", "@stand.csv", "--check", "@stand.csv",
-      "-o", "OUT"},
+     {"report", "@table.json", "--noise", "@noise_sd_tiny.json", "--stand", "@stand.csv", "--check", "@stand.csv", "-o",
+      "OUT"},
      1,
      R"(plumb: error: .*noise_sd_tiny\.json: field 'accelerometer\.axes\[0\]\.sigma': the noise sd must be in \[1e-12, 1\] .*got 1e-300)"},
     {"noise_file_period_huge",
@@ -327,7 +340,24 @@ const std::vector<Case> kCases = {
     {"demo_inc_accuracy_negative",
      {"demo", "--inc-accuracy", "-1", "-o", "OUT"},
      2,
-     R"(plumb: usage: --inc-accuracy: the permitted inclination error must be a finite number of degrees >= 0, got -1)"},
+     R"(plumb: usage: --inc-accuracy: the permitted inclination error must be in \[0, 10\] deg, got -1)"},
+    {"limits_inc_accuracy_huge",
+     {"limits", "@table.json", "--sigma", "1e-4,1e-4,1e-4", "--inc-accuracy", "1e308", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --inc-accuracy: the permitted inclination error must be in \[0, 10\] deg, got 1e\+308)"},
+    {"calibrate_inc_accuracy_huge",
+     {"calibrate", "@stand.csv", "--sigma", "1e-4,1e-4,1e-4", "--inc-accuracy", "11", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --inc-accuracy: the permitted inclination error must be in \[0, 10\] deg, got 11)"},
+    // -o - : the output is all that standard output carries.
+    {"calibrate_json_with_stdout_output",
+     {"calibrate", "@stand.csv", "--json", "-o", "-"},
+     2,
+     R"(plumb: usage: --json and -o - both write standard output: .*)"},
+    {"noise_json_with_stdout_output",
+     {"noise", "@stat.csv", "--json", "-o", "-"},
+     2,
+     R"(plumb: usage: --json and -o - both write standard output: .*)"},
     // Sizes counted before they are allocated.
     {"md_step_tiny",
      {"simulate", "survey", "--md-step", "1e-300", "-o", "OUT"},
@@ -548,8 +578,8 @@ TEST_F(Guards, EveryCommandRunsInA100KiBStack) {
       {"simulate", "stand", "--samples", "2"},
   };
   for (const auto& args : commands) {
-    std::vector<std::string> argv = {"/bin/sh", "-c", "ulimit -s " + std::string("$1") + " && shift && exec \"$0\" \"$@\"",
-                                     PLUMB_EXE};
+    std::vector<std::string> argv = {"/bin/sh", "-c",
+                                     "ulimit -s " + std::string("$1") + " && shift && exec \"$0\" \"$@\"", PLUMB_EXE};
     const auto run = [&](const char* stack) {
       std::vector<std::string> a = argv;
       a.push_back(stack);
@@ -588,21 +618,36 @@ TEST_F(Guards, ReportTakesEveryModelOutputOfPlumb) {
 }
 
 // An output that is one of the command's inputs would replace it: refused
-// up front (exit 2), the input untouched, as angles does (one check,
-// refuse_output_over_input).
+// up front (exit 2), the input untouched: one check over every pair of a
+// command's file options (check_file_options), positionals and options.
 TEST_F(Guards, AnOutputThatIsAnInputIsRefused) {
   struct OverInput {
-    std::string input;                         // fixture file copied, then given as -o too
+    std::string input;                       // fixture file copied, then given as -o too
     std::vector<std::string> before, after;  // arguments around the copy
-    std::string option, what;
+    std::string option, what;                // the output option; how the message names the input
   };
   const std::vector<OverInput> cases = {
-      {"stand.csv", {"calibrate"}, {}, "-o", "stand file"},
-      {"stat.csv", {"noise"}, {}, "-o", "record"},
-      {"stand.csv", {"evaluate", f("table.json")}, {}, "-o", "check file"},
-      {"table.json", {"evaluate"}, {f("stand.csv")}, "-o", "table"},
-      {"table.json", {"export"}, {"--format", "c-header"}, "-o", "table"},
-      {"table.json", {"correct"}, {f("survey.csv")}, "-o", "table"},
+      {"stand.csv", {"calibrate"}, {}, "-o", "the stand"},
+      {"stat.csv", {"noise"}, {}, "-o", "the input"},
+      {"stand.csv", {"evaluate", f("table.json")}, {}, "-o", "the check"},
+      {"table.json", {"evaluate"}, {f("stand.csv")}, "-o", "the table"},
+      {"noise.json", {"evaluate", f("table.json"), f("stand.csv"), "--noise"}, {}, "-o", "--noise"},
+      {"table.json", {"export"}, {"--format", "c-header"}, "-o", "the table"},
+      {"table.json", {"correct"}, {f("survey.csv")}, "-o", "the table"},
+      {"survey.csv", {"angles"}, {}, "-o", "the input"},
+      {"noise.json", {"model", "--noise"}, {"--inc", "1"}, "-o", "--noise"},
+      {"stand.csv",
+       {"limits", f("table.json"), "--noise", f("noise.json"), "--inc-accuracy", "0.15", "--stand"},
+       {},
+       "-o",
+       "--stand"},
+      {"noise.json",
+       {"report", f("table.json"), "--stand", f("stand.csv"), "--check", f("stand.csv"), "--noise"},
+       {},
+       "-o",
+       "--noise"},
+      {"sensor.json", {"simulate", "stand", "--sensor"}, {}, "-o", "--sensor"},
+      {"sensor.json", {"simulate", "stationary", "--sensor"}, {}, "-o", "--sensor"},
   };
   for (const OverInput& c : cases) {
     TempDir dir;
@@ -615,8 +660,8 @@ TEST_F(Guards, AnOutputThatIsAnInputIsRefused) {
     args.push_back(in);
     const auto r = run_plumb(args);
     EXPECT_EQ(r.exit_code, 2) << args[0] << ": " << r.err;
-    EXPECT_EQ(r.err, "plumb: usage: -o " + in + " is the input: the output would replace the " + c.what +
-                         " it is made from\n")
+    EXPECT_EQ(r.err,
+              "plumb: usage: -o " + in + " is also an input (" + c.what + "): the output would replace its own input\n")
         << args[0];
     EXPECT_EQ(read_file(in), text) << args[0] << ": the input is untouched";
   }

@@ -98,7 +98,8 @@ TEST(CliLasHostile, AnOutputThatIsTheInputIsRefused) {
   for (const std::string& out : {in, link}) {
     const auto r = run_plumb({"angles", in, "-o", out});
     EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_EQ(r.err, "plumb: usage: -o " + out + " is the input: the output would replace the log it is made from\n");
+    EXPECT_EQ(r.err,
+              "plumb: usage: -o " + out + " is also an input (the input): the output would replace its own input\n");
     EXPECT_EQ(read_file(in), text) << "the input is untouched";
   }
 }

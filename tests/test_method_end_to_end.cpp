@@ -247,8 +247,7 @@ TEST(Limits, PaperSigmasGiveDeadZoneOfEq7) {
   const auto negative = run_plumb({"limits", dir.file("t.json"), "--sigma", kPaperSigma, "--inc-accuracy", "-0.1"});
   EXPECT_EQ(negative.exit_code, 2);
   EXPECT_EQ(negative.err,
-            "plumb: usage: --inc-accuracy: the permitted inclination error must be a finite number of degrees >= 0, "
-            "got -0.1\n");
+            "plumb: usage: --inc-accuracy: the permitted inclination error must be in [0, 10] deg, got -0.1\n");
   const auto reference =
       run_plumb({"calibrate", dir.file("stand.csv"), "-o", dir.file("t3.json"), "--reference-inc", "0"});
   EXPECT_EQ(reference.exit_code, 2);

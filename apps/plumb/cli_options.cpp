@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cstdint>
@@ -11,15 +12,9 @@
 
 #include "plumb/csv.hpp"
 #include "plumb/error.hpp"
+#include "plumb/text_escape.hpp"
 
 namespace plumb::cli {
-
-void refuse_output_over_input(const std::string& input, const std::string& output, const char* what) {
-  std::error_code ec;
-  if (input != "-" && output != "-" && !input.empty() && !output.empty() &&
-      std::filesystem::equivalent(input, output, ec))
-    throw UsageError(fmt::format("-o {} is the input: the output would replace the {} it is made from", output, what));
-}
 
 Vec3<double> parse_triple(const std::string& option, const std::string& text) {
   const auto fields = csv::split_line(text);
@@ -51,6 +46,7 @@ namespace {
 // The names of the validators that mark a file option (check_file_options finds them by it).
 constexpr const char* input_file_mark = "plumb input file";
 constexpr const char* output_file_mark = "plumb output file";
+constexpr const char* updated_in_place_mark = "plumb input updated in place";
 
 CLI::Option* file_option(CLI::Option* option, const char* mark) {
   return option->check(CLI::Validator(
@@ -66,14 +62,29 @@ bool has_mark(CLI::Option* option, const char* mark) {
   }
 }
 
-// The given input options of `app` and of its subcommands on the command line, with "-" as a value.
-void standard_input_options(CLI::App& app, std::vector<std::string>& names) {
+struct GivenFile {
+  bool updated_in_place;  ///< may be the output too (updated_input_file)
+  std::string name;       ///< the option's name ("--noise", "table")
+  std::string words;      ///< how the overlap message names it ("-o", "--noise", "the table")
+  std::string value;
+};
+
+std::string option_words(const CLI::Option* option) {
+  if (option->get_lnames().empty() && option->get_snames().empty()) return "the " + option->get_name();
+  const auto& s = option->get_snames();
+  if (std::find(s.begin(), s.end(), "o") != s.end()) return "-o";
+  return option->get_name();
+}
+
+// The file options of `app` and of its subcommands given on the command
+// line that carry `mark`, each value with its option's name.
+void given_files(CLI::App& app, const char* mark, std::vector<GivenFile>& files) {
   for (CLI::Option* option : app.get_options()) {
-    if (option->count() == 0 || !has_mark(option, input_file_mark)) continue;
+    if (option->count() == 0 || !has_mark(option, mark)) continue;
     for (const std::string& value : option->results())
-      if (value == "-") names.push_back(option->get_name());
+      files.push_back({has_mark(option, updated_in_place_mark), option->get_name(), option_words(option), value});
   }
-  for (CLI::App* sub : app.get_subcommands()) standard_input_options(*sub, names);
+  for (CLI::App* sub : app.get_subcommands()) given_files(*sub, mark, files);
 }
 }  // namespace
 
@@ -81,12 +92,38 @@ CLI::Option* input_file(CLI::Option* option) { return file_option(option, input_
 
 CLI::Option* output_file(CLI::Option* option) { return file_option(option, output_file_mark); }
 
+CLI::Option* updated_input_file(CLI::Option* option) {
+  return input_file(option)->check(
+      CLI::Validator([](std::string&) { return std::string(); }, "", updated_in_place_mark));
+}
+
 void check_file_options(CLI::App& app) {
+  std::vector<GivenFile> inputs, outputs;
+  given_files(app, input_file_mark, inputs);
+  given_files(app, output_file_mark, outputs);
   std::vector<std::string> names;
-  standard_input_options(app, names);
+  for (const GivenFile& f : inputs)
+    if (f.value == "-") names.push_back(f.name);
   if (names.size() >= 2)
     throw UsageError(
         fmt::format("{} and {} both read standard input ('-'): at most one input can", names[0], names[1]));
+  // An output that is one of the inputs would replace what it is made from
+  // (every command, every pair of its file options).
+  for (const GivenFile& out : outputs)
+    for (const GivenFile& in : inputs) {
+      std::error_code ec;
+      if (!in.updated_in_place && in.value != "-" && out.value != "-" && !in.value.empty() && !out.value.empty() &&
+          std::filesystem::equivalent(in.value, out.value, ec))
+        throw UsageError(fmt::format("{} {} is also an input ({}): the output would replace its own input", out.words,
+                                     one_line(out.value), in.words));
+    }
+}
+
+void refuse_json_beside_stdout_output(bool json, const std::string& output) {
+  if (json && output == "-")
+    throw UsageError(
+        "--json and -o - both write standard output: give -o a file (with -o - the output is all "
+        "that standard output carries)");
 }
 
 void add_accept_edited_table(CLI::App& cmd, bool& accept) {

@@ -29,15 +29,20 @@ CLI::Option* input_file(CLI::Option* option);
 /// The same for a file (or the demo's directory) plumb writes ("-": standard
 /// output).
 CLI::Option* output_file(CLI::Option* option);
-/// The check of the command line's file options across options (two inputs
-/// that both read standard input); made the root's parse-complete callback by
-/// add_commands, so that it runs before any command. UsageError.
+/// An input that the command's output may replace by design (`limits TABLE
+/// -o TABLE` stores the limits in the table it read): input_file(), and
+/// exempt from the overlap check.
+CLI::Option* updated_input_file(CLI::Option* option);
+/// The check of the command line's file options across options: two inputs
+/// that both read standard input, an output that is one of the inputs (by
+/// name or through a link: it would replace its own input); made the root's
+/// parse-complete callback by add_commands, so that it runs before any
+/// command. UsageError.
 void check_file_options(CLI::App& app);
-/// UsageError when `output` (-o) is the same file as `input` (the `what`
-/// it is made from: "log", "stand file"): writing it would replace its own
-/// input. "-" and files that do not exist yet are never the same.
-void refuse_output_over_input(const std::string& input, const std::string& output, const char* what);
 
+/// With `-o -` a command's output is all that standard output carries (the
+/// caller leaves its text summary out); --json with it is a UsageError.
+void refuse_json_beside_stdout_output(bool json, const std::string& output);
 /// Adds --accept-edited-table to a command that reads a table.
 void add_accept_edited_table(CLI::App& cmd, bool& accept);
 

@@ -35,13 +35,13 @@ struct CalibrateOptions {
 };
 
 void run_calibrate(const CalibrateOptions& o) {
+  refuse_json_beside_stdout_output(o.json, o.output);
   if (o.inc_accuracy_deg.has_value() != !o.sigma.empty())
     throw UsageError("--sigma and --inc-accuracy go together: both are needed to store the method's limits");
   // The table is JSON: its strings are UTF-8 (a control character is escaped there).
   if (!is_valid_utf8(o.sensor_id)) throw UsageError("--sensor-id: not valid UTF-8 text");
   const Extrapolation below = parse_extrapolation(o.extrapolate);
   const AxisMap axes = AxisMap::parse(o.axes);
-  refuse_output_over_input(o.input, o.output, "stand file");
   const std::string bytes = read_whole(o.input, SIZE_MAX, max_line_bytes);
   std::istringstream in(bytes);
   const auto positions = read_stand_positions(in, o.input, o.average, axes);
@@ -60,6 +60,7 @@ void run_calibrate(const CalibrateOptions& o) {
   const MethodComparison cmp = compare_methods(table, below);
   table.default_method = cmp.default_method;
   write_table_file(o.output, table);
+  if (o.output == "-") return;  // the table is all that standard output carries
 
   if (o.json) {
     nlohmann::json cv_json;

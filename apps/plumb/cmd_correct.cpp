@@ -42,7 +42,6 @@ struct PendingRow {
 };
 
 void run_correct(const CorrectOptions& o) {
-  refuse_output_over_input(o.table, o.log.output, "table");
   const CalibrationTable loaded = load_table(o.table, o.accept_edited_table);
   const InterpolationMethod method = o.method.empty() ? recorded_default_method(loaded) : parse_method(o.method);
   const CorrectorOptions copt{method, parse_extrapolation(o.extrapolate), o.max_inc_deg};

@@ -39,11 +39,10 @@ std::string opt_text(const std::optional<double>& v, const char* fmt_spec) {
 }
 
 void run_evaluate(const EvaluateOptions& o) {
+  refuse_json_beside_stdout_output(o.json, o.positions);
   if (!o.noise.empty() && !o.sigma.empty()) throw UsageError("give at most one of --noise and --sigma");
   if (!o.mag_sigma.empty() && o.sigma.empty()) throw UsageError("--mag-sigma goes with --sigma");
   if (o.row_samples && o.noise.empty()) throw UsageError("--row-samples goes with --noise");
-  refuse_output_over_input(o.input, o.positions, "check file");
-  refuse_output_over_input(o.table, o.positions, "table");
   const AxisMap axes = AxisMap::parse(o.axes);
   const CalibrationTable table = load_table(o.table, o.accept_edited_table);
   const std::vector<std::string> methods =
@@ -98,6 +97,7 @@ void run_evaluate(const EvaluateOptions& o) {
       csv::write_row(out.stream(), f);
     }
     out.commit();
+    if (o.positions == "-") return;  // the positions are all that standard output carries
   }
   const std::string limit_source =
       ev.has_clean ? "clean readings" : (noise ? "noise model" : "none (no clean readings; give --noise or --sigma)");

@@ -258,7 +258,6 @@ void run_export(const ExportOptions& o) {
     throw UsageError(fmt::format("--grid-method: '{}' is not one of spline, model", o.grid_method));
   if (o.grid_cols != 0 && (o.grid_cols < 8 || o.grid_cols > 1440))
     throw UsageError(fmt::format("--grid-cols: {} is not in [8, 1440]", o.grid_cols));
-  refuse_output_over_input(o.table, o.output, "table");
   const CalibrationTable table = load_table(o.table, o.accept_edited_table);
   const std::size_t rows = table.rows.size();
   const std::size_t cols = table.rows.empty() ? 0 : table.rows.front().nodes.size();

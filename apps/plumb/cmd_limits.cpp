@@ -26,6 +26,7 @@ struct LimitsOptions {
 };
 
 void run_limits(const LimitsOptions& o) {
+  refuse_json_beside_stdout_output(o.json, o.output);
   if (o.sigma.empty() == o.noise.empty()) throw UsageError("give exactly one of --sigma and --noise");
   CalibrationTable table = load_table(o.table, o.accept_edited_table);
   if (!o.stand.empty()) check_table_source(table, o.table, o.stand, read_whole(o.stand));
@@ -39,6 +40,7 @@ void run_limits(const LimitsOptions& o) {
   if (!o.output.empty()) {
     table.limits = l;
     write_table_file(o.output, table);
+    if (o.output == "-") return;  // the table is all that standard output carries
   }
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   if (o.json) {
@@ -89,7 +91,8 @@ void run_limits(const LimitsOptions& o) {
 void add_limits(CLI::App& app) {
   auto o = std::make_shared<LimitsOptions>();
   auto* cmd = app.add_subcommand("limits", "Dead zone (eq. 7) and applicability (eq. 9) of the correction");
-  input_file(cmd->add_option("table", o->table, "table JSON"))->required();
+  updated_input_file(cmd->add_option("table", o->table, "table JSON (-o may name it: the limits stored in it)"))
+      ->required();
   cmd->add_option("--sigma", o->sigma, "noise sd per axis SX,SY,SZ, normalised units, after averaging");
   input_file(cmd->add_option("--noise", o->noise, "noise figures from plumb noise -o NOISE.json"));
   cmd->add_option("--mu", o->mu, "noise mean per axis (with --sigma)")->capture_default_str();

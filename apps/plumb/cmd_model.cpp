@@ -63,6 +63,7 @@ std::vector<double> parse_inc_range(const std::string& text) {
 double shown(const std::optional<double>& v) { return v.value_or(std::numeric_limits<double>::infinity()); }
 
 void run_model_command(const ModelCliOptions& o) {
+  refuse_json_beside_stdout_output(o.json, o.output);
   if (o.sigma.empty() == o.noise.empty()) throw UsageError("give exactly one of --sigma and --noise");
   const ModelMethod method = parse_model_method(o.method);
   ModelOptions m = o.model;

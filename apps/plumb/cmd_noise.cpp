@@ -72,7 +72,7 @@ void print_triad(std::ostream& out, const char* title, const TriadNoise& t, cons
 }
 
 void run_noise(const NoiseCliOptions& o) {
-  refuse_output_over_input(o.input, o.output, "record");
+  refuse_json_beside_stdout_output(o.json, o.output);
   Input in(o.input);
   const StationaryRecord rec = read_stationary_csv(in.stream(), in.name());
   NoiseOptions no;

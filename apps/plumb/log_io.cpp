@@ -220,7 +220,6 @@ std::unique_ptr<LogWriter> open_log_writer(const LogOptions& o, const LogInput& 
       std::any_of(o.suffix.begin(), o.suffix.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }))
     throw UsageError(fmt::format(
         "--suffix: '{}' cannot be part of a LAS mnemonic (no blank, '.', ':' or control character)", o.suffix));
-  refuse_output_over_input(o.input, o.output, "log");
   for (auto* columns : {&inserted, &computed})
     for (LogColumn& c : *columns) c.mnemonic += o.suffix;
   try {

@@ -68,9 +68,9 @@ double dead_zone_deg(double inc_accuracy_deg, double sigma_inc_deg);
 /// spread (deg) averaged over toolface. The crossing is searched on a log
 /// grid from `search_from_deg` up to the reference inclination and refined by
 /// bisection to 1e-6 relative. ParameterError("inc_accuracy_deg") when
-/// inc_accuracy_deg is not a finite number >= 0.
+/// inc_accuracy_deg is not in [0, 10] deg.
 /// ParameterError "inc_accuracy_deg" unless the permitted inclination error
-/// is finite and >= 0 (method_limits' check, for a caller that checks first).
+/// is in [0, 10] deg (method_limits' check, for a caller that checks first).
 void validate_inc_accuracy(double inc_accuracy_deg);
 
 LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_deg, double sigma_inc_deg,
