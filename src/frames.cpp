@@ -14,6 +14,17 @@ namespace plumb {
 using detail::magnitude_overflow_message;
 using detail::magnitude_overflows;
 
+namespace {
+/// DataError at `line`: the triad in columns col[first .. first + 2] (first
+/// 0: gravity, 3: magnetometer) has a magnitude that overflows.
+[[noreturn]] void refuse_overflow(const RowSource& rows, std::size_t line, const std::array<std::size_t, 6>& col,
+                                  std::size_t first) {
+  const auto& names = rows.header();
+  rows.fail(line, magnitude_overflow_message(first == 0 ? "gravity" : "magnetometer", names[col[first]],
+                                             names[col[first + 1]], names[col[first + 2]]));
+}
+}  // namespace
+
 FrameReader::FrameReader(RowSource& reader, const AxisMap& axes, std::size_t average, bool need_magnetic)
     : reader_(reader), average_(average) {
   if (average_ < 1) throw ParameterError("average", "the number of rows per frame must be at least 1");
@@ -56,30 +67,23 @@ FrameReader::FrameReader(RowSource& reader, const AxisMap& axes, const AutoAvera
 
 void FrameReader::check_magnitudes(std::size_t line, const TriadBlock& triads, const AnglesBlock& results,
                                    std::size_t i) const {
-  const auto refuse = [&](std::size_t first, const char* what) {
-    const auto& names = reader_.header();
-    reader_.fail(line,
-                 magnitude_overflow_message(what, names[col_[first]], names[col_[first + 1]], names[col_[first + 2]]));
-  };
-  if (std::isnan(results.inc_deg[i])) refuse(0, "gravity");
+  if (std::isnan(results.inc_deg[i])) refuse_overflow(reader_, line, col_, 0);
   if (triads.has_magnetic() && std::isnan(results.b_total[i]) &&
-      std::isinf(std::hypot(triads.bx[i], triads.by[i], triads.bz[i])))
-    refuse(3, "magnetometer");
+      magnitude_overflows(triads.bx[i], triads.by[i], triads.bz[i]))
+    refuse_overflow(reader_, line, col_, 3);
 }
 
 void FrameReader::check_sum(std::size_t line, const std::vector<double>& sum) const {
   // The triads are mean_cols_[0..5]; a sum that overflows is refused at the
   // row that made it overflow (the row's own reading, or the frame's total).
-  const auto& names = reader_.header();
   for (std::size_t first = 0; first < (has_b_ ? 6u : 3u); first += 3)
     if (magnitude_overflows(sign_[first] * sum[first], sign_[first + 1] * sum[first + 1],
                             sign_[first + 2] * sum[first + 2]))
-      reader_.fail(line, magnitude_overflow_message(first == 0 ? "gravity" : "magnetometer", names[col_[first]],
-                                                    names[col_[first + 1]], names[col_[first + 2]]));
+      refuse_overflow(reader_, line, col_, first);
   for (std::size_t i = has_b_ ? 6u : 3u; i < sum.size(); ++i)
     if (!std::isfinite(sum[i]))
       reader_.fail(line, fmt::format("column '{}': the frame's sum of values overflows (more than 1.8e308)",
-                                     names[mean_cols_[i]]));
+                                     reader_.header()[mean_cols_[i]]));
 }
 
 bool FrameReader::read_row() {
@@ -203,9 +207,7 @@ std::vector<StationMean> read_station_means(RowSource& reader, const AxisMap& ax
     // refused at the row that made it overflow.
     for (std::size_t first = 0; first < n_channels; first += 3)
       if (magnitude_overflows(sum[first], sum[first + 1], sum[first + 2]))
-        reader.fail(row.line,
-                    magnitude_overflow_message(first == 0 ? "gravity" : "magnetometer", reader.header()[col[first]],
-                                               reader.header()[col[first + 1]], reader.header()[col[first + 2]]));
+        refuse_overflow(reader, row.line, col, first);
     ++m.samples;
   }
   if (out.empty()) reader.fail(reader.header_line(), "header only: the file has no data rows");
