@@ -16,6 +16,7 @@
 #include "plumb/error.hpp"
 #include "plumb/frames.hpp"
 #include "plumb/input_file.hpp"
+#include "plumb/noise_model.hpp"
 #include "plumb/output_file.hpp"
 #include "plumb/simulate.hpp"
 #include "plumb/version.hpp"
@@ -176,6 +177,11 @@ CalibrationTable build_table(const std::vector<StandPosition>& positions, const 
 namespace {
 using nlohmann::json;
 
+// The ranges the reader holds a table's angles to: an edited value outside
+// them is refused by field, not carried into the limits or the figures.
+constexpr const char* kInclination = "an inclination in degrees";
+constexpr const char* kSpread = "a spread (root mean square or sd) of angles in degrees";
+
 json limits_to_json(const MethodLimits& l) {
   json j{{"inc_accuracy_deg", l.inc_accuracy_deg},
          {"sigma_inc_deg", l.sigma_inc_deg},
@@ -284,17 +290,22 @@ namespace {
 
 MethodLimits limits_from_json(const detail::JsonField& f) {
   MethodLimits l;
-  l.inc_accuracy_deg = f["inc_accuracy_deg"].number();
-  l.sigma_inc_deg = f["sigma_inc_deg"].number();
-  l.inc_lim_deg = f["inc_lim_deg"].number();
-  l.inc_min_deg = f["inc_min_deg"].number_or_null();  // the key must be there, null when the curves do not cross
-  if (const auto u = f.find("inc_upper_deg")) l.inc_upper_deg = u->number();
+  l.inc_accuracy_deg = f["inc_accuracy_deg"].number_in(0, 10, "the permitted inclination error, deg");
+  l.sigma_inc_deg = f["sigma_inc_deg"].number_in(0, 180, kSpread);
+  l.inc_lim_deg = f["inc_lim_deg"].number_in(0, 180, kInclination);
+  // The key must be there, null when the curves do not cross.
+  l.inc_min_deg = f["inc_min_deg"].number_in_or_null(0, 180, kInclination);
+  if (const auto u = f.find("inc_upper_deg")) l.inc_upper_deg = u->number_in(0, 180, kInclination);
   l.inc_min_note = f["inc_min_note"].text();
-  l.sigma_xyz = f["sigma_xyz"].numbers();
+  const auto sigma_xyz = f["sigma_xyz"];
+  l.sigma_xyz = sigma_xyz.numbers();
+  for (std::size_t k = 0; k < l.sigma_xyz.size(); ++k)
+    if (const std::string problem = noise_sd_problem(l.sigma_xyz[k]); !problem.empty())
+      sigma_xyz[k].fail("the noise sd " + problem);
   if (const auto mf = f.find("model")) {  // the model's limits: every key required, the limits null when absent
     ModelLimits m;
-    m.inc_min_deg = (*mf)["inc_min_deg"].number_or_null();
-    m.inc_extrap_deg = (*mf)["inc_extrap_deg"].number_or_null();
+    m.inc_min_deg = (*mf)["inc_min_deg"].number_in_or_null(0, 180, kInclination);
+    m.inc_extrap_deg = (*mf)["inc_extrap_deg"].number_in_or_null(0, 180, kInclination);
     m.residual_ratio_max = (*mf)["residual_ratio_max"].number();
     if (!(m.residual_ratio_max >= 0))
       (*mf)["residual_ratio_max"].fail(fmt::format("a ratio of magnitudes is >= 0, got {}", m.residual_ratio_max));
@@ -396,12 +407,12 @@ ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable
     if (row.tilt != t.rows[i].tilt)
       r["tilt"].fail(
           fmt::format("the model's row {} is tilt {}, the table's row {} is tilt {}", i, row.tilt, i, t.rows[i].tilt));
-    row.inc_deg = r["inc_deg"].number();
-    row.fit_rms_deg = r["fit_rms_deg"].number();
-    row.sigma_deg = r["sigma_deg"].number();
-    row.residual_rms_deg = r["residual_rms_deg"].number();
-    row.roll_out_rms_deg = r["roll_out_rms_deg"].number();
-    row.row_out_rms_deg = r["row_out_rms_deg"].number();
+    row.inc_deg = r["inc_deg"].number_in(0, 180, kInclination);
+    row.fit_rms_deg = r["fit_rms_deg"].number_in(0, 180, kSpread);
+    row.sigma_deg = r["sigma_deg"].number_in(0, 180, kSpread);
+    row.residual_rms_deg = r["residual_rms_deg"].number_in(0, 180, kSpread);
+    row.roll_out_rms_deg = r["roll_out_rms_deg"].number_in(0, 180, kSpread);
+    row.row_out_rms_deg = r["row_out_rms_deg"].number_in(0, 180, kSpread);
     row.gate = r["gate"].number();
     if (!(row.gate >= 0 && row.gate <= 1)) r["gate"].fail(fmt::format("{} is outside [0, 1]", row.gate));
     m.rows.push_back(row);
@@ -438,7 +449,7 @@ CalibrationTable fields_from_json(const json& doc, const std::string& file) {
   t.source_sha256 = made["source_sha256"].text();
   t.average = made["average"].count();
   t.reference_tilt = made["reference_tilt"].integer();
-  t.reference_inc_deg = made["reference_inc_deg"].number();
+  t.reference_inc_deg = made["reference_inc_deg"].number_in(0, 180, kInclination);
   if (const auto g = made.find("stand_g_total")) {
     t.stand_g_total = g->number();
     if (!(*t.stand_g_total > 0)) g->fail(fmt::format("a magnitude is > 0, got {}", *t.stand_g_total));
@@ -451,8 +462,8 @@ CalibrationTable fields_from_json(const json& doc, const std::string& file) {
     const auto r = rows[i];
     TableRow row;
     row.tilt = r["tilt"].integer();
-    row.inc_deg = r["inc_deg"].number();
-    row.p_max_deg = r["p_max_deg"].number();
+    row.inc_deg = r["inc_deg"].number_in(0, 180, kInclination);
+    row.p_max_deg = r["p_max_deg"].number_in(0, 180, "P_max is the largest |dphi| of the row, in degrees");
     const auto nodes = r["nodes"];
     const std::size_t n_nodes = nodes.array_size(3);
     for (std::size_t k = 0; k < n_nodes; ++k) {

@@ -208,6 +208,17 @@ std::optional<double> JsonField::number_or_null() const {
   return number();
 }
 
+double JsonField::number_in(double lo, double hi, const char* what) const {
+  const double d = number();
+  if (!(d >= lo && d <= hi)) fail(fmt::format("{} is outside [{}, {}]: {}", d, lo, hi, what));
+  return d;
+}
+
+std::optional<double> JsonField::number_in_or_null(double lo, double hi, const char* what) const {
+  if (value_->is_null()) return std::nullopt;
+  return number_in(lo, hi, what);
+}
+
 long long JsonField::integer() const {
   if (value_->is_number_unsigned()) {
     const auto u = value_->get<std::uint64_t>();

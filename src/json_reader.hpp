@@ -45,6 +45,11 @@ class JsonField {
 
   double number() const;                         ///< a finite number
   std::optional<double> number_or_null() const;  ///< a finite number, or null
+  /// A finite number in [lo, hi]; `what` says why the range (a failure reads
+  /// "field 'rows[0].p_max_deg': 1e+300 is outside [0, 180]: WHAT").
+  double number_in(double lo, double hi, const char* what) const;
+  /// Null, or a number in [lo, hi] as number_in.
+  std::optional<double> number_in_or_null(double lo, double hi, const char* what) const;
   long long integer() const;                     ///< a JSON integer
   std::uint64_t count() const;                   ///< a JSON integer >= 0
   bool boolean() const;

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
+#include <string_view>
 #include <nlohmann/json.hpp>
 
 #include "json_reader.hpp"
@@ -156,16 +158,27 @@ ModelRun model_run_from_json(const std::string& text, const std::string& file) {
     method.fail(fmt::format("expected \"mc\", \"analytic\" or \"both\", got \"{}\"", name));
   }
   const auto columns = model_columns(run.method);
+  // Every column is a spread, >= 0. The RMS of a wrapped toolface (or
+  // azimuth) deviation is at most 180 deg, and so is the sd of an
+  // inclination; the circular sd sqrt(-2 ln R) and first order (the
+  // analytic method's azimuth) grow without bound towards inclination 0.
+  const auto upper_deg = [&](std::string_view key) {
+    const bool wrapped = key == "sigma_tf_deg" || key == "sigma_tf_analytic_deg" || key == "sigma_inc_deg" ||
+                         key == "sigma_inc_first_order_deg" ||
+                         (key == "sigma_azi_deg" && run.method != ModelMethod::analytic);
+    return wrapped ? 180.0 : std::numeric_limits<double>::max();
+  };
   const auto rows = root["rows"];
   const std::size_t n = rows.array_size(1);
   for (std::size_t i = 0; i < n; ++i) {
     const auto r = rows[i];
     ModelRunRow row;
-    row.inc_deg = r["inc_deg"].number();
-    for (const ModelColumn& c : columns) row.*c.value = r[c.name].number_or_null();
+    row.inc_deg = r["inc_deg"].number_in(0, 180, "an inclination in degrees");
+    for (const ModelColumn& c : columns)
+      row.*c.value = r[c.name].number_in_or_null(0, upper_deg(c.name), "a spread of angles in degrees");
     run.rows.push_back(row);
   }
-  run.mean_sigma_inc_deg = root["mean_sigma_inc_deg"].number_or_null();
+  run.mean_sigma_inc_deg = root["mean_sigma_inc_deg"].number_in_or_null(0, 180, "a spread of angles in degrees");
   ModelOptions& m = run.options;
   m.samples = root["samples"].count();
   m.seed = root["seed"].count();
@@ -175,6 +188,11 @@ ModelRun model_run_from_json(const std::string& text, const std::string& file) {
   m.azi_deg = root["azi_deg"].number();
   m.dip_deg = root["dip_deg"].number();
   if (const auto mag = root.find("mag_sigma")) m.mag_sigma = vec3(mag->triple());
+  try {
+    validate(m);  // the ranges `plumb model` holds its options to; each names its key
+  } catch (const ParameterError& e) {
+    root[e.parameter().c_str()].fail(e.what());
+  }
   return run;
 }
 

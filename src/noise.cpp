@@ -186,6 +186,31 @@ TriadNoise analyze_triad(const std::array<std::vector<double>, 3>& v, std::size_
   return t;
 }
 
+namespace {
+// A tool at rest reads one magnitude, up to its noise (an sd of at most 1 of
+// it, noise_sd_problem): a reading over 100 times the record's median
+// magnitude, or under 1/100 of it, is a spike, a dropout or a change of
+// units, not noise. Refused at its line: kept, it would set the record's
+// mean magnitude and make every sd meaningless.
+void check_steady_magnitude(const csv::Reader& reader, const std::array<std::vector<double>, 3>& v,
+                            const std::vector<std::size_t>& lines, const char* sensor, const char* columns) {
+  constexpr double kFactor = 100;
+  const std::size_t n = v[0].size();
+  std::vector<double> m(n);
+  for (std::size_t k = 0; k < n; ++k) m[k] = std::hypot(v[0][k], v[1][k], v[2][k]);
+  std::vector<double> sorted = m;
+  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(n / 2), sorted.end());
+  const double median = sorted[n / 2];
+  for (std::size_t k = 0; k < n; ++k)
+    if (!(m[k] <= kFactor * median && m[k] >= median / kFactor))
+      reader.fail(lines[k], fmt::format("{} reading {} has magnitude {}, {} times the record's median magnitude {}: "
+                                        "a tool at rest reads one magnitude up to its noise (a spike, a dropout or "
+                                        "a change of units?)",
+                                        sensor, columns, fmt::format("{:.6g}", m[k]), fmt::format("{:.3g}", m[k] / median),
+                                        fmt::format("{:.6g}", median)));
+}
+}  // namespace
+
 StationaryRecord read_stationary_csv(std::istream& in, const std::string& name) {
   csv::Reader reader(in, name);
   StationaryRecord r;
@@ -197,8 +222,10 @@ StationaryRecord read_stationary_csv(std::istream& in, const std::string& name) 
   if (nb == 3) r.b.emplace();
   const auto tc = reader.find("t");
   std::vector<double> t;
+  std::vector<std::size_t> lines;
   csv::Row row;
   while (reader.next(row)) {
+    lines.push_back(row.line);
     Vec3<double> G{};
     for (int a = 0; a < 3; ++a) r.g[a].push_back(reader.number(row, gc[a]));
     G = {r.g[0].back(), r.g[1].back(), r.g[2].back()};
@@ -218,6 +245,8 @@ StationaryRecord read_stationary_csv(std::istream& in, const std::string& name) 
     }
   }
   if (r.g[0].empty()) reader.fail(reader.header_line(), "header only: the file has no data rows");
+  check_steady_magnitude(reader, r.g, lines, "gravity", "gx,gy,gz");
+  if (r.b) check_steady_magnitude(reader, *r.b, lines, "magnetometer", "bx,by,bz");
   if (t.size() >= 2) {
     std::vector<double> dt(t.size() - 1);
     for (std::size_t k = 0; k + 1 < t.size(); ++k) dt[k] = t[k + 1] - t[k];

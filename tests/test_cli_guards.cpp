@@ -129,6 +129,51 @@ class Guards : public ::testing::Test {
     edited("table_v10.json", "\"version\": 1\n", "\"version\": 1.0\n");
     edited("table_v1e0.json", "\"version\": 1\n", "\"version\": 1e0\n");
     edited("table_avg_m0.json", "\"average\": 0,", "\"average\": -0,");
+    // Edited values out of their range: P_max is the largest |dphi| of a
+    // row, so in [0, 180] deg.
+    auto table_doc = nlohmann::json::parse(table);
+    table_doc["rows"][0]["p_max_deg"] = 1e300;
+    dir_->write("table_pmax_huge.json", table_doc.dump(1));
+    table_doc["rows"][0]["p_max_deg"] = -1;
+    dir_->write("table_pmax_negative.json", table_doc.dump(1));
+    // plumb's own model output with one spread edited (an RMS toolface
+    // deviation is at most 180 deg) and one option out of its range.
+    const auto m = run_plumb({"model", "--noise", f("noise.json"), "--inc", "1:16:1", "--samples", "200", "--json"});
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    auto model_doc = nlohmann::json::parse(m.out);
+    model_doc["rows"][0]["sigma_tf_deg"] = 1e308;
+    dir_->write("model_sigma_huge.json", model_doc.dump(1));
+    model_doc = nlohmann::json::parse(m.out);
+    model_doc["tf_step_deg"] = 0;
+    dir_->write("model_tf_step_zero.json", model_doc.dump(1));
+    // A stationary record with one spike: gy = 1e308 in the 40th data row.
+    std::vector<std::string> stat_lines;
+    {
+      std::istringstream in(read_file(f("stat.csv")));
+      for (std::string line; std::getline(in, line);) stat_lines.push_back(line);
+    }
+    std::size_t header_at = 0;
+    while (stat_lines.at(header_at).rfind('#', 0) == 0) ++header_at;
+    ASSERT_EQ(header_at, 5u) << "the case noise_of_a_record_with_a_spike names line 46";
+    std::vector<std::string> names;
+    {
+      std::istringstream h(stat_lines[header_at]);
+      for (std::string name; std::getline(h, name, ',');) names.push_back(name);
+    }
+    const auto gy = std::size_t(std::find(names.begin(), names.end(), "gy") - names.begin());
+    ASSERT_LT(gy, names.size());
+    std::vector<std::string> row;
+    {
+      std::istringstream r(stat_lines.at(header_at + 40));
+      for (std::string field; std::getline(r, field, ',');) row.push_back(field);
+    }
+    row.at(gy) = "1e308";
+    std::string spiked_row;
+    for (std::size_t k = 0; k < row.size(); ++k) spiked_row += (k ? "," : "") + row[k];
+    stat_lines[header_at + 40] = spiked_row;
+    std::string spiked;
+    for (const auto& line : stat_lines) spiked += line + "\n";
+    dir_->write("stat_spike.csv", spiked);
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -310,6 +355,31 @@ const std::vector<Case> kCases = {
      {"noise", "@ideal.csv", "-o", "OUT"},
      1,
      R"(plumb: error: .*ideal\.csv: the record shows no noise: the sd of gx is 0 \(a noise-free record has no noise to measure\))"},
+    {"noise_of_a_record_with_a_spike",
+     {"noise", "@stat_spike.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*stat_spike\.csv:46: gravity reading gx,gy,gz has magnitude 1e\+308, 1\.02e\+307 times the record's median magnitude 9\.81.*: a tool at rest reads one magnitude up to its noise .*)"},
+    // Values of a table or a model file outside their range: refused by
+    // field on load, whether or not the edit is accepted.
+    {"table_pmax_huge",
+     {"correct", "@table_pmax_huge.json", "@survey.csv", "--accept-edited-table", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*table_pmax_huge\.json: field 'rows\[0\]\.p_max_deg': 1e\+300 is outside \[0, 180\]: P_max is the largest \|dphi\| of the row, in degrees)"},
+    {"table_pmax_negative",
+     {"limits", "@table_pmax_negative.json", "--noise", "@noise.json", "--inc-accuracy", "0.15",
+      "--accept-edited-table", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*table_pmax_negative\.json: field 'rows\[0\]\.p_max_deg': -1 is outside \[0, 180\]: .*)"},
+    {"model_file_spread_huge",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv", "--model",
+      "@model_sigma_huge.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*model_sigma_huge\.json: field 'rows\[0\]\.sigma_tf_deg': 1e\+308 is outside \[0, 180\]: a spread of angles in degrees)"},
+    {"model_file_option_out_of_range",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv", "--model",
+      "@model_tf_step_zero.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*model_tf_step_zero\.json: field 'tf_step_deg': the toolface grid step must be in \(0, 360\] deg, got 0)"},
     // JSON: a key given twice, a NUL in a string, an integer written as a
     // float (1.0 and 1e0 alike).
     {"json_duplicate_key",
