@@ -19,11 +19,12 @@ namespace {
 std::mutex left_mutex;
 std::string left_by_exception;
 bool left_set = false;
+std::string last_opened;  // of the last Input made: the input a command works on after reading it whole
 }  // namespace
 
 std::string input_left_by_exception() {
   std::lock_guard<std::mutex> lock(left_mutex);
-  return left_by_exception;
+  return left_set ? left_by_exception : last_opened;
 }
 
 Input::~Input() {
@@ -43,6 +44,7 @@ Input::Input(const std::string& path) : name_(path), uncaught_at_open_(std::unca
     std::lock_guard<std::mutex> lock(left_mutex);
     left_by_exception.clear();
     left_set = false;
+    last_opened = path;
   }
   if (path.empty()) throw DataError("''", 0, "an empty file name: name the input, or give - for standard input");
   if (path == "-") {

@@ -814,6 +814,15 @@ TEST(ReadLineBounded, ReadsTheLinesStdGetlineReads) {
 // usage error naming it (never taken for '-' or for the option left out);
 // two inputs that both read standard input are one too. Nothing is written.
 const std::vector<Case> kFileNameCases = {
+    // An empty value of any other option: never taken for the option left out.
+    {"empty_axes",
+     {"angles", "@survey.csv", "--axes", "", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --axes: an empty value: give one, or leave the option out for its default)"},
+    {"empty_method",
+     {"correct", "@table.json", "@survey.csv", "--method", "", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --method: an empty value: give one, or leave the option out for its default)"},
     {"empty_limits_stand",
      {"limits", "@table.json", "--inc-accuracy", "0.15", "--sigma", "1e-4,1e-4,1e-4", "--stand", "", "-o", "OUT"},
      2,
@@ -946,6 +955,25 @@ TEST_F(Guards, OutOfMemoryNamesTheInputAndIsExitOne) {
                        "ulimit -v)\n");
   EXPECT_EQ(read_file(prev), "previous\n");
   EXPECT_EQ(plumb::test::list_dir(d.path()), (std::vector<std::string>{"big.csv", "prev.csv"}));
+}
+
+// A table is read whole and closed before the work on it: memory that runs
+// out then (export's grid: 1440 columns of 4,160 rows of the spline, about
+// 170 MB) is still reported against the table.
+TEST_F(Guards, OutOfMemoryAfterATableIsReadNamesTheTable) {
+  TempDir d;
+  const std::string header = d.file("table.h");
+  const std::string prev = d.write("table.h", "previous\n");
+  const auto r =
+      plumb::run_process({"/bin/sh", "-c", "ulimit -v 100000 && exec \"$0\" \"$@\"", PLUMB_EXE, "export",
+                          f("table.json"), "--format", "c-header", "--grid-u-step", "0.001", "--grid-cols", "1440",
+                          "-o", header});
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_EQ(r.err, "plumb: error: " + f("table.json") +
+                       ": out of memory: the command needs more than the process may use (the machine's memory, or "
+                       "ulimit -v)\n");
+  EXPECT_EQ(read_file(prev), "previous\n");
+  EXPECT_EQ(plumb::test::list_dir(d.path()), (std::vector<std::string>{"table.h"}));
 }
 #endif  // PLUMB_TEST_UNDER_ASAN
 

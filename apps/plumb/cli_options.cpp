@@ -119,6 +119,17 @@ void check_file_options(CLI::App& app) {
     }
 }
 
+void refuse_empty_values(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    if (option->count() == 0 || option->get_type_size_max() == 0) continue;  // not given, or a flag
+    for (const std::string& value : option->results())
+      if (value.empty())
+        throw UsageError(fmt::format("{}: an empty value: give one, or leave the option out for its default",
+                                     option_words(option)));
+  }
+  for (CLI::App* sub : app.get_subcommands()) refuse_empty_values(*sub);
+}
+
 void refuse_json_beside_stdout_output(bool json, const std::string& output) {
   if (json && output == "-")
     throw UsageError(

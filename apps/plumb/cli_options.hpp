@@ -39,6 +39,11 @@ CLI::Option* updated_input_file(CLI::Option* option);
 /// parse-complete callback by add_commands, so that it runs before any
 /// command. UsageError.
 void check_file_options(CLI::App& app);
+/// An empty value of any option given (`--axes ''`, `--method ''`; a file
+/// option's own check names it first) is a usage error, never taken for the
+/// option left out: a script's unset variable is caught. Beside
+/// check_file_options in the root's parse-complete callback. UsageError.
+void refuse_empty_values(CLI::App& app);
 
 /// With `-o -` a command's output is all that standard output carries (the
 /// caller leaves its text summary out); --json with it is a UsageError.

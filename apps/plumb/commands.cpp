@@ -22,8 +22,12 @@ void add_commands(CLI::App& app) {
   add_model(app);
   add_noise(app);
   add_simulate(app);
-  // Before any command runs: the checks across its file options.
-  app.parse_complete_callback([&app] { check_file_options(app); });
+  // Before any command runs: the checks across its file options, and of
+  // every value given.
+  app.parse_complete_callback([&app] {
+    check_file_options(app);
+    refuse_empty_values(app);
+  });
 }
 
 }  // namespace plumb::cli

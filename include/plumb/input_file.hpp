@@ -32,9 +32,10 @@ class Input {
 };
 
 /// The name of the innermost Input that was open when the last exception
-/// left it (empty when none, or when an Input was opened since): the file
-/// being read or processed when, say, memory ran out, for a message that
-/// names it (main: "plumb: error: big.csv: out of memory ...").
+/// left it, else of the last Input opened (a table read whole, then worked
+/// on); empty when no Input was made: the file being read or processed when,
+/// say, memory ran out, for a message that names it (main: "plumb: error:
+/// big.csv: out of memory ...").
 std::string input_left_by_exception();
 
 /// The longest line any reader takes (CSV, LAS, the stand file): 64 MiB. A
