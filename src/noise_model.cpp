@@ -509,8 +509,8 @@ void validate(const ModelOptions& o) {
   if (o.threads > max_model_threads)
     throw ParameterError("threads", "the number of worker threads must be from 0 (all cores) to " +
                                         std::to_string(max_model_threads) + ", got " + std::to_string(o.threads));
-  if (!std::isfinite(o.azi_deg))
-    throw ParameterError("azi_deg", "the tool's azimuth must be finite, got " + str(o.azi_deg));
+  if (!(o.azi_deg >= -360 && o.azi_deg <= 360))
+    throw ParameterError("azi_deg", "the tool's azimuth must be in [-360, 360] deg, got " + str(o.azi_deg));
   if (!(std::isfinite(o.dip_deg) && std::fabs(o.dip_deg) < 90))
     throw ParameterError("dip_deg", "the magnetic dip must be in (-90, 90) deg, got " + str(o.dip_deg));
 }

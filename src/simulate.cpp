@@ -66,6 +66,12 @@ void check_finite(double v, const char* parameter, const char* what) {
   require(std::isfinite(v), parameter, fmt::format("{} must be finite, got {}", what, v));
 }
 
+// An angle set in degrees: one turn either way. Beyond it a value is a slip
+// (1e308 taken mod 360 keeps no digit of what was meant).
+void check_angle(double v, const char* parameter, const char* what) {
+  require(v >= -360 && v <= 360, parameter, fmt::format("{} must be in [-360, 360] deg, got {}", what, v));
+}
+
 // A setting error or jitter sd of a stand, deg: at most 10 deg (an indexed
 // stand repeats to hundredths of a degree; beyond 10 deg the settings of
 // neighbouring positions overlap and, near 0 deg, half of them would fall
@@ -258,8 +264,8 @@ std::vector<StandRow> simulate_stand(const SensorModel& model, const StandPlan& 
           fmt::format("the stand needs at least 1 roll position per inclination, got {}", plan.n_rolls));
   require(std::abs(plan.roll_step_deg) <= 360.0, "roll_step_deg",
           fmt::format("the roll step must be in [-360, 360] deg, got {}", plan.roll_step_deg));
-  check_finite(plan.roll_offset_deg, "roll_offset_deg", "the toolface of roll position 0");
-  check_finite(plan.azimuth_deg, "azimuth_deg", "the azimuth of the stand's tilt plane");
+  check_angle(plan.roll_offset_deg, "roll_offset_deg", "the toolface of roll position 0");
+  check_angle(plan.azimuth_deg, "azimuth_deg", "the azimuth of the stand's tilt plane");
   check_common(plan.samples_per_position, plan.frame_samples, plan.settle_s, plan.tilt_change_s,
                plan.inc_setting_error_deg, plan.roll_jitter_deg, "roll_jitter_deg", "the sd of the roll jitter");
   check_size(static_cast<double>(plan.incs_deg.size()) * plan.n_rolls * static_cast<double>(plan.samples_per_position),
@@ -288,8 +294,8 @@ std::vector<StandRow> simulate_check(const SensorModel& model, const CheckPlan& 
   require(!plan.tfs_deg.empty(), "tfs_deg", "the check needs at least one toolface");
   require(!plan.azimuths_deg.empty(), "azimuths_deg", "the check needs at least one azimuth");
   for (double inc : plan.incs_deg) check_inc(inc, "incs_deg", "the check's inclination");
-  for (double v : plan.tfs_deg) check_finite(v, "tfs_deg", "a check toolface");
-  for (double v : plan.azimuths_deg) check_finite(v, "azimuths_deg", "a check azimuth");
+  for (double v : plan.tfs_deg) check_angle(v, "tfs_deg", "a check toolface");
+  for (double v : plan.azimuths_deg) check_angle(v, "azimuths_deg", "a check azimuth");
   check_common(plan.samples_per_position, plan.frame_samples, plan.settle_s, plan.tilt_change_s,
                plan.inc_setting_error_deg, plan.tf_jitter_deg, "tf_jitter_deg", "the sd of the toolface jitter");
   check_size(static_cast<double>(plan.azimuths_deg.size()) * static_cast<double>(plan.incs_deg.size()) *
@@ -321,8 +327,8 @@ std::vector<StandRow> simulate_check(const SensorModel& model, const CheckPlan& 
 void validate(const SensorModel& model, const StationaryPlan& plan) {
   const Orientation& o = plan.orientation;
   check_inc(o.inc_deg, "orientation.inc_deg", "the record's inclination");
-  check_finite(o.tf_deg, "orientation.tf_deg", "the record's toolface");
-  check_finite(o.azi_deg, "orientation.azi_deg", "the record's azimuth");
+  check_angle(o.tf_deg, "orientation.tf_deg", "the record's toolface");
+  check_angle(o.azi_deg, "orientation.azi_deg", "the record's azimuth");
   require(std::isfinite(plan.duration_s) && plan.duration_s > 0.0, "duration_s",
           fmt::format("the record's length must be > 0 s, got {} s", plan.duration_s));
   const std::string period = sample_period_problem(model.sample_period_s);
@@ -376,9 +382,9 @@ std::vector<SurveyFrame> simulate_survey(const SensorModel& model, const SurveyP
           fmt::format("the inclination wobble {} deg must be finite and smaller than {} deg", p.inc_wobble_deg,
                       wobble_limit_deg));
   check_finite(p.wobble_period_m, "wobble_period_m", "the period of the wobble");
-  check_finite(p.azi_start_deg, "azi_start_deg", "the azimuth at the top");
-  check_finite(p.azi_end_deg, "azi_end_deg", "the azimuth at the bottom");
-  check_finite(p.tf_start_deg, "tf_start_deg", "the toolface at the top");
+  check_angle(p.azi_start_deg, "azi_start_deg", "the azimuth at the top");
+  check_angle(p.azi_end_deg, "azi_end_deg", "the azimuth at the bottom");
+  check_angle(p.tf_start_deg, "tf_start_deg", "the toolface at the top");
   check_finite(p.tf_turns_per_100m, "tf_turns_per_100m", "the tool's turns per 100 m");
 
   const double frames = std::floor(p.length_m / p.md_step_m + 1e-9) + 1.0;
