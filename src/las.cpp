@@ -592,22 +592,29 @@ void LasReader::Impl::finish() {
   pending.shrink_to_fit();
   if (rows == 0) return;
   const std::string& file = las.file;
-  auto check = [&](const char* mnemonic, double actual, const char* what) {
+  // The item's number; a warning and none when it is missing or not a number.
+  auto item_number = [&](const char* mnemonic) -> std::optional<double> {
     const LasHeaderItem* item = las.well_item(mnemonic);
     if (!item) {
       las.warnings.push_back(fmt::format("{}: the ~W section has no {}", file, mnemonic));
-      return;
+      return std::nullopt;
     }
     const std::optional<double> v = parse_number(item->value);
-    if (!v) {
+    if (!v)
       las.warnings.push_back(fmt::format("{}:{}: {} '{}' is not a number", file, item->line, mnemonic, item->value));
-    } else if (!close(*v, actual)) {
-      las.warnings.push_back(fmt::format("{}:{}: {} is {} but the {} index value is {}", file, item->line, mnemonic,
-                                         item->value, what, fmt::format("{}", actual)));
+    return v;
+  };
+  auto check = [&](const char* mnemonic, double actual, const char* what) {
+    const std::optional<double> v = item_number(mnemonic);
+    if (v && !close(*v, actual)) {
+      las.warnings.push_back(fmt::format("{}:{}: {} is {} but the {} index value is {}", file,
+                                         las.well_item(mnemonic)->line, mnemonic, las.well_item(mnemonic)->value,
+                                         what, fmt::format("{}", actual)));
     }
   };
   check("STRT", first, "first");
   check("STOP", last, "last");
+  item_number("STEP");  // its steps are checked line by line (off_step_line)
   if (off_step_line != 0) {
     const LasHeaderItem* step = las.well_item("STEP");
     las.warnings.push_back(fmt::format("{}:{}: STEP is {} but the index steps by {} at line {}", file, step->line,

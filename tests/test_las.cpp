@@ -510,6 +510,13 @@ TEST(LasSynthetic, StartStopStepDisagreementsAreWarnings) {
   const LasFile step = read_text(replace(s, "100.2 0.000", "100.4 0.000"));
   EXPECT_TRUE(has_warning(step, "t.las:7: STEP is 0.1 but the index steps by"));
   EXPECT_TRUE(has_warning(step, "at line 23"));
+  // A STEP that is not a number, or none, cannot be checked: said, not passed over.
+  const LasFile step_text = read_text(replace(s, "STEP.M  0.1", "STEP.M  abc"));
+  ASSERT_EQ(step_text.warnings.size(), 1u);
+  EXPECT_EQ(step_text.warnings[0], "t.las:7: STEP 'abc' is not a number");
+  const LasFile no_step = read_text(replace(s, "STEP.M  0.1", "XSTP.M  0.1"));
+  ASSERT_EQ(no_step.warnings.size(), 1u);
+  EXPECT_EQ(no_step.warnings[0], "t.las: the ~W section has no STEP");
   // A time index: the first curve, in seconds.
   std::string t = replace(replace(replace(s, "STRT.M  100.0", "STRT.S  0"), "STOP.M  100.2", "STOP.S  2"),
                           "STEP.M  0.1", "STEP.S  1");
