@@ -278,7 +278,13 @@ std::string html_document(const Report& report, const RenderOptions& options) {
 }
 
 void render_html(const Report& report, const std::string& path, const RenderOptions& options) {
-  const std::string text = html_document(report, options);  // everything that can fail, first
+  std::string text;
+  try {
+    text = html_document(report, options);  // everything that can fail, first
+  } catch (const DataError& e) {
+    // "figure fig1: gnuplot failed ...": said of the report it stopped.
+    throw DataError(path, 0, e.what());
+  }
   AtomicOutput output(path);
   output.stream() << text;
   output.commit();

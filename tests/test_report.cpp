@@ -300,6 +300,8 @@ TEST(ReportOutput, GnuplotFailureLeavesNoFileAndKeepsAnOldOne) {
     render_html(plumb::test::synthetic_report(), dir.file("report.html"), failing);
     FAIL() << "no error";
   } catch (const DataError& e) {
+    // The report it stopped, then the figure and what failed.
+    EXPECT_EQ(std::string(e.what()).rfind(dir.file("report.html") + ": figure fig", 0), 0u) << e.what();
     EXPECT_NE(std::string(e.what()).find("false failed (exit 1)"), std::string::npos) << e.what();
   }
   EXPECT_TRUE(plumb::test::list_dir(dir.path()).empty());
