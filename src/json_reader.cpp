@@ -216,6 +216,7 @@ double JsonField::number_in(double lo, double hi, const char* what) const {
 
 std::optional<double> JsonField::number_in_or_null(double lo, double hi, const char* what) const {
   if (value_->is_null()) return std::nullopt;
+  if (!value_->is_number()) fail("expected a number or null");
   return number_in(lo, hi, what);
 }
 

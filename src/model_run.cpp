@@ -166,7 +166,7 @@ ModelRun model_run_from_json(const std::string& text, const std::string& file) {
     const bool wrapped = key == "sigma_tf_deg" || key == "sigma_tf_analytic_deg" || key == "sigma_inc_deg" ||
                          key == "sigma_inc_first_order_deg" ||
                          (key == "sigma_azi_deg" && run.method != ModelMethod::analytic);
-    return wrapped ? 180.0 : std::numeric_limits<double>::max();
+    return wrapped ? 180.0 : std::numeric_limits<double>::infinity();
   };
   const auto rows = root["rows"];
   const std::size_t n = rows.array_size(1);

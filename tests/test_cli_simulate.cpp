@@ -123,7 +123,7 @@ TEST(CliSimulate, IdealStationaryThroughAnglesGivesTheOrientation) {
   TempDir dir;
   const auto f = dir.file("st.csv");
   ASSERT_EQ(run_plumb({"simulate", "stationary", "--ideal", "--duration", "1.6", "--inc", "0.3", "--tf", "-20", "--azi",
-                       "400", "-o", f})
+                       "-320", "-o", f})
                 .exit_code,
             0);
   const Table raw = parse(read_file(f));

@@ -122,6 +122,25 @@ TEST(TableFile, WrongTypeNamesFileAndField) {
   EXPECT_EQ(read("[1, 2]"), "t.json: not a calibration table: the document is not a JSON object");
 }
 
+// An edited value outside what it can be is refused by its field, before
+// the content digest is looked at (so also with --accept-edited-table).
+TEST(TableFile, ValueOutsideItsRangeNamesFileAndField) {
+  const std::string text = table_to_json(sample_table(true));
+  auto read = [](const std::string& s) { return error_of([&] { (void)table_from_json(s, "t.json"); }); };
+  EXPECT_EQ(read(with(text, "/rows/1/p_max_deg", 180.5)),
+            "t.json: field 'rows[1].p_max_deg': 180.5 is outside [0, 180]: P_max is the largest |dphi| of the row, in "
+            "degrees");
+  EXPECT_EQ(read(with(text, "/rows/0/inc_deg", -0.25)),
+            "t.json: field 'rows[0].inc_deg': -0.25 is outside [0, 180]: an inclination in degrees");
+  EXPECT_EQ(read(with(text, "/limits/inc_accuracy_deg", 11)),
+            "t.json: field 'limits.inc_accuracy_deg': 11 is outside [0, 10]: the permitted inclination error, deg");
+  EXPECT_EQ(read(with(text, "/limits/inc_min_deg", 1e300)),
+            "t.json: field 'limits.inc_min_deg': 1e+300 is outside [0, 180]: an inclination in degrees");
+  EXPECT_EQ(read(with(text, "/limits/sigma_xyz/2", 0)),
+            "t.json: field 'limits.sigma_xyz[2]': the noise sd must be in [1e-12, 1] (a fraction of the reading's "
+            "magnitude), got 0");
+}
+
 TEST(TableFile, NumberOutOfRangeNamesFileLineAndField) {
   const std::string text = table_to_json(sample_table(false));
   const std::string bad = with_raw_number(text, "reference_inc_deg", "1e999");
@@ -294,6 +313,19 @@ TEST(ModelFile, MissingKeyWrongTypeAndOverflowNameFileAndField) {
             "model.json: field 'method': expected \"mc\", \"analytic\" or \"both\", got \"exact\"");
   EXPECT_EQ(read(with(text, "/rows", json::array())), "model.json: field 'rows': expected at least 1 elements, got 0");
   EXPECT_EQ(read(with(text, "/mu", json::array({0, 0, "0"}))), "model.json: field 'mu[2]': expected a number");
+  // Spreads and options out of their ranges (an RMS of wrapped toolface
+  // deviations is at most 180 deg; the options are `plumb model`'s).
+  EXPECT_EQ(read(with(text, "/rows/0/sigma_tf_deg", 181.0)),
+            "model.json: field 'rows[0].sigma_tf_deg': 181 is outside [0, 180]: a spread of angles in degrees");
+  EXPECT_EQ(read(with(text, "/rows/1/circ_sd_tf_closed_deg", -1e-9)),
+            "model.json: field 'rows[1].circ_sd_tf_closed_deg': -1e-09 is outside [0, inf]: a spread of angles "
+            "in degrees");
+  EXPECT_EQ(read(with(text, "/rows/1/inc_deg", 190.0)),
+            "model.json: field 'rows[1].inc_deg': 190 is outside [0, 180]: an inclination in degrees");
+  EXPECT_EQ(read(with(text, "/dip_deg", 90.0)),
+            "model.json: field 'dip_deg': the magnetic dip must be in (-90, 90) deg, got 90");
+  EXPECT_EQ(read(with(text, "/samples", 1)),
+            "model.json: field 'samples': the number of draws per point must be from 2 to 100000000, got 1");
   const std::string e = read(with_raw_number(text, "sigma_inc_deg", "1e999"));
   EXPECT_EQ(e.rfind("model.json:", 0), 0u) << e;
   EXPECT_NE(e.find(": field 'rows[0].sigma_inc_deg': number overflow parsing '1e999'"), std::string::npos) << e;
