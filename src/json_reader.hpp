@@ -50,8 +50,8 @@ class JsonField {
   double number_in(double lo, double hi, const char* what) const;
   /// Null, or a number in [lo, hi] as number_in.
   std::optional<double> number_in_or_null(double lo, double hi, const char* what) const;
-  long long integer() const;                     ///< a JSON integer
-  std::uint64_t count() const;                   ///< a JSON integer >= 0
+  long long integer() const;    ///< a JSON integer
+  std::uint64_t count() const;  ///< a JSON integer >= 0
   bool boolean() const;
   std::string text() const;
   std::array<double, 3> triple() const;  ///< an array of three finite numbers

@@ -608,8 +608,8 @@ void LasReader::Impl::finish() {
     const std::optional<double> v = item_number(mnemonic);
     if (v && !close(*v, actual)) {
       las.warnings.push_back(fmt::format("{}:{}: {} is {} but the {} index value is {}", file,
-                                         las.well_item(mnemonic)->line, mnemonic, las.well_item(mnemonic)->value,
-                                         what, fmt::format("{}", actual)));
+                                         las.well_item(mnemonic)->line, mnemonic, las.well_item(mnemonic)->value, what,
+                                         fmt::format("{}", actual)));
     }
   };
   check("STRT", first, "first");

@@ -5,8 +5,8 @@
 
 #include <cmath>
 #include <limits>
-#include <string_view>
 #include <nlohmann/json.hpp>
+#include <string_view>
 
 #include "json_reader.hpp"
 #include "plumb/csv.hpp"

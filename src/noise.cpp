@@ -203,11 +203,10 @@ void check_steady_magnitude(const csv::Reader& reader, const std::array<std::vec
   const double median = sorted[n / 2];
   for (std::size_t k = 0; k < n; ++k)
     if (!(m[k] <= kFactor * median && m[k] >= median / kFactor))
-      reader.fail(lines[k], fmt::format("{} reading {} has magnitude {}, {} times the record's median magnitude {}: "
-                                        "a tool at rest reads one magnitude up to its noise (a spike, a dropout or "
-                                        "a change of units?)",
-                                        sensor, columns, fmt::format("{:.6g}", m[k]), fmt::format("{:.3g}", m[k] / median),
-                                        fmt::format("{:.6g}", median)));
+      reader.fail(lines[k], fmt::format("{} reading {} has magnitude {:.6g}, {:.3g} times the record's median "
+                                        "magnitude {:.6g}: a tool at rest reads one magnitude up to its noise (a "
+                                        "spike, a dropout or a change of units?)",
+                                        sensor, columns, m[k], m[k] / median, median));
 }
 }  // namespace
 

@@ -976,10 +976,9 @@ TEST_F(Guards, OutOfMemoryAfterATableIsReadNamesTheTable) {
   TempDir d;
   const std::string header = d.file("table.h");
   const std::string prev = d.write("table.h", "previous\n");
-  const auto r =
-      plumb::run_process({"/bin/sh", "-c", "ulimit -v 100000 && exec \"$0\" \"$@\"", PLUMB_EXE, "export",
-                          f("table.json"), "--format", "c-header", "--grid-u-step", "0.001", "--grid-cols", "1440",
-                          "-o", header});
+  const auto r = plumb::run_process({"/bin/sh", "-c", "ulimit -v 100000 && exec \"$0\" \"$@\"", PLUMB_EXE, "export",
+                                     f("table.json"), "--format", "c-header", "--grid-u-step", "0.001", "--grid-cols",
+                                     "1440", "-o", header});
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_EQ(r.err, "plumb: error: " + f("table.json") +
                        ": out of memory: the command needs more than the process may use (the machine's memory, or "

@@ -124,8 +124,8 @@ void refuse_empty_values(CLI::App& app) {
     if (option->count() == 0 || option->get_type_size_max() == 0) continue;  // not given, or a flag
     for (const std::string& value : option->results())
       if (value.empty())
-        throw UsageError(fmt::format("{}: an empty value: give one, or leave the option out for its default",
-                                     option_words(option)));
+        throw UsageError(
+            fmt::format("{}: an empty value: give one, or leave the option out for its default", option_words(option)));
   }
   for (CLI::App* sub : app.get_subcommands()) refuse_empty_values(*sub);
 }
