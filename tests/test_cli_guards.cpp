@@ -939,6 +939,27 @@ TEST_P(FileNameCase, IsAUsageErrorAndWritesNothing) {
 INSTANTIATE_TEST_SUITE_P(Hostile, FileNameCase, ::testing::ValuesIn(kFileNameCases),
                          [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
+// Standard input redirected from a file is that file: an output that is it
+// (by /dev/stdin or by name) would replace it.
+TEST_F(Guards, AnOutputThatIsTheFileOnStandardInputIsRefused) {
+  TempDir d;
+  const std::string survey = d.write("x.csv", read_file(f("survey.csv")));
+  for (const std::string& out : {std::string("/dev/stdin"), survey}) {
+    const auto r =
+        plumb::run_process({"/bin/sh", "-c", "exec \"$0\" angles - -o \"$1\" < \"$2\"", PLUMB_EXE, out, survey});
+    EXPECT_EQ(r.exit_code, 2) << out << ": " << r.err;
+    EXPECT_EQ(r.err, "plumb: usage: -o " + out +
+                         " is also an input (the input, standard input): the output would replace its own input\n");
+    EXPECT_EQ(read_file(survey), read_file(f("survey.csv"))) << out;
+  }
+  // Another file as output, and a pipe on standard input, are taken.
+  const auto ok = plumb::run_process(
+      {"/bin/sh", "-c", "exec \"$0\" angles - -o \"$1\" < \"$2\"", PLUMB_EXE, d.file("out.csv"), survey});
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+  const auto piped = run_plumb({"angles", "-", "-o", d.file("piped.csv")}, read_file(survey));
+  EXPECT_EQ(piped.exit_code, 0) << piped.err;
+}
+
 // One standard input is still taken (a table on standard input, the rest files).
 TEST_F(Guards, OneInputOnStandardInputIsTaken) {
   const auto r =

@@ -1,6 +1,7 @@
 #include "cli_options.hpp"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cctype>
@@ -117,6 +118,21 @@ void check_file_options(CLI::App& app) {
         throw UsageError(fmt::format("{} {} is also an input ({}): the output would replace its own input", out.words,
                                      one_line(out.value), in.words));
     }
+  // An input on standard input is a file too when the shell redirects one
+  // (`- < x.csv`): an output that is that file (`-o /dev/stdin`, `-o x.csv`)
+  // would replace it. Compared by device and inode, as equivalent() does.
+  const auto on_stdin = std::find_if(inputs.begin(), inputs.end(), [](const GivenFile& f) { return f.value == "-"; });
+  struct stat in_stat {};
+  if (on_stdin == inputs.end() || on_stdin->updated_in_place || fstat(0, &in_stat) != 0 || !S_ISREG(in_stat.st_mode))
+    return;
+  for (const GivenFile& out : outputs) {
+    struct stat out_stat {};
+    if (out.value != "-" && !out.value.empty() && stat(out.value.c_str(), &out_stat) == 0 &&
+        out_stat.st_dev == in_stat.st_dev && out_stat.st_ino == in_stat.st_ino)
+      throw UsageError(
+          fmt::format("{} {} is also an input ({}, standard input): the output would replace its own input", out.words,
+                      one_line(out.value), on_stdin->words));
+  }
 }
 
 void refuse_empty_values(CLI::App& app) {
