@@ -366,12 +366,23 @@ ResidualModel model_from_json(const detail::JsonField& f, const CalibrationTable
     row.array_size(4, 4);
     for (std::size_t l = 0; l < 4; ++l) m.covariance[k][l] = row[l].number();
   }
+  // A variance in [0, max_model_term^2] (an sd above the largest term a
+  // model may hold leaves the term undetermined: calibrate stores no such
+  // model), symmetric, and |c_kl| <= sqrt(c_kk c_ll) as every covariance
+  // (positive semidefinite) has it, up to the rounding of the inverse.
   for (std::size_t k = 0; k < 4; ++k) {
-    if (!(m.covariance[k][k] >= 0)) cov[k][k].fail(fmt::format("a variance must be >= 0, got {}", m.covariance[k][k]));
-    for (std::size_t l = 0; l < k; ++l)
+    if (!(m.covariance[k][k] >= 0 && m.covariance[k][k] <= max_model_variance))
+      cov[k][k].fail(fmt::format("a variance must be in [0, {:g}] (an sd of at most {:g}), got {}", max_model_variance,
+                                 max_model_term, m.covariance[k][k]));
+    for (std::size_t l = 0; l < k; ++l) {
       if (m.covariance[k][l] != m.covariance[l][k])
         cov[k][l].fail(fmt::format("the covariance must be symmetric: {} here, {} at [{}][{}]", m.covariance[k][l],
                                    m.covariance[l][k], l, k));
+      const double bound = std::sqrt(m.covariance[k][k] * m.covariance[l][l]);
+      if (!(std::abs(m.covariance[k][l]) <= bound * (1 + 1e-9) + 1e-300))
+        cov[k][l].fail(fmt::format("|{}| exceeds sqrt([{}][{}] x [{}][{}]) = {:.6g}: not a covariance",
+                                   m.covariance[k][l], k, k, l, l, bound));
+    }
   }
   m.tilt_fitted = f["tilt_fitted"].boolean();
   m.tilt_wald = f["tilt_wald"].number();
@@ -479,6 +490,9 @@ CalibrationTable fields_from_json(const json& doc, const std::string& file) {
       if (!(n.tf_deg >= 0 && n.tf_deg < 360)) nf["tf_deg"].fail(fmt::format("{} is outside [0, 360)", n.tf_deg));
       if (!(n.dphi_deg > -180 && n.dphi_deg <= 180))
         nf["dphi_deg"].fail(fmt::format("{} is outside (-180, 180]", n.dphi_deg));
+      if (!row.nodes.empty() && !(n.roll > row.nodes.back().roll))
+        nf["roll"].fail(fmt::format("roll {} after roll {}: a row's nodes are in increasing roll, each roll once",
+                                    n.roll, row.nodes.back().roll));
       row.nodes.push_back(std::move(n));
     }
     if (i > 0 && !(row.inc_deg > t.rows.back().inc_deg)) r["inc_deg"].fail("rows must be in increasing inclination");

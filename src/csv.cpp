@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <iterator>
+#include <limits>
 #include <set>
 #include <utility>
 
@@ -204,6 +205,10 @@ long long Reader::integer(const Row& row, std::size_t col) const {
   const auto t = trim(row.fields.at(col));
   long long value = 0;
   const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), value);
+  if (ec == std::errc::result_out_of_range && ptr == t.data() + t.size())
+    fail(row.line, fmt::format("column '{}': {} is out of range (an integer from {} to {})", header_[col],
+                               shown(row.fields.at(col)), std::numeric_limits<long long>::min(),
+                               std::numeric_limits<long long>::max()));
   if (t.empty() || ec != std::errc() || ptr != t.data() + t.size())
     fail(row.line, fmt::format("column '{}': {} is not an integer", header_[col], shown(row.fields.at(col))));
   return value;

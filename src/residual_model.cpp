@@ -338,10 +338,16 @@ std::optional<ResidualModel> fit_residual_model(const CalibrationTable& table, c
     tilt_fitted = false;
   }
 
-  for (Eigen::Index k = 0; k < 4; ++k)
+  constexpr const char* term_names[4] = {"d0_x", "d0_y", "mu_x", "mu_y"};
+  for (Eigen::Index k = 0; k < 4; ++k) {
     if (!(std::abs(p[k]) <= max_model_term))
       return refuse(fmt::format("the fitted {} = {:.4g} exceeds {}: not a residual error of a calibrated tool",
-                                k < 2 ? (k == 0 ? "d0_x" : "d0_y") : (k == 2 ? "mu_x" : "mu_y"), p[k], max_model_term));
+                                term_names[k], p[k], max_model_term));
+    // The bound the table's reader holds the covariance to.
+    if (!(cov(k, k) <= max_model_variance))
+      return refuse(fmt::format("the fit does not determine {}: its sd {:.4g} exceeds {}", term_names[k],
+                                std::sqrt(cov(k, k)), max_model_term));
+  }
   ResidualModel m;
   m.d0 = {p[0], p[1]};
   m.mu = {p[2], p[3]};

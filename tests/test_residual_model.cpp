@@ -268,6 +268,17 @@ TEST(ResidualModelJson, BadFieldIsNamed) {
   expect_error([](auto& d) { d["model"]["rows"][2]["tilt"] = 99; }, "model.rows[2].tilt");
   expect_error([](auto& d) { d["model"]["covariance"][1][0] = 1.0; }, "model.covariance[1][0]");
   expect_error([](auto& d) { d["model"]["covariance"][3][3] = -1.0; }, "model.covariance[3][3]");
+  // Not a covariance: an sd above the largest term, |c_01| > sqrt(c_00 c_11).
+  expect_error([](auto& d) { d["model"]["covariance"][0][0] = 0.0101; }, "model.covariance[0][0]");
+  expect_error(
+      [](auto& d) {
+        d["model"]["covariance"][1][0] = 1e-3;
+        d["model"]["covariance"][0][1] = 1e-3;
+      },
+      "model.covariance[1][0]");
+  // A row's nodes in increasing roll, each once.
+  expect_error([](auto& d) { d["rows"][0]["nodes"][1]["roll"] = d["rows"][0]["nodes"][0]["roll"]; },
+               "rows[0].nodes[1].roll");
   expect_error([](auto& d) { d["model"]["weighting"] = "robust"; }, "model.weighting");
   expect_error([](auto& d) { d["model"]["dof"] = 0; }, "model.dof");
   expect_error([](auto& d) { d["model"]["condition"] = "big"; }, "model.condition");

@@ -54,6 +54,10 @@ struct CalibrationTable;  // plumb/calibration_table.hpp
 /// an offset is not a residual error of a calibrated tool, and the exact
 /// model's toolface would be meaningless near vertical.
 inline constexpr double max_model_term = 0.1;
+/// The largest variance of a term the model accepts, fitted or read:
+/// max_model_term^2 (an sd larger than the largest term leaves the term
+/// undetermined).
+inline constexpr double max_model_variance = max_model_term * max_model_term;
 
 /// How the fit weights a node: the variance it assumes for a node's toolface.
 enum class ModelWeighting {
