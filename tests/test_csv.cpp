@@ -78,6 +78,27 @@ TEST(CsvReader, TextInNumberFieldNamesLineColumnAndValue) {
   EXPECT_EQ(message_of("gx,gy,gz\n1,2,3\n1,abc,3\n"), "f.csv:3: column 'gy': 'abc' is not a finite number");
 }
 
+// An integer column (tilt, roll) holds a 64-bit integer: beyond it the
+// value is out of range, not "not an integer".
+TEST(CsvReader, IntegerBeyond64BitsIsOutOfRange) {
+  auto integer_message = [](const std::string& text) {
+    std::istringstream in(text);
+    try {
+      Reader r(in, "f.csv");
+      Row row;
+      while (r.next(row)) (void)r.integer(row, 0);
+    } catch (const DataError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(integer_message("roll\n9223372036854775807\n"), "");
+  EXPECT_EQ(integer_message("roll\n9223372036854775808\n"),
+            "f.csv:2: column 'roll': '9223372036854775808' is out of range (an integer from -9223372036854775808 to "
+            "9223372036854775807)");
+  EXPECT_EQ(integer_message("roll\n1.5\n"), "f.csv:2: column 'roll': '1.5' is not an integer");
+}
+
 TEST(CsvReader, NanAndInfAreRefused) {
   EXPECT_EQ(message_of("gx,gy,gz\n1,2,nan\n"), "f.csv:2: column 'gz': 'nan' is not a finite number");
   EXPECT_EQ(message_of("gx,gy,gz\ninf,2,3\n"), "f.csv:2: column 'gx': 'inf' is not a finite number");
