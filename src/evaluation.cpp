@@ -174,14 +174,33 @@ PositionSigma position_sigmas(const std::vector<CheckPosition>& checks, const Ch
     row_samples = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(step / rec.period_s)));
     row_how = fmt::format("row step {:.6g} s / record period {:.6g} s", step, rec.period_s);
   }
+  // A position's mean of n raw samples whose sd falls outside the noise sd's
+  // range (or n beyond 64 bits): the option's error when --row-samples set
+  // row_samples, else the check file's (its rows' time step).
+  const auto refuse_row_samples = [&](const std::string& what) {
+    if (noise.row_samples) throw ParameterError("row_samples", what);
+    throw DataError(file, 0, what + " (" + row_how + ")");
+  };
   std::map<std::size_t, std::pair<AveragedSigma, std::optional<AveragedSigma>>> cache;
   for (const auto& c : checks) {
-    const std::size_t n = std::max<std::size_t>(1, c.rows) * row_samples;
+    const std::size_t rows = std::max<std::size_t>(1, c.rows);
+    if (row_samples > SIZE_MAX / rows)
+      refuse_row_samples(
+          fmt::format("{} raw samples per check row x {} rows of a position is beyond 64 bits", row_samples, rows));
+    const std::size_t n = rows * row_samples;
     auto it = cache.find(n);
     if (it == cache.end()) {
       std::optional<AveragedSigma> m;
       if (rec.mag) m = sigma_for_average(*rec.mag, n, file);
       it = cache.emplace(n, std::make_pair(sigma_for_average(rec.accel, n, file), m)).first;
+      for (const AveragedSigma* s : {&it->second.first, it->second.second ? &*it->second.second : nullptr})
+        if (s)
+          for (double v : {s->sigma.x, s->sigma.y, s->sigma.z})
+            if (const std::string problem = noise_sd_problem(v); !problem.empty())
+              refuse_row_samples(
+                  fmt::format("{} raw samples per check row x {} rows make the sd of a position's "
+                              "mean {:.3g}: the noise sd {}",
+                              row_samples, rows, v, problem));
     }
     out.accel.push_back(it->second.first.sigma);
     out.mag.push_back(it->second.second ? std::optional<Vec3<double>>(it->second.second->sigma) : std::nullopt);

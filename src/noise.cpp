@@ -292,6 +292,12 @@ void check_measured_sd(const std::string& source, const TriadNoise& t) {
     if (const std::string problem = noise_sd_problem(axis.sigma); !problem.empty())
       throw DataError(source, 0, fmt::format("the noise sd of {} {}", axis.name, problem));
   }
+  // The sweep too: evaluate interpolates it in log-log.
+  for (const SweepPoint& p : t.sweep)
+    for (std::size_t a = 0; a < 3; ++a)
+      if (const std::string problem = noise_sd_problem(p.sigma[a]); !problem.empty())
+        throw DataError(source, 0,
+                        fmt::format("the noise sd of {} in frames of N = {} {}", t.axes[a].name, p.average, problem));
 }
 }  // namespace
 
@@ -465,11 +471,25 @@ TriadNoise triad_from_json(const JsonField& f) {
   const auto spread = f["spread"];
   t.spread_ratio = spread["max_over_min_minus_1"].number();
   t.spread_pct = spread["max_dev_from_mean_pct"].number();
+  // The sweep: N = 1 first and N increasing (plumb noise writes N = 1, 2, 5,
+  // ...), each sigma in the noise sd's range as the axes' are.
   const auto sweep = f["sweep"];
-  const std::size_t n = sweep.array_size();
+  const std::size_t n = sweep.array_size(1);
   for (std::size_t k = 0; k < n; ++k) {
     const auto p = sweep[k];
-    t.sweep.push_back({p["average"].count(), p["frames"].count(), p["sigma"].triple()});
+    SweepPoint point{p["average"].count(), p["frames"].count(), p["sigma"].triple()};
+    if (point.frames < min_noise_frames)
+      p["frames"].fail(
+          fmt::format("a sweep point is the sd of at least {} frames, got {}", min_noise_frames, point.frames));
+    if (k == 0 && point.average != 1)
+      p["average"].fail(fmt::format("the sweep starts at N = 1, got {}", point.average));
+    if (k > 0 && !(point.average > t.sweep.back().average))
+      p["average"].fail(
+          fmt::format("N = {} after N = {}: the sweep's N increase", point.average, t.sweep.back().average));
+    for (std::size_t a = 0; a < 3; ++a)
+      if (const std::string problem = noise_sd_problem(point.sigma[a]); !problem.empty())
+        p["sigma"][a].fail("the noise sd " + problem);
+    t.sweep.push_back(point);
   }
   return t;
 }

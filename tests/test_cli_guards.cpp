@@ -106,6 +106,9 @@ class Guards : public ::testing::Test {
       }
       dir_->write(name, bad.dump(1));
     }
+    auto bad_sweep = noise;
+    bad_sweep["accelerometer"]["sweep"][1]["sigma"][0] = -1;
+    dir_->write("noise_sweep_sd.json", bad_sweep.dump(1));
     auto bad_period = noise;
     bad_period["period_s"] = 1e300;
     dir_->write("noise_period.json", bad_period.dump(1));
@@ -290,6 +293,15 @@ const std::vector<Case> kCases = {
       "OUT"},
      1,
      R"(plumb: error: .*noise_sd_tiny\.json: field 'accelerometer\.axes\[0\]\.sigma': the noise sd must be in \[1e-12, 1\] .*got 1e-300)"},
+    {"noise_file_sweep_sd_negative",
+     {"evaluate", "@table.json", "@stand.csv", "--noise", "@noise_sweep_sd.json", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*noise_sweep_sd\.json: field 'accelerometer\.sweep\[1\]\.sigma\[0\]': the noise sd must be in \[1e-12, 1\] .*got -1)"},
+    {"row_samples_beyond_64_bits",
+     {"evaluate", "@table.json", "@stand.csv", "--noise", "@noise.json", "--row-samples", "18446744073709551615", "-o",
+      "OUT"},
+     2,
+     R"(plumb: usage: --row-samples: 18446744073709551615 raw samples per check row x \d+ rows of a position is beyond 64 bits)"},
     {"noise_file_period_huge",
      {"model", "--noise", "@noise_period.json", "-o", "OUT"},
      1,

@@ -34,6 +34,8 @@ constexpr std::pair<std::string_view, std::string_view> kParameterFlags[] = {
     // plumb::ModelMethod (plumb model --method) shares "method" above.
     // plumb::NoiseOptions (plumb noise; "average" above)
     {"period_s", "--period"},
+    // plumb::CheckNoiseModel (plumb evaluate --noise)
+    {"row_samples", "--row-samples"},
     // plumb::method_limits (plumb limits, calibrate)
     {"inc_accuracy_deg", "--inc-accuracy"},
     // plumb::TableOptions (plumb calibrate)
