@@ -452,6 +452,15 @@ const std::vector<Case> kCases = {
      {"noise", "@stat.csv", "--json", "-o", "-"},
      2,
      R"(plumb: usage: --json and -o - both write standard output: .*)"},
+    // A C header whose names would be the firmware's own, or reserved.
+    {"export_prefix_of_the_firmware",
+     {"export", "@table.json", "--format", "c-header", "--prefix", "PLUMB_FW", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --prefix: 'PLUMB_FW' makes names of the firmware's own plumb_fw\.h \(PLUMB_FW_H, plumb_fw_\*\): choose another)"},
+    {"export_prefix_reserved",
+     {"export", "@table.json", "--format", "c-header", "--prefix", "_table", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --prefix: '_table' makes names of the C implementation \(a leading underscore\): choose another)"},
     // Sizes counted before they are allocated.
     {"md_step_tiny",
      {"simulate", "survey", "--md-step", "1e-300", "-o", "OUT"},

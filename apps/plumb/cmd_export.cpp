@@ -252,6 +252,14 @@ std::string c_header(const CalibrationTable& t, const std::string& table_path, c
 void run_export(const ExportOptions& o) {
   if (o.format != "c-header") throw UsageError(fmt::format("--format: '{}' is not one of c-header", o.format));
   if (!is_c_identifier(o.prefix)) throw UsageError(fmt::format("--prefix: '{}' is not a C identifier", o.prefix));
+  // The header's guard PREFIX_H, its macros PREFIX_* and its tables prefix_*
+  // must not be the firmware's own (plumb_fw.h: PLUMB_FW_H, PLUMB_FW_*,
+  // plumb_fw_*), nor a name C reserves (a leading underscore).
+  const std::string macro = upper(o.prefix);
+  if (macro == "PLUMB_FW" || macro.rfind("PLUMB_FW_", 0) == 0 || o.prefix.front() == '_')
+    throw UsageError(fmt::format("--prefix: '{}' makes names of {}: choose another", o.prefix,
+                                 o.prefix.front() == '_' ? "the C implementation (a leading underscore)"
+                                                         : "the firmware's own plumb_fw.h (PLUMB_FW_H, plumb_fw_*)"));
   if (!(std::isfinite(o.grid_u_step) && o.grid_u_step >= 1e-3 && o.grid_u_step <= 1.0))
     throw UsageError(fmt::format("--grid-u-step: {} is not in [0.001, 1]", o.grid_u_step));
   if (o.grid_method != "spline" && o.grid_method != "model")
