@@ -15,6 +15,7 @@
 #include "cli_runner.hpp"
 #include "plumb/model_run.hpp"
 #include "plumb/paper.hpp"
+#include "plumb/process.hpp"
 
 namespace plumb {
 namespace {
@@ -225,6 +226,28 @@ TEST(DemoUsage, BadOutputDirectoryIsADataError) {
   const auto r = run_plumb({"demo", "-o", blocker + "/sub"});
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("plumb: error: "), std::string::npos);
+}
+
+// '-' is standard output, not a directory: a usage error that leaves nothing.
+TEST(DemoUsage, StandardOutputIsNoDirectory) {
+  TempDir dir;
+  const auto r = plumb::run_process(
+      {"/bin/sh", "-c", "cd \"$1\" && exec \"$0\" demo -o -", test::plumb_executable(), dir.path().string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err, "plumb: usage: -o: the demo writes a directory of files; '-' (standard output) cannot hold them\n");
+  EXPECT_TRUE(test::list_dir(dir.path()).empty());
+}
+
+// A directory whose name starts with '-' is passed to every step as ./-NAME
+// (else each step would read it as an option), in commands.sh too.
+TEST(DemoUsage, ADirectoryNamedLikeAnOptionRunsEveryStep) {
+  TempDir dir;
+  const auto r = plumb::run_process({"/bin/sh", "-c", "cd \"$1\" && exec \"$0\" demo -o -dash --duration 12.8",
+                                     test::plumb_executable(), dir.path().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string out = dir.path().string() + "/-dash/";
+  EXPECT_TRUE(std::filesystem::exists(out + "report.html"));
+  EXPECT_NE(test::read_file(out + "commands.sh").find("plumb noise ./-dash/stationary.csv"), std::string::npos);
 }
 
 }  // namespace

@@ -128,14 +128,19 @@ void run_demo(const DemoOptions& o) {
         fmt::format("--duration: the noise step needs {} frames of {} samples, a record of at least "
                     "{:g} s; got {} s",
                     min_noise_frames, paper::samples_per_frame, min_duration_s, o.duration_s));
+  if (o.dir == "-")
+    throw UsageError("-o: the demo writes a directory of files; '-' (standard output) cannot hold them");
+  // A directory named "-x" is given to the steps as "./-x": a name that
+  // starts with '-' would be read as an option by every step.
+  const std::string dir = o.dir.front() == '-' ? "./" + o.dir : o.dir;
   std::error_code ec;
-  fs::create_directories(o.dir, ec);
+  fs::create_directories(dir, ec);
   if (ec) throw DataError(o.dir, 0, "cannot create the output directory: " + ec.message());
-  const auto f = [&](const char* name) { return (fs::path(o.dir) / name).string(); };
+  const auto f = [&](const char* name) { return (fs::path(dir) / name).string(); };
   const std::string s0 = std::to_string(o.seed), s1 = std::to_string(o.seed + 1), s2 = std::to_string(o.seed + 2);
   const std::string acc = fmt::format("{}", o.inc_accuracy_deg);
   const auto t0 = std::chrono::steady_clock::now();
-  Steps steps(o.dir);
+  Steps steps(dir);
   // The default sensor samples every paper::sample_period_s; the noise step
   // averages the paper's samples_per_frame into a frame.
   steps.run(fmt::format("stationary record ({:g} h at {:g} ms)", o.duration_s / 3600, paper::sample_period_s * 1e3),
