@@ -486,6 +486,15 @@ const std::vector<Case> kCases = {
      {"model", "--sigma", "1e-4,1e-4,1e-4", "--tf-step", "1e-300", "-o", "OUT"},
      2,
      R"(plumb: usage: --tf-step: .*100000 toolfaces.*)"},
+    {"model_points_beyond_the_cap",
+     {"model", "--sigma", "1e-4,1e-4,1e-4", "--inc", "0:180:0.001", "--method", "analytic", "--tf-step", "0.0036", "-o",
+      "OUT"},
+     2,
+     R"(plumb: usage: --tf-step: 180001 inclinations x 100000 toolfaces make 1\.8e\+10 points, more than the 1e\+08 a run may take .*)"},
+    {"model_draws_beyond_the_cap",
+     {"model", "--sigma", "1e-4,1e-4,1e-4", "--inc", "0:180:0.01", "--samples", "100000000", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --samples: 6\.48e\+05 points x 100000000 draws make 6\.48e\+13 draws, more than the 1e\+12 a run may take .*)"},
     {"model_threads_beyond_64",
      {"model", "--sigma", "1e-4,1e-4,1e-4", "--threads", "1000", "-o", "OUT"},
      2,
@@ -979,6 +988,16 @@ TEST_F(Guards, AnOutputThatIsTheFileOnStandardInputIsRefused) {
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   const auto piped = run_plumb({"angles", "-", "-o", d.file("piped.csv")}, read_file(survey));
   EXPECT_EQ(piped.exit_code, 0) << piped.err;
+}
+
+// The summary shows an empty value (the circular sd at inclination 0 is
+// infinite) as "-", never inf.
+TEST_F(Guards, ModelSummaryShowsNoInf) {
+  const auto r = run_plumb({"model", "--sigma", "1e-4,1e-4,1e-4", "--inc", "0:1:1", "--method", "analytic"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("inf"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("             -\n"), std::string::npos) << r.out;
 }
 
 // One standard input is still taken (a table on standard input, the rest files).

@@ -60,7 +60,11 @@ std::vector<double> parse_inc_range(const std::string& text) {
 
 /// A value of the text table; the model's only values that are not finite
 /// are infinities (first order at 0 deg, the circular sd of a uniform angle).
-double shown(const std::optional<double>& v) { return v.value_or(std::numeric_limits<double>::infinity()); }
+// An empty value (not finite: the circular sd at inclination 0, where R = 0)
+// is "-", as in evaluate's summary; the CSV leaves it empty, the JSON null.
+std::string shown(const std::optional<double>& v, int digits = 5) {
+  return v ? fmt::format("{:.{}g}", *v, digits) : std::string("-");
+}
 
 void run_model_command(const ModelCliOptions& o) {
   refuse_json_beside_stdout_output(o.json, o.output);
@@ -114,10 +118,9 @@ void run_model_command(const ModelCliOptions& o) {
     std::cout << fmt::format("{:>9} {:>13} {:>13} {:>13} {:>13}\n", "inc_deg", "sigma_tf_deg", "sigma_inc_deg",
                              "sigma_azi_deg", "circ_sd_deg");
     for (const ModelRunRow& row : run.rows)
-      std::cout << fmt::format("{:>9.4g} {:>13.5g} {:>13.5g} {:>13.5g} {:>13.5g}\n", row.inc_deg,
-                               shown(row.sigma_tf_deg), shown(row.sigma_inc_deg), shown(row.sigma_azi_deg),
-                               shown(row.circ_sd_tf_deg));
-    std::cout << fmt::format("mean sigma_inc = {:.4g} deg\n", shown(run.mean_sigma_inc_deg));
+      std::cout << fmt::format("{:>9.4g} {:>13} {:>13} {:>13} {:>13}\n", row.inc_deg, shown(row.sigma_tf_deg),
+                               shown(row.sigma_inc_deg), shown(row.sigma_azi_deg), shown(row.circ_sd_tf_deg));
+    std::cout << fmt::format("mean sigma_inc = {} deg\n", shown(run.mean_sigma_inc_deg, 4));
   }
 }
 }  // namespace

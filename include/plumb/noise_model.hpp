@@ -59,6 +59,13 @@ inline constexpr std::size_t max_model_draws = 100000000;
 /// Most toolfaces of the grid (tf_step_deg >= 360 / max_model_toolfaces) and
 /// most worker threads (0: the cores, at most this many).
 inline constexpr std::size_t max_model_toolfaces = 100000;
+/// Most work of one run (plumb/model_run.hpp, run_model): (theta, phi) points
+/// (inclinations x toolfaces; the analytic model takes about 30 us a point on
+/// one core, 1e8 points about an hour), and Monte Carlo draws over all points
+/// (about 20 ns a draw, 1e12 draws about 5 hours). A run beyond either would
+/// not end in any useful time: refused before it starts.
+inline constexpr double max_model_points = 1e8;
+inline constexpr double max_model_total_draws = 1e12;
 inline constexpr unsigned max_model_threads = 64;
 /// Largest noise sd (sigma, mag_sigma), a fraction of |G| or |B|.
 inline constexpr double max_model_sigma = 1.0;
