@@ -16,6 +16,7 @@
 #include "plumb/error.hpp"
 #include "plumb/frames.hpp"
 #include "plumb/input_file.hpp"
+#include "plumb/node_grid.hpp"
 #include "plumb/noise_model.hpp"
 #include "plumb/output_file.hpp"
 #include "plumb/simulate.hpp"
@@ -157,6 +158,19 @@ CalibrationTable build_table(const std::vector<StandPosition>& positions, const 
       if (!rolls.count(roll))
         fail(t.at.front().p->line, fmt::format("tilt {} ({:.3f} deg) lacks roll {}, which the reference tilt {} has",
                                                t.tilt, t.inc_deg, roll, ref.tilt));
+    // The same spread the node grid requires (largest_toolface_gap), named
+    // here by station and line.
+    std::vector<double> phi;
+    for (const auto& c : t.at) phi.push_back(deg_to_rad(c.tf_deg));
+    if (const ToolfaceGap g = largest_toolface_gap(phi); g.gap_rad > max_toolface_gap_rad) {
+      const Computed& a = t.at[g.from];
+      const Computed& b = t.at[g.to];
+      fail(a.p->line,
+           fmt::format("tilt {} ({:.3f} deg): no roll position between station '{}' (toolface {:.2f} deg) and "
+                       "station '{}' ({:.2f} deg), a gap of {:.2f} deg; the roll positions of a tilt must spread round "
+                       "the circle (no gap above 180 deg), or the table cannot be interpolated",
+                       t.tilt, t.inc_deg, a.p->station, a.tf_deg, b.p->station, b.tf_deg, rad_to_deg(g.gap_rad)));
+    }
     TableRow row;
     row.tilt = t.tilt;
     row.inc_deg = t.inc_deg;

@@ -15,6 +15,20 @@ namespace {
 [[noreturn]] void fail(const std::string& message) { throw DataError("", 0, message); }
 }  // namespace
 
+ToolfaceGap largest_toolface_gap(std::span<const double> phi_rad) {
+  std::vector<std::pair<double, std::size_t>> phis;
+  phis.reserve(phi_rad.size());
+  for (std::size_t j = 0; j < phi_rad.size(); ++j) phis.emplace_back(wrap_2pi(phi_rad[j]), j);
+  std::sort(phis.begin(), phis.end());
+  // The wrap: from the largest phi round to the smallest.
+  ToolfaceGap g{phis.front().first + 2 * std::numbers::pi - phis.back().first, phis.back().second,
+                phis.front().second};
+  for (std::size_t k = 0; k + 1 < phis.size(); ++k)
+    if (phis[k + 1].first - phis[k].first > g.gap_rad)
+      g = {phis[k + 1].first - phis[k].first, phis[k].second, phis[k + 1].second};
+  return g;
+}
+
 NodeGrid::NodeGrid(std::vector<std::vector<GridNode>> rows) {
   constexpr double kPi = std::numbers::pi;
   if (rows.size() < 2) fail(fmt::format("node grid: {} row(s); at least 2 are needed", rows.size()));
@@ -45,6 +59,13 @@ NodeGrid::NodeGrid(std::vector<std::vector<GridNode>> rows) {
     if (!(phis.front().first + 2 * kPi > phis.back().first))
       fail(fmt::format("node grid: row {}: nodes {} and {} have the same toolface mod 360", i, phis.front().second,
                        phis.back().second));
+    std::vector<double> row_phi;
+    for (const GridNode& n : rows[i]) row_phi.push_back(n.phi_rad);
+    if (const ToolfaceGap g = largest_toolface_gap(row_phi); g.gap_rad > max_toolface_gap_rad)
+      fail(fmt::format("node grid: row {}: no node between node {} ({:.2f} deg) and node {} ({:.2f} deg), a toolface "
+                       "gap of {:.2f} deg; a row's nodes must spread round the circle (no gap above 180 deg)",
+                       i, g.from, rad_to_deg(wrap_2pi(rows[i][g.from].phi_rad)), g.to,
+                       rad_to_deg(wrap_2pi(rows[i][g.to].phi_rad)), rad_to_deg(g.gap_rad)));
   }
   // Rows ordered by inclination, ranges disjoint.
   for (std::size_t i = 0; i + 1 < rows.size(); ++i) {

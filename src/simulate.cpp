@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "plumb/error.hpp"
@@ -86,11 +87,14 @@ void check_sd(double sd, const char* parameter, const char* what) {
 // of counts cannot wrap): at most max_simulated_rows rows of at most
 // max_simulated_samples raw samples in all. `rows_parameter` and
 // `samples_parameter` name what to change.
+// A count beyond the range of doubles (1e6 m / 1e-320 m) is "over 1e308", never "inf".
+std::string count_text(double n) { return std::isfinite(n) ? fmt::format("{:.4g}", n) : std::string("over 1e308"); }
+
 void check_size(double rows, double samples_per_row, const char* rows_parameter, const char* samples_parameter) {
   require(rows <= max_simulated_rows, rows_parameter,
-          fmt::format("the plan makes {:.4g} rows, more than the limit of {:.0e}", rows, max_simulated_rows));
+          fmt::format("the plan makes {} rows, more than the limit of {:.0e}", count_text(rows), max_simulated_rows));
   require(rows * samples_per_row <= max_simulated_samples, samples_parameter,
-          fmt::format("the plan draws {:.4g} raw samples, more than the limit of {:.0e}", rows * samples_per_row,
+          fmt::format("the plan draws {} raw samples, more than the limit of {:.0e}", count_text(rows * samples_per_row),
                       max_simulated_samples));
 }
 
@@ -106,9 +110,15 @@ RawSample finite_reading(const RawSample& r) {
   return r;
 }
 
+// A pause of the plan (settle, tilt change, VirtualSensor::wait): in
+// [0, max_pause_s]. A real stand settles in seconds to minutes and a thermal
+// soak lasts a night; beyond 1e5 s (27.8 h) the value is a slip. The cap also
+// keeps the clock (whole microseconds in 64 bits, 9.2e12 s) from wrapping:
+// a plan has at most max_simulated_rows = 1e7 positions, so its pauses sum
+// to at most 1e12 s, and 1e308 s never reaches llround or exp(-dt/tau).
 void check_time(double seconds, const char* parameter, const char* what) {
-  require(std::isfinite(seconds) && seconds >= 0.0, parameter,
-          fmt::format("{} must be >= 0 s, got {} s", what, seconds));
+  require(seconds >= 0.0 && seconds <= max_pause_s, parameter,
+          fmt::format("{} must be in [0, {:g}] s, got {} s", what, max_pause_s, seconds));
 }
 
 }  // namespace
@@ -369,10 +379,12 @@ Orientation survey_orientation(const SurveyPlan& p, double md_m) {
 
 std::vector<SurveyFrame> simulate_survey(const SensorModel& model, const SurveyPlan& p, std::uint64_t seed) {
   check_finite(p.md_start_m, "md_start_m", "the measured depth of the first frame");
-  require(std::isfinite(p.length_m) && p.length_m >= 0.0, "length_m",
-          fmt::format("the logged length must be >= 0 m, got {} m", p.length_m));
-  require(std::isfinite(p.md_step_m) && p.md_step_m > 0.0, "md_step_m",
-          fmt::format("the depth between frames must be > 0 m, got {} m", p.md_step_m));
+  // Lengths of the run: at most max_survey_length_m (the longest wells are
+  // ~15 km along hole), which also bounds the toolface angle below.
+  require(p.length_m >= 0.0 && p.length_m <= max_survey_length_m, "length_m",
+          fmt::format("the logged length must be in [0, {:g}] m, got {} m", max_survey_length_m, p.length_m));
+  require(p.md_step_m > 0.0 && p.md_step_m <= max_survey_length_m, "md_step_m",
+          fmt::format("the depth between frames must be in (0, {:g}] m, got {} m", max_survey_length_m, p.md_step_m));
   require(p.samples_per_frame >= 1, "samples_per_frame",
           "the number of raw samples averaged per frame must be at least 1, got 0");
   check_inc(p.inc_start_deg, "inc_start_deg", "the inclination at the top");
@@ -381,18 +393,43 @@ std::vector<SurveyFrame> simulate_survey(const SensorModel& model, const SurveyP
   require(std::isfinite(p.inc_wobble_deg) && std::abs(p.inc_wobble_deg) < wobble_limit_deg, "inc_wobble_deg",
           fmt::format("the inclination wobble {} deg must be finite and smaller than {} deg", p.inc_wobble_deg,
                       wobble_limit_deg));
-  check_finite(p.wobble_period_m, "wobble_period_m", "the period of the wobble");
+  // 0: no wobble; else at least 1 mm, so that 2 pi (md - md_start) / period
+  // stays below 1e10 rad over the longest run (finite, and sin() of it exact).
+  require(p.wobble_period_m == 0.0 || (p.wobble_period_m >= min_wobble_period_m && std::isfinite(p.wobble_period_m)),
+          "wobble_period_m",
+          fmt::format("the period of the wobble must be 0 (none) or a finite length >= {:g} m, got {} m",
+                      min_wobble_period_m, p.wobble_period_m));
   check_angle(p.azi_start_deg, "azi_start_deg", "the azimuth at the top");
   check_angle(p.azi_end_deg, "azi_end_deg", "the azimuth at the bottom");
   check_angle(p.tf_start_deg, "tf_start_deg", "the toolface at the top");
-  check_finite(p.tf_turns_per_100m, "tf_turns_per_100m", "the tool's turns per 100 m");
+  // At most 10 turns per metre (a tool on wireline turns a few times per 100
+  // m): over the longest run the toolface angle stays below 3.6e9 deg, where
+  // doubles still resolve 5e-7 deg, so wrap_360 keeps a meaningful toolface.
+  require(std::abs(p.tf_turns_per_100m) <= max_tf_turns_per_100m, "tf_turns_per_100m",
+          fmt::format("the tool's turns per 100 m must be in [-{0:g}, {0:g}], got {1}", max_tf_turns_per_100m,
+                      p.tf_turns_per_100m));
 
   const double frames = std::floor(p.length_m / p.md_step_m + 1e-9) + 1.0;
   check_size(frames, static_cast<double>(p.samples_per_frame), "md_step_m", "samples_per_frame");
-  // Every frame's depth distinct: the step must show in the deepest md.
-  const double md_end = p.md_start_m + p.length_m;
-  require(md_end + p.md_step_m != md_end && std::isfinite(md_end), "md_step_m",
-          fmt::format("the depth between frames {} m is too small to step from md {} m", p.md_step_m, md_end));
+  // Every frame's depth distinct and increasing as computed: md_f =
+  // fl(md_start + fl(f step)). Let big >= every |md_f|, |f step| and exact sum
+  // (|md_start| + length + step), u = ulp at big's binade (rounded big can
+  // only move up a binade, which makes u larger, not smaller). fl(f step)
+  // is off by at most u/2, so consecutive exact sums differ by >= step - u;
+  // rounding them to nearest moves each by <= u/2, so consecutive md_f
+  // differ by >= step - 2u > 0 when step >= 4u. One comparison, no loop;
+  // the written depths round-trip, so distinct doubles are distinct text.
+  const double big = std::abs(p.md_start_m) + p.length_m + p.md_step_m;
+  const double ulp = std::max(std::ldexp(1.0, std::ilogb(big) - 52), std::numeric_limits<double>::denorm_min());
+  // A start so deep that no step allowed would show in it is the start's fault.
+  require(4.0 * ulp <= max_survey_length_m, "md_start_m",
+          fmt::format("the measured depth of the first frame {} m is too large: no depth between frames up to {:g} m "
+                      "would show in it",
+                      p.md_start_m, max_survey_length_m));
+  require(p.md_step_m >= 4.0 * ulp, "md_step_m",
+          fmt::format("the depth between frames {} m is too small to step from md {} m: at that depth it must be at "
+                      "least {} m (4 units in the last place) for every frame's md to differ",
+                      p.md_step_m, p.md_start_m + p.length_m, 4.0 * ulp));
   VirtualSensor sensor(model, seed);
   const auto n_frames = static_cast<std::size_t>(frames);
   std::vector<SurveyFrame> out;

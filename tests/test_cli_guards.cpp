@@ -177,6 +177,26 @@ class Guards : public ::testing::Test {
     std::string spiked;
     for (const auto& line : stat_lines) spiked += line + "\n";
     dir_->write("stat_spike.csv", spiked);
+    // Stands whose rolls do not go round the circle: a roll step of 0 deg
+    // (three positions within the jitter) and of 1 deg (12 positions over 11 deg).
+    run({"simulate", "stand", "--incs", "0.25,16", "--rolls", "3", "--roll-step", "0", "--samples", "2", "-o",
+         f("stand_roll_step_0.csv")});
+    run({"simulate", "stand", "--rolls", "12", "--roll-step", "1", "--samples", "2", "-o", f("stand_roll_step_1.csv")});
+    // Five rolls round the circle (no gap above 180 deg), two tilts (1.4 and
+    // 2.05 deg): the inclination varies so much along the lower row that a
+    // triangle between the rows folds (found by a random search over such stands).
+    dir_->write("stand_folded.csv",
+                "station,tilt,roll,gx,gy,gz\n"
+                "T0R0,0,0,0.006810845,0.016727840,0.999836883\n"
+                "T0R1,0,1,0.010578844,-0.005280659,0.999930099\n"
+                "T0R2,0,2,0.030953758,-0.003833002,0.999513468\n"
+                "T0R3,0,3,-0.003847893,-0.004562848,0.999982187\n"
+                "T0R4,0,4,-0.032091963,0.003441212,0.999478996\n"
+                "T1R0,1,0,-0.021220896,-0.028628338,0.999364844\n"
+                "T1R1,1,1,-0.017944869,0.030382502,0.999377249\n"
+                "T1R2,1,2,0.012788947,0.033399534,0.999360252\n"
+                "T1R3,1,3,0.035289734,-0.000937592,0.999376684\n"
+                "T1R4,1,4,0.005817428,-0.035223999,0.999362511\n");
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -466,10 +486,75 @@ const std::vector<Case> kCases = {
      {"simulate", "survey", "--md-step", "1e-300", "-o", "OUT"},
      2,
      R"(plumb: usage: --md-step: .*1e\+07.*)"},
+    // Every frame's md distinct: at md 1e16 m doubles are 2 m apart, a step must be >= 4 of them.
     {"md_step_below_the_depths_resolution",
+     {"simulate", "survey", "--md-start", "1e16", "--length", "10", "--md-step", "1", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --md-step: the depth between frames 1 m is too small to step from md 1\.000000000000001e\+16 m: )"
+     R"(at that depth it must be at least 8 m \(4 units in the last place\) for every frame's md to differ)"},
+    {"md_start_beyond_every_step",
      {"simulate", "survey", "--md-start", "1e300", "--length", "0", "--md-step", "0.2", "-o", "OUT"},
      2,
-     R"(plumb: usage: --md-step: .*too small.*)"},
+     R"(plumb: usage: --md-start: the measured depth of the first frame 1e\+300 m is too large: no depth between )"
+     R"(frames up to 1e\+06 m would show in it)"},
+    // Plan quantities of 1e308: a usage error naming the flag, never a reading of nan.
+    {"survey_tf_turns_huge",
+     {"simulate", "survey", "--length", "10", "--tf-turns", "1e308", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --tf-turns: the tool's turns per 100 m must be in \[-1000, 1000\], got 1e\+308)"},
+    {"survey_length_huge",
+     {"simulate", "survey", "--length", "1e308", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --length: the logged length must be in \[0, 1e\+06\] m, got 1e\+308 m)"},
+    {"survey_md_step_huge",
+     {"simulate", "survey", "--md-step", "1e308", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --md-step: the depth between frames must be in \(0, 1e\+06\] m, got 1e\+308 m)"},
+    {"survey_md_step_subnormal",
+     {"simulate", "survey", "--md-step", "1e-320", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --md-step: the plan makes over 1e308 rows, more than the limit of 1e\+07)"},
+    {"survey_wobble_period_subnormal",
+     {"simulate", "survey", "--length", "10", "--wobble-period", "1e-320", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --wobble-period: the period of the wobble must be 0 \(none\) or a finite length >= 0\.001 m, )"
+     R"(got 1e-320 m)"},
+    {"stationary_duration_huge",
+     {"simulate", "stationary", "--duration", "1e308", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --duration: the plan makes over 1e308 rows, more than the limit of 1e\+07)"},
+    {"stand_settle_huge",
+     {"simulate", "stand", "--incs", "0.25,16", "--settle", "1e308", "--samples", "2", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --settle: the settle time between positions must be in \[0, 100000\] s, got 1e\+308 s)"},
+    {"stand_tilt_change_huge",
+     {"simulate", "stand", "--incs", "0.25,16", "--tilt-change", "1e308", "--samples", "2", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --tilt-change: the time between inclination settings must be in \[0, 100000\] s, got 1e\+308 s)"},
+    {"check_settle_huge",
+     {"simulate", "check", "--settle", "1e308", "--samples", "2", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --settle: the settle time between positions must be in \[0, 100000\] s, got 1e\+308 s)"},
+    // A stand calibrate cannot make a usable table of: refused there, not by
+    // the command that reads the table (export, evaluate --method triangulation).
+    {"calibrate_roll_step_0",
+     {"calibrate", "@stand_roll_step_0.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*stand_roll_step_0\.csv:7: tilt 0 \(0\.2\d\d deg\): no roll position between station )"
+     R"('T0R\d\d' \(toolface \d+\.\d\d deg\) and station 'T0R\d\d' \(\d+\.\d\d deg\), a gap of 35\d\.\d\d deg; )"
+     R"(the roll positions of a tilt must spread round the circle \(no gap above 180 deg\), or the table cannot be )"
+     R"(interpolated)"},
+    {"calibrate_roll_step_1",
+     {"calibrate", "@stand_roll_step_1.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*stand_roll_step_1\.csv:29: tilt 0 \(0\.2\d\d deg\): no roll position between station )"
+     R"('T0R11' \(toolface \d+\.\d\d deg\) and station 'T0R00' \(\d+\.\d\d deg\), a gap of 34\d\.\d\d deg; .*)"},
+    {"calibrate_folded_triangle",
+     {"calibrate", "@stand_folded.csv", "--reference-inc", "2", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*stand_folded\.csv: table cannot be interpolated: triangulation: rows 0 and 1: the triangle )"
+     R"(of row 0 node 2, row 1 node 3 and row 0 node 1 is folded or degenerate \(toolface shifts between the rows too )"
+     R"(large, or inclination varies too much along a row\))"},
     {"survey_samples_without_end",
      {"simulate", "survey", "--samples", "18446744073709551615", "-o", "OUT"},
      2,

@@ -13,6 +13,7 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "plumb/calibration_table.hpp"
+#include "plumb/correction.hpp"
 #include "plumb/cross_validation.hpp"
 #include "plumb/csv.hpp"
 #include "plumb/digest.hpp"
@@ -50,6 +51,9 @@ void run_calibrate(const CalibrateOptions& o) {
   t.average = o.average;
   t.sensor_id = o.sensor_id;
   CalibrationTable table = build_table(positions, t, o.input);
+  // A table every command can use: the interpolators correct, evaluate and
+  // export build (a triangle folded by the stand's toolfaces, ...).
+  check_interpolable(table, o.input);
   table.source_sha256 = sha256_hex(bytes);
   table.model = fit_residual_model(table);  // the residual-error model (docs/model.md); empty when undetermined
   if (!o.sigma.empty())

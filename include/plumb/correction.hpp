@@ -158,4 +158,11 @@ class Corrector {
 /// The node grid of a table (dphi in deg as values), for the interpolators.
 NodeGrid table_grid(const CalibrationTable& table);
 
+/// Builds the corrector of every interpolating method (spline, triangulation,
+/// linear) on `table`, the checks that correct, evaluate and export apply to
+/// a table they read: a table that passes can be used by every command.
+/// Throws DataError(file, 0, "table cannot be interpolated: ...") naming the
+/// method and the rows and nodes (calibrate passes the stand file).
+void check_interpolable(const CalibrationTable& table, const std::string& file);
+
 }  // namespace plumb

@@ -56,6 +56,22 @@ enum class Extrapolation {
                  ///< accelerometer bias b, dphi ~ b cos(phi - phi_b) / sin(theta)
 };
 
+/// The widest toolface gap a row's nodes may leave: pi (180 deg). A wider gap
+/// is a stand whose roll positions do not go round the circle (a roll step of
+/// 0 or 1 deg): every interpolator bridges it from the two nodes at its ends,
+/// the spline over most of the circle, and the triangulation folds there.
+/// The paper's stand leaves 30 deg (12 rolls), three nodes at least 120 deg.
+inline constexpr double max_toolface_gap_rad = 3.14159265358979323846;
+
+/// The widest gap between neighbouring toolfaces (reduced mod 2 pi) of a row:
+/// `gap_rad` in (0, 2 pi], from position `from` counter-clockwise to the next
+/// position `to` (indices into `phi_rad`, which needs >= 2 entries, all finite).
+struct ToolfaceGap {
+  double gap_rad;
+  std::size_t from, to;
+};
+ToolfaceGap largest_toolface_gap(std::span<const double> phi_rad);
+
 /// Rows of nodes, validated on construction. Row i, position j is node(i, j)
 /// in the order given (position j = the stand's roll position j); the
 /// interpolators' shared core (plumb/row_locator.hpp) sorts each row by phi.
@@ -66,6 +82,9 @@ enum class Extrapolation {
 ///  * R >= 2 rows, every row has the same J >= 3 nodes;
 ///  * every theta_rad, phi_rad, value finite; 0 < theta_rad < pi/2;
 ///  * within a row, phi distinct modulo 2 pi;
+///  * within a row, the nodes spread round the circle: no gap between
+///    neighbouring phi (mod 2 pi, the wrap included) exceeds
+///    max_toolface_gap_rad (largest_toolface_gap);
 ///  * rows ordered by inclination with ranges that do not overlap:
 ///    max_j theta_ij < min_j theta_(i+1)j. This is stronger than "mean theta
 ///    increasing" and is what makes both interpolators well defined: the row

@@ -218,6 +218,18 @@ std::vector<TimedSample> simulate_stationary(const SensorModel& model, const Sta
 ///         + inc_wobble sin(2 pi (md - md_start) / wobble_period) sin(pi s)
 ///   azi = azi_start + (azi_end - azi_start) s
 ///   tf  = tf_start + 360 tf_turns_per_100m (md - md_start) / 100
+/// Ranges of a plan's pauses and of a survey (simulate_survey refuses others
+/// with a ParameterError naming the field): settle_s, tilt_change_s and
+/// VirtualSensor::wait in [0, max_pause_s]; length_m in [0,
+/// max_survey_length_m], md_step_m in (0, max_survey_length_m] and at least
+/// 4 units in the last place of |md_start_m| + length_m + md_step_m (so that
+/// every frame's md differs); |tf_turns_per_100m| <= max_tf_turns_per_100m;
+/// wobble_period_m 0 (no wobble) or >= min_wobble_period_m.
+inline constexpr double max_pause_s = 1e5;
+inline constexpr double max_survey_length_m = 1e6;
+inline constexpr double max_tf_turns_per_100m = 1000.0;
+inline constexpr double min_wobble_period_m = 1e-3;
+
 struct SurveyPlan {
   double md_start_m = 0.0;
   double length_m = 600.0;
