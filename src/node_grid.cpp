@@ -21,8 +21,7 @@ ToolfaceGap largest_toolface_gap(std::span<const double> phi_rad) {
   for (std::size_t j = 0; j < phi_rad.size(); ++j) phis.emplace_back(wrap_2pi(phi_rad[j]), j);
   std::sort(phis.begin(), phis.end());
   // The wrap: from the largest phi round to the smallest.
-  ToolfaceGap g{phis.front().first + 2 * std::numbers::pi - phis.back().first, phis.back().second,
-                phis.front().second};
+  ToolfaceGap g{phis.front().first + 2 * std::numbers::pi - phis.back().first, phis.back().second, phis.front().second};
   for (std::size_t k = 0; k + 1 < phis.size(); ++k)
     if (phis[k + 1].first - phis[k].first > g.gap_rad)
       g = {phis[k + 1].first - phis[k].first, phis[k].second, phis[k + 1].second};
@@ -62,10 +61,11 @@ NodeGrid::NodeGrid(std::vector<std::vector<GridNode>> rows) {
     std::vector<double> row_phi;
     for (const GridNode& n : rows[i]) row_phi.push_back(n.phi_rad);
     if (const ToolfaceGap g = largest_toolface_gap(row_phi); g.gap_rad > max_toolface_gap_rad)
-      fail(fmt::format("node grid: row {}: no node between node {} ({:.2f} deg) and node {} ({:.2f} deg), a toolface "
-                       "gap of {:.2f} deg; a row's nodes must spread round the circle (no gap above 180 deg)",
-                       i, g.from, rad_to_deg(wrap_2pi(rows[i][g.from].phi_rad)), g.to,
-                       rad_to_deg(wrap_2pi(rows[i][g.to].phi_rad)), rad_to_deg(g.gap_rad)));
+      fail(
+          fmt::format("node grid: row {}: no node between node {} ({:.2f} deg) and node {} ({:.2f} deg), a toolface "
+                      "gap of {:.2f} deg; a row's nodes must spread round the circle (no gap above 180 deg)",
+                      i, g.from, rad_to_deg(wrap_2pi(rows[i][g.from].phi_rad)), g.to,
+                      rad_to_deg(wrap_2pi(rows[i][g.to].phi_rad)), rad_to_deg(g.gap_rad)));
   }
   // Rows ordered by inclination, ranges disjoint.
   for (std::size_t i = 0; i + 1 < rows.size(); ++i) {

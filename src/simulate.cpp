@@ -94,8 +94,8 @@ void check_size(double rows, double samples_per_row, const char* rows_parameter,
   require(rows <= max_simulated_rows, rows_parameter,
           fmt::format("the plan makes {} rows, more than the limit of {:.0e}", count_text(rows), max_simulated_rows));
   require(rows * samples_per_row <= max_simulated_samples, samples_parameter,
-          fmt::format("the plan draws {} raw samples, more than the limit of {:.0e}", count_text(rows * samples_per_row),
-                      max_simulated_samples));
+          fmt::format("the plan draws {} raw samples, more than the limit of {:.0e}",
+                      count_text(rows * samples_per_row), max_simulated_samples));
 }
 
 // A reading the sensor model made that is not finite (a site's gravity of

@@ -117,6 +117,23 @@ TEST(CalibrationTableRefuses, TooFewRollsAndTilts) {
   EXPECT_NE(message_of(p).find("1 tilt(s)"), std::string::npos);
 }
 
+// Rolls that do not go round the circle: 6 rolls of 30 deg leave 210 deg
+// with no position (refused at the station before the gap), 8 rolls leave
+// 150 deg (a table).
+TEST(CalibrationTableRefuses, RollsThatLeaveAGapAbove180Deg) {
+  const std::string m = message_of(stand({0, 0, 0}, 0.0, 6));
+  EXPECT_EQ(m.rfind("stand.csv:6: tilt 0 (0.250 deg): no roll position between station 'T0R5' (toolface 150.00 deg) "
+                    "and station 'T0R0' (",
+                    0),
+            0u)
+      << m;
+  EXPECT_NE(m.find("a gap of 210.00 deg; the roll positions of a tilt must spread round the circle (no gap above "
+                   "180 deg), or the table cannot be interpolated"),
+            std::string::npos)
+      << m;
+  EXPECT_EQ(message_of(stand({0, 0, 0}, 0.0, 8)), "");
+}
+
 TEST(CalibrationTableRefuses, VerticalReading) {
   auto p = stand({0, 0, 0});
   p[0].g_mean = {0, 0, 1};

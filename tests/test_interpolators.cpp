@@ -383,6 +383,18 @@ TEST(NodeGrid, RefusesDegenerateGridsWithAMessageNamingRowAndNode) {
             std::string::npos);                                                          // = node 0 mod 2 pi
   EXPECT_NE(bad(0, 1, {0.6 * kDeg, 1.0, 0.0}).find("rows 0 and 1"), std::string::npos);  // overlapping ranges
   EXPECT_EQ(bad(0, 1, {0.3 * kDeg, 1.0, 0.0}), "");                                      // a valid variation
+  // Nodes that leave more than half the circle empty: 0, 10, 20 deg (340 deg
+  // from node 2 round to node 0); 0, 120, 240 deg leave 120.
+  auto at = [](double theta, std::vector<double> phi_deg) {
+    std::vector<GridNode> r;
+    for (double p : phi_deg) r.push_back({theta, p * kDeg, 0.0});
+    return r;
+  };
+  EXPECT_NE(grid_error({at(t0, {0, 120, 240}), at(t1, {10, 20, 0})})
+                .find("node grid: row 1: no node between node 1 (20.00 deg) and node 2 (0.00 deg), a toolface gap "
+                      "of 340.00 deg; a row's nodes must spread round the circle (no gap above 180 deg)"),
+            std::string::npos);
+  EXPECT_EQ(grid_error({at(t0, {0, 120, 240}), at(t1, {-179, 0, 179})}), "");  // gaps of 179, 179 and 2 deg
 }
 
 }  // namespace

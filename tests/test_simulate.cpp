@@ -558,6 +558,108 @@ TEST(Simulate, ImpossiblePlansAreRefusedNamingTheField) {
   test::expect_parameter_error([&] { VirtualSensor(fast, 1); }, "sample_period_s");
 }
 
+// Accepted survey steps give strictly increasing depths, read off the frames
+// (not from the criterion): from md 0 to md 1e17, across the binade of 2^53
+// (where doubles go from 1 to 2 apart), descending the step by halves until
+// the plan is refused; the step that repeats depths (1 m at 1e16 m) is refused.
+TEST(Simulate, EverySurveyStepAcceptedGivesIncreasingDepths) {
+  const SensorModel m = ideal_sensor();
+  for (const double start : {0.0, 1234.5678, 0x1p53 - 10.0, 1e16, -1e16, 3e17}) {
+    int accepted = 0;
+    bool refused = false;
+    for (double step = 1024.0; step > 1e-3 && !refused; step /= 2.0) {
+      SurveyPlan p;
+      p.md_start_m = start;
+      p.md_step_m = step;
+      p.length_m = 20.0 * step;
+      p.samples_per_frame = 1;
+      std::vector<SurveyFrame> frames;
+      try {
+        frames = simulate_survey(m, p, 1);
+      } catch (const ParameterError& e) {
+        EXPECT_EQ(e.parameter(), std::string("md_step_m")) << e.what();
+        refused = true;
+        continue;
+      }
+      ++accepted;
+      ASSERT_EQ(frames.size(), 21u) << start << " " << step;
+      for (std::size_t f = 1; f < frames.size(); ++f)
+        ASSERT_LT(frames[f - 1].md_m, frames[f].md_m) << "md_start " << start << " step " << step << " frame " << f;
+    }
+    EXPECT_GT(accepted, 0) << start;
+    // Beyond 2^53 the halving reaches a step that the depths cannot show.
+    if (std::abs(start) > 0x1p53) EXPECT_TRUE(refused) << start;
+  }
+  SurveyPlan p;
+  p.md_start_m = 1e16;
+  p.length_m = 10;
+  p.md_step_m = 1;
+  test::expect_parameter_error([&] { simulate_survey(m, p, 1); }, "md_step_m");
+  p.md_start_m = 1e300;
+  p.length_m = 0;
+  test::expect_parameter_error([&] { simulate_survey(m, p, 1); }, "md_start_m");
+}
+
+// Plan quantities of 1e308 are refused by their field before any reading is
+// made; the largest values allowed give finite readings.
+TEST(Simulate, PlanTimesAndLengthsHaveRanges) {
+  const SensorModel m = ideal_sensor();
+  auto stand = [&m](auto change) {
+    StandPlan p;
+    p.incs_deg = {1.0, 16.0};
+    p.n_rolls = 3;
+    p.samples_per_position = 1;
+    p.frame_samples = 1;
+    change(p);
+    return [m, p] { return simulate_stand(m, p, 1); };
+  };
+  test::expect_parameter_error(stand([](StandPlan& p) { p.settle_s = 1e308; }), "settle_s");
+  test::expect_parameter_error(stand([](StandPlan& p) { p.tilt_change_s = 1e308; }), "tilt_change_s");
+  test::expect_parameter_error(stand([](StandPlan& p) { p.settle_s = max_pause_s * (1 + 1e-15); }), "settle_s");
+  const auto rows = stand([](StandPlan& p) {
+    p.settle_s = max_pause_s;
+    p.tilt_change_s = max_pause_s;
+  })();
+  ASSERT_EQ(rows.size(), 6u);
+  // Two settles, one tilt change, two more settles, one sample period per row.
+  EXPECT_NEAR(rows.back().t_s, 5 * max_pause_s + 5 * m.sample_period_s, 1e-6);
+  for (const auto& r : rows) EXPECT_TRUE(std::isfinite(r.reading.g.x + r.reading.b.x));
+  CheckPlan c;
+  c.settle_s = 1e308;
+  test::expect_parameter_error([&] { simulate_check(m, c, 1); }, "settle_s");
+  VirtualSensor sensor(m, 1);
+  test::expect_parameter_error([&] { sensor.wait(1e308); }, "seconds");
+
+  auto survey = [&m](auto change) {
+    SurveyPlan p;
+    p.length_m = 10;
+    p.samples_per_frame = 1;
+    change(p);
+    return [m, p] { return simulate_survey(m, p, 1); };
+  };
+  test::expect_parameter_error(survey([](SurveyPlan& p) { p.tf_turns_per_100m = 1e308; }), "tf_turns_per_100m");
+  test::expect_parameter_error(survey([](SurveyPlan& p) { p.tf_turns_per_100m = -1001; }), "tf_turns_per_100m");
+  test::expect_parameter_error(survey([](SurveyPlan& p) { p.length_m = 1e308; }), "length_m");
+  test::expect_parameter_error(survey([](SurveyPlan& p) { p.md_step_m = 1e308; }), "md_step_m");
+  test::expect_parameter_error(survey([](SurveyPlan& p) { p.wobble_period_m = 1e-320; }), "wobble_period_m");
+  test::expect_parameter_error(survey([](SurveyPlan& p) { p.wobble_period_m = -37; }), "wobble_period_m");
+  // The extremes allowed: 1000 turns per 100 m (3.6 deg per cm) over 1e6 m, a 1 mm wobble.
+  const auto frames = survey([](SurveyPlan& p) {
+    p.tf_turns_per_100m = max_tf_turns_per_100m;
+    p.wobble_period_m = min_wobble_period_m;
+    p.length_m = max_survey_length_m;
+    p.md_step_m = max_survey_length_m / 4;
+  })();
+  ASSERT_EQ(frames.size(), 5u);
+  for (const auto& f : frames) {
+    EXPECT_TRUE(std::isfinite(f.reading.g.x + f.reading.g.y + f.reading.b.z));
+    EXPECT_GE(f.set.tf_deg, 0.0);
+    EXPECT_LT(f.set.tf_deg, 360.0);
+  }
+  // 1e6 m at 10 turns per metre is 1e7 whole turns: the toolface is back at the start.
+  EXPECT_LT(std::min(frames.back().set.tf_deg, 360.0 - frames.back().set.tf_deg), 1e-6);
+}
+
 // ------------------------------------------------------- sensor file ----
 
 void expect_same(const TriadModel& a, const TriadModel& b) {

@@ -90,9 +90,11 @@ TEST(Triangulation, ContinuousAcrossEveryRowAndLinearAlongRowEdges) {
 TEST(Triangulation, RefusesAStripThatWouldFoldWithTheRowsNamed) {
   // Upper row rises steeply between two close nodes to the right of the
   // lower node: the zipper's triangle (lower 0, upper 0, upper 1) is folded.
+  // (The upper row's third node at 4.2 rad leaves no toolface gap above pi,
+  // which the node grid refuses.)
   std::vector<std::vector<GridNode>> rows{
       {{std::exp(-1.01), 0.0, 0.0}, {std::exp(-1.5), 2.0, 0.0}, {std::exp(-1.5), 4.0, 0.0}},
-      {{std::exp(-0.99), 1.0, 0.0}, {std::exp(-0.5), 1.1, 0.0}, {std::exp(-0.5), 4.5, 0.0}}};
+      {{std::exp(-0.99), 1.0, 0.0}, {std::exp(-0.5), 1.1, 0.0}, {std::exp(-0.5), 4.2, 0.0}}};
   const NodeGrid g(std::move(rows));
   try {
     const Triangulation t(g);

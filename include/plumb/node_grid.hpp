@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstddef>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -61,7 +62,7 @@ enum class Extrapolation {
 /// 0 or 1 deg): every interpolator bridges it from the two nodes at its ends,
 /// the spline over most of the circle, and the triangulation folds there.
 /// The paper's stand leaves 30 deg (12 rolls), three nodes at least 120 deg.
-inline constexpr double max_toolface_gap_rad = 3.14159265358979323846;
+inline constexpr double max_toolface_gap_rad = std::numbers::pi;
 
 /// The widest gap between neighbouring toolfaces (reduced mod 2 pi) of a row:
 /// `gap_rad` in (0, 2 pi], from position `from` counter-clockwise to the next
