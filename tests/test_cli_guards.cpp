@@ -1094,15 +1094,17 @@ TEST_F(Guards, OneInputOnStandardInputIsTaken) {
 
 #ifndef PLUMB_TEST_UNDER_ASAN
 // Out of memory under an address-space limit (ulimit -v): one line naming
-// the input being processed, exit 1, no output left (64 threads' blocks do
-// not fit in 100 MB).
+// the input being processed, exit 1, no output left. A line of 60 MB (under
+// the 64 MiB a line may hold) does not fit in 100 MB of address space beside
+// the program, whatever threads start: the run cannot end well by chance.
 TEST_F(Guards, OutOfMemoryNamesTheInputAndIsExitOne) {
   TempDir d;
   const std::string big = d.file("big.csv");
   {
     std::ofstream out(big, std::ios::binary);
     out << "gx,gy,gz\n";
-    for (int i = 0; i < 1'000'000; ++i) out << "0.0" << i % 97 << ",0.02,9.81\n";
+    for (int i = 0; i < 1000; ++i) out << "0.0" << i % 97 << ",0.02,9.81\n";
+    out << "0.0" << std::string(60'000'000, '1') << ",0.02,9.81\n";
   }
   const std::string prev = d.write("prev.csv", "previous\n");
   const auto r = plumb::run_process({"/bin/sh", "-c", "ulimit -v 100000 && exec \"$0\" \"$@\"", PLUMB_EXE, "angles",
