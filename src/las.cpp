@@ -592,9 +592,9 @@ void LasReader::Impl::finish() {
   pending.shrink_to_fit();
   if (rows == 0) return;
   const std::string& file = las.file;
-  // The item's number; a warning and none when it is missing or not a number.
-  auto item_number = [&](const char* mnemonic) -> std::optional<double> {
-    const LasHeaderItem* item = las.well_item(mnemonic);
+  // The number of `item` (the ~W item `mnemonic`); a warning and none when it
+  // is missing or not a number.
+  auto item_number = [&](const LasHeaderItem* item, const char* mnemonic) -> std::optional<double> {
     if (!item) {
       las.warnings.push_back(fmt::format("{}: the ~W section has no {}", file, mnemonic));
       return std::nullopt;
@@ -605,16 +605,16 @@ void LasReader::Impl::finish() {
     return v;
   };
   auto check = [&](const char* mnemonic, double actual, const char* what) {
-    const std::optional<double> v = item_number(mnemonic);
+    const LasHeaderItem* item = las.well_item(mnemonic);
+    const std::optional<double> v = item_number(item, mnemonic);
     if (v && !close(*v, actual)) {
-      las.warnings.push_back(fmt::format("{}:{}: {} is {} but the {} index value is {}", file,
-                                         las.well_item(mnemonic)->line, mnemonic, las.well_item(mnemonic)->value, what,
-                                         fmt::format("{}", actual)));
+      las.warnings.push_back(fmt::format("{}:{}: {} is {} but the {} index value is {}", file, item->line, mnemonic,
+                                         item->value, what, fmt::format("{}", actual)));
     }
   };
   check("STRT", first, "first");
   check("STOP", last, "last");
-  item_number("STEP");  // its steps are checked line by line (off_step_line)
+  item_number(las.well_item("STEP"), "STEP");  // its steps are checked line by line (off_step_line)
   if (off_step_line != 0) {
     const LasHeaderItem* step = las.well_item("STEP");
     las.warnings.push_back(fmt::format("{}:{}: STEP is {} but the index steps by {} at line {}", file, step->line,

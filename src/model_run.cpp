@@ -64,12 +64,12 @@ std::vector<ModelColumn> model_columns(ModelMethod method) {
 
 ModelRun run_model(const ModelOptions& options, ModelMethod method, const std::vector<double>& inc_deg) {
   validate(options);
-  const double points = double(inc_deg.size()) * double(toolface_grid_rad(options).size());
+  const std::size_t toolfaces = toolface_grid_rad(options).size();
+  const double points = double(inc_deg.size()) * double(toolfaces);
   if (points > max_model_points)
-    throw ParameterError("tf_step_deg",
-                         fmt::format("{} inclinations x {} toolfaces make {:.3g} points, more than the "
-                                     "{:.0e} a run may take (about an hour of one core)",
-                                     inc_deg.size(), toolface_grid_rad(options).size(), points, max_model_points));
+    throw ParameterError("tf_step_deg", fmt::format("{} inclinations x {} toolfaces make {:.3g} points, more than the "
+                                                    "{:.0e} a run may take (about an hour of one core)",
+                                                    inc_deg.size(), toolfaces, points, max_model_points));
   if (method != ModelMethod::analytic && points * double(options.samples) > max_model_total_draws)
     throw ParameterError("samples",
                          fmt::format("{:.3g} points x {} draws make {:.3g} draws, more than the {:.0e} a "

@@ -491,6 +491,11 @@ TriadNoise triad_from_json(const JsonField& f) {
         p["sigma"][a].fail("the noise sd " + problem);
     t.sweep.push_back(point);
   }
+  // The axes' sds in the range plumb model and limits take: a bad one is this
+  // file's error, not an option's.
+  for (std::size_t a = 0; a < 3; ++a)
+    if (const std::string problem = noise_sd_problem(t.axes[a].sigma); !problem.empty())
+      axes[a]["sigma"].fail("the noise sd " + problem);
   return t;
 }
 
@@ -520,19 +525,8 @@ NoiseReport noise_from_json(const std::string& text, const std::string& file) {
   r.average = root["average"].count();
   if (r.average < 1) root["average"].fail("the samples per frame must be at least 1, got 0");
   r.frames = root["frames"].count();
-  // The sds in the range plumb model and limits take (noise_sd_problem): a
-  // bad one is this file's error, not an option's.
-  const auto check_sd = [](const TriadNoise& t, const JsonField& triad) {
-    for (std::size_t a = 0; a < 3; ++a)
-      if (const std::string problem = noise_sd_problem(t.axes[a].sigma); !problem.empty())
-        triad["axes"][a]["sigma"].fail("the noise sd " + problem);
-  };
   r.accel = triad_from_json(root["accelerometer"]);
-  check_sd(r.accel, root["accelerometer"]);
-  if (const auto mag = root.find("magnetometer")) {
-    r.mag = triad_from_json(*mag);
-    check_sd(*r.mag, *mag);
-  }
+  if (const auto mag = root.find("magnetometer")) r.mag = triad_from_json(*mag);
   return r;
 }
 

@@ -272,8 +272,7 @@ std::vector<StandRow> simulate_stand(const SensorModel& model, const StandPlan& 
   for (double inc : plan.incs_deg) check_inc(inc, "incs_deg", "the stand's inclination setting");
   require(plan.n_rolls >= 1, "n_rolls",
           fmt::format("the stand needs at least 1 roll position per inclination, got {}", plan.n_rolls));
-  require(std::abs(plan.roll_step_deg) <= 360.0, "roll_step_deg",
-          fmt::format("the roll step must be in [-360, 360] deg, got {}", plan.roll_step_deg));
+  check_angle(plan.roll_step_deg, "roll_step_deg", "the roll step");
   check_angle(plan.roll_offset_deg, "roll_offset_deg", "the toolface of roll position 0");
   check_angle(plan.azimuth_deg, "azimuth_deg", "the azimuth of the stand's tilt plane");
   check_common(plan.samples_per_position, plan.frame_samples, plan.settle_s, plan.tilt_change_s,
