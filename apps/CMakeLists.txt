@@ -36,5 +36,5 @@ endforeach()
 # cmd_export.cpp builds the firmware's tables with the host side of the
 # firmware corrector (firmware/plumb_fw_build.h, in plumb_fw).
 target_include_directories(plumb_cli_commands INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/plumb)
-target_link_libraries(plumb_cli_commands PUBLIC plumb::plumb CLI11::CLI11 fmt::fmt PRIVATE plumb_fw nlohmann_json::nlohmann_json)
+target_link_libraries(plumb_cli_commands PUBLIC plumb::plumb plumb_private_headers CLI11::CLI11 fmt::fmt PRIVATE plumb_fw nlohmann_json::nlohmann_json)
 target_link_libraries(plumb_cli PRIVATE plumb_cli_commands)

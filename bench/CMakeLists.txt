@@ -2,7 +2,7 @@
 # Run: cmake --build BUILD --target bench_model && BUILD/bench/bench_model
 function(plumb_benchmark name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE plumb::plumb benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE plumb::plumb plumb_private_headers benchmark::benchmark)
 endfunction()
 
 plumb_benchmark(bench_model bench_model.cpp)
@@ -13,4 +13,4 @@ plumb_benchmark(bench_csv_io bench_csv_io.cpp)
 # Not a benchmark: the interpolation variants measured for docs/interpolation.md
 # (run by bench/interpolation_sweep.sh).
 add_executable(interpolation_variants interpolation_variants.cpp)
-target_link_libraries(interpolation_variants PRIVATE plumb::plumb)
+target_link_libraries(interpolation_variants PRIVATE plumb::plumb plumb_private_headers)

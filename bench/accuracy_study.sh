@@ -38,7 +38,7 @@ plumb=$(cd "$build" && pwd)/plumb
 command -v python3 >/dev/null || { echo "accuracy_study: needs python3" >&2; exit 2; }
 mkdir -p "$work"
 
-# The paper's accelerometer sigmas and inclination accuracy (include/plumb/paper.hpp), for theta_lim.
+# The paper's accelerometer sigmas and inclination accuracy (include/plumb/core/paper.hpp), for theta_lim.
 sigma=1.274e-4,1.223e-4,1.211e-4
 inc_accuracy=0.15
 # The paper's check inclinations (Figs. 6-7) and two below theta_lim (about 0.16 deg with these).

@@ -11,7 +11,7 @@
 //   BM_AnglesBlock                 station_angles_block: BM_Angles on the
 //                                  whole set of frames as one block (vector loops)
 //   BM_CorrectBlock/METHOD         Corrector::correct_block: BM_AnglesCorrectAzimuth
-//                                  as one block (plumb/frame_block.hpp; with
+//                                  as one block (plumb/core/frame_block.hpp; with
 //                                  method model also tf_corr_sd_deg)
 //
 // The table is built in-process the way `plumb simulate stand` + `plumb
@@ -33,13 +33,13 @@
 #include <string>
 #include <vector>
 
-#include "plumb/angles.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/frame_block.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/sensor.hpp"
-#include "plumb/simulate.hpp"
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/frame_block.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/sim/sensor.hpp>
+#include <plumb/sim/simulate.hpp>
 
 namespace {
 

@@ -37,7 +37,7 @@
 #include <string_view>
 #include <vector>
 
-#include "plumb/csv.hpp"
+#include <plumb/io/csv.hpp>
 
 namespace {
 

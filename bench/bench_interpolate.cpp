@@ -1,5 +1,5 @@
-// Per-query cost of the table interpolators (plumb/triangulation.hpp,
-// plumb/spline_surface.hpp, plumb/linear_surface.hpp) on a stand-shaped
+// Per-query cost of the table interpolators (plumb/core/triangulation.hpp,
+// plumb/core/spline_surface.hpp, plumb/core/linear_surface.hpp) on a stand-shaped
 // table: 7 rows x 12 positions.
 #include <benchmark/benchmark.h>
 
@@ -8,11 +8,11 @@
 #include <random>
 #include <vector>
 
-#include "plumb/linear_surface.hpp"
-#include "plumb/node_grid.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/spline_surface.hpp"
-#include "plumb/triangulation.hpp"
+#include <plumb/core/linear_surface.hpp>
+#include <plumb/core/node_grid.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/core/spline_surface.hpp>
+#include <plumb/core/triangulation.hpp>
 
 namespace {
 

@@ -33,8 +33,8 @@
 #include <string>
 #include <vector>
 
-#include "plumb/csv.hpp"
-#include "plumb/las.hpp"
+#include <plumb/io/csv.hpp>
+#include <plumb/io/las.hpp>
 
 namespace {
 

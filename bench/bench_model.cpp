@@ -8,8 +8,8 @@
 #include <numbers>
 #include <vector>
 
-#include "plumb/noise_model.hpp"
-#include "plumb/paper.hpp"
+#include <plumb/core/noise_model.hpp>
+#include <plumb/core/paper.hpp>
 
 namespace {
 
@@ -36,8 +36,8 @@ void BM_Fig1Sweep(benchmark::State& state) {
   }
   const double draws = 400.0 * 36 * double(o.samples);
   state.counters["draws"] = draws;
-  state.counters["ns_per_draw"] =
-      benchmark::Counter(draws * double(state.iterations()) * 1e-9, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns_per_draw"] = benchmark::Counter(draws * double(state.iterations()) * 1e-9,
+                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["mean_sigma_inc_deg"] = mean_inc * 180 / std::numbers::pi;
 }
 BENCHMARK(BM_Fig1Sweep)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);

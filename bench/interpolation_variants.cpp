@@ -35,16 +35,18 @@
 #include <string>
 #include <vector>
 
-#include "plumb/angles.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/evaluation.hpp"
-#include "plumb/hermite.hpp"
-#include "plumb/linear_surface.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/row_locator.hpp"
-#include "plumb/spline_surface.hpp"
-#include "plumb/triangulation.hpp"
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/evaluation.hpp>
+#include <plumb/core/hermite.hpp>
+#include <plumb/core/linear_surface.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/core/row_locator.hpp>
+#include <plumb/core/spline_surface.hpp>
+#include <plumb/core/triangulation.hpp>
+#include <plumb/io/check_file.hpp>
+#include <plumb/io/table_file.hpp>
 
 namespace {
 

@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 # The paper's sigmas, normalized units, after averaging a frame: the values of
-# plumb::paper::sigma_x, sigma_y, sigma_z (include/plumb/paper.hpp).
+# plumb::paper::sigma_x, sigma_y, sigma_z (include/plumb/core/paper.hpp).
 SIGMA = (1.274e-4, 1.223e-4, 1.211e-4)
 AZI_DEG = 45.0
 DIP_DEG = 70.0

@@ -6,13 +6,14 @@
 // Prints the raw and corrected toolface and azimuth of a tool the virtual
 // sensor reads at inclination 1.2 deg, toolface 100 deg, azimuth 230 deg.
 #include <cstdio>
-#include <plumb/angles.hpp>
-#include <plumb/calibration_table.hpp>
-#include <plumb/correction.hpp>
-#include <plumb/paper.hpp>
-#include <plumb/sensor.hpp>
-#include <plumb/simulate.hpp>
 #include <vector>
+
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/sim/sensor.hpp>
+#include <plumb/sim/simulate.hpp>
 
 int main() {
   using namespace plumb;

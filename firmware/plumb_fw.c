@@ -1,8 +1,8 @@
 /* plumb_fw.c - see plumb_fw.h: what runs on the target. A port, in float, of
- * the query side of src/triangulation.cpp, src/extrapolate_below.hpp,
- * Corrector::correct_reading (src/correction.cpp) and the angle kernel
- * (include/plumb/angles.hpp), the model method's true toolface
- * (detail::transverse_true, src/model_transverse.hpp), plus the bilinear grid
+ * the query side of src/core/triangulation.cpp, src/core/extrapolate_below.hpp,
+ * Corrector::correct_reading (src/core/correction.cpp) and the angle kernel
+ * (include/plumb/core/angles.hpp), the model method's true toolface
+ * (detail::transverse_true, src/core/model_transverse.hpp), plus the bilinear grid
  * of the spline surface and of the model's residual.
  * Sources of the method: the paper's eq. (1)-(2); eq. (3) in its consistent
  * form (docs/conventions.md: as printed it does not round-trip); the table of
@@ -230,7 +230,7 @@ static float evaluate(const plumb_fw_table* t, float theta_rad, float phi_rad, i
 }
 
 /* The model method's own part (docs/model.md, detail::transverse_true in
- * src/model_transverse.hpp): wrap(phi_model - phi) in deg (-180, 180] for
+ * src/core/model_transverse.hpp): wrap(phi_model - phi) in deg (-180, 180] for
  * the unit reading e (st = sin(theta)), where phi_model = atan2(X, Y) and
  * (X, Y) = lambda (x, y) - delta(lambda z), delta(z) = d0 + mu (z - 1), the
  * reading's length lambda from |lambda e - (delta, 0)| = 1 by three

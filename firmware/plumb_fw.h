@@ -7,7 +7,7 @@
  * Two kinds of table, both written by `plumb export --format c-header` as a
  * `static const plumb_fw_table` with its arrays (flash, nothing copied):
  *  - PLUMB_FW_TRIANGULATION: the stand nodes with their triangulation
- *    (plumb::Triangulation, src/triangulation.cpp; docs/interpolation.md),
+ *    (plumb::Triangulation, src/core/triangulation.cpp; docs/interpolation.md),
  *    built and validated on the host (plumb_fw_build.h);
  *  - PLUMB_FW_GRID: the library's spline surface (plumb::SplineSurface)
  *    resampled on a regular grid in u = ln(theta) and phi, interpolated
@@ -47,7 +47,7 @@ extern "C" {
 #define PLUMB_FW_GRID 2u
 #define PLUMB_FW_MODEL 3u
 
-/* Result flags: the values of plumb::CorrectionFlag (include/plumb/correction.hpp). */
+/* Result flags: the values of plumb::CorrectionFlag (include/plumb/core/correction.hpp). */
 #define PLUMB_FW_CORRECTED (1u << 0)      /* inside the table: dphi interpolated and applied */
 #define PLUMB_FW_EXTRAPOLATED (1u << 1)   /* below the lowest row: dphi extrapolated and applied */
 #define PLUMB_FW_PASSED_THROUGH (1u << 2) /* above the top row or options.max_inc_deg: unchanged */

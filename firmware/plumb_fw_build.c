@@ -1,6 +1,6 @@
 /* plumb_fw_build.c - see plumb_fw_build.h. A port, in float, of the
- * construction of plumb::NodeGrid (src/node_grid.cpp) and
- * plumb::Triangulation (src/triangulation.cpp): the same checks, the same
+ * construction of plumb::NodeGrid (src/core/node_grid.cpp) and
+ * plumb::Triangulation (src/core/triangulation.cpp): the same checks, the same
  * triangulation (the two sorted periodic rows of a strip zipped by toolface,
  * ties to the lower row), written as the vertices of every rung so that the
  * target rebuilds nothing. Runs on the host (plumb export, the tests). */

@@ -16,7 +16,7 @@
 #include <string>
 #include <string_view>
 
-#include "plumb/error.hpp"
+#include <plumb/core/error.hpp>
 
 namespace plumb::fuzz {
 

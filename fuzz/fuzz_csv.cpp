@@ -1,17 +1,20 @@
-// fuzz/fuzz_csv.cpp - the samples CSV reader (plumb/csv.hpp csv::Reader) and
-// the readers built on it: frames (plumb/frames.hpp FrameReader, as angles and
+// fuzz/fuzz_csv.cpp - the samples CSV reader (plumb/io/csv.hpp csv::Reader) and
+// the readers built on it: frames (plumb/io/frames.hpp FrameReader, as angles and
 // correct read a log), a stand file (read_stand_positions, as calibrate reads
 // it), a station file (read_station_means) and a stationary record
 // (read_stationary_csv, as noise reads it). The input is the file.
 #include <sstream>
 #include <string>
 
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/frames.hpp>
+#include <plumb/io/noise_file.hpp>
+#include <plumb/io/stand_file.hpp>
+
 #include "fuzz_check.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/frames.hpp"
-#include "plumb/noise.hpp"
 
 namespace {
 

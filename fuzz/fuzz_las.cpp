@@ -1,17 +1,18 @@
-// fuzz/fuzz_las.cpp - the LAS reader (plumb/las.hpp): read_las, the streaming
+// fuzz/fuzz_las.cpp - the LAS reader (plumb/io/las.hpp): read_las, the streaming
 // LasReader under LasRows with the curve and unit resolution and FrameReader
-// (as angles and correct read a LAS log, plumb/well_log.hpp), and write_las:
+// (as angles and correct read a LAS log, plumb/io/well_log.hpp), and write_las:
 // a file that was read is written as LAS 2.0, which must read back with the
 // same curves and depth steps. The input is the file.
 #include <memory>
 #include <sstream>
 #include <string>
 
+#include <plumb/core/error.hpp>
+#include <plumb/io/frames.hpp>
+#include <plumb/io/las.hpp>
+#include <plumb/io/well_log.hpp>
+
 #include "fuzz_check.hpp"
-#include "plumb/error.hpp"
-#include "plumb/frames.hpp"
-#include "plumb/las.hpp"
-#include "plumb/well_log.hpp"
 
 namespace {
 

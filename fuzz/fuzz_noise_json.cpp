@@ -1,12 +1,14 @@
-// fuzz/fuzz_noise_json.cpp - the NOISE.json loader (plumb/noise.hpp
+// fuzz/fuzz_noise_json.cpp - the NOISE.json loader (plumb/core/noise.hpp
 // noise_from_json and noise_summary, as model and limits read --noise). A
 // document it accepts is written by write_noise_json, which must read back to
 // the same text. The input is the file.
 #include <sstream>
 #include <string>
 
+#include <plumb/core/noise.hpp>
+#include <plumb/io/noise_file.hpp>
+
 #include "fuzz_check.hpp"
-#include "plumb/noise.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = plumb::fuzz::text_of(data, size);

@@ -1,11 +1,12 @@
-// fuzz/fuzz_sensor_json.cpp - the sensor file loader (plumb/sensor.hpp
+// fuzz/fuzz_sensor_json.cpp - the sensor file loader (plumb/sim/sensor.hpp
 // sensor_from_json, as simulate reads --sensor). A sensor it accepts is
 // written by sensor_to_json, which must read back to the same text. The input
 // is the file.
 #include <string>
 
+#include <plumb/sim/sensor.hpp>
+
 #include "fuzz_check.hpp"
-#include "plumb/sensor.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = plumb::fuzz::text_of(data, size);

@@ -1,11 +1,13 @@
 // fuzz/fuzz_table_json.cpp - the calibration table loader
-// (plumb/calibration_table.hpp table_from_json, as every command reads
+// (plumb/core/calibration_table.hpp table_from_json, as every command reads
 // TABLE.json). A table it accepts is written by table_to_json, which must
 // read back to the same text. The input is the file.
 #include <string>
 
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/io/table_file.hpp>
+
 #include "fuzz_check.hpp"
-#include "plumb/calibration_table.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = plumb::fuzz::text_of(data, size);

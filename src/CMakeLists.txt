@@ -1,63 +1,72 @@
-configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/plumb/version.hpp @ONLY)
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/plumb/core/version.hpp @ONLY)
 
 add_library(plumb
-  axes.cpp
-  block_stream.cpp
-  calibration_report.cpp
-  calibration_table.cpp
-  correction.cpp
-  cross_validation.cpp
-  csv.cpp
-  csv_blocks.cpp
-  digest.cpp
-  error.cpp
-  evaluation.cpp
-  frame_block.cpp
-  frames.cpp
-  hermite.cpp
-  input_file.cpp
-  json_reader.cpp
-  las.cpp
-  limits.cpp
-  linear_surface.cpp
-  model_run.cpp
-  node_grid.cpp
-  noise.cpp
-  noise_model.cpp
-  output_file.cpp
-  process.cpp
-  qc.cpp
-  random.cpp
-  residual_model.cpp
-  report_gnuplot.cpp
-  report_html.cpp
-  report_svg.cpp
-  row_locator.cpp
-  row_source.cpp
-  sensor.cpp
-  simulate.cpp
-  smoothing.cpp
-  spline_surface.cpp
-  text_escape.cpp
-  triangulation.cpp
-  well_log.cpp
+  core/axes.cpp
+  core/calibration_table.cpp
+  core/correction.cpp
+  core/correction_flags.cpp
+  core/cross_validation.cpp
+  core/error.cpp
+  core/evaluation.cpp
+  core/frame_block.cpp
+  core/hermite.cpp
+  core/limits.cpp
+  core/linear_surface.cpp
+  core/method.cpp
+  core/model_run.cpp
+  core/node_grid.cpp
+  core/noise.cpp
+  core/noise_model.cpp
+  core/qc.cpp
+  core/random.cpp
+  core/residual_fit.cpp
+  core/residual_model.cpp
+  core/row_locator.cpp
+  core/smoothing.cpp
+  core/spline_surface.cpp
+  core/text_escape.cpp
+  core/triangulation.cpp
+  io/block_stream.cpp
+  io/check_file.cpp
+  io/csv.cpp
+  io/csv_blocks.cpp
+  io/digest.cpp
+  io/frames.cpp
+  io/input_file.cpp
+  io/json_reader.cpp
+  io/las.cpp
+  io/model_run_file.cpp
+  io/noise_file.cpp
+  io/output_file.cpp
+  io/row_source.cpp
+  io/stand_file.cpp
+  io/table_file.cpp
+  io/well_log.cpp
+  sim/sensor.cpp
+  sim/simulate.cpp
+  report/calibration_report.cpp
+  report/process.cpp
+  report/report_gnuplot.cpp
+  report/report_html.cpp
+  report/report_svg.cpp
 )
 add_library(plumb::plumb ALIAS plumb)
 # The Monte Carlo kernel and the normal generator: OpenMP SIMD loops (no
 # OpenMP runtime) and sqrt without errno, so that they vectorize (docs/noise.md).
-set_source_files_properties(noise_model.cpp random.cpp PROPERTIES
+set_source_files_properties(core/noise_model.cpp core/random.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd;-fno-math-errno>")
-# The block kernel of the angles and the correction (plumb/frame_block.hpp):
+# The block kernel of the angles and the correction (plumb/core/frame_block.hpp):
 # OpenMP SIMD loops, selects that may be computed on both sides
 # (-fno-trapping-math: no floating-point exception is ever tested), and no
 # fused multiply-add, so that its |G|, |B|, unit readings and g . f are the
-# scalar path's bits (src/frame_block.cpp).
-set_source_files_properties(frame_block.cpp PROPERTIES
+# scalar path's bits (src/core/frame_block.cpp).
+set_source_files_properties(core/frame_block.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd;-fno-math-errno;-fno-trapping-math;-ffp-contract=off>")
 target_include_directories(plumb PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(plumb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(plumb PUBLIC cxx_std_20)
 target_compile_options(plumb PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
 # Eigen, Boost and nlohmann-json are header-only and used only inside src/: no
@@ -69,5 +78,9 @@ target_link_libraries(plumb PRIVATE fmt::fmt Threads::Threads OpenSSL::Crypto
   $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 set_target_properties(plumb PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(PLUMB_INSTALL)
-  install(FILES ${PROJECT_BINARY_DIR}/generated/plumb/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/plumb)
+  install(FILES ${PROJECT_BINARY_DIR}/generated/plumb/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/plumb/core)
 endif()
+# The library's private headers (src/<lib>/*.hpp), for the project's own
+# programs only: the tool, the tests, the benchmarks and the fuzzers.
+add_library(plumb_private_headers INTERFACE)
+target_include_directories(plumb_private_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})

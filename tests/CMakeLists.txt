@@ -10,7 +10,7 @@ add_library(plumb_test_support STATIC cli_runner.cpp browser_check.cpp)
 # suite's build CPU time (test_formats.cpp: 22.4 s at -O3, 9.7 s at -Og).
 set(plumb_test_optimization $<$<CXX_COMPILER_ID:GNU,Clang>:-Og>)
 target_compile_options(plumb_test_support PRIVATE ${plumb_test_optimization})
-target_link_libraries(plumb_test_support PUBLIC plumb::plumb PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(plumb_test_support PUBLIC plumb::plumb plumb_private_headers PRIVATE nlohmann_json::nlohmann_json)
 target_include_directories(plumb_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(plumb_test_support PRIVATE PLUMB_EXE="$<TARGET_FILE:plumb_cli>")
 add_dependencies(plumb_test_support plumb_cli)  # run_plumb runs it
@@ -65,7 +65,6 @@ plumb_test(test_simulate test_simulate.cpp)
 plumb_test(test_cli_simulate test_cli_simulate.cpp)
 plumb_test(test_csv test_csv.cpp)
 plumb_test(test_block_stream test_block_stream.cpp)
-target_include_directories(test_block_stream PRIVATE ${PROJECT_SOURCE_DIR}/src)  # line_scan.hpp
 plumb_test(test_cli_angles test_cli_angles.cpp)
 plumb_test(test_calibration_table test_calibration_table.cpp)
 plumb_test(test_formats test_formats.cpp)
@@ -248,12 +247,9 @@ if(PLUMB_BUILD_FIRMWARE_CROSS)  # the cross compiler is there; QEMU is not
                        -DPLUMB_BUILD_TESTS=ON -DPLUMB_BUILD_FIRMWARE_CROSS=ON -DPLUMB_QEMU_ARM=/nonexistent/qemu-system-arm)
 endif()
 plumb_test(test_evaluation test_evaluation.cpp)
-# The LAS reader and writer over the real LAS files in ../shared/data/las
-# (lasio's test files, MIT: read in place, never copied here).
-set(plumb_las_corpus "${PROJECT_SOURCE_DIR}/../shared/data/las")
-if(NOT IS_DIRECTORY "${plumb_las_corpus}")
-  message(FATAL_ERROR "tests/CMakeLists.txt: test_las needs the LAS corpus at ${plumb_las_corpus} (not found)")
-endif()
+# The LAS reader and writer over real LAS files: tests/data/las (lasio's test
+# files, MIT, copied unchanged; tests/data/las/README.md).
+set(plumb_las_corpus "${CMAKE_CURRENT_SOURCE_DIR}/data/las")
 plumb_test(test_las test_las.cpp)
 target_compile_definitions(test_las PRIVATE PLUMB_LAS_CORPUS="${plumb_las_corpus}")
 plumb_test(test_smoothing test_smoothing.cpp)
@@ -299,3 +295,8 @@ plumb_test(test_frame_block test_frame_block.cpp)
 plumb_test(test_cli_parallel test_cli_parallel.cpp SUITES CliParallelBytes CliParallelAwkward CliParallelDigits
            CliParallelErrors)
 target_compile_definitions(test_cli_parallel PRIVATE PLUMB_EXE="$<TARGET_FILE:plumb_cli>")
+# The four libraries' layering (core <- io <- sim <- report, no include cycle
+# between concepts), checked from the sources' #include lines, and the
+# checker's own cases: a deliberate violation of each rule it must catch.
+add_test(NAME layering COMMAND ${plumb_python_numpy} ${CMAKE_CURRENT_SOURCE_DIR}/layering/test_layers.py
+                               ${PROJECT_SOURCE_DIR})

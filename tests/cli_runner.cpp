@@ -15,7 +15,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "plumb/csv.hpp"
+#include <plumb/io/csv.hpp>
 
 extern char** environ;
 

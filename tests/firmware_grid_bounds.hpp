@@ -9,8 +9,8 @@
 #include <cstddef>
 #include <iterator>
 
-#include "plumb/angles.hpp"
-#include "plumb/correction.hpp"
+#include <plumb/core/angles.hpp>
+#include <plumb/core/correction.hpp>
 
 namespace plumb::test {
 

@@ -8,7 +8,7 @@
 // tool about its own axis. A reading is the earth vector in body axes, R^T v.
 // With this R the paper's toolface eq. (1) equals roll - 90 deg (worked out by
 // hand in docs/conventions.md), so the forward model is set by the toolface.
-// The simulator (src/simulate.cpp) builds its truth with the same rotation;
+// The simulator (src/sim/simulate.cpp) builds its truth with the same rotation;
 // tests/test_simulate.cpp holds it to a tool frame built from the angles'
 // definitions instead, without any rotation.
 #pragma once

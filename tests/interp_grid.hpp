@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "plumb/node_grid.hpp"
-#include "plumb/paper.hpp"
+#include <plumb/core/node_grid.hpp>
+#include <plumb/core/paper.hpp>
 
 namespace plumb::test {
 

@@ -1,13 +1,13 @@
 // tests/parameter_error.hpp - what a library call refuses: the library names a
 // bad parameter by its API name and speaks in quantities, never in flags
-// (plumb/error.hpp); the command line adds the flag.
+// (plumb/core/error.hpp); the command line adds the flag.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <string>
 
-#include "plumb/error.hpp"
+#include <plumb/core/error.hpp>
 
 namespace plumb::test {
 

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "plumb/paper.hpp"
-#include "plumb/report.hpp"
+#include <plumb/core/paper.hpp>
+#include <plumb/report/report.hpp>
 
 namespace plumb::test {
 

@@ -14,17 +14,19 @@
 #include <string>
 #include <vector>
 
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/cross_validation.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/evaluation.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/limits.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/residual_model.hpp"
-#include "plumb/sensor.hpp"
-#include "plumb/simulate.hpp"
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/cross_validation.hpp>
+#include <plumb/core/evaluation.hpp>
+#include <plumb/core/limits.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/core/residual_fit.hpp>
+#include <plumb/core/residual_model.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/sim/sensor.hpp>
+#include <plumb/sim/simulate.hpp>
+
+#include "io/input_file.hpp"
 
 namespace plumb {
 namespace {

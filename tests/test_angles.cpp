@@ -5,9 +5,10 @@
 #include <random>
 #include <vector>
 
+#include <plumb/core/angles.hpp>
+#include <plumb/core/circular.hpp>
+
 #include "forward_model.hpp"
-#include "plumb/angles.hpp"
-#include "plumb/circular.hpp"
 
 namespace plumb {
 namespace {
@@ -34,7 +35,8 @@ std::vector<Case> random_cases(unsigned seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> inc(0.01, 179.99), ang(0.0, 360.0), dip(-80.0, 80.0), mag(0.2, 5.0);
   std::vector<Case> cases;
-  for (int i = 0; i < kOrientations; ++i) cases.push_back({{inc(rng), ang(rng), ang(rng)}, dip(rng), mag(rng), mag(rng)});
+  for (int i = 0; i < kOrientations; ++i)
+    cases.push_back({{inc(rng), ang(rng), ang(rng)}, dip(rng), mag(rng), mag(rng)});
   return cases;
 }
 
@@ -99,9 +101,9 @@ TEST(AnglesRoundTrip, PrintedEquation3DoesNotRoundTrip) {
   const auto g = test::gravity_reading(o);
   const auto f = test::magnetic_reading(o, 60.0);
   auto printed = [&](double phi, double theta) {
-    return std::atan2(f.x() * std::sin(phi) + f.y() * std::cos(phi),
-                      f.x() * std::cos(theta) * std::cos(phi) - f.y() * std::cos(theta) * std::sin(phi) -
-                          f.z() * std::sin(theta));
+    return std::atan2(
+        f.x() * std::sin(phi) + f.y() * std::cos(phi),
+        f.x() * std::cos(theta) * std::cos(phi) - f.y() * std::cos(theta) * std::sin(phi) - f.z() * std::sin(theta));
   };
   const double theta = test::rad(o.inc_deg);
   const double as_printed = rad_to_deg(printed(test::rad(o.tf_deg), theta));

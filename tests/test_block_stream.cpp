@@ -1,4 +1,4 @@
-// process_blocks (plumb/block_stream.hpp) against the plain line-by-line
+// process_blocks (src/io/block_stream.hpp) against the plain line-by-line
 // reading of the same text (std::getline): every line given once, in order,
 // with its own number, whatever the block size and the number of threads;
 // errors surface in input order, with the output of the blocks before.
@@ -13,9 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "line_scan.hpp"  // src/: the block path's scans
-#include "plumb/block_stream.hpp"
-#include "plumb/error.hpp"
+#include <plumb/core/error.hpp>
+
+#include "io/block_stream.hpp"
+#include "io/line_scan.hpp"  // src/: the block path's scans
 
 namespace plumb {
 namespace {
@@ -181,7 +182,7 @@ TEST(BlockStream, AWriterErrorStopsTheRun) {
   EXPECT_EQ(writes, 3u);
 }
 
-// The scans of the block path (src/line_scan.hpp) against the same found
+// The scans of the block path (src/io/line_scan.hpp) against the same found
 // byte by byte: each line's end, commas and whether it is plain, over
 // random lines of digits, commas and the bytes that make a line not plain,
 // at every offset of a text (the last lines end within 16 bytes of it).

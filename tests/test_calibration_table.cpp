@@ -5,10 +5,13 @@
 #include <cmath>
 #include <sstream>
 
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/io/stand_file.hpp>
+#include <plumb/io/table_file.hpp>
+
 #include "forward_model.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/error.hpp"
-#include "plumb/paper.hpp"
 
 namespace plumb {
 namespace {

@@ -5,11 +5,12 @@
 #include <random>
 #include <sstream>
 
+#include <plumb/core/angles.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/io/csv.hpp>
+
 #include "cli_runner.hpp"
 #include "forward_model.hpp"
-#include "plumb/angles.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/paper.hpp"
 
 namespace plumb {
 namespace {

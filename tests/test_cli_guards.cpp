@@ -16,12 +16,14 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/error.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/noise_file.hpp>
+
 #include "cli_runner.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/noise.hpp"
-#include "plumb/process.hpp"
+#include "io/input_file.hpp"
+#include "report/process.hpp"
 
 namespace {
 

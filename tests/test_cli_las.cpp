@@ -23,10 +23,11 @@
 #include <utility>
 #include <vector>
 
+#include <plumb/core/error.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/las.hpp>
+
 #include "cli_runner.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/las.hpp"
 
 namespace {
 

@@ -2,7 +2,7 @@
 // keys (docs/formats.md), thread-count independence, NOISE.json feeding
 // model, a bad NOISE.json named down to the field, exit codes, and `plumb
 // noise` on the simulator's stationary record recovering the sensor model's
-// configured noise (docs/simulator.md, plumb/sensor.hpp).
+// configured noise (docs/simulator.md, plumb/sim/sensor.hpp).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -12,9 +12,10 @@
 #include <string>
 #include <utility>
 
+#include <plumb/core/paper.hpp>
+#include <plumb/sim/sensor.hpp>
+
 #include "cli_runner.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/sensor.hpp"
 
 namespace {
 

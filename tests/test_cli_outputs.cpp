@@ -27,9 +27,9 @@
 #include <vector>
 
 #include "cli_runner.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/process.hpp"
-#include "plumb/text_escape.hpp"
+#include "core/text_escape.hpp"
+#include "io/output_file.hpp"
+#include "report/process.hpp"
 
 namespace plumb::test {
 namespace {
@@ -534,9 +534,8 @@ TEST_F(CliOutputs, ASignalNearTheEndNeverEndsARunThatReplacedTheFile) {
     args = run;
     args.push_back(prev);
     const auto start = std::chrono::steady_clock::now();
-    const CliResult r = run_plumb_io(args, "", SIGTERM, [&] {
-      return std::chrono::steady_clock::now() - start >= std::chrono::milliseconds(at);
-    });
+    const CliResult r = run_plumb_io(
+        args, "", SIGTERM, [&] { return std::chrono::steady_clock::now() - start >= std::chrono::milliseconds(at); });
     if (r.signal == SIGTERM) {
       ++ended;
       EXPECT_EQ(read_file(prev), "previous\n");

@@ -28,13 +28,15 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/las.hpp>
+#include <plumb/io/table_file.hpp>
+
 #include "cli_runner.hpp"
 #include "forward_model.hpp"
-#include "plumb/angles.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/las.hpp"
 
 namespace {
 

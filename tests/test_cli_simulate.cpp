@@ -12,10 +12,11 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/angles.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/io/csv.hpp>
+
 #include "cli_runner.hpp"
-#include "plumb/angles.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/paper.hpp"
 
 namespace plumb {
 namespace {

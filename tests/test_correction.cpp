@@ -19,13 +19,15 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/io/table_file.hpp>
+#include <plumb/sim/simulate.hpp>
+
 #include "cli_runner.hpp"
 #include "forward_model.hpp"
-#include "plumb/angles.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/error.hpp"
-#include "plumb/simulate.hpp"
 
 namespace plumb {
 namespace {

@@ -1,5 +1,5 @@
 // The leave-out cross-validation of every correction method and the default
-// method it records (plumb/cross_validation.hpp): its numbers against closed
+// method it records (plumb/core/cross_validation.hpp): its numbers against closed
 // forms of the linear interpolation, the model alone against tables that the
 // simulator's forward model makes, with and without an error the model lacks,
 // the table file's default_method, and correct / evaluate using it.
@@ -10,12 +10,15 @@
 #include <numbers>
 #include <string>
 
+#include <plumb/core/cross_validation.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/core/residual_fit.hpp>
+#include <plumb/io/table_file.hpp>
+#include <plumb/sim/sensor.hpp>
+#include <plumb/sim/simulate.hpp>
+
 #include "cli_runner.hpp"
-#include "plumb/cross_validation.hpp"
-#include "plumb/error.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/sensor.hpp"
-#include "plumb/simulate.hpp"
 
 namespace plumb {
 namespace {

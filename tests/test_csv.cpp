@@ -11,11 +11,12 @@
 #include <sstream>
 #include <tuple>
 
+#include <plumb/core/error.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/frames.hpp>
+
 #include "cli_runner.hpp"
 #include "parameter_error.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/frames.hpp"
 
 namespace plumb::csv {
 namespace {

@@ -11,11 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include <plumb/core/model_run.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/io/model_run_file.hpp>
+
 #include "browser_check.hpp"
 #include "cli_runner.hpp"
-#include "plumb/model_run.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/process.hpp"
+#include "report/process.hpp"
 
 namespace plumb {
 namespace {

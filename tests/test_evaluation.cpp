@@ -1,4 +1,4 @@
-// The noise limit of the evaluation (plumb/evaluation.hpp): the error a
+// The noise limit of the evaluation (plumb/core/evaluation.hpp): the error a
 // perfect correction would leave, from the simulator's clean readings and from
 // the noise model. Truth: closed forms (the normal's mean |x| = sigma
 // sqrt(2/pi), the uniform's pi/2, the sensor's averaged sigma), a direct Monte
@@ -10,13 +10,14 @@
 #include <random>
 #include <sstream>
 
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/evaluation.hpp"
-#include "plumb/noise.hpp"
-#include "plumb/noise_model.hpp"
-#include "plumb/sensor.hpp"
-#include "plumb/simulate.hpp"
+#include <plumb/core/error.hpp>
+#include <plumb/core/evaluation.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/core/noise_model.hpp>
+#include <plumb/io/check_file.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/sim/sensor.hpp>
+#include <plumb/sim/simulate.hpp>
 
 namespace plumb {
 namespace {

@@ -22,18 +22,20 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/node_grid.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/core/triangulation.hpp>
+#include <plumb/io/table_file.hpp>
+
 #include "cli_runner.hpp"
 #include "firmware_grid_bounds.hpp"
 #include "firmware_header_table.h"
 #include "forward_model.hpp"
-#include "plumb/angles.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/digest.hpp"
-#include "plumb/error.hpp"
-#include "plumb/node_grid.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/triangulation.hpp"
+#include "io/digest.hpp"
 #include "plumb_fw.h"
 #include "plumb_fw_build.h"
 

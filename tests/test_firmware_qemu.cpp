@@ -20,14 +20,16 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/io/table_file.hpp>
+
 #include "cli_runner.hpp"
 #include "firmware_grid_bounds.hpp"
 #include "firmware_header_table.h"
-#include "plumb/angles.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/process.hpp"
 #include "plumb_fw.h"
+#include "report/process.hpp"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // plumb's JSON files, each written and read by one pair of functions beside
-// its concept: the calibration table (plumb/calibration_table.hpp), NOISE.json
-// (plumb/noise.hpp) and the model run (plumb/model_run.hpp). Each round-trips
+// its concept: the calibration table (plumb/core/calibration_table.hpp), NOISE.json
+// (plumb/core/noise.hpp) and the model run (plumb/core/model_run.hpp). Each round-trips
 // exactly (write -> read -> equal, and the text written again is the same),
 // and a missing key, a value of the wrong type or out of range (1e999) is a
 // DataError whose message names the file and the field.
@@ -13,10 +13,13 @@
 #include <sstream>
 #include <string>
 
-#include "plumb/calibration_table.hpp"
-#include "plumb/error.hpp"
-#include "plumb/model_run.hpp"
-#include "plumb/noise.hpp"
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/model_run.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/io/model_run_file.hpp>
+#include <plumb/io/noise_file.hpp>
+#include <plumb/io/table_file.hpp>
 
 namespace plumb {
 namespace {

@@ -1,4 +1,4 @@
-// The block kernel (plumb/frame_block.hpp) against the scalar path frame by
+// The block kernel (plumb/core/frame_block.hpp) against the scalar path frame by
 // frame: station_angles_block against station_angles, Corrector::correct_block
 // against Corrector::correct_reading (each tested against a rotation-matrix
 // forward model in test_angles.cpp / test_correction.cpp), for every method
@@ -33,13 +33,13 @@
 #include <utility>
 #include <vector>
 
-#include "plumb/angles.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/frame_block.hpp"
-#include "plumb/sensor.hpp"
-#include "plumb/simulate.hpp"
-#include "plumb/spline_surface.hpp"
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/frame_block.hpp>
+#include <plumb/core/spline_surface.hpp>
+#include <plumb/sim/sensor.hpp>
+#include <plumb/sim/simulate.hpp>
 
 namespace plumb {
 namespace {

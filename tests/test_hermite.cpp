@@ -1,4 +1,4 @@
-// 1-D makima / Hyman Hermite interpolation (plumb/hermite.hpp).
+// 1-D makima / Hyman Hermite interpolation (plumb/core/hermite.hpp).
 // Independent truth: Boost.Math's makima (Nick Thompson's implementation of
 // Moler 2019 with Akima's end rule), closed forms (lines, sinusoids), and the
 // defining property of Hyman's limit (monotone data stay monotone).
@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "plumb/error.hpp"
-#include "plumb/hermite.hpp"
+#include <plumb/core/error.hpp>
+#include <plumb/core/hermite.hpp>
 
 namespace {
 

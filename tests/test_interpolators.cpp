@@ -1,7 +1,7 @@
-// What the three table interpolators (plumb/triangulation.hpp,
-// plumb/spline_surface.hpp, plumb/linear_surface.hpp) share, as one typed
+// What the three table interpolators (plumb/core/triangulation.hpp,
+// plumb/core/spline_surface.hpp, plumb/core/linear_surface.hpp) share, as one typed
 // suite over all three, and the
-// validation of the node grid they share (plumb/node_grid.hpp). Independent
+// validation of the node grid they share (plumb/core/node_grid.hpp). Independent
 // truth: closed-form data (v = a + b ln theta, v = a + c phi, v = a + c /
 // sin theta), the node values themselves, each row's theta range, and a
 // toolface error computed directly from a biased accelerometer reading.
@@ -18,11 +18,12 @@
 #include <type_traits>
 #include <vector>
 
+#include <plumb/core/error.hpp>
+#include <plumb/core/linear_surface.hpp>
+#include <plumb/core/spline_surface.hpp>
+#include <plumb/core/triangulation.hpp>
+
 #include "interp_grid.hpp"
-#include "plumb/error.hpp"
-#include "plumb/linear_surface.hpp"
-#include "plumb/spline_surface.hpp"
-#include "plumb/triangulation.hpp"
 
 namespace {
 

@@ -11,8 +11,8 @@
 #include <set>
 #include <sstream>
 
-#include "plumb/error.hpp"
-#include "plumb/las.hpp"
+#include <plumb/core/error.hpp>
+#include <plumb/io/las.hpp>
 
 namespace plumb {
 namespace {

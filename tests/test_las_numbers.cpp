@@ -16,8 +16,8 @@
 #include <string_view>
 #include <vector>
 
-#include "plumb/error.hpp"
-#include "plumb/las.hpp"
+#include <plumb/core/error.hpp>
+#include <plumb/io/las.hpp>
 
 namespace plumb {
 namespace {

@@ -1,4 +1,4 @@
-// LasReader (plumb/las.hpp) on logs longer than its 1 MiB block: the depth
+// LasReader (plumb/io/las.hpp) on logs longer than its 1 MiB block: the depth
 // steps, their lines and their texts come out as the generator wrote them,
 // whatever falls on a block's edge (a CRLF cut between its two bytes, a
 // wrapped depth step, a CP1252 byte, lone CR line ends). The expected values
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "plumb/error.hpp"
-#include "plumb/las.hpp"
+#include <plumb/core/error.hpp>
+#include <plumb/io/las.hpp>
 
 namespace plumb {
 namespace {

@@ -1,4 +1,4 @@
-// The linear surface's own properties (plumb/linear_surface.hpp); what it
+// The linear surface's own properties (plumb/core/linear_surface.hpp); what it
 // shares with the other interpolators is in test_interpolators.cpp. Truth:
 // closed forms exactly linear in the interpolation variables (toolface along
 // the rows, ln theta or 1 / sin theta across them), and each row's nodes
@@ -10,10 +10,11 @@
 #include <random>
 #include <vector>
 
+#include <plumb/core/correction.hpp>
+#include <plumb/core/linear_surface.hpp>
+#include <plumb/core/triangulation.hpp>
+
 #include "interp_grid.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/linear_surface.hpp"
-#include "plumb/triangulation.hpp"
 
 namespace {
 

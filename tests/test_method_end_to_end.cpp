@@ -9,9 +9,10 @@
 #include <numbers>
 #include <sstream>
 
+#include <plumb/core/paper.hpp>
+#include <plumb/io/csv.hpp>
+
 #include "cli_runner.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/paper.hpp"
 
 namespace plumb {
 namespace {

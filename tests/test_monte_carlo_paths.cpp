@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "plumb/noise_model.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/random.hpp"
+#include <plumb/core/noise_model.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/core/random.hpp>
 
 namespace {
 
@@ -21,7 +21,7 @@ constexpr double pi = std::numbers::pi;
 constexpr double kBoxMullerTolerance = 1e-6;  // relative to the radius r; float's eps is 6e-8
 constexpr double kWideVsReference = 1e-9;     // same draws, polynomial atan2 vs std::atan2: rounding only
 
-/// Normal `counter` of stream `key` as src/random.cpp lays it out, in double:
+/// Normal `counter` of stream `key` as src/core/random.cpp lays it out, in double:
 /// block b = counter / 32 holds words 16 b .. 16 b + 15; lane l < 16 is the
 /// cosine of word 16 b + l, lane l >= 16 the sine of word 16 b + l - 16.
 /// u1 is rebuilt exactly as the generator rounds it (float(k) + 1/4) 2^-31,

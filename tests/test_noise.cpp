@@ -12,10 +12,11 @@
 #include <sstream>
 #include <vector>
 
-#include "plumb/error.hpp"
-#include "plumb/noise.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/random.hpp"
+#include <plumb/core/error.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/core/random.hpp>
+#include <plumb/io/noise_file.hpp>
 
 namespace {
 
@@ -278,7 +279,8 @@ TEST(NoiseReport, ForeignJsonIsADataError) {
   EXPECT_THROW(plumb::parse_noise_json(a, "x.json"), plumb::DataError);
   std::istringstream b("{not json");
   EXPECT_THROW(plumb::parse_noise_json(b, "x.json"), plumb::DataError);
-  std::istringstream c(R"({"schema":"plumb.noise","version":1,"average":100,"accelerometer":{"sigma":[1,2],"mean":[0,0,1]}})");
+  std::istringstream c(
+      R"({"schema":"plumb.noise","version":1,"average":100,"accelerometer":{"sigma":[1,2],"mean":[0,0,1]}})");
   EXPECT_THROW(plumb::parse_noise_json(c, "x.json"), plumb::DataError);
 }
 

@@ -7,11 +7,12 @@
 #include <numbers>
 #include <vector>
 
+#include <plumb/core/error.hpp>
+#include <plumb/core/noise_model.hpp>
+#include <plumb/core/paper.hpp>
+
 #include "forward_model.hpp"
 #include "parameter_error.hpp"
-#include "plumb/error.hpp"
-#include "plumb/noise_model.hpp"
-#include "plumb/paper.hpp"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include <string>
 
 #include "cli_runner.hpp"
-#include "plumb/process.hpp"
+#include "report/process.hpp"
 
 namespace {
 

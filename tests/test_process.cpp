@@ -1,4 +1,4 @@
-// The process runner (plumb/process.hpp): input in, output and error out
+// The process runner (src/report/process.hpp): input in, output and error out
 // whole, exit status and signal, programs that cannot run, a child that does
 // not read its input, interrupted system calls, and no descriptor left open.
 // The programs are POSIX sh, cat, true and head.
@@ -13,8 +13,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "plumb/error.hpp"
-#include "plumb/process.hpp"
+#include <plumb/core/error.hpp>
+
+#include "report/process.hpp"
 
 namespace plumb {
 namespace {

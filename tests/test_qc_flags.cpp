@@ -1,4 +1,4 @@
-// The per-frame QC flags gtotal_off, btotal_off, dip_off (plumb/qc.hpp):
+// The per-frame QC flags gtotal_off, btotal_off, dip_off (plumb/core/qc.hpp):
 // frames of a tool oriented by rotation matrices (tests/forward_model.hpp),
 // clean or with |G|, |B| or the dip perturbed, through the library and
 // through `plumb angles` / `plumb correct` on both of their paths.
@@ -12,12 +12,13 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/correction.hpp>
+#include <plumb/core/frame_block.hpp>
+#include <plumb/core/qc.hpp>
+
 #include "cli_runner.hpp"
 #include "forward_model.hpp"
 #include "parameter_error.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/frame_block.hpp"
-#include "plumb/qc.hpp"
 
 namespace plumb {
 namespace {

@@ -1,9 +1,9 @@
-// Tests of the report renderer (plumb/report.hpp): structure of the HTML,
+// Tests of the report renderer (plumb/report/report.hpp): structure of the HTML,
 // escaping, ids, whole-or-nothing output, and that gnuplot really drew each
 // figure (SVG <path> elements). Truth here is the input data and HTML's
 // rules; the browser test (test_report_browser.cpp) checks the page renders.
 // At the end, the calibration report's figure and table builders
-// (plumb/calibration_report.hpp) on hand-made data.
+// (plumb/report/calibration_report.hpp) on hand-made data.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,12 +15,15 @@
 #include <set>
 #include <string>
 
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/residual_fit.hpp>
+#include <plumb/core/residual_model.hpp>
+#include <plumb/io/table_file.hpp>
+#include <plumb/report/calibration_report.hpp>
+#include <plumb/report/report.hpp>
+
 #include "cli_runner.hpp"
-#include "plumb/calibration_report.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/error.hpp"
-#include "plumb/report.hpp"
-#include "plumb/residual_model.hpp"
 #include "report_fixture.hpp"
 
 namespace {
@@ -347,7 +350,7 @@ TEST(ReportOutput, GnuplotErrorMessageIsQuoted) {
 }
 
 // ---------------------------------------------------------------- the calibration report's parts
-// Each builder of plumb/calibration_report.hpp gets what its figure or table
+// Each builder of plumb/report/calibration_report.hpp gets what its figure or table
 // shows; the truth here is hand-made data and hand-computed means.
 
 namespace parts {

@@ -10,9 +10,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include <plumb/report/report.hpp>
+
 #include "browser_check.hpp"
 #include "cli_runner.hpp"
-#include "plumb/report.hpp"
 #include "report_fixture.hpp"
 
 namespace {

@@ -1,6 +1,6 @@
-// The residual-error model (plumb/residual_model.hpp, docs/model.md) against
+// The residual-error model (plumb/core/residual_model.hpp, docs/model.md) against
 // independent truth: the simulator's forward model (rotation matrices and the
-// sensor's error terms, src/simulate.cpp) and the sensor's known errors.
+// sensor's error terms, src/sim/simulate.cpp) and the sensor's known errors.
 //
 // Truth of the parameters, derived from the simulator's accelerometer
 // a = (I + diag s)(I + M) u + b (normalized units) with u the true unit
@@ -20,13 +20,15 @@
 #include <string>
 #include <vector>
 
-#include "plumb/angles.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/error.hpp"
-#include "plumb/limits.hpp"
-#include "plumb/residual_model.hpp"
-#include "plumb/simulate.hpp"
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/limits.hpp>
+#include <plumb/core/residual_fit.hpp>
+#include <plumb/core/residual_model.hpp>
+#include <plumb/io/table_file.hpp>
+#include <plumb/sim/simulate.hpp>
 
 namespace plumb {
 namespace {

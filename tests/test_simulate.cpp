@@ -1,4 +1,4 @@
-// The virtual inclinometer (plumb/sensor.hpp, plumb/simulate.hpp): its truth
+// The virtual inclinometer (plumb/sim/sensor.hpp, plumb/sim/simulate.hpp): its truth
 // checked against the tool frame built from the definitions of the angles
 // (no rotation matrix) and through the independent angle kernel; noise
 // checked against configured and published sigmas with confidence bounds;
@@ -17,12 +17,13 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/angles.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/sim/sensor.hpp>
+#include <plumb/sim/simulate.hpp>
+
 #include "parameter_error.hpp"
-#include "plumb/angles.hpp"
-#include "plumb/error.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/sensor.hpp"
-#include "plumb/simulate.hpp"
 
 namespace plumb {
 namespace {

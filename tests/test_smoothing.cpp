@@ -1,5 +1,5 @@
-// The moving circular mean of corrected curves (plumb/smoothing.hpp), the
-// frame count chosen by inclination (AutoAverage, plumb/frames.hpp), and both
+// The moving circular mean of corrected curves (plumb/core/smoothing.hpp), the
+// frame count chosen by inclination (AutoAverage, plumb/io/frames.hpp), and both
 // through `plumb correct --smooth M --average auto`. Truth: the 1/sqrt(M)
 // reduction of independent noise, closed-form means of constant and linear
 // sequences, and hand-counted frame sizes.
@@ -13,12 +13,13 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/angles.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/smoothing.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/frames.hpp>
+
 #include "cli_runner.hpp"
-#include "plumb/angles.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/frames.hpp"
-#include "plumb/smoothing.hpp"
 
 namespace {
 

@@ -14,10 +14,12 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/io/table_file.hpp>
+
 #include "cli_runner.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/digest.hpp"
-#include "plumb/error.hpp"
+#include "io/digest.hpp"
 
 namespace plumb {
 namespace {

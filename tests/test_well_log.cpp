@@ -1,4 +1,4 @@
-// A log read as rows and written back (plumb/well_log.hpp): formats by name
+// A log read as rows and written back (plumb/io/well_log.hpp): formats by name
 // and content, triad units, the default curve mnemonics, NULL rows, frames
 // over a LAS file, and the writers. Expected values come from the unit
 // definitions (1 ft = 0.3048 m, g0 = 9.80665 m/s^2, 1 G = 1e-4 T, exact by
@@ -9,11 +9,12 @@
 #include <cmath>
 #include <sstream>
 
+#include <plumb/core/error.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/frames.hpp>
+#include <plumb/io/well_log.hpp>
+
 #include "parameter_error.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/frames.hpp"
-#include "plumb/well_log.hpp"
 
 namespace plumb {
 namespace {

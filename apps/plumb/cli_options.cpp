@@ -11,9 +11,11 @@
 #include <iostream>
 #include <vector>
 
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/text_escape.hpp"
+#include <plumb/core/error.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/table_file.hpp>
+
+#include "core/text_escape.hpp"
 
 namespace plumb::cli {
 

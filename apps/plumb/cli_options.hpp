@@ -5,8 +5,9 @@
 #include <cstdint>
 #include <string>
 
-#include "plumb/angles.hpp"
-#include "plumb/calibration_table.hpp"
+#include <plumb/core/angles.hpp>
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/io/table_file.hpp>
 
 namespace plumb::cli {
 

@@ -3,13 +3,14 @@
 #include <memory>
 #include <string>
 
+#include <plumb/core/correction.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/frames.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "io/output_file.hpp"
 #include "log_io.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/frames.hpp"
-#include "plumb/output_file.hpp"
 
 namespace plumb::cli {
 

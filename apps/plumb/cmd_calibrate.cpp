@@ -10,18 +10,22 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/cross_validation.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/limits.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/core/residual_fit.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/stand_file.hpp>
+#include <plumb/io/table_file.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/cross_validation.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/digest.hpp"
-#include "plumb/error.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/limits.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/text_escape.hpp"
+#include "core/text_escape.hpp"
+#include "io/digest.hpp"
+#include "io/input_file.hpp"
 
 namespace plumb::cli {
 
@@ -60,7 +64,7 @@ void run_calibrate(const CalibrateOptions& o) {
     table.limits =
         noise_limits(table, parse_triple("--sigma", o.sigma), parse_triple("--mu", o.mu), *o.inc_accuracy_deg);
 
-  // Every method's leave-out cross-validation, and the default it gives (plumb/cross_validation.hpp).
+  // Every method's leave-out cross-validation, and the default it gives (plumb/core/cross_validation.hpp).
   const MethodComparison cmp = compare_methods(table, below);
   table.default_method = cmp.default_method;
   write_table_file(o.output, table);

@@ -11,16 +11,17 @@
 #include <iostream>
 #include <memory>
 
+#include <plumb/core/correction.hpp>
+#include <plumb/core/cross_validation.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/smoothing.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/frames.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "io/output_file.hpp"
 #include "log_io.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/cross_validation.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/frames.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/smoothing.hpp"
 
 namespace plumb::cli {
 

@@ -11,23 +11,27 @@
 #include <iostream>
 #include <memory>
 
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/cross_validation.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/evaluation.hpp>
+#include <plumb/core/limits.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/io/check_file.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/noise_file.hpp>
+#include <plumb/io/table_file.hpp>
+#include <plumb/sim/sensor.hpp>
+#include <plumb/sim/simulate.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/cross_validation.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/evaluation.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/limits.hpp"
-#include "plumb/noise.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/process.hpp"
-#include "plumb/sensor.hpp"
-#include "plumb/simulate.hpp"
-#include "plumb/text_escape.hpp"
+#include "core/text_escape.hpp"
+#include "io/input_file.hpp"
+#include "io/output_file.hpp"
+#include "report/process.hpp"
 
 namespace plumb::cli {
 

@@ -11,16 +11,19 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include <plumb/core/cross_validation.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/evaluation.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/io/check_file.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/noise_file.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
-#include "plumb/cross_validation.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/evaluation.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/noise.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/text_escape.hpp"
+#include "core/text_escape.hpp"
+#include "io/input_file.hpp"
+#include "io/output_file.hpp"
 
 namespace plumb::cli {
 

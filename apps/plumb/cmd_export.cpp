@@ -23,16 +23,18 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/residual_model.hpp>
+#include <plumb/core/version.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/table_file.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
-#include "plumb/calibration_table.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/digest.hpp"
-#include "plumb/error.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/residual_model.hpp"
-#include "plumb/version.hpp"
+#include "io/digest.hpp"
+#include "io/output_file.hpp"
 #include "plumb_fw_build.h"
 
 namespace plumb::cli {

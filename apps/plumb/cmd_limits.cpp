@@ -7,14 +7,17 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include <plumb/core/error.hpp>
+#include <plumb/core/limits.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/noise_file.hpp>
+#include <plumb/io/table_file.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/limits.hpp"
-#include "plumb/noise.hpp"
-#include "plumb/text_escape.hpp"
+#include "core/text_escape.hpp"
+#include "io/input_file.hpp"
 
 namespace plumb::cli {
 

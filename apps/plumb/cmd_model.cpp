@@ -3,7 +3,7 @@
 //   [--threads N] [--azi DEG] [--dip DEG] [--mag-sigma SX,SY,SZ] [--json] [-o OUT.csv]
 // How the primary converters' noise spreads into toolface, inclination and
 // azimuth, per inclination, averaged over toolface (paper Figs. 1-2;
-// docs/noise.md). The run and its JSON: plumb/model_run.hpp.
+// docs/noise.md). The run and its JSON: plumb/core/model_run.hpp.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -14,14 +14,17 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/error.hpp>
+#include <plumb/core/model_run.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/model_run_file.hpp>
+#include <plumb/io/noise_file.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/model_run.hpp"
-#include "plumb/noise.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/text_escape.hpp"
+#include "core/text_escape.hpp"
+#include "io/output_file.hpp"
 
 namespace plumb::cli {
 

@@ -1,6 +1,6 @@
 // plumb noise IN.csv [--average N] [--period S] [--json] [-o NOISE.json]
 // Noise of the primary converters from a stationary record (paper eq. 4;
-// docs/noise.md). NOISE.json is written by plumb/noise.hpp.
+// docs/noise.md). NOISE.json is written by plumb/core/noise.hpp.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -9,14 +9,16 @@
 #include <sstream>
 #include <string>
 
+#include <plumb/core/error.hpp>
+#include <plumb/core/noise.hpp>
+#include <plumb/core/paper.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/noise_file.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/noise.hpp"
-#include "plumb/paper.hpp"
-#include "plumb/text_escape.hpp"
+#include "core/text_escape.hpp"
+#include "io/input_file.hpp"
 
 namespace plumb::cli {
 

@@ -5,10 +5,11 @@
 #include <iostream>
 #include <memory>
 
+#include <plumb/report/calibration_report.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
-#include "plumb/calibration_report.hpp"
-#include "plumb/text_escape.hpp"
+#include "core/text_escape.hpp"
 
 namespace plumb::cli {
 

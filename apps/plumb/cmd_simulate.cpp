@@ -1,6 +1,6 @@
 // plumb simulate stand|check|stationary|survey|sensor [--sensor FILE.json]
 //                [--seed N] [--ideal] [-o OUT]
-// A virtual inclinometer (plumb/sensor.hpp, plumb/simulate.hpp) writes the
+// A virtual inclinometer (plumb/sim/sensor.hpp, plumb/sim/simulate.hpp) writes the
 // files the rest of plumb reads (docs/simulator.md, docs/formats.md).
 #include <fmt/format.h>
 
@@ -10,14 +10,15 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/error.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/sim/sensor.hpp>
+#include <plumb/sim/simulate.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/error.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/sensor.hpp"
-#include "plumb/simulate.hpp"
+#include "io/input_file.hpp"
+#include "io/output_file.hpp"
 
 namespace plumb::cli {
 

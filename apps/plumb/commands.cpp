@@ -2,8 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <plumb/core/version.hpp>
+
 #include "cli_options.hpp"
-#include "plumb/version.hpp"
 
 namespace plumb::cli {
 

@@ -13,12 +13,13 @@
 #include <thread>
 #include <vector>
 
+#include <plumb/core/correction.hpp>
+#include <plumb/core/error.hpp>
+
 #include "cli_options.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/csv_blocks.hpp"
-#include "plumb/error.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/text_escape.hpp"
+#include "core/text_escape.hpp"
+#include "io/csv_blocks.hpp"
+#include "io/input_file.hpp"
 
 namespace plumb::cli {
 

@@ -10,15 +10,16 @@
 #include <string>
 #include <vector>
 
-#include "plumb/angles.hpp"
-#include "plumb/correction.hpp"
-#include "plumb/csv.hpp"
-#include "plumb/frame_text.hpp"
-#include "plumb/frames.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/qc.hpp"
-#include "plumb/well_log.hpp"
+#include <plumb/core/angles.hpp>
+#include <plumb/core/correction.hpp>
+#include <plumb/core/qc.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/frames.hpp>
+#include <plumb/io/well_log.hpp>
+
+#include "io/frame_text.hpp"
+#include "io/input_file.hpp"
+#include "io/output_file.hpp"
 
 namespace plumb::cli {
 
@@ -28,7 +29,7 @@ struct LogOptions {
   std::string suffix;                 ///< appended to every LAS mnemonic plumb writes
   int digits = default_angle_digits;  ///< --digits: decimals of the angles written
   unsigned threads = 0;               ///< --threads; 0: the machine's hardware threads
-  FrameQc qc;                         ///< --b-total, --dip and the tolerances (plumb/qc.hpp)
+  FrameQc qc;                         ///< --b-total, --dip and the tolerances (plumb/core/qc.hpp)
   std::string g_total;                ///< --g-total: a number, or "stand" (correct: the table's stand |G|)
 };
 
@@ -97,7 +98,7 @@ void append_frame_text(std::vector<std::string>& text, const AnglesBlock& b, std
 void compute_frame(const Frame& frame, const Corrector* corrector, const FrameQc& qc, const FrameReader& frames,
                    TriadBlock& block, AnglesBlock& results);
 
-/// The QC expectations of a run (plumb/qc.hpp): o.qc with |G| from
+/// The QC expectations of a run (plumb/core/qc.hpp): o.qc with |G| from
 /// --g-total, a number or `stand`: the table's stand |G| (`table`, for
 /// correct; a UsageError without one, a DataError naming the table when it
 /// records none or the input when a LAS log's gravity unit makes it

@@ -6,7 +6,7 @@
 // (a full disk, /dev/full) is exit 1 like any other output's, and then no
 // output file is replaced: the renames of the outputs are the last step.
 // SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ remove the temporary files of
-// unfinished outputs (plumb/output_file.hpp).
+// unfinished outputs (src/io/output_file.hpp).
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <exception>
@@ -14,13 +14,14 @@
 #include <new>
 #include <string>
 
+#include <plumb/core/error.hpp>
+
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "core/text_escape.hpp"
+#include "io/input_file.hpp"
+#include "io/output_file.hpp"
 #include "parameter_flags.hpp"
-#include "plumb/error.hpp"
-#include "plumb/input_file.hpp"
-#include "plumb/output_file.hpp"
-#include "plumb/text_escape.hpp"
 
 namespace {
 
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
   plumb::remove_temp_files_on_signals();
   plumb::StandardOutput standard_output;
   // The file outputs are renamed into place last, once the command and its
-  // standard output have succeeded (plumb/output_file.hpp): a failure
+  // standard output have succeeded (src/io/output_file.hpp): a failure
   // anywhere, standard output included, leaves every existing file as it was.
   plumb::HeldOutputs outputs;
   const int code = run(argc, argv);

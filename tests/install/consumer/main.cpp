@@ -1,10 +1,10 @@
 // Uses the installed library: toolface of a known reading, and a CSV number.
-#include <plumb/angles.hpp>
-#include <plumb/csv.hpp>
-#include <plumb/version.hpp>
-
 #include <cmath>
 #include <cstdio>
+
+#include <plumb/core/angles.hpp>
+#include <plumb/core/version.hpp>
+#include <plumb/io/csv.hpp>
 
 int main() {
   const auto tf = plumb::toolface_rad(plumb::Vec3<double>{1.0, 0.0, 1.0});  // atan2(1, 0) = 90 deg

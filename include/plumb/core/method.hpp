@@ -1,0 +1,45 @@
+// plumb/core/method.hpp - the correction methods: the one table of them that
+// parsing, help texts, error messages, cross-validation and the evaluation
+// follow (docs/interpolation.md, docs/model.md).
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+
+namespace plumb {
+
+/// spline: Hyman-limited makima (plumb/core/spline_surface.hpp);
+/// triangulation: planes of a fixed triangulation
+/// (plumb/core/triangulation.hpp); linear: linear along each row and across
+/// rows (plumb/core/linear_surface.hpp); model: the absolute correction of
+/// the physical residual-error model (plumb/core/residual_model.hpp,
+/// docs/model.md) plus the table's gated residual after it, interpolated by
+/// the spline surface.
+enum class InterpolationMethod { spline, triangulation, linear, model };
+
+/// One correction method: what the command line calls it, what it does, how
+/// it is built from a table, and whether the firmware corrector has it.
+struct MethodInfo {
+  InterpolationMethod method;
+  const char* name;         ///< its name in options, files and outputs
+  const char* description;  ///< one line for help texts
+  const char* built_from;   ///< what Corrector builds from the table
+  bool interpolates;        ///< an interpolator of the table's dphi (false: the model's absolute correction)
+  bool firmware;            ///< plumb export can carry it to the C corrector (docs/firmware.md)
+};
+
+/// Every method, in the order help texts and error messages list them.
+extern const std::array<MethodInfo, 4> methods;
+
+/// The method's entry of `methods`.
+const MethodInfo& method_info(InterpolationMethod m);
+/// "spline", "triangulation", "linear" or "model"; ParameterError("method") otherwise.
+InterpolationMethod parse_method(std::string_view text);
+const char* method_name(InterpolationMethod m);
+/// The names of the methods, "spline, triangulation, linear or model" (with
+/// `last` "or"), or joined by `separator` alone when `last` is empty
+/// ("spline|triangulation|linear|model").
+std::string method_names(std::string_view separator = ", ", std::string_view last = " or ");
+
+}  // namespace plumb

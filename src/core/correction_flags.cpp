@@ -1,0 +1,32 @@
+// The flag bits of a corrected row; see plumb/core/correction_flags.hpp.
+#include <plumb/core/correction_flags.hpp>
+
+namespace plumb {
+
+const std::array<CorrectionFlagInfo, 11> correction_flags{{
+    {CorrectionFlag::corrected, "corrected", "inside the table, the toolface correction interpolated and applied"},
+    {CorrectionFlag::extrapolated, "extrapolated",
+     "below the table's lowest row, the correction extrapolated and applied"},
+    {CorrectionFlag::passed_through, "passed_through",
+     "above the reference row (or --max-inc), the toolface unchanged"},
+    {CorrectionFlag::dead_zone, "dead_zone", "below theta_lim (eq. 7), values present but not trustworthy"},
+    {CorrectionFlag::below_min, "below_min", "below theta_min (eq. 9), the correction is below the noise"},
+    {CorrectionFlag::vertical, "vertical", "no toolface at all (x = y = 0)"},
+    {CorrectionFlag::no_magnetic, "no_magnetic", "no magnetometer reading, no azimuth"},
+    {CorrectionFlag::null_input, "null_input", "a triad value of the row is NULL: what it needs is NULL too"},
+    {CorrectionFlag::gtotal_off, "gtotal_off", "|G| outside the tolerance of its expected value (--g-total, --g-tol)"},
+    {CorrectionFlag::btotal_off, "btotal_off", "|B| outside the tolerance of its expected value (--b-total, --b-tol)"},
+    {CorrectionFlag::dip_off, "dip_off", "the magnetic dip outside the tolerance of its expected value (--dip)"},
+}};
+
+std::string correction_flag_words(unsigned flags) {
+  std::string out;
+  for (const CorrectionFlagInfo& f : correction_flags) {
+    if (!(flags & unsigned(f.flag))) continue;
+    if (!out.empty()) out += '|';
+    out += f.word;
+  }
+  return out;
+}
+
+}  // namespace plumb

@@ -1,0 +1,338 @@
+// Validation on check positions; see plumb/core/evaluation.hpp.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+#include <plumb/core/error.hpp>
+#include <plumb/core/evaluation.hpp>
+#include <plumb/core/noise_model.hpp>
+
+namespace plumb {
+
+namespace {
+
+double mean_abs_normal_factor() { return std::sqrt(2.0 / std::numbers::pi); }
+
+}  // namespace
+
+AveragedSigma sigma_for_average(const TriadNoise& triad, std::size_t n, const std::string& file) {
+  if (n == 0) throw ParameterError("n", "the number of raw samples averaged must be at least 1, got 0");
+  std::vector<SweepPoint> sweep = triad.sweep;
+  if (sweep.empty()) throw DataError(file, 0, "the noise record has no averaging sweep");
+  std::sort(sweep.begin(), sweep.end(), [](const auto& a, const auto& b) { return a.average < b.average; });
+  const auto vec = [](const std::array<double, 3>& s) { return Vec3<double>{s[0], s[1], s[2]}; };
+  const auto white = [&](const SweepPoint& p) {
+    const double f = std::sqrt(static_cast<double>(p.average) / static_cast<double>(n));
+    return AveragedSigma{Vec3<double>{p.sigma[0] * f, p.sigma[1] * f, p.sigma[2] * f},
+                         fmt::format("white-noise extrapolation from N = {}", p.average)};
+  };
+  if (n < sweep.front().average) return white(sweep.front());
+  if (n > sweep.back().average) return white(sweep.back());
+  for (std::size_t k = 0; k < sweep.size(); ++k) {
+    if (sweep[k].average == n) return {vec(sweep[k].sigma), "sweep"};
+    if (sweep[k].average > n) {
+      const SweepPoint &a = sweep[k - 1], &b = sweep[k];
+      const double t = std::log(double(n) / double(a.average)) / std::log(double(b.average) / double(a.average));
+      std::array<double, 3> s{};
+      for (int i = 0; i < 3; ++i)
+        s[i] = std::exp(std::log(a.sigma[i]) + t * (std::log(b.sigma[i]) - std::log(a.sigma[i])));
+      return {vec(s), fmt::format("interpolated in the sweep between N = {} and {}", a.average, b.average)};
+    }
+  }
+  return white(sweep.back());  // not reached
+}
+
+namespace {
+
+/// The sigma of each position's mean reading, and a note on how it was found.
+struct PositionSigma {
+  std::vector<Vec3<double>> accel;
+  std::vector<std::optional<Vec3<double>>> mag;
+  std::vector<std::size_t> samples;
+  std::string note;
+};
+
+PositionSigma position_sigmas(const std::vector<CheckPosition>& checks, const CheckNoiseModel& noise,
+                              const std::string& file) {
+  PositionSigma out;
+  if (noise.sigma.has_value() == noise.record.has_value())
+    throw ParameterError("noise", "give exactly one of a sigma and a noise record for the noise limit");
+  if (noise.sigma) {
+    out.accel.assign(checks.size(), *noise.sigma);
+    out.mag.assign(checks.size(), noise.mag_sigma);
+    out.samples.assign(checks.size(), 0);
+    out.note =
+        fmt::format("sigma given for the check positions' mean readings: {:.4g}, {:.4g}, {:.4g}{}", noise.sigma->x,
+                    noise.sigma->y, noise.sigma->z, noise.mag_sigma ? "" : "; magnetometer noise-free");
+    return out;
+  }
+  const NoiseReport& rec = *noise.record;
+  std::size_t row_samples = rec.average;
+  std::string row_how = fmt::format("assumed frames of the record's N = {} (no t column)", rec.average);
+  if (noise.row_samples) {
+    if (*noise.row_samples == 0) throw ParameterError("row_samples", "raw samples per row must be at least 1, got 0");
+    row_samples = *noise.row_samples;
+    row_how = "given";
+  } else if (!checks.empty() && checks.front().row_step_s && *checks.front().row_step_s > 0) {
+    const double step = *checks.front().row_step_s;
+    row_samples = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(step / rec.period_s)));
+    row_how = fmt::format("row step {:.6g} s / record period {:.6g} s", step, rec.period_s);
+  }
+  // A position's mean of n raw samples whose sd falls outside the noise sd's
+  // range (or n beyond 64 bits): the option's error when --row-samples set
+  // row_samples, else the check file's (its rows' time step).
+  const auto refuse_row_samples = [&](const std::string& what) {
+    if (noise.row_samples) throw ParameterError("row_samples", what);
+    throw DataError(file, 0, what + " (" + row_how + ")");
+  };
+  std::map<std::size_t, std::pair<AveragedSigma, std::optional<AveragedSigma>>> cache;
+  for (const auto& c : checks) {
+    const std::size_t rows = std::max<std::size_t>(1, c.rows);
+    if (row_samples > SIZE_MAX / rows)
+      refuse_row_samples(
+          fmt::format("{} raw samples per check row x {} rows of a position is beyond 64 bits", row_samples, rows));
+    const std::size_t n = rows * row_samples;
+    auto it = cache.find(n);
+    if (it == cache.end()) {
+      std::optional<AveragedSigma> m;
+      if (rec.mag) m = sigma_for_average(*rec.mag, n, file);
+      it = cache.emplace(n, std::make_pair(sigma_for_average(rec.accel, n, file), m)).first;
+      for (const AveragedSigma* s : {&it->second.first, it->second.second ? &*it->second.second : nullptr})
+        if (s)
+          for (double v : {s->sigma.x, s->sigma.y, s->sigma.z})
+            if (const std::string problem = noise_sd_problem(v); !problem.empty())
+              refuse_row_samples(
+                  fmt::format("{} raw samples per check row x {} rows make the sd of a position's "
+                              "mean {:.3g}: the noise sd {}",
+                              row_samples, rows, v, problem));
+    }
+    out.accel.push_back(it->second.first.sigma);
+    out.mag.push_back(it->second.second ? std::optional<Vec3<double>>(it->second.second->sigma) : std::nullopt);
+    out.samples.push_back(n);
+  }
+  std::string per_n;
+  for (const auto& [n, s] : cache)
+    per_n += fmt::format("{}N = {} ({} rows x {}): sigma {:.4g}, {:.4g}, {:.4g} ({})", per_n.empty() ? "" : "; ", n,
+                         n / row_samples, row_samples, s.first.sigma.x, s.first.sigma.y, s.first.sigma.z, s.first.how);
+  out.note = fmt::format("noise record {}: raw samples per check row {} ({}); {}{}", rec.source, row_samples, row_how,
+                         per_n, rec.mag ? "" : "; magnetometer noise-free (the record has none)");
+  return out;
+}
+
+ErrorStats stats_of(const std::vector<double>& abs_values) {
+  ErrorStats s;
+  for (double v : abs_values) {
+    s.mean += v;
+    s.max = std::max(s.max, v);
+  }
+  if (!abs_values.empty()) s.mean /= static_cast<double>(abs_values.size());
+  return s;
+}
+
+/// Below this a limit is the rounding of a noise-free reading, deg: no ratio to it.
+constexpr double kRoundingLimitDeg = 1e-9;
+
+std::optional<double> ratio(double corrected_mean, const std::optional<double>& limit) {
+  if (!limit || !(*limit > kRoundingLimitDeg)) return std::nullopt;
+  return corrected_mean / *limit;
+}
+
+}  // namespace
+
+Evaluation evaluate_checks(const std::vector<CheckPosition>& checks, const Corrector& corrector,
+                           const std::string& file, const std::optional<CheckNoiseModel>& noise) {
+  return evaluate_checks(checks, {NamedCorrector{method_name(corrector.options().method), &corrector}}, file, noise);
+}
+
+Evaluation evaluate_checks(const std::vector<CheckPosition>& checks, const std::vector<NamedCorrector>& correctors,
+                           const std::string& file, const std::optional<CheckNoiseModel>& noise) {
+  if (correctors.empty() ||
+      std::any_of(correctors.begin(), correctors.end(), [](const NamedCorrector& c) { return c.corrector == nullptr; }))
+    throw ParameterError("correctors", "the evaluation needs at least one corrector, and no empty one");
+  Evaluation ev;
+  for (const auto& c : correctors) ev.methods.push_back(c.method);
+  ev.has_clean = !checks.empty() && std::all_of(checks.begin(), checks.end(), [](const CheckPosition& c) {
+    return c.G_clean.has_value() && c.B_clean.has_value();
+  });
+  std::optional<PositionSigma> sig;
+  if (noise) {
+    sig = position_sigmas(checks, *noise, file);
+    ev.noise_model_note = sig->note;
+  }
+  std::vector<std::optional<long long>> tilt_of;
+  for (std::size_t ci = 0; ci < checks.size(); ++ci) {
+    const CheckPosition& c = checks[ci];
+    CheckResult r;
+    for (std::size_t mi = 0; mi < correctors.size(); ++mi) {
+      const auto corr = correctors[mi].corrector->correct_reading(c.G, c.B);
+      if (!corr)
+        throw DataError(file, c.line, fmt::format("check station '{}': gravity reading has no direction", c.station));
+      const StationAngles<double>& s = corr->angles;
+      if (!s.tf_rad)
+        throw DataError(file, c.line, fmt::format("check station '{}' has no toolface (vertical reading)", c.station));
+      if (!s.azi_rad)
+        throw DataError(file, c.line,
+                        fmt::format("check station '{}' has no azimuth (no magnetic field reading, or no horizontal "
+                                    "part of it)",
+                                    c.station));
+      if (mi == 0) {
+        r.station = c.station;
+        r.inc_deg = rad_to_deg(s.inc_rad);
+        r.set_inc_deg = c.set_inc_deg;
+        r.set_tf_deg = c.set_tf_deg;
+        r.set_azi_deg = c.set_azi_deg;
+        r.tf_deg = rad_to_deg(*s.tf_rad);
+        r.azi_deg = rad_to_deg(*s.azi_rad);
+        r.dtf_raw_deg = wrap_180(r.tf_deg - c.set_tf_deg);
+        r.dazi_raw_deg = wrap_180(r.azi_deg - c.set_azi_deg);
+      }
+      MethodResult m;
+      m.tf_corr_deg = rad_to_deg(*corr->tf_corr_rad);
+      // Eq. (3) may lose the azimuth at the corrected toolface alone (the field's
+      // horizontal part vanishes there): the raw azimuth then stands.
+      m.azi_corr_deg = corr->azi_corr_rad ? rad_to_deg(*corr->azi_corr_rad) : r.azi_deg;
+      m.dtf_corr_deg = wrap_180(m.tf_corr_deg - c.set_tf_deg);
+      m.dazi_corr_deg = wrap_180(m.azi_corr_deg - c.set_azi_deg);
+      m.flags = corr->flags;
+      r.methods.push_back(m);
+    }
+    const MethodResult& m0 = r.methods.front();
+    r.tf_corr_deg = m0.tf_corr_deg;
+    r.azi_corr_deg = m0.azi_corr_deg;
+    r.dtf_corr_deg = m0.dtf_corr_deg;
+    r.dazi_corr_deg = m0.dazi_corr_deg;
+    r.flags = m0.flags;
+
+    // The noise limit from the clean reading: noisy minus noise-free angles.
+    if (ev.has_clean) {
+      const auto s = station_angles(*c.G_clean, std::optional<Vec3<double>>(*c.B_clean));
+      if (!s || !s->tf_rad || !s->azi_rad)
+        throw DataError(file, c.line,
+                        fmt::format("check station '{}': the clean reading has no toolface or azimuth", c.station));
+      r.dtf_clean_deg = wrap_180(r.tf_deg - rad_to_deg(*s->tf_rad));
+      r.dazi_clean_deg = wrap_180(r.azi_deg - rad_to_deg(*s->azi_rad));
+    }
+    // The noise limit from the model, at the position's measured (noise-free
+    // estimate) inclination, toolface, azimuth and dip.
+    if (sig) {
+      const auto g = normalized(c.G);
+      const auto s = station_angles(c.G, std::optional<Vec3<double>>(c.B));
+      const Vec3<double>& sa = sig->accel[ci];
+      // Toolface = atan2(x, y): u = y (sd sy), v = x (sd sx).
+      const AngleSpread tf = projected_normal_spread(g->y, g->x, sa.y, sa.x);
+      r.tf_limit_model_deg = rad_to_deg(tf.mean_abs_rad);
+      ModelOptions mo;
+      mo.sigma = sa;
+      mo.mag_sigma = sig->mag[ci];
+      mo.samples = noise->mc_samples;
+      mo.seed = noise->seed;
+      mo.threads = 1;
+      mo.azi_deg = rad_to_deg(*s->azi_rad);
+      mo.dip_deg = rad_to_deg(*s->dip_rad);
+      const ModelRow row = monte_carlo_point(mo, s->inc_rad, *s->tf_rad, ci);
+      r.azi_limit_model_deg = rad_to_deg(row.sigma_azi_rad) * mean_abs_normal_factor();
+      r.samples = sig->samples[ci];
+    }
+    ev.positions.push_back(std::move(r));
+    tilt_of.push_back(c.tilt);
+  }
+  // Bands.
+  std::vector<std::size_t> order(ev.positions.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return ev.positions[a].inc_deg > ev.positions[b].inc_deg; });
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> groups;
+  const bool by_tilt =
+      !checks.empty() && std::all_of(tilt_of.begin(), tilt_of.end(), [](auto& t) { return t.has_value(); });
+  if (by_tilt) {
+    std::map<long long, std::vector<std::size_t>> m;
+    for (std::size_t i : order) m[*tilt_of[i]].push_back(i);
+    for (auto& [t, v] : m) groups.push_back({fmt::format("tilt {}", t), v});
+    std::sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) {
+      return ev.positions[a.second.front()].inc_deg > ev.positions[b.second.front()].inc_deg;
+    });
+  } else {
+    for (std::size_t i : order) {
+      if (groups.empty() || ev.positions[groups.back().second.front()].inc_deg > 1.25 * ev.positions[i].inc_deg)
+        groups.push_back({"", {}});
+      groups.back().second.push_back(i);
+    }
+  }
+  for (auto& [name, idx] : groups) {
+    BandStats b;
+    b.n = idx.size();
+    double lo = 1e300, hi = 0;
+    std::vector<double> tf_raw, azi_raw, tf_clean, azi_clean, tf_model, azi_model;
+    for (std::size_t i : idx) {
+      const auto& r = ev.positions[i];
+      b.inc_mean_deg += r.inc_deg;
+      lo = std::min(lo, r.inc_deg);
+      hi = std::max(hi, r.inc_deg);
+      tf_raw.push_back(std::abs(r.dtf_raw_deg));
+      azi_raw.push_back(std::abs(r.dazi_raw_deg));
+      if (r.dtf_clean_deg) {
+        tf_clean.push_back(std::abs(*r.dtf_clean_deg));
+        azi_clean.push_back(std::abs(*r.dazi_clean_deg));
+      }
+      if (r.tf_limit_model_deg) {
+        tf_model.push_back(*r.tf_limit_model_deg);
+        azi_model.push_back(*r.azi_limit_model_deg);
+      }
+    }
+    b.inc_mean_deg /= static_cast<double>(b.n);
+    const ErrorStats tr = stats_of(tf_raw), ar = stats_of(azi_raw);
+    b.tf_raw_mean = tr.mean;
+    b.tf_raw_max = tr.max;
+    b.azi_raw_mean = ar.mean;
+    b.azi_raw_max = ar.max;
+    if (ev.has_clean) {
+      b.tf_limit_clean = stats_of(tf_clean);
+      b.azi_limit_clean = stats_of(azi_clean);
+      b.tf_limit_mean = b.tf_limit_clean->mean;
+      b.azi_limit_mean = b.azi_limit_clean->mean;
+    }
+    if (sig) {
+      b.tf_limit_model_mean = stats_of(tf_model).mean;
+      b.azi_limit_model_mean = stats_of(azi_model).mean;
+      if (!ev.has_clean) {
+        b.tf_limit_mean = b.tf_limit_model_mean;
+        b.azi_limit_mean = b.azi_limit_model_mean;
+      }
+    }
+    for (std::size_t mi = 0; mi < correctors.size(); ++mi) {
+      std::vector<double> tf, azi;
+      for (std::size_t i : idx) {
+        tf.push_back(std::abs(ev.positions[i].methods[mi].dtf_corr_deg));
+        azi.push_back(std::abs(ev.positions[i].methods[mi].dazi_corr_deg));
+      }
+      MethodBand mb;
+      mb.method = correctors[mi].method;
+      mb.tf = stats_of(tf);
+      mb.azi = stats_of(azi);
+      mb.tf_ratio = mb.tf.mean > 0 ? b.tf_raw_mean / mb.tf.mean : 0;
+      mb.azi_ratio = mb.azi.mean > 0 ? b.azi_raw_mean / mb.azi.mean : 0;
+      mb.tf_to_limit = ratio(mb.tf.mean, b.tf_limit_mean);
+      mb.azi_to_limit = ratio(mb.azi.mean, b.azi_limit_mean);
+      b.methods.push_back(mb);
+    }
+    const MethodBand& m0 = b.methods.front();
+    b.tf_corr_mean = m0.tf.mean;
+    b.tf_corr_max = m0.tf.max;
+    b.azi_corr_mean = m0.azi.mean;
+    b.azi_corr_max = m0.azi.max;
+    b.tf_ratio = m0.tf_ratio;
+    b.azi_ratio = m0.azi_ratio;
+    b.tf_to_limit = m0.tf_to_limit;
+    b.azi_to_limit = m0.azi_to_limit;
+    b.band = name.empty() ? fmt::format("{:.3g}-{:.3g} deg", lo, hi) : name;
+    ev.bands.push_back(std::move(b));
+  }
+  return ev;
+}
+
+}  // namespace plumb

@@ -1,0 +1,44 @@
+// The correction methods' table; see plumb/core/method.hpp.
+#include <fmt/format.h>
+
+#include <plumb/core/error.hpp>
+#include <plumb/core/method.hpp>
+
+namespace plumb {
+
+const std::array<MethodInfo, 4> methods{{
+    {InterpolationMethod::spline, "spline", "Hyman-limited Akima (makima) surface over the table's dphi",
+     "the table's node grid", true, true},
+    {InterpolationMethod::triangulation, "triangulation", "planes of a fixed triangulation of the table's nodes",
+     "the table's node grid", true, true},
+    {InterpolationMethod::linear, "linear", "linear along each row and across rows", "the table's node grid", true,
+     false},
+    {InterpolationMethod::model, "model",
+     "the residual-error model's absolute correction plus the table's gated residual (spline)",
+     "the table's fitted model (fitted now when it has none) and its residual grid", false, true},
+}};
+
+const MethodInfo& method_info(InterpolationMethod m) {
+  for (const MethodInfo& info : methods)
+    if (info.method == m) return info;
+  return methods.front();  // unreachable: every enumerator has its entry
+}
+
+std::string method_names(std::string_view separator, std::string_view last) {
+  std::string out;
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    if (k > 0) out += (k + 1 == methods.size() && !last.empty()) ? last : separator;
+    out += methods[k].name;
+  }
+  return out;
+}
+
+InterpolationMethod parse_method(std::string_view text) {
+  for (const MethodInfo& info : methods)
+    if (text == info.name) return info.method;
+  throw ParameterError("method", fmt::format("the interpolation method must be {}, got '{}'", method_names(), text));
+}
+
+const char* method_name(InterpolationMethod m) { return method_info(m).name; }
+
+}  // namespace plumb

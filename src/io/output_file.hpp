@@ -1,0 +1,150 @@
+// src/io/output_file.hpp - an output written whole or not at all (docs/cli.md,
+// "An output file is written whole or not at all").
+//
+// A regular file (or a name that does not exist yet) is written into a
+// temporary file beside it and renamed into place by commit(): an existing
+// file keeps its mode and, where the process may set it, its owner and group;
+// a symbolic link is followed (the file it names is replaced, the link stays).
+// Anything else - a character device (/dev/null, /dev/full), a FIFO, a pipe
+// given as /dev/fd/N (`-o >(cmd)`), and "-" (standard output) - is never
+// replaced: it is opened and written in place at commit() from a spool, a
+// temporary file without a name (in TMPDIR, or /tmp), so that it too gets all
+// or nothing. Every write, the flush and the close are checked: a failure is
+// a DataError naming the output and the system's reason.
+//
+// While a HeldOutputs lives (one, in main), commit() does all of that but
+// the rename, and the renames wait for HeldOutputs::publish(), the program's
+// last step once standard output has been written and checked: a command
+// that fails at any point, its standard output included, replaces nothing.
+//
+// A temporary file with a name is listed, from its creation to its rename,
+// in one registry of live temporary paths; remove_temp_files_on_signals()
+// makes SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ remove them before the
+// signal ends the program as it would have (the exit status still says which
+// signal). From the start of publish() these signals no longer end it.
+#pragma once
+
+#include <memory>
+#include <ostream>
+#include <streambuf>
+#include <string>
+
+namespace plumb {
+
+/// A stream buffer over a file descriptor it owns: write(2) in blocks,
+/// retried on EINTR; the first failure's errno is kept (std::filebuf loses it,
+/// and the message of a full disk must say so).
+class FdBuffer final : public std::streambuf {
+ public:
+  explicit FdBuffer(int fd);
+  FdBuffer(const FdBuffer&) = delete;
+  FdBuffer& operator=(const FdBuffer&) = delete;
+  ~FdBuffer() override;  ///< closes the descriptor (unchecked: close() checks)
+  int fd() const noexcept { return fd_; }
+  /// Writes what is buffered; false on failure (error() says why).
+  bool flush_all();
+  /// flush_all(), then close(2); false when either failed.
+  bool close();
+  /// errno of the first failure, 0 when none.
+  int error() const noexcept { return error_; }
+
+ protected:
+  int_type overflow(int_type c) override;
+  int sync() override;
+  std::streamsize xsputn(const char* s, std::streamsize n) override;
+
+ private:
+  bool write_out(const char* data, std::size_t size);
+  int fd_;
+  int error_ = 0;
+  std::unique_ptr<char[]> buf_;
+};
+
+/// An output that is written whole or not at all (see above).
+class AtomicOutput {
+ public:
+  /// `path` "-" means standard output. Opening a file output creates the
+  /// temporary file next to `path`; failure (no such directory, no
+  /// permission, a directory given, an empty name) is a DataError.
+  explicit AtomicOutput(std::string path);
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+  ~AtomicOutput();  ///< removes the temporary file unless committed
+
+  std::ostream& stream() noexcept { return *out_; }
+  const std::string& path() const noexcept { return path_; }
+  /// The temporary file's path (empty for standard output, a device or a
+  /// pipe, and once committed).
+  const std::string& temp_path() const noexcept { return temp_path_; }
+  /// Flushes and renames the temporary file into place (or writes the spool
+  /// to standard output, the device or the pipe). DataError on a failure;
+  /// the previous content of a regular file is then untouched. While a
+  /// HeldOutputs lives, the file is flushed, closed and checked now and
+  /// renamed by HeldOutputs::publish().
+  void commit();
+  /// commit(), the rename done now even while a HeldOutputs lives: for a file
+  /// read again before the command ends (plumb demo's steps read the files
+  /// the earlier steps made).
+  void commit_now();
+  /// DataError "write error: REASON" (the system's reason of the first
+  /// failed write) when a write to stream() has failed; nothing otherwise.
+  /// For a writer that checks the stream as it goes.
+  void check_writes() const;
+
+ private:
+  void discard() noexcept;
+  void finish(bool hold);
+  std::string path_;
+  std::string final_path_;  ///< path_ with a symbolic link followed
+  std::string temp_path_;
+  int slot_ = -1;  ///< the temporary file's place in the registry of live temporary files
+  std::unique_ptr<FdBuffer> buf_;
+  std::unique_ptr<std::ostream> out_;
+  bool spooled_ = false;  ///< standard output, a device or a pipe: the spool is written there at commit()
+  bool committed_ = false;
+};
+
+/// Installs the handler of SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ (a
+/// file larger than `ulimit -f`) that removes every live temporary file of an
+/// AtomicOutput, then ends the program by the same signal at its default
+/// action. A signal that is ignored (as nohup ignores SIGHUP) stays ignored.
+/// Call once, from main, before any output is opened.
+void remove_temp_files_on_signals();
+
+/// The renames of the file outputs, held back to the end of the program (see
+/// above). One, in main, made before any output is opened.
+class HeldOutputs {
+ public:
+  HeldOutputs();
+  HeldOutputs(const HeldOutputs&) = delete;
+  HeldOutputs& operator=(const HeldOutputs&) = delete;
+  ~HeldOutputs();  ///< removes the temporary files of the outputs not published
+  /// Renames every held output into place, in the order they were committed:
+  /// the program's last step. It first blocks the signals of
+  /// remove_temp_files_on_signals() for good (one that arrives from then on
+  /// is never delivered: the program ends by its exit status, which says
+  /// what became of the outputs); a handler already running on another
+  /// thread ends the program first. DataError when a rename fails: the
+  /// outputs renamed before it stay in place, the others are removed.
+  void publish();
+};
+
+/// Standard output, checked: while it lives, std::cout writes through an
+/// FdBuffer on descriptor 1 (every write(2) checked, the reason of a failure
+/// kept). finish() at the end of a command writes what is left and closes
+/// the descriptor; DataError("-", "write error on standard output: REASON")
+/// when any write to it failed. One, in main.
+class StandardOutput {
+ public:
+  StandardOutput();
+  StandardOutput(const StandardOutput&) = delete;
+  StandardOutput& operator=(const StandardOutput&) = delete;
+  ~StandardOutput();  ///< writes what is left (unchecked) and gives std::cout its buffer back
+  void finish();
+
+ private:
+  FdBuffer buf_;
+  std::streambuf* old_;
+};
+
+}  // namespace plumb
