@@ -54,7 +54,6 @@ plumb_find_package(Eigen3 libeigen3-dev "the library" 3.3 NO_MODULE)
 plumb_find_package(Boost libboost-dev "the library" 1.74)
 plumb_find_package(nlohmann_json nlohmann-json3-dev "the library" 3.10)
 plumb_find_package(fmt libfmt-dev "the library" 9)
-plumb_find_package(OpenSSL libssl-dev "the library" 3 COMPONENTS Crypto)
 find_package(Threads REQUIRED)
 if(plumb_needs_cli)
   plumb_find_package(CLI11 libcli11-dev "the plumb tool" 2.1)
@@ -98,7 +97,7 @@ plumb_sanitizer_defaults()
 
 if(PLUMB_INSTALL)
   include(CMakePackageConfigHelpers)
-  install(TARGETS plumb EXPORT plumbTargets
+  install(TARGETS plumb plumb_core plumb_io plumb_sim plumb_report EXPORT plumbTargets
     ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
     LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
     INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

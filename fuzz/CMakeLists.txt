@@ -3,7 +3,7 @@
 # which builds everything with AddressSanitizer and UBSan. The library and the
 # commands get libFuzzer's coverage instrumentation here, so that the fuzzers
 # see which branches of plumb an input reaches.
-foreach(t plumb plumb_cli_commands)
+foreach(t plumb_core plumb_io plumb_sim plumb_report plumb_cli_commands)
   target_compile_options(${t} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 

@@ -14,7 +14,7 @@
 #              scripts in bench/: hyperfine, /usr/bin/time, Python 3 with NumPy
 set -euo pipefail
 
-packages=(g++ cmake make pkg-config libeigen3-dev libboost-dev libcli11-dev nlohmann-json3-dev libfmt-dev libssl-dev
+packages=(g++ cmake make pkg-config libeigen3-dev libboost-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           gnuplot-nox)
 if [[ "${1:-}" == "--tests" ]]; then
   packages+=(googletest libgtest-dev libbenchmark-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm

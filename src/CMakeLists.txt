@@ -1,6 +1,18 @@
 configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/plumb/core/version.hpp @ONLY)
 
-add_library(plumb
+# The library is four libraries, each a static library of its own, whose
+# dependency direction the build states and tests/layering checks
+# (docs/architecture.md):
+#   plumb_core    the method: angles, the table and its interpolators, the
+#                 correction, the residual model, limits, the noise model,
+#                 cross-validation, the evaluation; no file, no process
+#   plumb_io      every file format's reader and writer, input and output
+#                 files, the block stream, the log pipeline
+#   plumb_sim     the virtual sensor and the simulator (reads the sensor file)
+#   plumb_report  the report: figures, HTML, the process runner for gnuplot
+# core <- io <- sim <- report: each links the one below it, never one above.
+# plumb::plumb is the one target a program links: all four.
+add_library(plumb_core STATIC
   core/axes.cpp
   core/calibration_table.cpp
   core/correction.cpp
@@ -26,6 +38,8 @@ add_library(plumb
   core/spline_surface.cpp
   core/text_escape.cpp
   core/triangulation.cpp
+)
+add_library(plumb_io STATIC
   io/block_stream.cpp
   io/check_file.cpp
   io/csv.cpp
@@ -42,15 +56,30 @@ add_library(plumb
   io/stand_file.cpp
   io/table_file.cpp
   io/well_log.cpp
+)
+add_library(plumb_sim STATIC
   sim/sensor.cpp
   sim/simulate.cpp
+)
+add_library(plumb_report STATIC
   report/calibration_report.cpp
   report/process.cpp
   report/report_gnuplot.cpp
   report/report_html.cpp
   report/report_svg.cpp
 )
-add_library(plumb::plumb ALIAS plumb)
+set(plumb_libraries plumb_core plumb_io plumb_sim plumb_report)
+foreach(lib IN LISTS plumb_libraries)
+  target_include_directories(${lib} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_include_directories(${lib} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # the private headers, "<lib>/x.hpp"
+  target_compile_features(${lib} PUBLIC cxx_std_20)
+  target_compile_options(${lib} PRIVATE
+    $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
+  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${lib})
+endforeach()
 # The Monte Carlo kernel and the normal generator: OpenMP SIMD loops (no
 # OpenMP runtime) and sqrt without errno, so that they vectorize (docs/noise.md).
 set_source_files_properties(core/noise_model.cpp core/random.cpp PROPERTIES
@@ -62,21 +91,23 @@ set_source_files_properties(core/noise_model.cpp core/random.cpp PROPERTIES
 # scalar path's bits (src/core/frame_block.cpp).
 set_source_files_properties(core/frame_block.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CXX_COMPILER_ID:GNU,Clang>:-fopenmp-simd;-fno-math-errno;-fno-trapping-math;-ffp-contract=off>")
-target_include_directories(plumb PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_include_directories(plumb PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_features(plumb PUBLIC cxx_std_20)
-target_compile_options(plumb PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>)
 # Eigen, Boost and nlohmann-json are header-only and used only inside src/: no
 # installed header includes them, so a consumer of the installed package does
-# not need them (BUILD_INTERFACE keeps them out of plumbTargets.cmake). fmt,
-# OpenSSL's libcrypto and Threads are linked into every program using the
-# static library: plumbConfig.cmake finds them.
-target_link_libraries(plumb PRIVATE fmt::fmt Threads::Threads OpenSSL::Crypto
-  $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
-set_target_properties(plumb PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# not need them (BUILD_INTERFACE keeps them out of plumbTargets.cmake). fmt
+# and Threads are linked into every program using the static libraries:
+# plumbConfig.cmake finds them. The SHA-256 of io is the library's own
+# (src/io/digest.hpp), so no crypto library is asked of a consumer.
+target_link_libraries(plumb_core PRIVATE fmt::fmt Threads::Threads
+  $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers>)
+target_link_libraries(plumb_io PUBLIC plumb_core PRIVATE fmt::fmt Threads::Threads
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_link_libraries(plumb_sim PUBLIC plumb_io PRIVATE fmt::fmt
+  $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_link_libraries(plumb_report PUBLIC plumb_sim PRIVATE fmt::fmt
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+add_library(plumb INTERFACE)
+target_link_libraries(plumb INTERFACE plumb_report)
+add_library(plumb::plumb ALIAS plumb)
 if(PLUMB_INSTALL)
   install(FILES ${PROJECT_BINARY_DIR}/generated/plumb/core/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/plumb/core)
 endif()

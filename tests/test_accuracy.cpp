@@ -98,16 +98,15 @@ Case run_case(const std::string& sensor_name, std::size_t stand_frames) {
     const std::string chosen = compare_methods(table, Extrapolation::inverse_sine).default_method.method;
     c.defaults.push_back(chosen);
 
-    std::vector<Corrector> correctors;
-    std::vector<NamedCorrector> named;
-    correctors.reserve(correction_methods.size());
-    for (const auto m : correction_methods)
-      correctors.emplace_back(table, CorrectorOptions{m, Extrapolation::inverse_sine, std::nullopt}, "table");
-    for (std::size_t k = 0; k < correctors.size(); ++k)
-      named.push_back({method_name(correction_methods[k]), &correctors[k]});
+    std::vector<InterpolationMethod> every;
+    for (const MethodInfo& info : methods) every.push_back(info.method);
+    MethodEvaluationOptions options;
+    options.table_file = "table";
+    options.check_file = "check";
     CheckPlan plan;
     plan.incs_deg = kCheckIncsDeg;
-    const Evaluation ev = evaluate_checks(check_positions(simulate_check(sensor, plan, 200 + s)), named, "check");
+    const Evaluation ev =
+        evaluate_methods(table, every, check_positions(simulate_check(sensor, plan, 200 + s)), options).evaluation;
     if (c.bands.empty()) c.bands.resize(ev.bands.size());
     EXPECT_EQ(c.bands.size(), ev.bands.size());
     for (std::size_t i = 0; i < ev.bands.size() && i < c.bands.size(); ++i) {

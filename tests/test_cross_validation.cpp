@@ -131,7 +131,7 @@ TEST(CrossValidation, ModelAlonePredictsATableOfItsOwnPhysicsExactlyAndBecomesTh
   ASSERT_TRUE(cmp.model_only) << cmp.model_note;
   EXPECT_LT(cmp.model_only->roll_out.max_abs_deg, 1e-6);
   EXPECT_LT(cmp.model_only->row_out.max_abs_deg, 1e-6);
-  ASSERT_EQ(cmp.methods.size(), correction_methods.size());
+  ASSERT_EQ(cmp.methods.size(), methods.size());
   for (const auto& [m, cv] : cmp.methods) {
     SCOPED_TRACE(method_name(m));
     if (m == InterpolationMethod::model)
@@ -141,7 +141,7 @@ TEST(CrossValidation, ModelAlonePredictsATableOfItsOwnPhysicsExactlyAndBecomesTh
   }
   EXPECT_EQ(cmp.default_method.method, "model");
   EXPECT_NE(cmp.default_method.reason.find("describes the table"), std::string::npos) << cmp.default_method.reason;
-  ASSERT_EQ(cmp.default_method.scores.size(), correction_methods.size() + 1);
+  ASSERT_EQ(cmp.default_method.scores.size(), methods.size() + 1);
   EXPECT_EQ(cmp.default_method.scores.back().method, "model_only");
 }
 

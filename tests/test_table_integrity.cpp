@@ -84,9 +84,47 @@ TEST(CanonicalJson, Rfc8785Examples) {
   EXPECT_THROW((void)canonical_json("[1,", "bad.json"), DataError);
 }
 
-TEST(CanonicalJson, Sha256OfKnownText) {
-  // FIPS 180-2, appendix B.1.
+TEST(Sha256, FipsExamples) {
+  // FIPS 180-2, appendix B.1 (one block), B.2 (two blocks), B.3 (a million
+  // 'a'), and the empty message.
   EXPECT_EQ(sha256_hex("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256_hex("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+            "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+  EXPECT_EQ(sha256_hex(std::string(1000000, 'a')), "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+  EXPECT_EQ(sha256_hex(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+}
+
+TEST(Sha256, AgreesWithCoreutilsAtEveryPaddingLength) {
+  // Messages of 0 to 200 bytes (every place the padding's 1 bit and length
+  // can fall: one block or two, a block boundary) and one of 1 MB, every
+  // byte value, against coreutils' sha256sum, an independent implementation.
+  TempDir dir;
+  std::string text;
+  for (std::size_t n = 0; n < 1000000; ++n) text += static_cast<char>((n * 2654435761u) >> 13);
+  std::vector<std::size_t> lengths;
+  for (std::size_t n = 0; n <= 200; ++n) lengths.push_back(n);
+  lengths.push_back(text.size());
+  std::string list;
+  for (const std::size_t n : lengths) {
+    const auto path = dir.path() / ("m" + std::to_string(n));
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    ASSERT_EQ(std::fwrite(text.data(), 1, n, f), n);
+    std::fclose(f);
+    list += " '" + path.string() + "'";
+  }
+  std::FILE* p = ::popen(("sha256sum" + list).c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char line[4096];
+  std::size_t k = 0;
+  while (std::fgets(line, sizeof line, p)) {
+    ASSERT_LT(k, lengths.size());
+    EXPECT_EQ(std::string(line, 64), sha256_hex(std::string_view(text).substr(0, lengths[k])))
+        << lengths[k] << " bytes";
+    ++k;
+  }
+  EXPECT_EQ(::pclose(p), 0);
+  EXPECT_EQ(k, lengths.size());
 }
 
 // ---------------------------------------------------------------- a real table

@@ -12,12 +12,22 @@
 #include <vector>
 
 #include <plumb/core/error.hpp>
+#include <plumb/core/method.hpp>
 #include <plumb/io/csv.hpp>
 #include <plumb/io/table_file.hpp>
 
 #include "core/text_escape.hpp"
 
 namespace plumb::cli {
+
+std::string method_help() {
+  std::string out;
+  for (std::size_t k = 0; k < methods.size(); ++k) {
+    if (k > 0) out += k + 1 == methods.size() ? " or " : ", ";
+    out += fmt::format("{} ({})", methods[k].name, methods[k].description);
+  }
+  return out;
+}
 
 Vec3<double> parse_triple(const std::string& option, const std::string& text) {
   const auto fields = csv::split_line(text);

@@ -52,6 +52,10 @@ void refuse_json_beside_stdout_output(bool json, const std::string& output);
 /// Adds --accept-edited-table to a command that reads a table.
 void add_accept_edited_table(CLI::App& cmd, bool& accept);
 
+/// The correction methods for a --method help text, from the method table:
+/// "spline (...), triangulation (...), linear (...) or model (...)".
+std::string method_help();
+
 /// Reads and validates a calibration table file and its content digest
 /// (plumb::read_table_file): an edited table is refused unless
 /// `accept_edited` (--accept-edited-table); an accepted edit and a table

@@ -191,9 +191,9 @@ void add_correct(CLI::App& app) {
   add_log_options(*cmd, o->log);
   add_accept_edited_table(*cmd, o->accept_edited_table);
   cmd->add_option("--method", o->method,
-                  "interpolation: spline (Hyman-limited Akima), triangulation, linear, or model (the residual-error "
-                  "model's absolute correction, docs/model.md); default: the table's recorded default "
-                  "(calibrate's cross-validation), spline for a table without one");
+                  method_help() +
+                      "; default: the table's recorded default (calibrate's cross-validation), spline "
+                      "for a table without one");
   add_average_option(*cmd, o->average);
   cmd->add_option("--smooth", o->smooth,
                   "moving circular mean of tf_corr and azi_corr over M frames (odd; centred; never across a station "

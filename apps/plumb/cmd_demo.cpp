@@ -102,20 +102,19 @@ class Steps {
   std::string script_;
 };
 
-/// The evaluation of the check positions by every method (correction_methods'
-/// order), as the evaluate step "every method" made it (with the noise record
-/// for the model's noise limit).
+/// The evaluation of the check positions by every method (the method
+/// table's order), as the evaluate step "every method" made it (with the
+/// noise record for the model's noise limit).
 Evaluation evaluation_of(const CalibrationTable& table, const std::string& table_path,
                          const std::vector<CheckPosition>& checks, const std::string& check_path,
                          const CheckNoiseModel& noise) {
-  std::vector<Corrector> correctors;
-  correctors.reserve(correction_methods.size());
-  std::vector<NamedCorrector> named;
-  for (InterpolationMethod m : correction_methods)
-    correctors.emplace_back(table, CorrectorOptions{m, Extrapolation::inverse_sine, std::nullopt}, table_path);
-  for (std::size_t i = 0; i < correctors.size(); ++i)
-    named.push_back({method_name(correction_methods[i]), &correctors[i]});
-  return evaluate_checks(checks, named, check_path, noise);
+  std::vector<InterpolationMethod> every;
+  for (const MethodInfo& info : methods) every.push_back(info.method);
+  MethodEvaluationOptions options;
+  options.table_file = table_path;
+  options.check_file = check_path;
+  options.noise = noise;
+  return evaluate_methods(table, every, checks, options).evaluation;
 }
 
 void run_demo(const DemoOptions& o) {
@@ -168,7 +167,7 @@ void run_demo(const DemoOptions& o) {
              f("check_positions.csv")},
             f("evaluation.json"));
   std::string every;
-  for (InterpolationMethod m : correction_methods) every += (every.empty() ? "" : ",") + std::string(method_name(m));
+  for (const MethodInfo& info : methods) every += (every.empty() ? "" : ",") + std::string(info.name);
   steps.run("evaluation (every method)",
             {"evaluate", f("table.json"), f("check.csv"), "--method", every, "--noise", f("noise.json"), "--json"},
             f("evaluation_methods.json"));

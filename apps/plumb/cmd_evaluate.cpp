@@ -50,17 +50,15 @@ void run_evaluate(const EvaluateOptions& o) {
   const CalibrationTable table = load_table(o.table, o.accept_edited_table);
   const std::vector<std::string> methods =
       o.methods.empty() ? std::vector<std::string>{method_name(recorded_default_method(table))} : o.methods;
-  std::vector<Corrector> correctors;
-  for (std::size_t i = 0; i < methods.size(); ++i)
+  std::vector<InterpolationMethod> parsed;
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    parsed.push_back(parse_method(methods[i]));
     for (std::size_t k = 0; k < i; ++k)
-      if (parse_method(methods[i]) == parse_method(methods[k]))
-        throw UsageError(fmt::format("--method: '{}' is given twice", methods[i]));
-  correctors.reserve(methods.size());
-  for (const auto& m : methods)
-    correctors.emplace_back(table, CorrectorOptions{parse_method(m), parse_extrapolation(o.extrapolate), std::nullopt},
-                            o.table);
-  std::vector<NamedCorrector> named;
-  for (std::size_t i = 0; i < correctors.size(); ++i) named.push_back({methods[i], &correctors[i]});
+      if (parsed[i] == parsed[k]) throw UsageError(fmt::format("--method: '{}' is given twice", methods[i]));
+  }
+  MethodEvaluationOptions eval_options;
+  eval_options.below = parse_extrapolation(o.extrapolate);
+  eval_options.table_file = o.table;
 
   std::optional<CheckNoiseModel> noise;
   if (!o.sigma.empty()) {
@@ -74,7 +72,9 @@ void run_evaluate(const EvaluateOptions& o) {
   }
   Input in(o.input);
   const auto checks = read_check_positions(in.stream(), in.name(), axes);
-  const Evaluation ev = evaluate_checks(checks, named, in.name(), noise);
+  eval_options.check_file = in.name();
+  eval_options.noise = noise;
+  const Evaluation ev = evaluate_methods(table, parsed, checks, eval_options).evaluation;
   if (noise && noise->record && !o.row_samples && !checks.empty() && !checks.front().row_step_s)
     std::cerr << fmt::format(
         "plumb: note: {} has no t column: each check row is taken as a frame of the noise record's N = {} raw "
@@ -202,9 +202,9 @@ void add_evaluate(CLI::App& app) {
                       "check CSV: station,gx..bz,set_inc,set_tf,set_azi[,tilt][,t][,gx_clean..bz_clean]; - for stdin"))
       ->required();
   cmd->add_option("--method", o->methods,
-                  "spline, triangulation or linear; several, comma separated, are compared (the first is the "
-                  "main one); default: the table's recorded default (calibrate's cross-validation), spline for a "
-                  "table without one")
+                  method_help() +
+                      "; several, comma separated, are compared (the first is the main one); default: "
+                      "the table's recorded default (calibrate's cross-validation), spline for a table without one")
       ->delimiter(',');
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row: inverse_sine, linear_log, hold")
       ->capture_default_str();

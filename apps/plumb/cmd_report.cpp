@@ -34,8 +34,8 @@ void add_report(CLI::App& app) {
   input_file(cmd->add_option("--check", o->files.check_path, "check CSV with set_inc,set_tf,set_azi"))->required();
   input_file(cmd->add_option("--model", o->files.model_path, "plumb model --json output; default: run the model here"));
   cmd->add_option("--method", o->method,
-                  "correction method of Figs. 5-7: spline, triangulation, linear or model (every method is compared "
-                  "beside it); default: the table's recorded default, spline for a table without one");
+                  "correction method of Figs. 5-7 (every method is compared beside it): " + method_help() +
+                      "; default: the table's recorded default, spline for a table without one");
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row")->capture_default_str();
   cmd->add_option("--seed", o->report.seed, "Monte Carlo seed (without --model)")
       ->check(whole_number())

@@ -108,9 +108,9 @@ Corrector::Corrector(const CalibrationTable& table, const CorrectorOptions& opti
 }
 
 void check_interpolable(const CalibrationTable& table, const std::string& file) {
-  for (const InterpolationMethod m :
-       {InterpolationMethod::spline, InterpolationMethod::triangulation, InterpolationMethod::linear})
-    (void)Corrector(table, CorrectorOptions{m, Extrapolation::inverse_sine, std::nullopt}, file);
+  for (const MethodInfo& info : methods)
+    if (info.interpolates)
+      (void)Corrector(table, CorrectorOptions{info.method, Extrapolation::inverse_sine, std::nullopt}, file);
 }
 
 Corrector::~Corrector() = default;

@@ -40,7 +40,7 @@ struct Accumulator {
 // the reference row, made from a reduced table.
 using Predictor = std::function<double(const TableNode& node, const TableNode& ref)>;
 
-// What is cross-validated: one of correction_methods, or the model alone.
+// What is cross-validated: one of the method table's methods, or the model alone.
 struct Candidate {
   std::optional<InterpolationMethod> method;  // empty: the model alone
   bool needs_model() const { return !method || *method == InterpolationMethod::model; }
@@ -177,7 +177,7 @@ std::optional<CrossValidation> cross_validate_model_only(const CalibrationTable&
 
 MethodComparison compare_methods(const CalibrationTable& table, Extrapolation below) {
   std::vector<Candidate> candidates;
-  for (const auto m : correction_methods) candidates.push_back({m});
+  for (const MethodInfo& info : methods) candidates.push_back({info.method});
   candidates.push_back({std::nullopt});
   const auto outcomes = leave_out(table, candidates, below);
 

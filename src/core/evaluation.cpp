@@ -149,6 +149,25 @@ Evaluation evaluate_checks(const std::vector<CheckPosition>& checks, const Corre
   return evaluate_checks(checks, {NamedCorrector{method_name(corrector.options().method), &corrector}}, file, noise);
 }
 
+MethodEvaluation evaluate_methods(const CalibrationTable& table, const std::vector<InterpolationMethod>& which,
+                                  const std::vector<CheckPosition>& checks, const MethodEvaluationOptions& options) {
+  MethodEvaluation out;
+  std::vector<Corrector> correctors;
+  correctors.reserve(which.size());
+  for (std::size_t k = 0; k < which.size(); ++k) {
+    try {
+      correctors.emplace_back(table, CorrectorOptions{which[k], options.below, std::nullopt}, options.table_file);
+    } catch (const DataError& e) {
+      if (k == 0 || !options.skip_unbuildable) throw;
+      out.not_built.push_back({method_name(which[k]), e.message()});
+    }
+  }
+  std::vector<NamedCorrector> named;
+  for (const Corrector& c : correctors) named.push_back({method_name(c.options().method), &c});
+  out.evaluation = evaluate_checks(checks, named, options.check_file, options.noise);
+  return out;
+}
+
 Evaluation evaluate_checks(const std::vector<CheckPosition>& checks, const std::vector<NamedCorrector>& correctors,
                            const std::string& file, const std::optional<CheckNoiseModel>& noise) {
   if (correctors.empty() ||

@@ -6,18 +6,6 @@
 
 namespace plumb {
 
-const std::array<MethodInfo, 4> methods{{
-    {InterpolationMethod::spline, "spline", "Hyman-limited Akima (makima) surface over the table's dphi",
-     "the table's node grid", true, true},
-    {InterpolationMethod::triangulation, "triangulation", "planes of a fixed triangulation of the table's nodes",
-     "the table's node grid", true, true},
-    {InterpolationMethod::linear, "linear", "linear along each row and across rows", "the table's node grid", true,
-     false},
-    {InterpolationMethod::model, "model",
-     "the residual-error model's absolute correction plus the table's gated residual (spline)",
-     "the table's fitted model (fitted now when it has none) and its residual grid", false, true},
-}};
-
 const MethodInfo& method_info(InterpolationMethod m) {
   for (const MethodInfo& info : methods)
     if (info.method == m) return info;

@@ -3,8 +3,10 @@
 // from, and of a JSON document's canonical form (RFC 8785, the JSON
 // Canonicalization Scheme), so that a table carries a digest of its own
 // content that survives re-indentation and key reordering (docs/formats.md,
-// "Content digest"). SHA-256 comes from OpenSSL's libcrypto (Debian
-// libssl-dev) rather than a hand-written hash.
+// "Content digest"). SHA-256 is computed here (FIPS 180-4, 60 lines,
+// tested against FIPS's examples and coreutils' sha256sum) rather than taken
+// from OpenSSL's libcrypto: the library is static, and every library it
+// links is one that each program using it must link too.
 #pragma once
 
 #include <string>

@@ -171,7 +171,7 @@ DefaultMethod default_method_from_json(const detail::JsonField& f) {
     try {
       return std::string(method_name(parse_method(name)));
     } catch (const ParameterError&) {
-      field.fail(fmt::format("'{}' is not a correction method (spline, triangulation, linear, model{})", name,
+      field.fail(fmt::format("'{}' is not a correction method ({}{})", name, method_names(", ", ""),
                              model_only_allowed ? ", model_only" : ""));
     }
   };

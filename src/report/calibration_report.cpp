@@ -880,28 +880,23 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
   const std::string method_text = method_name(method);
   // The report's method first, then every other method that can be built (a
   // table the model cannot be fitted to has no model method).
-  std::vector<Corrector> correctors;
-  std::vector<std::string> names;
-  correctors.reserve(correction_methods.size());
-  correctors.emplace_back(table, CorrectorOptions{method, options.below, std::nullopt}, data.table_file);
-  names.push_back(method_text);
+  const Corrector corrector(table, CorrectorOptions{method, options.below, std::nullopt}, data.table_file);
+  std::vector<InterpolationMethod> compared{method};
+  for (const MethodInfo& info : methods)
+    if (info.method != method) compared.push_back(info.method);
+  MethodEvaluationOptions eval_options;
+  eval_options.below = options.below;
+  eval_options.table_file = data.table_file;
+  eval_options.check_file = data.check_file;
+  eval_options.noise = CheckNoiseModel{};
+  eval_options.noise->record = noise;
+  eval_options.noise->seed = options.seed;
+  eval_options.skip_unbuildable = true;
+  MethodEvaluation evaluated = evaluate_methods(table, compared, data.checks, eval_options);
   std::string not_built;
-  for (InterpolationMethod m : correction_methods) {
-    if (m == method) continue;
-    try {
-      correctors.emplace_back(table, CorrectorOptions{m, options.below, std::nullopt}, data.table_file);
-      names.push_back(method_name(m));
-    } catch (const DataError& e) {
-      not_built += fmt::format(" Method {} could not be built: {}.", method_name(m), e.message());
-    }
-  }
-  std::vector<NamedCorrector> named;
-  for (std::size_t i = 0; i < correctors.size(); ++i) named.push_back({names[i], &correctors[i]});
-  const Corrector& corrector = correctors.front();
-  CheckNoiseModel check_noise;
-  check_noise.record = noise;
-  check_noise.seed = options.seed;
-  out.evaluation = evaluate_checks(data.checks, named, data.check_file, check_noise);
+  for (const UnbuiltMethod& u : evaluated.not_built)
+    not_built += fmt::format(" Method {} could not be built: {}.", u.method, u.why);
+  out.evaluation = std::move(evaluated.evaluation);
   const Evaluation& ev = out.evaluation;
 
   // The model curves: from plumb model's output when given, else run here.

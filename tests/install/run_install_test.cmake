@@ -1,11 +1,11 @@
 # Installs the built tree into a scratch prefix, then configures, builds and
 # runs a consumer project that uses find_package(plumb) and plumb::plumb, and
-# proves that a consumer needs only what the static library links (fmt,
-# OpenSSL's libcrypto, Threads):
+# proves that a consumer needs only what the static libraries link (fmt,
+# Threads):
 #  * the installed CMake package does not mention Eigen, Boost or nlohmann-json,
 #    and no installed header includes them;
-#  * the consumer configures with find_package of Eigen3, Boost and
-#    nlohmann_json disabled, and compiles every installed header.
+#  * the consumer configures with find_package of Eigen3, Boost,
+#    nlohmann_json and OpenSSL disabled, and compiles every installed header.
 # EXPECT_CLI: whether the plumb executable is installed (PLUMB_BUILD_APPS).
 cmake_minimum_required(VERSION 3.25)
 foreach(v PLUMB_BINARY_DIR PLUMB_SOURCE_DIR WORK_DIR GENERATOR)
@@ -21,7 +21,7 @@ if(rc)
   message(FATAL_ERROR "install failed: ${rc}")
 endif()
 
-set(private_packages Eigen3 Boost nlohmann_json)
+set(private_packages Eigen3 Boost nlohmann_json OpenSSL)
 file(GLOB_RECURSE package_files ${prefix}/plumb*.cmake)  # plumbConfig.cmake, plumbTargets*.cmake, ...
 if(NOT package_files)
   message(FATAL_ERROR "no CMake package files installed under ${prefix}")
@@ -29,7 +29,7 @@ endif()
 foreach(f IN LISTS package_files)
   file(READ ${f} text)
   string(REGEX REPLACE "#[^\n]*" "" code "${text}")  # the code, without comments
-  if(code MATCHES "(Eigen|Boost|boost|nlohmann)")
+  if(code MATCHES "(Eigen|Boost|boost|nlohmann|OpenSSL|crypto)")
     message(FATAL_ERROR "${f} mentions ${CMAKE_MATCH_1}: a private header-only dependency leaks to consumers")
   endif()
 endforeach()

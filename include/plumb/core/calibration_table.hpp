@@ -1,6 +1,6 @@
 // plumb/core/calibration_table.hpp - the table of toolface errors (paper eq. 5,
-// sec. "Results"; docs/method.md) built from stand data, and its JSON file
-// (written and read only here; docs/formats.md, "Calibration table").
+// sec. "Results"; docs/method.md) built from stand data. Its JSON file is
+// plumb/io/table_file.hpp (docs/formats.md, "Calibration table").
 //
 // On a stand the tool is set to about the paper's inclinations
 // (paper::stand_incs_deg, 0.25 to 16 deg; "tilts"; not precisely: the computed

@@ -49,11 +49,6 @@
 
 namespace plumb {
 
-/// Every correction method, in the order calibrate and the report list them:
-/// the one list the comparison runs over.
-inline constexpr std::array correction_methods{InterpolationMethod::spline, InterpolationMethod::triangulation,
-                                               InterpolationMethod::linear, InterpolationMethod::model};
-
 struct LeaveOutStats {
   std::size_t n = 0;          ///< predicted nodes
   double rms_deg = 0;         ///< RMS of predicted - tabulated dphi
@@ -96,7 +91,7 @@ struct MethodComparison {
   DefaultMethod default_method;                                          ///< the choice and its reason
 };
 
-/// Runs every entry of correction_methods and the model alone, and chooses
+/// Runs every method of the method table (plumb/core/method.hpp) and the model alone, and chooses
 /// the default as the file comment says.
 MethodComparison compare_methods(const CalibrationTable& table, Extrapolation below);
 

@@ -166,4 +166,34 @@ Evaluation evaluate_checks(const std::vector<CheckPosition>& checks, const std::
 Evaluation evaluate_checks(const std::vector<CheckPosition>& checks, const Corrector& corrector,
                            const std::string& file, const std::optional<CheckNoiseModel>& noise = std::nullopt);
 
+/// What evaluate_methods needs besides the table, the methods and the checks.
+struct MethodEvaluationOptions {
+  Extrapolation below = Extrapolation::inverse_sine;  ///< every method's rule below the lowest row
+  std::string table_file;                             ///< named when a method cannot be built
+  std::string check_file;                             ///< named when a check position cannot be evaluated
+  std::optional<CheckNoiseModel> noise;               ///< the noise limit from the noise model
+  /// A method after the first that cannot be built on the table (the model
+  /// on a table it cannot be fitted to) is left out and said in
+  /// MethodEvaluation::not_built; without it, and always for the first
+  /// method, that is the DataError of the Corrector.
+  bool skip_unbuildable = false;
+};
+
+/// A method left out of an evaluation, and why.
+struct UnbuiltMethod {
+  std::string method;
+  std::string why;  ///< the Corrector's DataError message
+};
+
+struct MethodEvaluation {
+  Evaluation evaluation;
+  std::vector<UnbuiltMethod> not_built;
+};
+
+/// Builds a Corrector for each method of `which` (the first is the main one) and
+/// evaluates the checks with all of them (evaluate_checks). It owns the
+/// correctors: nothing the caller must keep alive.
+MethodEvaluation evaluate_methods(const CalibrationTable& table, const std::vector<InterpolationMethod>& which,
+                                  const std::vector<CheckPosition>& checks, const MethodEvaluationOptions& options);
+
 }  // namespace plumb

@@ -1,6 +1,6 @@
 // plumb/core/noise.hpp - noise of the primary converters from a stationary record
-// (paper eq. (4) and the section on experiments; docs/noise.md), and its
-// file NOISE.json (written and read only here; docs/formats.md, "NOISE.json").
+// (paper eq. (4) and the section on experiments; docs/noise.md). The record's
+// file and NOISE.json are plumb/io/noise_file.hpp (docs/formats.md, "NOISE.json").
 //
 // A stationary record is a samples CSV (columns t?, gx, gy, gz[, bx, by, bz])
 // taken with the tool at rest. Each triad is normalized by the record's mean

@@ -1,6 +1,6 @@
 // plumb/core/residual_model.hpp - the physical model of the toolface error near
-// vertical, fitted to a calibration table, and the absolute correction it
-// gives (docs/model.md).
+// vertical and the absolute correction it gives (docs/model.md); its fit to a
+// calibration table is plumb/core/residual_fit.hpp.
 //
 // Conventions (paper eq. 1-2): toolface phi = atan2(x, y), inclination
 // theta = atan2(hypot(x, y), z), g = (x, y, z) the normalized accelerometer

@@ -99,7 +99,7 @@ struct CalibrationReportOptions {
 struct CalibrationReport {
   report::Report report;
   /// The evaluation shown (Figs. 6-7, band table): the report's method first,
-  /// then every other method of correction_methods that can be built.
+  /// then every other method of the method table that can be built.
   Evaluation evaluation;
   InterpolationMethod method = InterpolationMethod::spline;  ///< the report's method (options or the table's default)
 };
