@@ -12,6 +12,7 @@ add_library(plumb
   core/hermite.cpp
   core/limits.cpp
   core/linear_surface.cpp
+  core/median.cpp
   core/method.cpp
   core/model_run.cpp
   core/node_grid.cpp

@@ -58,6 +58,7 @@ endfunction()
 
 plumb_test(test_angles test_angles.cpp)
 plumb_test(test_noise test_noise.cpp)
+plumb_test(test_median test_median.cpp)
 plumb_test(test_noise_model test_noise_model.cpp)
 plumb_test(test_monte_carlo_paths test_monte_carlo_paths.cpp)
 plumb_test(test_cli_noise test_cli_noise.cpp SUITES CliNoiseOnSimulatedRecord)

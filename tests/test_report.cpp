@@ -13,8 +13,10 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
+#include <plumb/core/axes.hpp>
 #include <plumb/core/calibration_table.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/residual_fit.hpp>
@@ -830,6 +832,147 @@ TEST_F(CalibrationReportOfAStand, ATableWithoutAModelSaysSoAndStillMakesAReport)
   EXPECT_EQ(old_->method, plumb::InterpolationMethod::spline);
   EXPECT_EQ(old_->evaluation.methods.front(), "spline");
   EXPECT_NE(find_block<Figure>(r, "fig6"), nullptr);
+}
+
+// A stand and a check file whose columns a vendor named Ax..Az, Mx..Mz (Ay
+// the negative of gy): calibrate --axes builds the same table rows from
+// them, report --axes makes the same figures and tables as from the files
+// plumb wrote, and report without --axes names the column it misses.
+
+/// `csv` with its header's columns renamed by `names` and the values of the
+/// columns in `negated` (new names) negated as text; comment lines kept.
+std::string remapped(const std::string& csv, const std::map<std::string, std::string>& names,
+                     const std::set<std::string>& negated) {
+  std::istringstream in(csv);
+  std::string line, out;
+  std::vector<bool> flip;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') {
+      out += line + "\n";
+      continue;
+    }
+    std::vector<std::string> fields;
+    std::istringstream cells(line);
+    for (std::string f; std::getline(cells, f, ',');) fields.push_back(f);
+    if (flip.empty()) {
+      for (auto& f : fields) {
+        if (const auto it = names.find(f); it != names.end()) f = it->second;
+        flip.push_back(negated.count(f) > 0);
+      }
+    } else {
+      for (std::size_t i = 0; i < fields.size(); ++i)
+        if (flip.at(i)) fields[i] = fields[i][0] == '-' ? fields[i].substr(1) : "-" + fields[i];
+    }
+    for (std::size_t i = 0; i < fields.size(); ++i) out += (i ? "," : "") + fields[i];
+    out += "\n";
+  }
+  return out;
+}
+
+/// The first line of `csv` that is no comment.
+std::string header(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line;
+  while (std::getline(in, line) && line.starts_with("#")) {
+  }
+  return line;
+}
+
+/// The report's figures and tables as text, each file name replaced by its
+/// base name (the two reports read files of one name in two directories).
+std::string figures_and_tables(const Report& r, const std::vector<std::string>& dirs) {
+  std::ostringstream out;
+  out.precision(17);
+  const auto numbers = [&](const std::vector<double>& v) {
+    for (double x : v) out << x << ' ';
+    out << '\n';
+  };
+  for (const auto& s : r.sections)
+    for (const auto& b : s.blocks) {
+      if (const auto* f = std::get_if<Figure>(&b)) {
+        out << "figure " << f->id << ": " << f->title << "\n" << f->caption << "\n";
+        for (const auto& p : f->panels)
+          for (const auto& series : p.series) {
+            out << p.title << " / " << series.label << "\n";
+            numbers(series.x);
+            numbers(series.y);
+          }
+      } else if (const auto* f = std::get_if<SurfaceFigure>(&b)) {
+        out << "surface " << f->id << "\n";
+        numbers(f->x);
+        numbers(f->y);
+        for (const auto& row : f->z) numbers(row);
+        numbers(f->node_x);
+        numbers(f->node_y);
+      } else if (const auto* t = std::get_if<Table>(&b)) {
+        out << "table " << t->id << "\n";
+        for (const auto& row : t->rows) {
+          for (const auto& cell : row) out << cell << " | ";
+          out << "\n";
+        }
+      }
+    }
+  std::string text = out.str();
+  for (const auto& dir : dirs)
+    for (auto pos = text.find(dir); pos != std::string::npos; pos = text.find(dir)) text.erase(pos, dir.size());
+  return text;
+}
+
+TEST_F(CalibrationReportOfAStand, AnAxisMappedStandAndCheckGiveTheSameReportWithAxes) {
+  const std::map<std::string, std::string> names = {{"gx", "Ax"},
+                                                    {"gy", "Ay"},
+                                                    {"gz", "Az"},
+                                                    {"bx", "Mx"},
+                                                    {"by", "My"},
+                                                    {"bz", "Mz"},
+                                                    {"gx_clean", "Ax_clean"},
+                                                    {"gy_clean", "Ay_clean"},
+                                                    {"gz_clean", "Az_clean"},
+                                                    {"bx_clean", "Mx_clean"},
+                                                    {"by_clean", "My_clean"},
+                                                    {"bz_clean", "Mz_clean"}};
+  const std::string axes = "gx=Ax,gy=-Ay,gz=Az,bx=Mx,by=My,bz=Mz";
+  TempDir mapped;
+  const std::string stand =
+      mapped.write("stand.csv", remapped(plumb::test::read_file(file("stand.csv")), names, {"Ay"}));
+  const std::string check =
+      mapped.write("check.csv", remapped(plumb::test::read_file(file("check.csv")), names, {"Ay", "Ay_clean"}));
+  EXPECT_EQ(header(plumb::test::read_file(check)),
+            "station,tilt,roll,t,Ax,Ay,Az,Mx,My,Mz,set_inc,set_tf,set_azi,Ax_clean,Ay_clean,Az_clean,Mx_clean,My_clean,"
+            "Mz_clean");
+  const std::string table = mapped.file("table.json");
+  const auto cal = run_plumb({"calibrate", stand, "--axes", axes, "-o", table});
+  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+  // The same stand read through the mapping: the same rows.
+  EXPECT_EQ(nlohmann::json::parse(plumb::test::read_file(table))["rows"], (*json_)["rows"]);
+
+  const std::string html = mapped.file("report.html");
+  const auto with = run_plumb(
+      {"report", table, "--noise", file("noise.json"), "--stand", stand, "--check", check, "--axes", axes, "-o", html});
+  EXPECT_EQ(with.exit_code, 0) << with.err;
+  EXPECT_TRUE(std::filesystem::exists(html));
+  // The header follows the simulator's comment lines.
+  std::size_t header_line = 1;
+  std::istringstream lines(plumb::test::read_file(stand));
+  for (std::string line; std::getline(lines, line) && line.starts_with("#");) ++header_line;
+  ASSERT_EQ(header(plumb::test::read_file(stand)), "station,tilt,roll,t,Ax,Ay,Az,Mx,My,Mz,set_inc,set_tf,set_azi");
+  const auto without = run_plumb({"report", table, "--noise", file("noise.json"), "--stand", stand, "--check", check,
+                                  "-o", mapped.file("unmapped.html")});
+  EXPECT_EQ(without.exit_code, 1);
+  EXPECT_EQ(without.err,
+            "plumb: error: " + stand + ":" + std::to_string(header_line) + ": missing required column 'gx'\n");
+  EXPECT_FALSE(std::filesystem::exists(mapped.file("unmapped.html")));
+
+  plumb::CalibrationReportOptions o;
+  o.mc_samples = 400;
+  plumb::CalibrationReportFiles files{table, file("noise.json"), stand, check, ""};
+  files.axes = plumb::AxisMap::parse(axes);
+  const auto rep = plumb::build_calibration_report(plumb::load_calibration_report_data(files), o);
+  const std::vector<std::string> dirs = {dir_->path().string() + "/", mapped.path().string() + "/"};
+  const std::string expected = figures_and_tables(report_->report, dirs);
+  EXPECT_NE(expected.find("figure fig3"), std::string::npos);
+  EXPECT_NE(expected.find("figure fig6"), std::string::npos);
+  EXPECT_EQ(figures_and_tables(rep.report, dirs), expected);
 }
 
 }  // namespace built

@@ -160,6 +160,10 @@ void add_accept_edited_table(CLI::App& cmd, bool& accept) {
                "use a table whose content digest does not match (edited since plumb wrote it); the outputs record it");
 }
 
+void add_axes(CLI::App& cmd, std::string& axes) {
+  cmd.add_option("--axes", axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");
+}
+
 namespace {
 std::vector<std::string>& deferred() {
   static std::vector<std::string> lines;

@@ -51,6 +51,9 @@ void refuse_empty_values(CLI::App& app);
 void refuse_json_beside_stdout_output(bool json, const std::string& output);
 /// Adds --accept-edited-table to a command that reads a table.
 void add_accept_edited_table(CLI::App& cmd, bool& accept);
+/// Adds --axes MAP (the text form of plumb::AxisMap, parsed by the command)
+/// to a command that reads a stand or a check file.
+void add_axes(CLI::App& cmd, std::string& axes);
 
 /// Reads and validates a calibration table file and its content digest
 /// (plumb::read_table_file): an edited table is refused unless

@@ -134,7 +134,7 @@ void add_calibrate(CLI::App& app) {
   cmd->add_option("--reference-inc", o->reference_inc_deg, "reference inclination, deg: the tilt nearest to it")
       ->capture_default_str();
   cmd->add_option("--sensor-id", o->sensor_id, "identity of the tool, stored in the table");
-  cmd->add_option("--axes", o->axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");
+  add_axes(*cmd, o->axes);
   cmd->add_option("--sigma", o->sigma, "noise sd per axis SX,SY,SZ (normalised) to store the limits too");
   cmd->add_option("--mu", o->mu, "noise mean per axis MX,MY,MZ")->capture_default_str();
   cmd->add_option("--inc-accuracy", o->inc_accuracy_deg, "permitted absolute inclination error of the tool, deg");

@@ -208,7 +208,7 @@ void add_evaluate(CLI::App& app) {
       ->delimiter(',');
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row: inverse_sine, linear_log, hold")
       ->capture_default_str();
-  cmd->add_option("--axes", o->axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");
+  add_axes(*cmd, o->axes);
   input_file(
       cmd->add_option("--noise", o->noise,
                       "NOISE.json (plumb noise): the noise limit from the noise model, with the sigma of each check "

@@ -1,5 +1,5 @@
 // plumb report TABLE.json --noise NOISE.json --stand STAND.csv --check CHECK.csv
-//   [--model MODEL.json] [--method ...] [--extrapolate ...] [--seed N] -o report.html
+//   [--model MODEL.json] [--axes MAP] [--method ...] [--extrapolate ...] [--seed N] -o report.html
 // The calibration report from a lab's own artifacts, the same as plumb demo's
 // (docs/report.md).
 #include <iostream>
@@ -17,7 +17,7 @@ namespace {
 struct ReportOptions {
   CalibrationReportFiles files;
   CalibrationReportOptions report;
-  std::string method, extrapolate = "inverse_sine", output = "report.html";
+  std::string axes, method, extrapolate = "inverse_sine", output = "report.html";
 };
 }  // namespace
 
@@ -33,6 +33,7 @@ void add_report(CLI::App& app) {
       ->required();
   input_file(cmd->add_option("--check", o->files.check_path, "check CSV with set_inc,set_tf,set_azi"))->required();
   input_file(cmd->add_option("--model", o->files.model_path, "plumb model --json output; default: run the model here"));
+  add_axes(*cmd, o->axes);
   cmd->add_option("--method", o->method,
                   "correction method of Figs. 5-7: spline, triangulation, linear or model (every method is compared "
                   "beside it); default: the table's recorded default, spline for a table without one");
@@ -43,6 +44,7 @@ void add_report(CLI::App& app) {
   output_file(cmd->add_option("-o,--output", o->output, "report HTML to write"))->capture_default_str();
   add_accept_edited_table(*cmd, o->files.accept_edited_table);
   cmd->callback([o] {
+    o->files.axes = AxisMap::parse(o->axes);
     if (!o->method.empty()) o->report.method = parse_method(o->method);
     o->report.below = parse_extrapolation(o->extrapolate);
     const CalibrationReportData data = load_calibration_report_data(o->files);

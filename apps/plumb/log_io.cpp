@@ -15,6 +15,7 @@
 
 #include <plumb/core/correction.hpp>
 #include <plumb/core/error.hpp>
+#include <plumb/core/median.hpp>
 
 #include "cli_options.hpp"
 #include "core/text_escape.hpp"
@@ -410,10 +411,6 @@ void MagnitudeCheck::finish(LogInput& in, LogWriter& out) {
   if (done_) return;
   done_ = true;
   if (in.format == LogFormat::las && !g_.empty()) {
-    const auto median = [](std::vector<double>& v) {
-      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
-      return v[v.size() / 2];
-    };
     const double g = median(g_);
     const std::optional<double> b = b_.empty() ? std::nullopt : std::optional<double>(median(b_));
     if (const auto w = implausible_magnitudes(in.units, g, b)) {

@@ -1,8 +1,6 @@
 // The check file's reader; see plumb/io/check_file.hpp.
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <map>
 #include <sstream>
 
 #include <plumb/core/error.hpp>
@@ -14,37 +12,9 @@
 
 namespace plumb {
 
-namespace {
-
-/// Median time step between consecutive rows of the same station, when the
-/// file has a `t` column and some station more than one row.
-std::optional<double> median_row_step(const std::string& text, const std::string& file) {
-  std::istringstream in(text);
-  csv::Reader reader(in, file);
-  const auto ct = reader.find("t");
-  const auto cs = reader.find("station");
-  if (!ct || !cs) return std::nullopt;
-  std::map<std::string, double> last;
-  std::vector<double> steps;
-  csv::Row row;
-  while (reader.next(row)) {
-    const double t = reader.number(row, *ct);
-    auto [it, fresh] = last.try_emplace(row.fields[*cs], t);
-    if (!fresh) {
-      steps.push_back(t - it->second);
-      it->second = t;
-    }
-  }
-  if (steps.empty()) return std::nullopt;
-  std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
-  return steps[steps.size() / 2];
-}
-
-}  // namespace
-
 std::vector<CheckPosition> read_check_positions(std::istream& in, const std::string& file, const AxisMap& axes) {
-  // Two passes over the text: the row step from `t` (which the station means
-  // do not keep), then the station means.
+  // Two passes over the text: the station means, then the row step from `t`
+  // (which the station means do not keep).
   const std::string text = read_whole(in, file, SIZE_MAX, max_line_bytes);
   std::istringstream body(text);
   csv::Reader reader(body, file);
@@ -68,7 +38,9 @@ std::vector<CheckPosition> read_check_positions(std::istream& in, const std::str
   const std::size_t first_clean = constants.size();
   if (n_clean == 6) constants.insert(constants.end(), clean_cols.begin(), clean_cols.end());
   const auto means = read_station_means(reader, axes, true, 0, constants);
-  const std::optional<double> step = median_row_step(text, file);
+  std::istringstream again(text);
+  csv::Reader rows(again, file);
+  const std::optional<double> step = median_station_step(rows);
   std::vector<CheckPosition> out;
   for (const auto& m : means) {
     csv::Row first;

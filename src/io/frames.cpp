@@ -5,6 +5,7 @@
 #include <map>
 
 #include <plumb/core/error.hpp>
+#include <plumb/core/median.hpp>
 #include <plumb/io/frames.hpp>
 
 #include "core/triad_overflow.hpp"
@@ -166,7 +167,8 @@ bool FrameReader::next(Frame& frame) {
 }
 
 std::vector<StationMean> read_station_means(RowSource& reader, const AxisMap& axes, bool need_magnetic,
-                                            std::size_t average, const std::vector<std::string>& constant_columns) {
+                                            std::size_t average, const std::vector<std::string>& constant_columns,
+                                            bool keep_readings) {
   const std::size_t c_station = reader.require("station");
   std::vector<std::size_t> c_const;
   for (const auto& name : constant_columns) c_const.push_back(reader.require(name));
@@ -201,13 +203,20 @@ std::vector<StationMean> read_station_means(RowSource& reader, const AxisMap& ax
                                           label, constant_columns[i], row.fields[c_const[i]], m.constants[i], m.line));
     if (average > 0 && m.samples >= average) continue;
     auto& sum = sums[it->second];
-    for (std::size_t k = 0; k < n_channels; ++k)
-      sum[k] += axes.channel[k].sign * reader.unit_factor(col[k]) * reader.number(row, col[k]);
+    std::array<double, 6> reading{};
+    for (std::size_t k = 0; k < n_channels; ++k) {
+      reading[k] = axes.channel[k].sign * reader.unit_factor(col[k]) * reader.number(row, col[k]);
+      sum[k] += reading[k];
+    }
     // A sum that overflows (the row's own reading, or the station's total) is
     // refused at the row that made it overflow.
     for (std::size_t first = 0; first < n_channels; first += 3)
       if (magnitude_overflows(sum[first], sum[first + 1], sum[first + 2]))
         refuse_overflow(reader, row.line, col, first);
+    if (keep_readings) {
+      m.readings.push_back({reading[0], reading[1], reading[2]});
+      m.reading_lines.push_back(row.line);
+    }
     ++m.samples;
   }
   if (out.empty()) reader.fail(reader.header_line(), "header only: the file has no data rows");
@@ -224,6 +233,25 @@ std::vector<StationMean> read_station_means(RowSource& reader, const AxisMap& ax
     if (need_magnetic) m.B = Vec3<double>{s[3] / n, s[4] / n, s[5] / n};
   }
   return out;
+}
+
+std::optional<double> median_station_step(RowSource& reader) {
+  const auto ct = reader.find("t");
+  const auto cs = reader.find("station");
+  if (!ct || !cs) return std::nullopt;
+  std::map<std::string, double> last;
+  std::vector<double> steps;
+  csv::Row row;
+  while (reader.next(row)) {
+    const double t = reader.number(row, *ct);
+    auto [it, fresh] = last.try_emplace(row.fields[*cs], t);
+    if (!fresh) {
+      steps.push_back(t - it->second);
+      it->second = t;
+    }
+  }
+  if (steps.empty()) return std::nullopt;
+  return median(steps);
 }
 
 }  // namespace plumb

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include <plumb/core/error.hpp>
+#include <plumb/core/median.hpp>
 #include <plumb/core/noise_model.hpp>
 #include <plumb/core/paper.hpp>
 #include <plumb/io/csv.hpp>
@@ -32,8 +33,7 @@ void check_steady_magnitude(const csv::Reader& reader, const std::array<std::vec
   std::vector<double> m(n);
   for (std::size_t k = 0; k < n; ++k) m[k] = std::hypot(v[0][k], v[1][k], v[2][k]);
   std::vector<double> sorted = m;
-  std::nth_element(sorted.begin(), sorted.begin() + std::ptrdiff_t(n / 2), sorted.end());
-  const double median = sorted[n / 2];
+  const double median = plumb::median(sorted);
   for (std::size_t k = 0; k < n; ++k)
     if (!(m[k] <= kFactor * median && m[k] >= median / kFactor))
       reader.fail(lines[k], fmt::format("{} reading {} has magnitude {:.6g}, {:.3g} times the record's median "
@@ -82,8 +82,7 @@ StationaryRecord read_stationary_csv(std::istream& in, const std::string& name) 
   if (t.size() >= 2) {
     std::vector<double> dt(t.size() - 1);
     for (std::size_t k = 0; k + 1 < t.size(); ++k) dt[k] = t[k + 1] - t[k];
-    std::nth_element(dt.begin(), dt.begin() + std::ptrdiff_t(dt.size() / 2), dt.end());
-    r.period_s = dt[dt.size() / 2];
+    r.period_s = median(dt);
   }
   return r;
 }

@@ -14,9 +14,9 @@
 #include <plumb/core/paper.hpp>
 #include <plumb/core/version.hpp>
 #include <plumb/io/check_file.hpp>
-#include <plumb/io/csv.hpp>
 #include <plumb/io/model_run_file.hpp>
 #include <plumb/io/noise_file.hpp>
+#include <plumb/io/stand_file.hpp>
 #include <plumb/io/table_file.hpp>
 #include <plumb/report/calibration_report.hpp>
 
@@ -97,48 +97,27 @@ ModelOptions report_model(const NoiseReport& noise, const CalibrationReportOptio
 
 // ---------------------------------------------------------------- loading
 
-StandSpreads read_stand_spreads(std::istream& input, const std::string& name) {
-  csv::Reader reader(input, name);
-  const std::size_t cs = reader.require("station"), cx = reader.require("gx"), cy = reader.require("gy"),
-                    cz = reader.require("gz");
-  const auto ct = reader.find("t");
-  std::map<std::string, std::size_t> index;
-  std::vector<std::vector<double>> tf;
-  std::vector<std::array<double, 3>> sum;
-  std::vector<double> steps, last_t;
-  csv::Row row;
-  while (reader.next(row)) {
-    auto [it, fresh] = index.try_emplace(row.fields[cs], tf.size());
-    if (fresh) {
-      tf.emplace_back();
-      sum.push_back({0, 0, 0});
-      last_t.push_back(0);
-    }
-    if (ct) {
-      const double t = reader.number(row, *ct);
-      if (!fresh) steps.push_back(t - last_t[it->second]);
-      last_t[it->second] = t;
-    }
-    const Vec3<double> g{reader.number(row, cx), reader.number(row, cy), reader.number(row, cz)};
-    const auto phi = toolface_rad(g);
-    if (!phi) reader.fail(row.line, "a vertical raw sample has no toolface");
-    tf[it->second].push_back(*phi);
-    sum[it->second][0] += g.x;
-    sum[it->second][1] += g.y;
-    sum[it->second][2] += g.z;
-  }
+StandSpreads read_stand_spreads(std::istream& input, const std::string& name, const AxisMap& axes) {
+  const StandRows rows = read_stand_rows(input, name, axes);
   StandSpreads out;
-  for (std::size_t i = 0; i < tf.size(); ++i) {
-    if (tf[i].size() < kMinSpreadRows) continue;
-    const Vec3<double> g{sum[i][0], sum[i][1], sum[i][2]};
-    const double mean_tf = *circular_mean_rad<double>(tf[i]);
-    out.positions.push_back({rad_to_deg(inclination_rad(g)), rad_to_deg(*toolface_rad(g)),
-                             rad_to_deg(*rms_deviation_rad<double>(tf[i], mean_tf)), tf[i].size()});
+  for (const StandStation& s : rows.stations) {
+    std::vector<double> tf;
+    Vec3<double> sum{0, 0, 0};
+    for (std::size_t k = 0; k < s.readings.size(); ++k) {
+      const Vec3<double>& g = s.readings[k];
+      const auto phi = toolface_rad(g);
+      if (!phi) throw DataError(name, s.reading_lines[k], "a vertical raw sample has no toolface");
+      tf.push_back(*phi);
+      sum.x += g.x;
+      sum.y += g.y;
+      sum.z += g.z;
+    }
+    if (tf.size() < kMinSpreadRows) continue;
+    const double mean_tf = *circular_mean_rad<double>(tf);
+    out.positions.push_back({rad_to_deg(inclination_rad(sum)), rad_to_deg(*toolface_rad(sum)),
+                             rad_to_deg(*rms_deviation_rad<double>(tf, mean_tf)), tf.size()});
   }
-  if (!steps.empty()) {
-    std::nth_element(steps.begin(), steps.begin() + static_cast<std::ptrdiff_t>(steps.size() / 2), steps.end());
-    out.row_step_s = steps[steps.size() / 2];
-  }
+  out.row_step_s = rows.row_step_s;
   return out;
 }
 
@@ -154,11 +133,11 @@ CalibrationReportData load_calibration_report_data(const CalibrationReportFiles&
     const std::string bytes = read_whole(files.stand_path);
     check_table_source(d.table, files.table_path, files.stand_path, bytes);
     std::istringstream stand(bytes);
-    d.stand = read_stand_spreads(stand, files.stand_path);
+    d.stand = read_stand_spreads(stand, files.stand_path, files.axes);
   }
   {
     Input check(files.check_path);
-    d.checks = read_check_positions(check.stream(), check.name());
+    d.checks = read_check_positions(check.stream(), check.name(), files.axes);
     d.check_file = check.name();
   }
   if (!files.model_path.empty()) {

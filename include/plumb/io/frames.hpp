@@ -110,6 +110,10 @@ struct StationMean {
   Vec3<double> G;                      ///< mean accelerometer reading, tool frame
   std::optional<Vec3<double>> B;       ///< mean magnetometer reading, if the file has one
   std::vector<std::string> constants;  ///< values of the `constant_columns`, in that order
+  /// With `keep_readings`: the gravity reading of each averaged row, tool
+  /// frame (the axis map applied), in file order, and its line.
+  std::vector<Vec3<double>> readings;
+  std::vector<std::size_t> reading_lines;
 };
 
 /// Reads a station file: `station` and the gravity columns are required, the
@@ -117,8 +121,16 @@ struct StationMean {
 /// and must hold one value throughout a station (DataError naming both lines
 /// otherwise). With `average` > 0 a station is the mean of its first `average`
 /// rows, and a station with fewer is refused. Stations come in order of first
-/// appearance; their rows need not be contiguous.
+/// appearance; their rows need not be contiguous. With `keep_readings` each
+/// station keeps its rows' gravity readings too.
 std::vector<StationMean> read_station_means(RowSource& reader, const AxisMap& axes, bool need_magnetic,
-                                            std::size_t average, const std::vector<std::string>& constant_columns);
+                                            std::size_t average, const std::vector<std::string>& constant_columns,
+                                            bool keep_readings = false);
+
+/// The median time step (plumb/core/median.hpp: the upper median) between
+/// consecutive rows of one station, over every station of a station file
+/// read from its first data row: none without a `t` or a `station` column,
+/// or when no station has two rows. DataError on a `t` that is no number.
+std::optional<double> median_station_step(RowSource& reader);
 
 }  // namespace plumb

@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include <plumb/core/axes.hpp>
 #include <plumb/core/calibration_table.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/cross_validation.hpp>
@@ -47,9 +48,10 @@ struct StandSpreads {
   std::optional<double> row_step_s;    ///< median time step between rows of a station (from `t`)
 };
 
-/// Reads a stand file's rows (station, gx, gy, gz; t optional) into the
-/// toolface spread per station. DataError naming the file and the line.
-StandSpreads read_stand_spreads(std::istream& in, const std::string& name);
+/// Reads a stand file (read_stand_rows: the stand reader of plumb calibrate,
+/// with `axes`) into the toolface spread per station. DataError naming the
+/// file and the line.
+StandSpreads read_stand_spreads(std::istream& in, const std::string& name, const AxisMap& axes = {});
 
 // ---- Loading
 
@@ -61,6 +63,7 @@ struct CalibrationReportFiles {
   std::string check_path;            ///< check CSV with set values (Figs. 6-7)
   std::string model_path;            ///< plumb model --json output (Figs. 1, 2, 4); empty: the builder runs the model
   bool accept_edited_table = false;  ///< read a table whose content digest does not match (TableReadOptions)
+  AxisMap axes;                      ///< the axis mapping of the stand and the check file (--axes)
 };
 
 /// What a report shows, loaded; each with the name of the file it came from,
