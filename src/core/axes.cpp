@@ -1,6 +1,7 @@
+#include "plumb/core/axes.hpp"
+
 #include <fmt/format.h>
 
-#include <plumb/core/axes.hpp>
 #include <plumb/core/error.hpp>
 
 #include "core/ascii_text.hpp"

@@ -1,3 +1,5 @@
+#include "plumb/core/calibration_table.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -5,7 +7,6 @@
 #include <map>
 #include <set>
 
-#include <plumb/core/calibration_table.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/node_grid.hpp>
 #include <plumb/core/version.hpp>

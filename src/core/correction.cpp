@@ -1,3 +1,5 @@
+#include "plumb/core/correction.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include <type_traits>
 #include <variant>
 
-#include <plumb/core/correction.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/linear_surface.hpp>
 #include <plumb/core/residual_fit.hpp>

@@ -1,5 +1,5 @@
 // The flag bits of a corrected row; see plumb/core/correction_flags.hpp.
-#include <plumb/core/correction_flags.hpp>
+#include "plumb/core/correction_flags.hpp"
 
 namespace plumb {
 

@@ -1,3 +1,5 @@
+#include "plumb/core/cross_validation.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -5,7 +7,6 @@
 #include <functional>
 #include <memory>
 
-#include <plumb/core/cross_validation.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/residual_fit.hpp>
 #include <plumb/core/residual_model.hpp>

@@ -1,8 +1,8 @@
+#include "plumb/core/error.hpp"
+
 #include <fmt/format.h>
 
 #include <utility>
-
-#include <plumb/core/error.hpp>
 
 #include "core/text_escape.hpp"
 

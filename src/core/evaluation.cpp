@@ -1,4 +1,6 @@
 // Validation on check positions; see plumb/core/evaluation.hpp.
+#include "plumb/core/evaluation.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <sstream>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/evaluation.hpp>
 #include <plumb/core/noise_model.hpp>
 
 namespace plumb {

@@ -16,6 +16,8 @@
 //  * dip asin(g . f) = atan2(s, sqrt((1 - s)(1 + s))).
 // Each angle agrees with the scalar form to a few 1e-16 rad where it is
 // well conditioned (tests/test_frame_block.cpp holds them within 1e-9 deg).
+#include "plumb/core/frame_block.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -24,7 +26,6 @@
 
 #include <plumb/core/angles.hpp>
 #include <plumb/core/correction_flags.hpp>
-#include <plumb/core/frame_block.hpp>
 
 #include "core/frame_block_detail.hpp"
 #include "core/model_transverse.hpp"

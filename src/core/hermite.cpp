@@ -5,6 +5,8 @@
 //    modification of Akima's spline" with Hyman's limit (its ref. [4]).
 //  * At a non-periodic end node there is one secant d_0; the limit is taken
 //    with d_left = d_right = d_0 (keeps the end piece monotone).
+#include "plumb/core/hermite.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -13,7 +15,6 @@
 #include <stdexcept>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/hermite.hpp>
 
 namespace plumb {
 

@@ -1,3 +1,5 @@
+#include "plumb/core/limits.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 
 #include <plumb/core/error.hpp>
 #include <plumb/core/hermite.hpp>
-#include <plumb/core/limits.hpp>
 #include <plumb/core/noise_model.hpp>
 #include <plumb/core/residual_fit.hpp>
 

@@ -1,7 +1,7 @@
 // Piecewise-linear surface over a NodeGrid; see plumb/core/linear_surface.hpp.
-#include <cmath>
+#include "plumb/core/linear_surface.hpp"
 
-#include <plumb/core/linear_surface.hpp>
+#include <cmath>
 
 namespace plumb {
 

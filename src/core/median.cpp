@@ -1,9 +1,9 @@
 // The median; see plumb/core/median.hpp.
+#include "plumb/core/median.hpp"
+
 #include <algorithm>
 #include <cstddef>
 #include <limits>
-
-#include <plumb/core/median.hpp>
 
 namespace plumb {
 

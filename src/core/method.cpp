@@ -1,8 +1,9 @@
 // The correction methods' table; see plumb/core/method.hpp.
+#include "plumb/core/method.hpp"
+
 #include <fmt/format.h>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/method.hpp>
 
 namespace plumb {
 

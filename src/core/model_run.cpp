@@ -1,4 +1,6 @@
 // A run of the noise model and its JSON document; see plumb/core/model_run.hpp.
+#include "plumb/core/model_run.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 #include <string_view>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/model_run.hpp>
 
 namespace plumb {
 

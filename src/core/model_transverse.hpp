@@ -4,7 +4,10 @@
 // in vector lanes (plain arithmetic and sqrt).
 #pragma once
 
+#include <array>
 #include <cmath>
+
+#include <plumb/core/angles.hpp>
 
 namespace plumb::detail {
 
@@ -28,6 +31,12 @@ struct Transverse {
     lambda = gd + std::sqrt(gd * gd + 1.0 - dx * dx - dy * dy);
   }
   return {lambda * gx - dx, lambda * gy - dy};
+}
+
+/// transverse_true of a unit reading g, as the pair (X, Y).
+inline std::array<double, 2> transverse_xy(double d0x, double d0y, double mux, double muy, const Vec3<double>& g) {
+  const Transverse t = transverse_true(d0x, d0y, mux, muy, g.x, g.y, g.z);
+  return {t.X, t.Y};
 }
 
 }  // namespace plumb::detail

@@ -1,3 +1,5 @@
+#include "plumb/core/node_grid.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 
 #include <plumb/core/angles.hpp>
 #include <plumb/core/error.hpp>
-#include <plumb/core/node_grid.hpp>
 
 namespace plumb {
 

@@ -1,4 +1,6 @@
 // Stationary-record noise statistics; see plumb/core/noise.hpp and docs/noise.md.
+#include "plumb/core/noise.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <stdexcept>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/noise.hpp>
 #include <plumb/core/noise_model.hpp>
 #include <plumb/core/paper.hpp>
 

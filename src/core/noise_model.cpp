@@ -26,6 +26,8 @@
 // machine gives the same bytes for any thread count (machines of another ISA
 // level may differ in the last bits). Nothing allocates inside the sweep:
 // each thread owns its scratch buffers.
+#include "plumb/core/noise_model.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -43,7 +45,6 @@
 #include <thread>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/noise_model.hpp>
 #include <plumb/core/random.hpp>
 
 #include "core/memory_budget.hpp"

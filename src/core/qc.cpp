@@ -1,10 +1,11 @@
+#include "plumb/core/qc.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
 
 #include <plumb/core/correction.hpp>
 #include <plumb/core/error.hpp>
-#include <plumb/core/qc.hpp>
 
 namespace plumb {
 

@@ -25,14 +25,14 @@
 // Why float: the noise is multiplied by sigma ~ 1e-4 of a unit projection,
 // so a relative error of 1e-7 in a deviate is 1e-11 in the reading, far below
 // anything the model measures; float doubles the vector width.
+#include "plumb/core/random.hpp"
+
 #include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
 #include <numbers>
 #include <type_traits>
-
-#include <plumb/core/random.hpp>
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
 #define PLUMB_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))

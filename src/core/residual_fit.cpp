@@ -1,5 +1,7 @@
 // The residual-error model's fit to a calibration table and the table's
 // residual after it (plumb/core/residual_fit.hpp, docs/model.md).
+#include "plumb/core/residual_fit.hpp"
+
 #include <fmt/format.h>
 
 #include <Eigen/Dense>
@@ -8,21 +10,12 @@
 #include <numbers>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/residual_fit.hpp>
 #include <plumb/core/spline_surface.hpp>
 
 #include "core/model_transverse.hpp"
 
 namespace plumb {
 
-namespace {
-
-std::array<double, 2> transverse_true(double d0x, double d0y, double mux, double muy, const Vec3<double>& g) {
-  const detail::Transverse t = detail::transverse_true(d0x, d0y, mux, muy, g.x, g.y, g.z);
-  return {t.X, t.Y};
-}
-
-}  // namespace
 
 namespace {
 
@@ -32,7 +25,7 @@ struct FitNode {
   double x, y, z, sin_inc, phi;
 };
 
-// Residuals f and Jacobian of wrap(atan2(X, Y) - psi_j), (X, Y) = transverse_true(),
+// Residuals f and Jacobian of wrap(atan2(X, Y) - psi_j), (X, Y) = detail::transverse_xy(),
 // for the parameters (d0_x, d0_y, mu_x, mu_y, psi_0..psi_J-1). With `b_mu` the
 // columns 0-1 are those of b in delta = b + mu z and 2-3 those of mu there
 // (at the same solution p, given as d0, mu). The Jacobian holds lambda fixed (first order, as
@@ -46,7 +39,7 @@ void residuals(const std::vector<FitNode>& nodes, const Eigen::VectorXd& p, bool
     const FitNode& q = nodes[k];
     const auto i = static_cast<Eigen::Index>(k);
     const double zm = q.z - 1.0;
-    const auto [X, Y] = transverse_true(p[0], p[1], p[2], p[3], {q.x, q.y, q.z});
+    const auto [X, Y] = detail::transverse_xy(p[0], p[1], p[2], p[3], {q.x, q.y, q.z});
     const double rho2 = X * X + Y * Y;
     f[i] = wrap_pi(std::atan2(X, Y) - p[4 + static_cast<Eigen::Index>(q.roll)]);
     const double zt = b_mu ? q.z : zm;

@@ -1,5 +1,7 @@
 // The physical residual-error model of the toolface near vertical
 // (plumb/core/residual_model.hpp, docs/model.md); its fit is residual_fit.cpp.
+#include "plumb/core/residual_model.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -7,20 +9,11 @@
 #include <numbers>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/residual_model.hpp>
 
 #include "core/model_transverse.hpp"
 
 namespace plumb {
 
-namespace {
-
-std::array<double, 2> transverse_true(double d0x, double d0y, double mux, double muy, const Vec3<double>& g) {
-  const detail::Transverse t = detail::transverse_true(d0x, d0y, mux, muy, g.x, g.y, g.z);
-  return {t.X, t.Y};
-}
-
-}  // namespace
 
 ModelWeighting parse_weighting(const std::string& text) {
   if (text == "sine_squared") return ModelWeighting::sine_squared;
@@ -69,7 +62,7 @@ std::array<double, 2> ResidualModel::bias_sd() const {
 }
 
 std::optional<double> ResidualModel::true_toolface_rad(const Vec3<double>& g) const {
-  const auto [X, Y] = transverse_true(d0[0], d0[1], mu[0], mu[1], g);
+  const auto [X, Y] = detail::transverse_xy(d0[0], d0[1], mu[0], mu[1], g);
   if (X == 0.0 && Y == 0.0) return std::nullopt;
   return wrap_2pi(std::atan2(X, Y));
 }
@@ -81,7 +74,7 @@ std::optional<double> ResidualModel::toolface_error_rad(const Vec3<double>& g) c
 }
 
 std::optional<double> ResidualModel::toolface_sd_rad(const Vec3<double>& g) const {
-  const auto [X, Y] = transverse_true(d0[0], d0[1], mu[0], mu[1], g);
+  const auto [X, Y] = detail::transverse_xy(d0[0], d0[1], mu[0], mu[1], g);
   const double rho2 = X * X + Y * Y;
   if (!(rho2 > 0.0)) return std::nullopt;
   // d phi_model / d(d0_x, d0_y, mu_x, mu_y), phi_model = atan2(X, Y), to

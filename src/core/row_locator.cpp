@@ -1,12 +1,12 @@
 // The core shared by the table interpolators; see plumb/core/row_locator.hpp.
+#include "plumb/core/row_locator.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
-
-#include <plumb/core/row_locator.hpp>
 
 #include "core/extrapolate_below.hpp"
 

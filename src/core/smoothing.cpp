@@ -1,9 +1,10 @@
+#include "plumb/core/smoothing.hpp"
+
 #include <cmath>
 
 #include <plumb/core/angles.hpp>
 #include <plumb/core/circular.hpp>
 #include <plumb/core/error.hpp>
-#include <plumb/core/smoothing.hpp>
 
 namespace plumb {
 

@@ -2,13 +2,13 @@
 // Departure from a tensor-product spline: the grid is not rectangular (the
 // toolface nodes differ between rows), so rows are splined in phi first and
 // the across-row spline is rebuilt at every query phi from the rows' values.
+#include "plumb/core/spline_surface.hpp"
+
 #include <algorithm>
 #include <array>
 #include <limits>
 #include <numbers>
 #include <span>
-
-#include <plumb/core/spline_surface.hpp>
 
 #include "core/frame_block_detail.hpp"
 

@@ -2,6 +2,8 @@
 // plumb/core/triangulation.hpp. Departure from the paper: the paper's "plane
 // through the three nearest nodes" is replaced by the plane of the enclosing
 // triangle of a fixed triangulation (continuous; the nearest-three rule is not).
+#include "plumb/core/triangulation.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,7 +11,6 @@
 #include <numbers>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/triangulation.hpp>
 
 namespace plumb {
 

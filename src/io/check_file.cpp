@@ -1,10 +1,11 @@
 // The check file's reader; see plumb/io/check_file.hpp.
+#include "plumb/io/check_file.hpp"
+
 #include <fmt/format.h>
 
 #include <sstream>
 
 #include <plumb/core/error.hpp>
-#include <plumb/io/check_file.hpp>
 #include <plumb/io/csv.hpp>
 #include <plumb/io/frames.hpp>
 

@@ -1,3 +1,5 @@
+#include "plumb/io/csv.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -15,7 +17,6 @@
 #include <utility>
 
 #include <plumb/core/error.hpp>
-#include <plumb/io/csv.hpp>
 
 #include "core/ascii_text.hpp"
 #include "core/text_escape.hpp"

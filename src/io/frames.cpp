@@ -1,3 +1,5 @@
+#include "plumb/io/frames.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 
 #include <plumb/core/error.hpp>
 #include <plumb/core/median.hpp>
-#include <plumb/io/frames.hpp>
 
 #include "core/triad_overflow.hpp"
 

@@ -1,4 +1,6 @@
 // las.cpp - the LAS 1.2 / 2.0 reader and writer (docs/las.md).
+#include "plumb/io/las.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -13,8 +15,6 @@
 #include <memory>
 #include <ostream>
 #include <set>
-
-#include <plumb/io/las.hpp>
 
 #include "io/input_file.hpp"
 

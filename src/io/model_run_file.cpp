@@ -1,4 +1,6 @@
 // The model run's JSON document; see plumb/io/model_run_file.hpp.
+#include "plumb/io/model_run_file.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -6,7 +8,6 @@
 
 #include <plumb/core/error.hpp>
 #include <plumb/io/csv.hpp>
-#include <plumb/io/model_run_file.hpp>
 
 #include "io/input_file.hpp"
 #include "io/json_reader.hpp"

@@ -1,4 +1,6 @@
 // The noise characterization's files; see plumb/io/noise_file.hpp.
+#include "plumb/io/noise_file.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,7 +13,6 @@
 #include <plumb/core/noise_model.hpp>
 #include <plumb/core/paper.hpp>
 #include <plumb/io/csv.hpp>
-#include <plumb/io/noise_file.hpp>
 
 #include "core/triad_overflow.hpp"
 #include "io/input_file.hpp"

@@ -1,7 +1,8 @@
+#include "plumb/io/row_source.hpp"
+
 #include <fmt/format.h>
 
 #include <plumb/core/error.hpp>
-#include <plumb/io/row_source.hpp>
 
 namespace plumb {
 

@@ -1,9 +1,10 @@
 // The stand file's reader; see plumb/io/stand_file.hpp.
+#include "plumb/io/stand_file.hpp"
+
 #include <sstream>
 
 #include <plumb/io/csv.hpp>
 #include <plumb/io/frames.hpp>
-#include <plumb/io/stand_file.hpp>
 
 #include "io/input_file.hpp"
 

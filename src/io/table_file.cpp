@@ -1,4 +1,6 @@
 // The calibration table's file; see plumb/io/table_file.hpp.
+#include "plumb/io/table_file.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -8,7 +10,6 @@
 #include <plumb/core/correction.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/noise_model.hpp>
-#include <plumb/io/table_file.hpp>
 
 #include "io/canonical_json.hpp"
 #include "io/digest.hpp"

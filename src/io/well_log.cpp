@@ -1,3 +1,5 @@
+#include "plumb/io/well_log.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -6,7 +8,6 @@
 
 #include <plumb/core/error.hpp>
 #include <plumb/io/csv.hpp>
-#include <plumb/io/well_log.hpp>
 
 #include "core/ascii_text.hpp"
 #include "core/text_escape.hpp"

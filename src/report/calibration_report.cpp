@@ -1,4 +1,6 @@
 // The calibration report of one tool; see plumb/report/calibration_report.hpp.
+#include "plumb/report/calibration_report.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -18,7 +20,6 @@
 #include <plumb/io/noise_file.hpp>
 #include <plumb/io/stand_file.hpp>
 #include <plumb/io/table_file.hpp>
-#include <plumb/report/calibration_report.hpp>
 
 #include "io/input_file.hpp"
 

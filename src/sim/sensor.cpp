@@ -1,5 +1,7 @@
 // The sensor model's default, the noise-averaging formulas and the JSON sensor
 // file (include/plumb/sim/sensor.hpp, docs/simulator.md).
+#include "plumb/sim/sensor.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -7,7 +9,6 @@
 
 #include <plumb/core/error.hpp>
 #include <plumb/core/paper.hpp>
-#include <plumb/sim/sensor.hpp>
 
 #include "io/json_reader.hpp"
 

@@ -1,5 +1,7 @@
 // The virtual inclinometer and its procedures (include/plumb/sim/simulate.hpp,
 // docs/simulator.md).
+#include "plumb/sim/simulate.hpp"
+
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
@@ -9,7 +11,6 @@
 #include <numbers>
 
 #include <plumb/core/error.hpp>
-#include <plumb/sim/simulate.hpp>
 
 namespace plumb {
 
