@@ -41,6 +41,8 @@
 #include <plumb/sim/sensor.hpp>
 #include <plumb/sim/simulate.hpp>
 
+#include "core/vector_math.hpp"  // src/: the kernels' positive_finite
+
 namespace plumb {
 namespace {
 
@@ -428,6 +430,45 @@ TEST(SplineBlock, RefusesAsEvaluate) {
   EXPECT_THROW(surface.evaluate_block(theta.data() + 2, phi.data() + 2, 1, out.data()), std::domain_error);
   const std::vector<double> inf_theta{kInf};
   EXPECT_THROW(surface.evaluate_block(inf_theta.data(), phi.data(), 1, out.data()), std::domain_error);
+}
+
+// vmath::positive_finite, the one test of |G|, |B| and the noise model's
+// toolface step: finite and > 0, the same as std::isfinite(v) && v > 0, at
+// every special value and over random bit patterns (every class of double).
+TEST(PositiveFinite, IsFiniteAndPositiveForEveryDouble) {
+  using lim = std::numeric_limits<double>;
+  struct Case {
+    double v;
+    bool want;
+  };
+  const Case cases[] = {{std::nan(""), false},
+                        {-std::nan(""), false},
+                        {lim::infinity(), false},
+                        {-lim::infinity(), false},
+                        {0.0, false},
+                        {-0.0, false},
+                        {lim::denorm_min(), true},
+                        {-lim::denorm_min(), false},
+                        {lim::min() / 2, true},
+                        {-lim::min() / 2, false},
+                        {lim::min(), true},
+                        {lim::max(), true},
+                        {-lim::max(), false},
+                        {1.0, true},
+                        {-1.0, false},
+                        {360.0, true}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.v);
+    EXPECT_EQ(vmath::positive_finite(c.v), c.want);
+    EXPECT_EQ(vmath::positive_finite(c.v), std::isfinite(c.v) && c.v > 0);
+  }
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 1000000; ++i) {
+    const std::uint64_t bits = rng();
+    double v;
+    std::memcpy(&v, &bits, sizeof v);
+    ASSERT_EQ(vmath::positive_finite(v), std::isfinite(v) && v > 0) << std::hexfloat << v;
+  }
 }
 
 }  // namespace

@@ -50,11 +50,6 @@ constexpr double max_finite = std::numeric_limits<double>::max();
 constexpr unsigned flag_vertical = unsigned(CorrectionFlag::vertical);
 constexpr unsigned flag_no_magnetic = unsigned(CorrectionFlag::no_magnetic);
 
-// finite and > 0 in one comparison (NaN fails; a subnormal passes: 1 / v
-// may be infinite, the minimum is v). The vector loops keep every select to
-// one comparison: GCC 12 does not vectorize selects on combined masks.
-[[gnu::always_inline]] inline bool positive_finite(double v) { return std::min(v, 1.0 / v) > 0; }
-
 // atan2 reduced to [0, 2 pi) as plumb::wrap_2pi reduces std::atan2's (-pi, pi].
 [[gnu::always_inline]] inline double angle_2pi(double s, double c) {
   double a = vmath::atan2_full(s, c);
@@ -128,7 +123,7 @@ template <bool Magnetic, bool Keep>
   for (std::size_t i = 0; i < n; ++i) {
     const double Gx = gx[i], Gy = gy[i], Gz = gz[i];
     const double g_norm = vmath::hypot3(Gx, Gy, Gz);
-    const bool ok = positive_finite(g_norm);
+    const bool ok = vmath::positive_finite(g_norm);
     const double gd = ok ? g_norm : 1.0;
     const double x = Gx / gd, y = Gy / gd, z = Gz / gd;
     // hypot(x, y) scaled by the larger component (no underflow of x^2 + y^2)
@@ -153,7 +148,7 @@ template <bool Magnetic, bool Keep>
     if constexpr (Magnetic) {
       const double Bx = bx[i], By = by[i], Bz = bz[i];
       const double b_norm = vmath::hypot3(Bx, By, Bz);
-      const bool b_ok = positive_finite(b_norm);
+      const bool b_ok = vmath::positive_finite(b_norm);
       const double bd = b_ok ? b_norm : 1.0;
       const double fx = Bx / bd, fy = By / bd, fz = Bz / bd;
       double s = x * fx + y * fy + z * fz;  // plumb::dip_rad's g . f

@@ -56,8 +56,6 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-bool positive_finite(double v) { return std::isfinite(v) && v > 0; }
-
 std::string str(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
@@ -505,7 +503,7 @@ void validate(const ModelOptions& o) {
   if (o.samples < 2 || o.samples > max_model_draws)
     throw ParameterError("samples", "the number of draws per point must be from 2 to " +
                                         std::to_string(max_model_draws) + ", got " + std::to_string(o.samples));
-  if (!(positive_finite(o.tf_step_deg) && o.tf_step_deg <= 360))
+  if (!(vmath::positive_finite(o.tf_step_deg) && o.tf_step_deg <= 360))
     throw ParameterError("tf_step_deg", "the toolface grid step must be in (0, 360] deg, got " + str(o.tf_step_deg));
   if (360.0 / o.tf_step_deg > double(max_model_toolfaces))
     throw ParameterError("tf_step_deg", "the toolface grid step " + str(o.tf_step_deg) + " deg makes more than " +

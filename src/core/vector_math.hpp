@@ -143,4 +143,12 @@ inline int simd_level() noexcept {
   return a * std::sqrt(xa * xa + ya * ya + za * za);  // a = 0: every component 0, 0 * sqrt(0) = 0
 }
 
+/// v finite and > 0, in one comparison: 1 / v is +0 for +inf, +-inf for
+/// +-0, negative for a negative v and NaN for NaN, so that the minimum is > 0
+/// only for a finite positive v (a subnormal passes: 1 / v may be infinite,
+/// the minimum is v). The same as std::isfinite(v) && v > 0 for every double
+/// (tests/test_frame_block.cpp); the vector loops need the one comparison:
+/// GCC 12 does not vectorize selects on combined masks.
+[[gnu::always_inline]] inline bool positive_finite(double v) { return std::min(v, 1.0 / v) > 0; }
+
 }  // namespace plumb::vmath
