@@ -1138,6 +1138,39 @@ TEST_F(Guards, OutOfMemoryAfterATableIsReadNamesTheTable) {
 }
 #endif  // PLUMB_TEST_UNDER_ASAN
 
+// The name of the input in the exception itself: the innermost wins, an
+// empty name leaves a plain std::bad_alloc, a result passes through.
+TEST(InputOutOfMemory, NamesTheInnermostInput) {
+  const auto file_of = [](auto&& work) -> std::string {
+    try {
+      work();
+    } catch (const plumb::InputOutOfMemory& e) {
+      return e.file();
+    } catch (const std::bad_alloc&) {
+      return "(unnamed)";
+    }
+    return "(none)";
+  };
+  const auto oom = [] { throw std::bad_alloc(); };
+  EXPECT_EQ(file_of([&] { plumb::naming_input_on_bad_alloc("a.csv", oom); }), "a.csv");
+  EXPECT_EQ(file_of([&] {
+              plumb::naming_input_on_bad_alloc("table.json",
+                                               [&] { plumb::naming_input_on_bad_alloc("noise.json", oom); });
+            }),
+            "noise.json");
+  EXPECT_EQ(file_of([&] { plumb::naming_input_on_bad_alloc("", oom); }), "(unnamed)");
+  EXPECT_EQ(file_of([&] { plumb::naming_input_on_bad_alloc("", [&] { plumb::naming_input_on_bad_alloc("b", oom); }); }),
+            "b");
+  EXPECT_EQ(plumb::naming_input_on_bad_alloc("a.csv", [] { return 7; }), 7);
+  // A reader's own: memory that runs out while a stream is read names it.
+  struct Exhausted : std::streambuf {
+    int_type underflow() override { throw std::bad_alloc(); }
+  } exhausted;
+  std::istream in(&exhausted);
+  in.exceptions(std::ios::badbit);
+  EXPECT_EQ(file_of([&] { plumb::read_whole(in, "big.csv"); }), "big.csv");
+}
+
 TEST(ReadWhole, RefusesAFileLargerThanItsCapAndALineLongerThanItsCap) {
   TempDir dir;
   const std::string p = dir.write("f.txt", "ab\ncdefgh\nij\n");

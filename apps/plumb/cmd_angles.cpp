@@ -9,6 +9,7 @@
 
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "io/input_file.hpp"
 #include "io/output_file.hpp"
 #include "log_io.hpp"
 
@@ -82,7 +83,7 @@ void add_angles(CLI::App& app) {
       "(n_avg before them with --average N > 1 or auto); in LAS the curves INC,TF,AZI,GTOT,BTOT,DIP,FLAG (NAVG).\n"
       "Angles in degrees; tf and azi in [0,360), inc in [0,180]. An empty value (LAS: NULL) is undefined;\n"
       "flags says why (vertical: no toolface; no_magnetic; null_input: a NULL triad value). docs/logging.md.");
-  cmd->callback([opts] { run_angles(*opts); });
+  cmd->callback([opts] { naming_input_on_bad_alloc(opts->log.input, [&] { run_angles(*opts); }); });
 }
 
 }  // namespace plumb::cli

@@ -142,7 +142,7 @@ void add_calibrate(CLI::App& app) {
                   "rule below the lowest row for the cross-validation: inverse_sine, linear_log, hold")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the summary as JSON");
-  cmd->callback([o] { run_calibrate(*o); });
+  cmd->callback([o] { naming_input_on_bad_alloc(o->input, [&] { run_calibrate(*o); }); });
 }
 
 }  // namespace plumb::cli

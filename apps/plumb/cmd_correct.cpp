@@ -20,6 +20,7 @@
 
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "io/input_file.hpp"
 #include "io/output_file.hpp"
 #include "log_io.hpp"
 
@@ -46,7 +47,8 @@ void run_correct(const CorrectOptions& o) {
   const CalibrationTable loaded = load_table(o.table, o.accept_edited_table);
   const InterpolationMethod method = o.method.empty() ? recorded_default_method(loaded) : parse_method(o.method);
   const CorrectorOptions copt{method, parse_extrapolation(o.extrapolate), o.max_inc_deg};
-  const Corrector corrector(loaded, copt, o.table);
+  // The table is the input worked on until the log is opened.
+  const Corrector corrector = naming_input_on_bad_alloc(o.table, [&] { return Corrector(loaded, copt, o.table); });
   LogInput in = open_log(o.log);
   RowSource& rows = *in.rows;
   const std::optional<std::size_t> average = parse_average(o.average);
@@ -215,7 +217,8 @@ void add_correct(CLI::App& app) {
       "frame) after the input columns.\n"
       "LAS output: the input's curves, NAVG, then INC,TF,AZI,GTOT,BTOT,DIP,TF_C,AZI_C,FLAG (TF_C_SD, TF_C_SM,\n"
       "AZI_C_SM); FLAG is the sum of the bits listed in ~O (docs/logging.md).");
-  cmd->callback([o] { run_correct(*o); });
+  // The log, opened after the table, is the input worked on.
+  cmd->callback([o] { naming_input_on_bad_alloc(o->log.input, [&] { run_correct(*o); }); });
 }
 
 }  // namespace plumb::cli

@@ -186,31 +186,33 @@ void run_demo(const DemoOptions& o) {
   }
   CheckNoiseModel noise;
   noise.record = read_noise_file(f("noise.json"));
-  const Evaluation ev = evaluation_of(table, f("table.json"), checks, f("check.csv"), noise);
-  const std::string default_method = method_name(recorded_default_method(table));
-  const MethodLimits& limits = *table.limits;
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << fmt::format("plumb demo: done in {:.1f} s; the report is {}\n", secs,
-                           one_line(fs::absolute(f("report.html")).string()));
-  std::cout << fmt::format("  dead zone theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n", limits.inc_lim_deg,
-                           limits.inc_min_deg ? fmt::format("{:.4f} deg", *limits.inc_min_deg) : std::string("none"));
-  std::cout << fmt::format(
-      "  default method: {} ({})\n", default_method,
-      table.default_method ? "calibrate's cross-validation, recorded in the table" : "the table records none");
-  if (table.default_method) std::cout << "    why: " << table.default_method->reason << "\n";
-  std::cout << fmt::format("  toolface mean |error| per band, deg, and corrected / noise limit ({}); * default\n",
-                           ev.has_clean ? "limit from the clean readings" : "limit from the noise model");
-  std::string head = fmt::format("    {:>7} {:>7} {:>7}", "<inc>", "raw", "limit");
-  for (const auto& m : ev.methods) head += fmt::format(" {:>15}", m == default_method ? m + "*" : m);
-  std::cout << head << "\n";
-  const auto ratio = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}x", *v) : std::string("-"); };
-  for (const BandStats& b : ev.bands) {
-    std::string line = fmt::format("    {:7.3f} {:7.4f} {:>7}", b.inc_mean_deg, b.tf_raw_mean,
-                                   b.tf_limit_mean ? fmt::format("{:.4f}", *b.tf_limit_mean) : std::string("-"));
-    for (const MethodBand& m : b.methods) line += fmt::format(" {:7.4f} {:>7}", m.tf.mean, ratio(m.tf_to_limit));
-    std::cout << line << "\n";
-  }
-  std::cout << "  every step can be re-run by hand: " << one_line(f("commands.sh")) << "\n";
+  naming_input_on_bad_alloc(f("noise.json"), [&] {  // the input read last is the one worked on
+    const Evaluation ev = evaluation_of(table, f("table.json"), checks, f("check.csv"), noise);
+    const std::string default_method = method_name(recorded_default_method(table));
+    const MethodLimits& limits = *table.limits;
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << fmt::format("plumb demo: done in {:.1f} s; the report is {}\n", secs,
+                             one_line(fs::absolute(f("report.html")).string()));
+    std::cout << fmt::format("  dead zone theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n", limits.inc_lim_deg,
+                             limits.inc_min_deg ? fmt::format("{:.4f} deg", *limits.inc_min_deg) : std::string("none"));
+    std::cout << fmt::format(
+        "  default method: {} ({})\n", default_method,
+        table.default_method ? "calibrate's cross-validation, recorded in the table" : "the table records none");
+    if (table.default_method) std::cout << "    why: " << table.default_method->reason << "\n";
+    std::cout << fmt::format("  toolface mean |error| per band, deg, and corrected / noise limit ({}); * default\n",
+                             ev.has_clean ? "limit from the clean readings" : "limit from the noise model");
+    std::string head = fmt::format("    {:>7} {:>7} {:>7}", "<inc>", "raw", "limit");
+    for (const auto& m : ev.methods) head += fmt::format(" {:>15}", m == default_method ? m + "*" : m);
+    std::cout << head << "\n";
+    const auto ratio = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}x", *v) : std::string("-"); };
+    for (const BandStats& b : ev.bands) {
+      std::string line = fmt::format("    {:7.3f} {:7.4f} {:>7}", b.inc_mean_deg, b.tf_raw_mean,
+                                     b.tf_limit_mean ? fmt::format("{:.4f}", *b.tf_limit_mean) : std::string("-"));
+      for (const MethodBand& m : b.methods) line += fmt::format(" {:7.4f} {:>7}", m.tf.mean, ratio(m.tf_to_limit));
+      std::cout << line << "\n";
+    }
+    std::cout << "  every step can be re-run by hand: " << one_line(f("commands.sh")) << "\n";
+  });
 }
 
 }  // namespace

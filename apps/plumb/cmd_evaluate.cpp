@@ -55,10 +55,12 @@ void run_evaluate(const EvaluateOptions& o) {
     for (std::size_t k = 0; k < i; ++k)
       if (parse_method(methods[i]) == parse_method(methods[k]))
         throw UsageError(fmt::format("--method: '{}' is given twice", methods[i]));
-  correctors.reserve(methods.size());
-  for (const auto& m : methods)
-    correctors.emplace_back(table, CorrectorOptions{parse_method(m), parse_extrapolation(o.extrapolate), std::nullopt},
-                            o.table);
+  naming_input_on_bad_alloc(o.table, [&] {  // the input worked on until the next is read
+    correctors.reserve(methods.size());
+    for (const auto& m : methods)
+      correctors.emplace_back(
+          table, CorrectorOptions{parse_method(m), parse_extrapolation(o.extrapolate), std::nullopt}, o.table);
+  });
   std::vector<NamedCorrector> named;
   for (std::size_t i = 0; i < correctors.size(); ++i) named.push_back({methods[i], &correctors[i]});
 
@@ -224,7 +226,8 @@ void add_evaluate(CLI::App& app) {
       cmd->add_option("-o,--positions", o->positions, "also write every position's errors to this CSV (first method)"));
   cmd->add_flag("--json", o->json, "print the bands as JSON");
   add_accept_edited_table(*cmd, o->accept_edited_table);
-  cmd->callback([o] { run_evaluate(*o); });
+  // The check positions, read after the table and the noise record, are the input worked on.
+  cmd->callback([o] { naming_input_on_bad_alloc(o->input, [&] { run_evaluate(*o); }); });
 }
 
 }  // namespace plumb::cli

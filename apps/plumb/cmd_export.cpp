@@ -34,6 +34,7 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "io/digest.hpp"
+#include "io/input_file.hpp"
 #include "io/output_file.hpp"
 #include "plumb_fw_build.h"
 
@@ -371,7 +372,7 @@ void add_export(CLI::App& app) {
       "and PREFIX_SENSOR_ID, _TABLE_SHA256, "
       "_TABLE_SCHEMA_VERSION.\n"
       "Check them with plumb_fw_check, correct with plumb_fw_correct (firmware/plumb_fw.h; docs/firmware.md).");
-  cmd->callback([o] { run_export(*o); });
+  cmd->callback([o] { naming_input_on_bad_alloc(o->table, [&] { run_export(*o); }); });
 }
 
 }  // namespace plumb::cli

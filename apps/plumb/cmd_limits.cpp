@@ -32,7 +32,8 @@ void run_limits(const LimitsOptions& o) {
   refuse_json_beside_stdout_output(o.json, o.output);
   if (o.sigma.empty() == o.noise.empty()) throw UsageError("give exactly one of --sigma and --noise");
   CalibrationTable table = load_table(o.table, o.accept_edited_table);
-  if (!o.stand.empty()) check_table_source(table, o.table, o.stand, read_whole(o.stand));
+  if (!o.stand.empty())
+    naming_input_on_bad_alloc(o.stand, [&] { check_table_source(table, o.table, o.stand, read_whole(o.stand)); });
   Vec3<double> sigma{}, mu = parse_triple("--mu", o.mu);
   if (!o.sigma.empty()) {
     sigma = parse_triple("--sigma", o.sigma);
@@ -108,7 +109,11 @@ void add_limits(CLI::App& app) {
       "--stand", o->stand,
       "the stand CSV the table was built from: refused unless its SHA-256 is the table's source_sha256"));
   add_accept_edited_table(*cmd, o->accept_edited_table);
-  cmd->callback([o] { run_limits(*o); });
+  // The input read last (the table, then --stand, then --noise) is the one worked on.
+  cmd->callback([o] {
+    const std::string& last = !o->noise.empty() ? o->noise : !o->stand.empty() ? o->stand : o->table;
+    naming_input_on_bad_alloc(last, [&] { run_limits(*o); });
+  });
 }
 
 }  // namespace plumb::cli

@@ -24,6 +24,7 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "core/text_escape.hpp"
+#include "io/input_file.hpp"
 #include "io/output_file.hpp"
 
 namespace plumb::cli {
@@ -159,7 +160,8 @@ void add_model(CLI::App& app) {
       "circ_sd_tf is sqrt(-2 ln R); sigma_inc the sd of inclination; sigma_azi as sigma_tf for the azimuth\n"
       "with a noise-free magnetometer (unless --mag-sigma). Every value is the mean over the toolface grid.\n"
       "--method analytic: exact projected-normal toolface, first-order inclination and azimuth (docs/noise.md).");
-  cmd->callback([o] { run_model_command(*o); });
+  // --noise, when given, is the one input.
+  cmd->callback([o] { naming_input_on_bad_alloc(o->noise, [&] { run_model_command(*o); }); });
 }
 
 }  // namespace plumb::cli

@@ -115,7 +115,7 @@ void add_noise(CLI::App& app) {
       "sigma is the sd of frames of N samples; A*^2 is Anderson-Darling with estimated mean and variance\n"
       "(Stephens 1974), 'normal 5%' its decision against 0.752. The Allan deviation is overlapping, at\n"
       "tau = 2^k tau0; the report says where it stops falling as 1/sqrt(tau) (docs/noise.md).");
-  cmd->callback([o] { run_noise(*o); });
+  cmd->callback([o] { naming_input_on_bad_alloc(o->input, [&] { run_noise(*o); }); });
 }
 
 }  // namespace plumb::cli

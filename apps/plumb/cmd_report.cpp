@@ -10,6 +10,7 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "core/text_escape.hpp"
+#include "io/input_file.hpp"
 
 namespace plumb::cli {
 
@@ -19,6 +20,16 @@ struct ReportOptions {
   CalibrationReportOptions report;
   std::string method, extrapolate = "inverse_sine", output = "report.html";
 };
+
+void run_report(ReportOptions& o) {
+  if (!o.method.empty()) o.report.method = parse_method(o.method);
+  o.report.below = parse_extrapolation(o.extrapolate);
+  const CalibrationReportData data = load_calibration_report_data(o.files);
+  if (!data.table_warning.empty()) defer_message("plumb: warning: " + data.table_warning);
+  const auto rep = build_calibration_report(data, o.report);
+  report::render_html(rep.report, o.output);
+  std::cerr << "plumb: wrote " << one_line(o.output) << "\n";
+}
 }  // namespace
 
 void add_report(CLI::App& app) {
@@ -42,14 +53,10 @@ void add_report(CLI::App& app) {
       ->capture_default_str();
   output_file(cmd->add_option("-o,--output", o->output, "report HTML to write"))->capture_default_str();
   add_accept_edited_table(*cmd, o->files.accept_edited_table);
+  // The input read last (--check, then --model when given) is the one worked on.
   cmd->callback([o] {
-    if (!o->method.empty()) o->report.method = parse_method(o->method);
-    o->report.below = parse_extrapolation(o->extrapolate);
-    const CalibrationReportData data = load_calibration_report_data(o->files);
-    if (!data.table_warning.empty()) defer_message("plumb: warning: " + data.table_warning);
-    const auto rep = build_calibration_report(data, o->report);
-    report::render_html(rep.report, o->output);
-    std::cerr << "plumb: wrote " << one_line(o->output) << "\n";
+    naming_input_on_bad_alloc(o->files.model_path.empty() ? o->files.check_path : o->files.model_path,
+                              [&] { run_report(*o); });
   });
 }
 

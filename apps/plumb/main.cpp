@@ -55,12 +55,13 @@ int run(int argc, char** argv) {
   } catch (const plumb::DataError& e) {
     std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
     return 1;
-  } catch (const std::bad_alloc&) {
-    // The stack is unwound: what the command held is freed, the message can be made.
-    const std::string file = plumb::input_left_by_exception();
+  } catch (const std::bad_alloc& e) {
+    // The stack is unwound: what the command held is freed, the message can
+    // be made. The input named is the one read or worked on (io/input_file.hpp).
+    const auto* named = dynamic_cast<const plumb::InputOutOfMemory*>(&e);
     const std::string what =
         "out of memory: the command needs more than the process may use (the machine's memory, or ulimit -v)";
-    std::cerr << "plumb: error: " << (file.empty() ? what : plumb::one_line(plumb::DataError(file, 0, what).what()))
+    std::cerr << "plumb: error: " << (named ? plumb::one_line(plumb::DataError(named->file(), 0, what).what()) : what)
               << "\n";
     return 1;
   } catch (const std::exception& e) {

@@ -40,9 +40,7 @@ std::optional<double> median_row_step(const std::string& text, const std::string
   return steps[steps.size() / 2];
 }
 
-}  // namespace
-
-std::vector<CheckPosition> read_check_positions(std::istream& in, const std::string& file, const AxisMap& axes) {
+std::vector<CheckPosition> check_positions(std::istream& in, const std::string& file, const AxisMap& axes) {
   // Two passes over the text: the row step from `t` (which the station means
   // do not keep), then the station means.
   const std::string text = read_whole(in, file, SIZE_MAX, max_line_bytes);
@@ -103,6 +101,12 @@ std::vector<CheckPosition> read_check_positions(std::istream& in, const std::str
     out.push_back(std::move(p));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<CheckPosition> read_check_positions(std::istream& in, const std::string& file, const AxisMap& axes) {
+  return naming_input_on_bad_alloc(file, [&] { return check_positions(in, file, axes); });
 }
 
 }  // namespace plumb

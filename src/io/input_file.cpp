@@ -3,49 +3,15 @@
 
 #include <fmt/format.h>
 
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <mutex>
 
 #include <plumb/core/error.hpp>
 
 namespace plumb {
 
-namespace {
-// Main's thread only reads it, once the exception is caught; every thread
-// sets it (the last set wins): one slot, guarded.
-std::mutex left_mutex;
-std::string left_by_exception;
-bool left_set = false;
-std::string last_opened;  // of the last Input made: the input a command works on after reading it whole
-}  // namespace
-
-std::string input_left_by_exception() {
-  std::lock_guard<std::mutex> lock(left_mutex);
-  return left_set ? left_by_exception : last_opened;
-}
-
-Input::~Input() {
-  if (std::uncaught_exceptions() <= uncaught_at_open_) return;
-  // The first Input the unwinding closes is the innermost: the most precise name.
-  std::lock_guard<std::mutex> lock(left_mutex);
-  if (left_set) return;
-  try {
-    left_by_exception = name_;
-    left_set = true;
-  } catch (...) {  // no memory for the name's copy: none is named
-  }
-}
-
-Input::Input(const std::string& path) : name_(path), uncaught_at_open_(std::uncaught_exceptions()) {
-  {
-    std::lock_guard<std::mutex> lock(left_mutex);
-    left_by_exception.clear();
-    left_set = false;
-    last_opened = path;
-  }
+Input::Input(const std::string& path) : name_(path) {
   if (path.empty()) throw DataError("''", 0, "an empty file name: name the input, or give - for standard input");
   if (path == "-") {
     in_ = &std::cin;
@@ -88,12 +54,9 @@ bool read_line_bounded(std::istream& in, std::string& line, std::size_t max_byte
   }
 }
 
-std::string read_whole(const std::string& path, std::size_t max_bytes, std::size_t max_line) {
-  Input in(path);
-  return read_whole(in.stream(), path, max_bytes, max_line);
-}
+namespace {
 
-std::string read_whole(std::istream& stream, const std::string& path, std::size_t max_bytes, std::size_t max_line) {
+std::string read_all(std::istream& stream, const std::string& path, std::size_t max_bytes, std::size_t max_line) {
   std::string text;
   std::size_t line_start = 0, line = 1;
   constexpr std::size_t chunk = std::size_t{1} << 16;  // read into the string itself, not the stack
@@ -117,6 +80,17 @@ std::string read_whole(std::istream& stream, const std::string& path, std::size_
   }
   if (stream.bad()) throw DataError(path, 0, "read error");
   return text;
+}
+
+}  // namespace
+
+std::string read_whole(const std::string& path, std::size_t max_bytes, std::size_t max_line) {
+  Input in(path);
+  return read_whole(in.stream(), path, max_bytes, max_line);
+}
+
+std::string read_whole(std::istream& stream, const std::string& path, std::size_t max_bytes, std::size_t max_line) {
+  return naming_input_on_bad_alloc(path, [&] { return read_all(stream, path, max_bytes, max_line); });
 }
 
 }  // namespace plumb

@@ -8,19 +8,18 @@
 #include <cstdint>
 #include <istream>
 #include <memory>
+#include <new>
 #include <string>
+#include <utility>
 
 namespace plumb {
 
 /// Opens `path` for reading ("-" = standard input) and keeps the stream.
-/// An input left by an exception (it is closed while the exception unwinds
-/// the stack) is remembered: input_left_by_exception().
 class Input {
  public:
   explicit Input(const std::string& path);
   Input(const Input&) = delete;
   Input& operator=(const Input&) = delete;
-  ~Input();
   std::istream& stream() noexcept { return *in_; }
   const std::string& name() const noexcept { return name_; }
 
@@ -28,15 +27,35 @@ class Input {
   std::string name_;
   std::unique_ptr<std::istream> owned_;
   std::istream* in_ = nullptr;
-  int uncaught_at_open_;
 };
 
-/// The name of the innermost Input that was open when the last exception
-/// left it, else of the last Input opened (a table read whole, then worked
-/// on); empty when no Input was made: the file being read or processed when,
-/// say, memory ran out, for a message that names it (main: "plumb: error:
+/// Memory ran out while `file()` was read or worked on: a std::bad_alloc
+/// that names the input, for a message that names it (main: "plumb: error:
 /// big.csv: out of memory ...").
-std::string input_left_by_exception();
+class InputOutOfMemory : public std::bad_alloc {
+ public:
+  explicit InputOutOfMemory(std::string file) : file_(std::move(file)) {}
+  const std::string& file() const noexcept { return file_; }
+
+ private:
+  std::string file_;
+};
+
+/// work(), a std::bad_alloc it throws rethrown as InputOutOfMemory naming
+/// `file`. One that already names an input (a reader's inside `work`) goes
+/// on unchanged: the innermost name, the most precise. An empty `file` (no
+/// input), or no memory left for the name's copy, leaves it unnamed.
+template <class Work>
+decltype(auto) naming_input_on_bad_alloc(const std::string& file, Work&& work) {
+  try {
+    return std::forward<Work>(work)();
+  } catch (const InputOutOfMemory&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    if (file.empty()) throw;
+    throw InputOutOfMemory(file);  // a std::bad_alloc of its own when the copy fails: unnamed
+  }
+}
 
 /// The longest line any reader takes (CSV, LAS, the stand file): 64 MiB. A
 /// longer one (an endless stream without line ends, /dev/zero) is a
@@ -58,7 +77,8 @@ bool read_line_bounded(std::istream& in, std::string& line, std::size_t max_byte
 
 /// The whole content of `path` ("-" = standard input); DataError when it
 /// cannot be read, when it is larger than `max_bytes`, or when a line in it is
-/// longer than `max_line` (line and file named).
+/// longer than `max_line` (line and file named); InputOutOfMemory naming it
+/// when memory runs out while it is read.
 std::string read_whole(const std::string& path, std::size_t max_bytes = max_document_bytes,
                        std::size_t max_line = SIZE_MAX);
 /// The same for a stream already open, named `path` in messages.

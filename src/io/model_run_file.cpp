@@ -99,6 +99,8 @@ ModelRun model_run_from_json(const std::string& text, const std::string& file) {
   return run;
 }
 
-ModelRun read_model_file(const std::string& path) { return model_run_from_json(read_whole(path), path); }
+ModelRun read_model_file(const std::string& path) {
+  return naming_input_on_bad_alloc(path, [&] { return model_run_from_json(read_whole(path), path); });
+}
 
 }  // namespace plumb

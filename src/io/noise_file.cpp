@@ -275,10 +275,12 @@ NoiseReport noise_from_json(const std::string& text, const std::string& file) {
   return r;
 }
 
-NoiseReport read_noise_file(const std::string& path) { return noise_from_json(read_whole(path), path); }
+NoiseReport read_noise_file(const std::string& path) {
+  return naming_input_on_bad_alloc(path, [&] { return noise_from_json(read_whole(path), path); });
+}
 
 NoiseSummary parse_noise_json(std::istream& in, const std::string& name) {
-  return noise_summary(noise_from_json(read_whole(in, name), name));
+  return naming_input_on_bad_alloc(name, [&] { return noise_summary(noise_from_json(read_whole(in, name), name)); });
 }
 
 NoiseSummary read_noise_json(const std::string& path) { return noise_summary(read_noise_file(path)); }

@@ -388,7 +388,7 @@ TableFile read_table(const std::string& text, const std::string& file, const Tab
 }
 
 TableFile read_table_file(const std::string& path, const TableReadOptions& options) {
-  return read_table(read_whole(path), path, options);
+  return naming_input_on_bad_alloc(path, [&] { return read_table(read_whole(path), path, options); });
 }
 
 CalibrationTable table_from_json(const std::string& text, const std::string& file) {

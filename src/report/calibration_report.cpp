@@ -151,10 +151,12 @@ CalibrationReportData load_calibration_report_data(const CalibrationReportFiles&
   d.noise = read_noise_file(files.noise_path);
   d.noise_file = files.noise_path;
   {
-    const std::string bytes = read_whole(files.stand_path);
-    check_table_source(d.table, files.table_path, files.stand_path, bytes);
-    std::istringstream stand(bytes);
-    d.stand = read_stand_spreads(stand, files.stand_path);
+    naming_input_on_bad_alloc(files.stand_path, [&] {
+      const std::string bytes = read_whole(files.stand_path);
+      check_table_source(d.table, files.table_path, files.stand_path, bytes);
+      std::istringstream stand(bytes);
+      d.stand = read_stand_spreads(stand, files.stand_path);
+    });
   }
   {
     Input check(files.check_path);
