@@ -23,6 +23,7 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "fuzz_check.hpp"
+#include "io/output_file.hpp"
 #include "parameter_flags.hpp"
 
 namespace {
@@ -44,7 +45,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   argv.push_back(nullptr);
 
   CLI::App app{"plumb"};
-  plumb::cli::add_commands(app);
+  plumb::OutputScope outputs;  // no command runs: nothing is written
+  plumb::cli::add_commands(app, outputs);
   app.parse_complete_callback([&app] {
     plumb::cli::check_file_options(app);
     throw ParsedOnly{};

@@ -552,7 +552,7 @@ TEST_F(CliOutputs, ASignalNearTheEndNeverEndsARunThatReplacedTheFile) {
 // The same, in the process: a held output is in place only after
 // publish(); a signal before it leaves the previous file and no temporary
 // file; one after it is never delivered (the program ends by its status).
-TEST(HeldOutputs, RenamesLastAndASignalAfterThemIsNotDelivered) {
+TEST(OutputScope, RenamesLastAndASignalAfterThemIsNotDelivered) {
   for (const bool after : {false, true}) {
     SCOPED_TRACE(after ? "SIGTERM after publish()" : "SIGTERM before publish()");
     TempDir d;
@@ -560,10 +560,10 @@ TEST(HeldOutputs, RenamesLastAndASignalAfterThemIsNotDelivered) {
     const pid_t pid = ::fork();
     ASSERT_GE(pid, 0);
     if (pid == 0) {
-      remove_temp_files_on_signals();
-      HeldOutputs held;
+      OutputScope held;
+      held.remove_on_signals();
       {
-        AtomicOutput out(target);
+        AtomicOutput out(target, held);
         out.stream() << "new\n";
         out.commit();
       }
@@ -587,7 +587,7 @@ TEST(HeldOutputs, RenamesLastAndASignalAfterThemIsNotDelivered) {
     }
     EXPECT_EQ(list_dir(d.path()), std::vector<std::string>{"out.csv"});
   }
-  // Without a HeldOutputs (a program of the library's own) commit() renames at once.
+  // Without an OutputScope (a program of the library's own) commit() renames at once.
   TempDir d;
   AtomicOutput out(d.file("now.csv"));
   out.stream() << "now\n";

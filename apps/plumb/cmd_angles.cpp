@@ -21,12 +21,12 @@ struct AnglesOptions {
   std::string average = "1";  // a whole number, or "auto" (AutoAverage)
 };
 
-void run_angles(const AnglesOptions& o) {
+void run_angles(const AnglesOptions& o, OutputScope& outputs) {
   LogInput in = open_log(o.log);
   const std::optional<std::size_t> average = parse_average(o.average);
   FrameReader frames = open_frames(*in.rows, in.axes, average);
   const bool with_count = !average || *average > 1;
-  AtomicOutput out(o.log.output);
+  AtomicOutput out(o.log.output, outputs);
   std::vector<LogColumn> inserted;
   if (with_count) inserted.push_back({"n_avg", "NAVG", "", "raw rows averaged into the frame", {}});
   std::vector<LogColumn> computed = station_columns(in.units);
@@ -73,7 +73,7 @@ void run_angles(const AnglesOptions& o) {
 }
 }  // namespace
 
-void add_angles(CLI::App& app) {
+void add_angles(CLI::App& app, OutputScope& outputs) {
   auto opts = std::make_shared<AnglesOptions>();
   auto* cmd = app.add_subcommand("angles", "Toolface, inclination, azimuth, |G|, |B| and dip of every frame");
   add_log_options(*cmd, opts->log);
@@ -83,7 +83,7 @@ void add_angles(CLI::App& app) {
       "(n_avg before them with --average N > 1 or auto); in LAS the curves INC,TF,AZI,GTOT,BTOT,DIP,FLAG (NAVG).\n"
       "Angles in degrees; tf and azi in [0,360), inc in [0,180]. An empty value (LAS: NULL) is undefined;\n"
       "flags says why (vertical: no toolface; no_magnetic; null_input: a NULL triad value). docs/logging.md.");
-  cmd->callback([opts] { naming_input_on_bad_alloc(opts->log.input, [&] { run_angles(*opts); }); });
+  cmd->callback([opts, &outputs] { naming_input_on_bad_alloc(opts->log.input, [&] { run_angles(*opts, outputs); }); });
 }
 
 }  // namespace plumb::cli

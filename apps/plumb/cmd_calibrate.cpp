@@ -26,6 +26,7 @@
 #include "core/text_escape.hpp"
 #include "io/digest.hpp"
 #include "io/input_file.hpp"
+#include "io/output_file.hpp"
 
 namespace plumb::cli {
 
@@ -39,7 +40,7 @@ struct CalibrateOptions {
   bool json = false;
 };
 
-void run_calibrate(const CalibrateOptions& o) {
+void run_calibrate(const CalibrateOptions& o, OutputScope& outputs) {
   refuse_json_beside_stdout_output(o.json, o.output);
   if (o.inc_accuracy_deg.has_value() != !o.sigma.empty())
     throw UsageError("--sigma and --inc-accuracy go together: both are needed to store the method's limits");
@@ -67,7 +68,7 @@ void run_calibrate(const CalibrateOptions& o) {
   // Every method's leave-out cross-validation, and the default it gives (plumb/core/cross_validation.hpp).
   const MethodComparison cmp = compare_methods(table, below);
   table.default_method = cmp.default_method;
-  write_table_file(o.output, table);
+  write_table_file(o.output, table, outputs);
   if (o.output == "-") return;  // the table is all that standard output carries
 
   if (o.json) {
@@ -122,7 +123,7 @@ void run_calibrate(const CalibrateOptions& o) {
 }
 }  // namespace
 
-void add_calibrate(CLI::App& app) {
+void add_calibrate(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<CalibrateOptions>();
   auto* cmd = app.add_subcommand("calibrate", "Build the table of toolface errors from a stand file (paper eq. 5)");
   input_file(cmd->add_option("stand", o->input, "stand CSV: station,tilt,roll,gx,gy,gz (docs/formats.md); - for stdin"))
@@ -142,7 +143,7 @@ void add_calibrate(CLI::App& app) {
                   "rule below the lowest row for the cross-validation: inverse_sine, linear_log, hold")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "print the summary as JSON");
-  cmd->callback([o] { naming_input_on_bad_alloc(o->input, [&] { run_calibrate(*o); }); });
+  cmd->callback([o, &outputs] { naming_input_on_bad_alloc(o->input, [&] { run_calibrate(*o, outputs); }); });
 }
 
 }  // namespace plumb::cli

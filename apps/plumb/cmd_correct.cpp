@@ -43,7 +43,7 @@ struct PendingRow {
   LogValues values;
 };
 
-void run_correct(const CorrectOptions& o) {
+void run_correct(const CorrectOptions& o, OutputScope& outputs) {
   const CalibrationTable loaded = load_table(o.table, o.accept_edited_table);
   const InterpolationMethod method = o.method.empty() ? recorded_default_method(loaded) : parse_method(o.method);
   const CorrectorOptions copt{method, parse_extrapolation(o.extrapolate), o.max_inc_deg};
@@ -82,7 +82,7 @@ void run_correct(const CorrectOptions& o) {
                         fmt::format("AZI_C, moving circular mean over {} frames", o.smooth),
                         {}});
   }
-  AtomicOutput out(o.log.output);
+  AtomicOutput out(o.log.output, outputs);
   const auto writer = open_log_writer(o.log, in, out.stream(), inserted, computed, !with_count);
   note_axes(in, *writer);
   const auto& table = corrector.table();
@@ -186,7 +186,7 @@ void run_correct(const CorrectOptions& o) {
 }
 }  // namespace
 
-void add_correct(CLI::App& app) {
+void add_correct(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<CorrectOptions>();
   auto* cmd = app.add_subcommand("correct", "Correct toolface by the table, then azimuth from it (eq. 3)");
   input_file(cmd->add_option("table", o->table, "table JSON from plumb calibrate"))->required();
@@ -218,7 +218,7 @@ void add_correct(CLI::App& app) {
       "LAS output: the input's curves, NAVG, then INC,TF,AZI,GTOT,BTOT,DIP,TF_C,AZI_C,FLAG (TF_C_SD, TF_C_SM,\n"
       "AZI_C_SM); FLAG is the sum of the bits listed in ~O (docs/logging.md).");
   // The log, opened after the table, is the input worked on.
-  cmd->callback([o] { naming_input_on_bad_alloc(o->log.input, [&] { run_correct(*o); }); });
+  cmd->callback([o, &outputs] { naming_input_on_bad_alloc(o->log.input, [&] { run_correct(*o, outputs); }); });
 }
 
 }  // namespace plumb::cli

@@ -62,7 +62,8 @@ std::string quoted(const std::string& s) {
 // step is a DataError naming it, after the step's own message.
 class Steps {
  public:
-  explicit Steps(const std::string& dir) : dir_(dir), script_path_(dir + "/commands.sh") {
+  Steps(const std::string& dir, OutputScope& outputs)
+      : dir_(dir), script_path_(dir + "/commands.sh"), outputs_(outputs) {
     exe_ = std::filesystem::read_symlink("/proc/self/exe").string();
     script_ = "#!/bin/sh\n# The steps of plumb demo, to run by hand from this directory's parent.\nset -e\n";
   }
@@ -74,7 +75,7 @@ class Steps {
     if (!stdout_path.empty()) line += " > " + quoted(stdout_path);
     script_ += line + "\n";
     {  // written again after every step: it lists the steps run so far, whole
-      AtomicOutput script(script_path_);
+      AtomicOutput script(script_path_, outputs_);
       script.stream() << script_;
       script.commit_now();  // in place now: it lists the steps so far, whatever ends the demo
     }
@@ -88,7 +89,7 @@ class Steps {
       throw DataError(dir_, 0, fmt::format("demo step '{}' failed: {}", what, line));
     }
     if (!stdout_path.empty()) {
-      AtomicOutput out(stdout_path);
+      AtomicOutput out(stdout_path, outputs_);
       out.stream() << r.out;
       out.commit_now();  // in place now: a later step reads it (report --model)
     }
@@ -100,6 +101,7 @@ class Steps {
  private:
   std::string dir_, exe_, script_path_;
   std::string script_;
+  OutputScope& outputs_;
 };
 
 /// The evaluation of the check positions by every method (correction_methods'
@@ -118,7 +120,7 @@ Evaluation evaluation_of(const CalibrationTable& table, const std::string& table
   return evaluate_checks(checks, named, check_path, noise);
 }
 
-void run_demo(const DemoOptions& o) {
+void run_demo(const DemoOptions& o, OutputScope& outputs) {
   namespace fs = std::filesystem;
   // The steps' options are checked before the first step runs (by the
   // library's own checks): a bad one is a usage error that leaves nothing.
@@ -144,7 +146,7 @@ void run_demo(const DemoOptions& o) {
   const std::string s0 = std::to_string(o.seed), s1 = std::to_string(o.seed + 1), s2 = std::to_string(o.seed + 2);
   const std::string acc = fmt::format("{}", o.inc_accuracy_deg);
   const auto t0 = std::chrono::steady_clock::now();
-  Steps steps(dir);
+  Steps steps(dir, outputs);
   // The default sensor samples every paper::sample_period_s; the noise step
   // averages the paper's samples_per_frame into a frame.
   steps.run(fmt::format("stationary record ({:g} h at {:g} ms)", o.duration_s / 3600, paper::sample_period_s * 1e3),
@@ -217,7 +219,7 @@ void run_demo(const DemoOptions& o) {
 
 }  // namespace
 
-void add_demo(CLI::App& app) {
+void add_demo(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<DemoOptions>();
   auto* cmd = app.add_subcommand("demo", "The whole method on a virtual inclinometer, into DIR/report.html");
   output_file(cmd->add_option("-o,--output", o->dir, "output directory"))->capture_default_str();
@@ -227,7 +229,7 @@ void add_demo(CLI::App& app) {
   cmd->add_option("--inc-accuracy", o->inc_accuracy_deg, "the virtual tool's permitted inclination error, deg")
       ->capture_default_str();
   cmd->add_option("--duration", o->duration_s, "length of the stationary record, s")->capture_default_str();
-  cmd->callback([o] { run_demo(*o); });
+  cmd->callback([o, &outputs] { run_demo(*o, outputs); });
 }
 
 }  // namespace plumb::cli

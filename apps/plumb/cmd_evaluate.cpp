@@ -41,7 +41,7 @@ std::string opt_text(const std::optional<double>& v, const char* fmt_spec) {
   return v ? fmt::format(fmt::runtime(fmt_spec), *v) : std::string("-");
 }
 
-void run_evaluate(const EvaluateOptions& o) {
+void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
   refuse_json_beside_stdout_output(o.json, o.positions);
   if (!o.noise.empty() && !o.sigma.empty()) throw UsageError("give at most one of --noise and --sigma");
   if (!o.mag_sigma.empty() && o.sigma.empty()) throw UsageError("--mag-sigma goes with --sigma");
@@ -84,7 +84,7 @@ void run_evaluate(const EvaluateOptions& o) {
         one_line(in.name()), noise->record->average);
 
   if (!o.positions.empty()) {
-    AtomicOutput out(o.positions);
+    AtomicOutput out(o.positions, outputs);
     if (!table.accepted_edit.empty()) out.stream() << "# warning: " << one_line(table.accepted_edit) << "\n";
     csv::write_row(out.stream(),
                    {"station", "inc_deg", "set_inc", "set_tf", "set_azi", "tf_deg", "tf_corr_deg", "azi_deg",
@@ -195,7 +195,7 @@ void run_evaluate(const EvaluateOptions& o) {
 }
 }  // namespace
 
-void add_evaluate(CLI::App& app) {
+void add_evaluate(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<EvaluateOptions>();
   auto* cmd = app.add_subcommand("evaluate", "Raw vs corrected toolface and azimuth errors on check positions");
   input_file(cmd->add_option("table", o->table, "table JSON"))->required();
@@ -227,7 +227,7 @@ void add_evaluate(CLI::App& app) {
   cmd->add_flag("--json", o->json, "print the bands as JSON");
   add_accept_edited_table(*cmd, o->accept_edited_table);
   // The check positions, read after the table and the noise record, are the input worked on.
-  cmd->callback([o] { naming_input_on_bad_alloc(o->input, [&] { run_evaluate(*o); }); });
+  cmd->callback([o, &outputs] { naming_input_on_bad_alloc(o->input, [&] { run_evaluate(*o, outputs); }); });
 }
 
 }  // namespace plumb::cli

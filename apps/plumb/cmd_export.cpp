@@ -252,7 +252,7 @@ std::string c_header(const CalibrationTable& t, const std::string& table_path, c
   return h;
 }
 
-void run_export(const ExportOptions& o) {
+void run_export(const ExportOptions& o, OutputScope& outputs) {
   if (o.format != "c-header") throw UsageError(fmt::format("--format: '{}' is not one of c-header", o.format));
   if (!is_c_identifier(o.prefix)) throw UsageError(fmt::format("--prefix: '{}' is not a C identifier", o.prefix));
   // The header's guard PREFIX_H, its macros PREFIX_* and its tables prefix_*
@@ -345,13 +345,13 @@ void run_export(const ExportOptions& o) {
   g.v = grid.v.data();
   g.u_range = grid.bounds.data();
   plumb_fw_seal(&g);
-  AtomicOutput out(o.output);
+  AtomicOutput out(o.output, outputs);
   out.stream() << c_header(table, o.table, o.prefix, build->table, o.grid_method, grid, g);
   out.commit();
 }
 }  // namespace
 
-void add_export(CLI::App& app) {
+void add_export(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<ExportOptions>();
   auto* cmd = app.add_subcommand("export", "Write the table for the firmware corrector as a C header");
   input_file(cmd->add_option("table", o->table, "table JSON"))->required();
@@ -372,7 +372,7 @@ void add_export(CLI::App& app) {
       "and PREFIX_SENSOR_ID, _TABLE_SHA256, "
       "_TABLE_SCHEMA_VERSION.\n"
       "Check them with plumb_fw_check, correct with plumb_fw_correct (firmware/plumb_fw.h; docs/firmware.md).");
-  cmd->callback([o] { naming_input_on_bad_alloc(o->table, [&] { run_export(*o); }); });
+  cmd->callback([o, &outputs] { naming_input_on_bad_alloc(o->table, [&] { run_export(*o, outputs); }); });
 }
 
 }  // namespace plumb::cli

@@ -18,6 +18,7 @@
 #include "commands.hpp"
 #include "core/text_escape.hpp"
 #include "io/input_file.hpp"
+#include "io/output_file.hpp"
 
 namespace plumb::cli {
 
@@ -28,7 +29,7 @@ struct LimitsOptions {
   bool json = false, accept_edited_table = false;
 };
 
-void run_limits(const LimitsOptions& o) {
+void run_limits(const LimitsOptions& o, OutputScope& outputs) {
   refuse_json_beside_stdout_output(o.json, o.output);
   if (o.sigma.empty() == o.noise.empty()) throw UsageError("give exactly one of --sigma and --noise");
   CalibrationTable table = load_table(o.table, o.accept_edited_table);
@@ -43,7 +44,7 @@ void run_limits(const LimitsOptions& o) {
   const MethodLimits l = noise_limits(table, sigma, mu, o.inc_accuracy_deg);
   if (!o.output.empty()) {
     table.limits = l;
-    write_table_file(o.output, table);
+    write_table_file(o.output, table, outputs);
     if (o.output == "-") return;  // the table is all that standard output carries
   }
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
@@ -92,7 +93,7 @@ void run_limits(const LimitsOptions& o) {
 }
 }  // namespace
 
-void add_limits(CLI::App& app) {
+void add_limits(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<LimitsOptions>();
   auto* cmd = app.add_subcommand("limits", "Dead zone (eq. 7) and applicability (eq. 9) of the correction");
   updated_input_file(cmd->add_option("table", o->table, "table JSON (-o may name it: the limits stored in it)"))
@@ -110,9 +111,9 @@ void add_limits(CLI::App& app) {
       "the stand CSV the table was built from: refused unless its SHA-256 is the table's source_sha256"));
   add_accept_edited_table(*cmd, o->accept_edited_table);
   // The input read last (the table, then --stand, then --noise) is the one worked on.
-  cmd->callback([o] {
+  cmd->callback([o, &outputs] {
     const std::string& last = !o->noise.empty() ? o->noise : !o->stand.empty() ? o->stand : o->table;
-    naming_input_on_bad_alloc(last, [&] { run_limits(*o); });
+    naming_input_on_bad_alloc(last, [&] { run_limits(*o, outputs); });
   });
 }
 

@@ -70,7 +70,7 @@ std::string shown(const std::optional<double>& v, int digits = 5) {
   return v ? fmt::format("{:.{}g}", *v, digits) : std::string("-");
 }
 
-void run_model_command(const ModelCliOptions& o) {
+void run_model_command(const ModelCliOptions& o, OutputScope& outputs) {
   refuse_json_beside_stdout_output(o.json, o.output);
   if (o.sigma.empty() == o.noise.empty()) throw UsageError("give exactly one of --sigma and --noise");
   const ModelMethod method = parse_model_method(o.method);
@@ -90,7 +90,7 @@ void run_model_command(const ModelCliOptions& o) {
   const auto columns = model_columns(method);
 
   if (!o.output.empty()) {
-    AtomicOutput out(o.output);
+    AtomicOutput out(o.output, outputs);
     out.stream() << fmt::format("# plumb model --method {} --samples {} --seed {} --tf-step {} --azi {} --dip {}\n",
                                 o.method, m.samples, m.seed, m.tf_step_deg, m.azi_deg, m.dip_deg);
     out.stream() << fmt::format("# sigma {},{},{} from {}; mu {},{},{}\n", m.sigma.x, m.sigma.y, m.sigma.z,
@@ -129,7 +129,7 @@ void run_model_command(const ModelCliOptions& o) {
 }
 }  // namespace
 
-void add_model(CLI::App& app) {
+void add_model(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<ModelCliOptions>();
   auto* cmd = app.add_subcommand("model", "Spread of toolface, inclination and azimuth caused by sensor noise");
   cmd->add_option("--sigma", o->sigma, "noise sd per accelerometer axis SX,SY,SZ, normalised units, after averaging");
@@ -161,7 +161,7 @@ void add_model(CLI::App& app) {
       "with a noise-free magnetometer (unless --mag-sigma). Every value is the mean over the toolface grid.\n"
       "--method analytic: exact projected-normal toolface, first-order inclination and azimuth (docs/noise.md).");
   // --noise, when given, is the one input.
-  cmd->callback([o] { naming_input_on_bad_alloc(o->noise, [&] { run_model_command(*o); }); });
+  cmd->callback([o, &outputs] { naming_input_on_bad_alloc(o->noise, [&] { run_model_command(*o, outputs); }); });
 }
 
 }  // namespace plumb::cli

@@ -19,6 +19,7 @@
 #include "commands.hpp"
 #include "core/text_escape.hpp"
 #include "io/input_file.hpp"
+#include "io/output_file.hpp"
 
 namespace plumb::cli {
 
@@ -73,7 +74,7 @@ void print_triad(std::ostream& out, const char* title, const TriadNoise& t, cons
   }
 }
 
-void run_noise(const NoiseCliOptions& o) {
+void run_noise(const NoiseCliOptions& o, OutputScope& outputs) {
   refuse_json_beside_stdout_output(o.json, o.output);
   Input in(o.input);
   const StationaryRecord rec = read_stationary_csv(in.stream(), in.name());
@@ -81,7 +82,7 @@ void run_noise(const NoiseCliOptions& o) {
   no.average = o.average;
   no.period_s = o.period_s;
   const NoiseReport r = analyze_noise(rec, no);
-  if (!o.output.empty()) write_noise_file(o.output, r);
+  if (!o.output.empty()) write_noise_file(o.output, r, outputs);
   if (o.json) {
     write_noise_json(std::cout, r);
     return;
@@ -94,7 +95,7 @@ void run_noise(const NoiseCliOptions& o) {
 }
 }  // namespace
 
-void add_noise(CLI::App& app) {
+void add_noise(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<NoiseCliOptions>();
   auto* cmd =
       app.add_subcommand("noise", "Noise of the sensors from a stationary record: sigma, normality, Allan deviation");
@@ -115,7 +116,7 @@ void add_noise(CLI::App& app) {
       "sigma is the sd of frames of N samples; A*^2 is Anderson-Darling with estimated mean and variance\n"
       "(Stephens 1974), 'normal 5%' its decision against 0.752. The Allan deviation is overlapping, at\n"
       "tau = 2^k tau0; the report says where it stops falling as 1/sqrt(tau) (docs/noise.md).");
-  cmd->callback([o] { naming_input_on_bad_alloc(o->input, [&] { run_noise(*o); }); });
+  cmd->callback([o, &outputs] { naming_input_on_bad_alloc(o->input, [&] { run_noise(*o, outputs); }); });
 }
 
 }  // namespace plumb::cli

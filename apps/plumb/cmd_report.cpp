@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "core/text_escape.hpp"
 #include "io/input_file.hpp"
+#include "io/output_file.hpp"
 
 namespace plumb::cli {
 
@@ -21,18 +22,18 @@ struct ReportOptions {
   std::string method, extrapolate = "inverse_sine", output = "report.html";
 };
 
-void run_report(ReportOptions& o) {
+void run_report(ReportOptions& o, OutputScope& outputs) {
   if (!o.method.empty()) o.report.method = parse_method(o.method);
   o.report.below = parse_extrapolation(o.extrapolate);
   const CalibrationReportData data = load_calibration_report_data(o.files);
   if (!data.table_warning.empty()) defer_message("plumb: warning: " + data.table_warning);
   const auto rep = build_calibration_report(data, o.report);
-  report::render_html(rep.report, o.output);
+  report::render_html(rep.report, o.output, {}, outputs);
   std::cerr << "plumb: wrote " << one_line(o.output) << "\n";
 }
 }  // namespace
 
-void add_report(CLI::App& app) {
+void add_report(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<ReportOptions>();
   auto* cmd = app.add_subcommand("report", "The calibration report (paper Figs. 1-7) from your own artifacts, as HTML");
   input_file(
@@ -54,9 +55,9 @@ void add_report(CLI::App& app) {
   output_file(cmd->add_option("-o,--output", o->output, "report HTML to write"))->capture_default_str();
   add_accept_edited_table(*cmd, o->files.accept_edited_table);
   // The input read last (--check, then --model when given) is the one worked on.
-  cmd->callback([o] {
+  cmd->callback([o, &outputs] {
     naming_input_on_bad_alloc(o->files.model_path.empty() ? o->files.check_path : o->files.model_path,
-                              [&] { run_report(*o); });
+                              [&] { run_report(*o, outputs); });
   });
 }
 

@@ -93,7 +93,7 @@ std::string list_text(const std::vector<double>& v) {
 }
 
 // ------------------------------------------------------------------ stand --
-void add_stand(CLI::App* sim) {
+void add_stand(CLI::App* sim, OutputScope& outputs) {
   struct Opts {
     CommonOptions c;
     StandPlan plan;
@@ -131,11 +131,11 @@ void add_stand(CLI::App* sim) {
                   "--frame-samples 1 writes raw samples. station T<tilt>R<roll> labels a position; set_* are the true\n"
                   "(not nominal) settings.",
                   o->plan.samples_per_position, o->plan.frame_samples));
-  cmd->callback([o] {
+  cmd->callback([o, &outputs] {
     naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
       const SensorModel s = load_sensor(o->c);
       const auto rows = simulate_stand(s, o->plan, o->c.seed);
-      AtomicOutput out(o->c.output);
+      AtomicOutput out(o->c.output, outputs);
       csv::RowWriter w(out.stream());
       provenance(w, "stand", o->c, s);
       const StandPlan& p = o->plan;
@@ -153,7 +153,7 @@ void add_stand(CLI::App* sim) {
 }
 
 // ------------------------------------------------------------------ check --
-void add_check(CLI::App* sim) {
+void add_check(CLI::App* sim, OutputScope& outputs) {
   struct Opts {
     CommonOptions c;
     CheckPlan plan;
@@ -184,11 +184,11 @@ void add_check(CLI::App* sim) {
       "position's noise-free reading (every systematic error, no noise), for the exact noise limit of\n"
       "`plumb evaluate`. Station A<azimuth>T<inc>R<tf> labels a position, tilt and roll index the\n"
       "inclination and toolface lists; set_* are the true settings.");
-  cmd->callback([o] {
+  cmd->callback([o, &outputs] {
     naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
       const SensorModel s = load_sensor(o->c);
       const auto rows = simulate_check(s, o->plan, o->c.seed);
-      AtomicOutput out(o->c.output);
+      AtomicOutput out(o->c.output, outputs);
       csv::RowWriter w(out.stream());
       provenance(w, "check", o->c, s);
       const CheckPlan& p = o->plan;
@@ -208,7 +208,7 @@ void add_check(CLI::App* sim) {
 }
 
 // ------------------------------------------------------------- stationary --
-void add_stationary(CLI::App* sim) {
+void add_stationary(CLI::App* sim, OutputScope& outputs) {
   struct Opts {
     CommonOptions c;
     StationaryPlan plan;
@@ -221,11 +221,11 @@ void add_stationary(CLI::App* sim) {
   cmd->add_option("--tf", o->plan.orientation.tf_deg, "toolface, deg")->capture_default_str();
   cmd->add_option("--azi", o->plan.orientation.azi_deg, "azimuth, deg")->capture_default_str();
   cmd->footer("Columns: t,gx,gy,gz,bx,by,bz (one row per raw sample). The orientation is in a # comment.");
-  cmd->callback([o] {
+  cmd->callback([o, &outputs] {
     naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
       const SensorModel s = load_sensor(o->c);
       const auto rows = simulate_stationary(s, o->plan, o->c.seed);
-      AtomicOutput out(o->c.output);
+      AtomicOutput out(o->c.output, outputs);
       csv::RowWriter w(out.stream());
       provenance(w, "stationary", o->c, s);
       const Orientation& q = o->plan.orientation;
@@ -245,7 +245,7 @@ void add_stationary(CLI::App* sim) {
 }
 
 // ----------------------------------------------------------------- survey --
-void add_survey(CLI::App* sim) {
+void add_survey(CLI::App* sim, OutputScope& outputs) {
   struct Opts {
     CommonOptions c;
     SurveyPlan plan;
@@ -271,11 +271,11 @@ void add_survey(CLI::App* sim) {
   cmd->footer(
       "Columns: md,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi; each row the mean of --samples raw\n"
       "samples (t their mean time). Profile: docs/simulator.md.");
-  cmd->callback([o] {
+  cmd->callback([o, &outputs] {
     naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
       const SensorModel s = load_sensor(o->c);
       const auto rows = simulate_survey(s, o->plan, o->c.seed);
-      AtomicOutput out(o->c.output);
+      AtomicOutput out(o->c.output, outputs);
       csv::RowWriter w(out.stream());
       provenance(w, "survey", o->c, s);
       const SurveyPlan& q = o->plan;
@@ -302,17 +302,17 @@ void add_survey(CLI::App* sim) {
 }
 
 // ----------------------------------------------------------------- sensor --
-void add_sensor(CLI::App* sim) {
+void add_sensor(CLI::App* sim, OutputScope& outputs) {
   auto c = std::make_shared<CommonOptions>();
   auto* cmd = sim->add_subcommand("sensor", "write the sensor file (the built-in default, or --sensor checked)");
   input_file(
       cmd->add_option("--sensor", c->sensor_file, "sensor file to read and check; default: the built-in sensor"));
   cmd->add_flag("--ideal", c->ideal, "zero every error and noise term");
   output_file(cmd->add_option("-o,--output", c->output, "sensor JSON; - for stdout"))->capture_default_str();
-  cmd->callback([c] {
+  cmd->callback([c, &outputs] {
     naming_input_on_bad_alloc(c->sensor_file, [&] {  // the sensor file, when given, is the one input
       const SensorModel s = load_sensor(*c);
-      AtomicOutput out(c->output);
+      AtomicOutput out(c->output, outputs);
       out.stream() << sensor_to_json(s);
       out.commit();
     });
@@ -321,17 +321,17 @@ void add_sensor(CLI::App* sim) {
 
 }  // namespace
 
-void add_simulate(CLI::App& app) {
+void add_simulate(CLI::App& app, OutputScope& outputs) {
   auto* sim = app.add_subcommand("simulate", "a virtual inclinometer: stand, check, stationary and survey files");
   sim->require_subcommand(1);
   sim->footer(
       "The default sensor has the paper's noise and residual calibration errors (docs/simulator.md).\n"
       "Readings: gx,gy,gz in m/s^2, bx,by,bz in nT, tool axes (docs/conventions.md).");
-  add_stand(sim);
-  add_check(sim);
-  add_stationary(sim);
-  add_survey(sim);
-  add_sensor(sim);
+  add_stand(sim, outputs);
+  add_check(sim, outputs);
+  add_stationary(sim, outputs);
+  add_survey(sim, outputs);
+  add_sensor(sim, outputs);
 }
 
 }  // namespace plumb::cli

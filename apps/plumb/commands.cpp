@@ -8,21 +8,21 @@
 
 namespace plumb::cli {
 
-void add_commands(CLI::App& app) {
+void add_commands(CLI::App& app, OutputScope& outputs) {
   app.set_version_flag("--version", fmt::format("plumb {}", plumb::version_string));
   app.require_subcommand(1);
   app.footer("Angles are degrees in every file and option. See `plumb COMMAND --help`.");
-  add_angles(app);
-  add_calibrate(app);
-  add_correct(app);
-  add_demo(app);
-  add_evaluate(app);
-  add_export(app);
-  add_limits(app);
-  add_report(app);
-  add_model(app);
-  add_noise(app);
-  add_simulate(app);
+  add_angles(app, outputs);
+  add_calibrate(app, outputs);
+  add_correct(app, outputs);
+  add_demo(app, outputs);
+  add_evaluate(app, outputs);
+  add_export(app, outputs);
+  add_limits(app, outputs);
+  add_report(app, outputs);
+  add_model(app, outputs);
+  add_noise(app, outputs);
+  add_simulate(app, outputs);
   // Before any command runs: the checks across its file options, and of
   // every value given.
   app.parse_complete_callback([&app] {

@@ -25,9 +25,9 @@
 
 namespace {
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, plumb::OutputScope& outputs) {
   CLI::App app{"plumb - accurate toolface and azimuth of a borehole inclinometer near vertical"};
-  plumb::cli::add_commands(app);
+  plumb::cli::add_commands(app, outputs);
   try {
     app.parse(argc, argv);
     plumb::cli::print_deferred_messages();
@@ -74,14 +74,15 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  plumb::remove_temp_files_on_signals();
+  // Every output of the command: renamed into place last, once the command
+  // and its standard output have succeeded (src/io/output_file.hpp): a
+  // failure anywhere, standard output included, leaves every existing file
+  // as it was; a signal removes their temporary files.
+  plumb::OutputScope outputs;
+  outputs.remove_on_signals();
   plumb::StandardOutput standard_output;
-  // The file outputs are renamed into place last, once the command and its
-  // standard output have succeeded (src/io/output_file.hpp): a failure
-  // anywhere, standard output included, leaves every existing file as it was.
-  plumb::HeldOutputs outputs;
-  const int code = run(argc, argv);
-  if (code != 0) return code;  // its one line is printed; ~HeldOutputs removes the temporary files
+  const int code = run(argc, argv, outputs);
+  if (code != 0) return code;  // its one line is printed; ~OutputScope removes the temporary files
   try {
     standard_output.finish();
     outputs.publish();  // the last step: from here a signal no longer ends plumb

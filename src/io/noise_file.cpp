@@ -162,6 +162,14 @@ void write_noise_file(const std::string& path, const NoiseReport& report) {
   out.commit();
 }
 
+void write_noise_file(const std::string& path, const NoiseReport& report, OutputScope& outputs) {
+  std::ostringstream text;
+  write_noise_json(text, report);
+  AtomicOutput out(path, outputs);
+  out.stream() << text.str();
+  out.commit();
+}
+
 namespace {
 
 AxisNoise axis_from_json(const JsonField& f) {

@@ -15,8 +15,9 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <mutex>
+#include <iterator>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include <plumb/core/error.hpp>
@@ -27,42 +28,16 @@ namespace {
 
 std::string reason(int error_number) { return std::strerror(error_number); }
 
-// ------------------------------------------------ the live temporary files
-//
-// A fixed array the signal handler can read without allocating or locking:
-// a slot is 0 (free), 1 (being written) or 2 (live: `path` is a temporary
-// file to remove). Slots are taken round-robin, so a slot is written again
-// only after every other one was: a handler running on another thread never
-// reads a path while it is rewritten in practice (plumb has one or two
-// outputs open at a time).
-constexpr std::size_t max_live = 64;
-struct Slot {
-  std::atomic<int> state{0};
-  char path[PATH_MAX] = {};
-};
-Slot live_slots[max_live];
-std::atomic<std::size_t> next_slot{0};
-std::atomic_flag cleaning = ATOMIC_FLAG_INIT;
+// ------------------------------------------------ the signals
+
 static_assert(std::atomic<int>::is_always_lock_free, "the signal handler reads the slots' state");
+static_assert(std::atomic<OutputScope*>::is_always_lock_free, "the signal handler reads the scope");
 
-/// Lists `path` as live; -1 when it cannot be listed (too long, every slot
-/// taken): the destructor still removes it, only a signal would not.
-int list_temp(const std::string& path) {
-  if (path.size() >= PATH_MAX) return -1;
-  for (std::size_t k = 0; k < max_live; ++k) {
-    const std::size_t i = next_slot.fetch_add(1) % max_live;
-    int expected = 0;
-    if (!live_slots[i].state.compare_exchange_strong(expected, 1)) continue;
-    std::memcpy(live_slots[i].path, path.c_str(), path.size() + 1);
-    live_slots[i].state.store(2);
-    return static_cast<int>(i);
-  }
-  return -1;
-}
-
-void unlist_temp(int slot) {
-  if (slot >= 0) live_slots[slot].state.store(0);
-}
+// The scope whose temporary files a signal removes. A handler has no
+// argument to find it by, and may only read what is lock-free: this one
+// pointer, set by OutputScope::remove_on_signals() and cleared by that
+// scope's destructor, is all it reads besides the scope's own fixed array.
+std::atomic<OutputScope*> signal_scope{nullptr};
 
 // The signals that remove the live temporary files: those that end a
 // program by default and that a user, a terminal, a pipe or `ulimit -f`
@@ -76,20 +51,28 @@ sigset_t cleanup_signal_set() {
   return set;
 }
 
+}  // namespace
+
 // Async-signal-safe: atomic loads, unlink(2), signal(2), raise(3). The
 // first signal removes the files; one arriving meanwhile on another thread
 // waits for the first to end the program (the cleanup runs once). Once
-// HeldOutputs::publish() has taken `cleaning`, a handler on another thread
-// waits for the program to end by its exit status.
-extern "C" void remove_live_temps_and_reraise(int sig) {
-  if (cleaning.test_and_set()) {
-    for (;;) ::pause();
+// OutputScope::publish() has taken the scope's `cleaning_`, a handler on
+// another thread waits for the program to end by its exit status.
+void OutputScope::remove_live_temps_and_reraise(int sig) {
+  if (OutputScope* scope = signal_scope.load()) {
+    if (scope->cleaning_.test_and_set()) {
+      for (;;) ::pause();
+    }
+    for (std::size_t i = 0; i < max_live; ++i)
+      if (scope->slots_[i].state.load() == 2) ::unlink(scope->slots_[i].path);
   }
-  for (Slot& s : live_slots)
-    if (s.state.load() == 2) ::unlink(s.path);
   ::signal(sig, SIG_DFL);
   ::raise(sig);  // delivered at the default action when the handler returns
 }
+
+namespace {
+
+extern "C" void on_cleanup_signal(int sig) { OutputScope::remove_live_temps_and_reraise(sig); }
 
 // ------------------------------------------------ the file's creation
 
@@ -113,7 +96,7 @@ std::string directory_of(const std::string& path) {
 
 /// The spool: a temporary file without a name in TMPDIR (or /tmp); nothing
 /// is left behind however the program ends.
-int make_spool(const std::string& for_path) {
+int make_spool(const std::string& for_path, OutputScope* scope) {
   const char* env = std::getenv("TMPDIR");
   const std::string dir = env && *env ? env : "/tmp";
   int fd = ::open(dir.c_str(), O_TMPFILE | O_RDWR | O_CLOEXEC, 0600);
@@ -122,11 +105,11 @@ int make_spool(const std::string& for_path) {
   std::random_device rd;
   for (int attempt = 0; attempt < 100; ++attempt) {
     const std::string name = fmt::format("{}/.plumb-spool.{:08x}", dir, rd());
-    const int slot = list_temp(name);
+    const int slot = scope ? scope->list(name) : -1;
     fd = ::open(name.c_str(), O_CREAT | O_EXCL | O_RDWR | O_CLOEXEC, 0600);
     const int e = errno;
     if (fd >= 0) ::unlink(name.c_str());
-    unlist_temp(slot);
+    if (scope) scope->unlist(slot);
     if (fd >= 0) return fd;
     if (e != EEXIST)
       throw DataError(for_path, 0, fmt::format("cannot make a temporary file in {}: {}", dir, reason(e)));
@@ -188,31 +171,11 @@ std::string follow_links(const std::string& path) {
   throw DataError(path, 0, "write error" + why);
 }
 
-// ------------------------------------------------ the held renames
-
-/// A finished temporary file waiting for its rename (HeldOutputs::publish).
-struct HeldFile {
-  std::string path, final_path, temp_path;
-  int slot;
-};
-std::mutex held_mutex;
-bool holding = false;        ///< a HeldOutputs lives (guarded by held_mutex)
-std::vector<HeldFile> held;  ///< guarded by held_mutex
-
 /// Renames `temp_path` to `final_path`; DataError naming `path` on failure
 /// (the temporary file is then still there: the caller removes it).
 void rename_into_place(const std::string& temp_path, const std::string& final_path, const std::string& path) {
   if (::rename(temp_path.c_str(), final_path.c_str()) != 0)
     throw DataError(path, 0, fmt::format("cannot rename the finished output into place: {}", reason(errno)));
-}
-
-void remove_held() noexcept {
-  std::lock_guard<std::mutex> lock(held_mutex);
-  for (const HeldFile& h : held) {
-    ::unlink(h.temp_path.c_str());
-    unlist_temp(h.slot);
-  }
-  held.clear();
 }
 
 }  // namespace
@@ -288,12 +251,16 @@ std::streamsize FdBuffer::xsputn(const char* s, std::streamsize n) {
 
 // ------------------------------------------------ AtomicOutput
 
-AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
+AtomicOutput::AtomicOutput(std::string path) : AtomicOutput(std::move(path), nullptr) {}
+
+AtomicOutput::AtomicOutput(std::string path, OutputScope& scope) : AtomicOutput(std::move(path), &scope) {}
+
+AtomicOutput::AtomicOutput(std::string path, OutputScope* scope) : path_(std::move(path)), scope_(scope) {
   if (path_.empty()) throw DataError("''", 0, "an empty file name: name the output, or give - for standard output");
   int fd = -1;
   if (path_ == "-") {
     spooled_ = true;
-    fd = make_spool(path_);
+    fd = make_spool(path_, scope_);
   } else {
     struct stat st {};
     const bool exists = ::stat(path_.c_str(), &st) == 0;  // through any symbolic link
@@ -306,20 +273,20 @@ AtomicOutput::AtomicOutput(std::string path) : path_(std::move(path)) {
       if (::access(path_.c_str(), W_OK) != 0)
         throw DataError(path_, 0, fmt::format("cannot open for writing: {}", reason(errno)));
       spooled_ = true;
-      fd = make_spool(path_);
+      fd = make_spool(path_, scope_);
     } else {
       final_path_ = follow_links(path_);
       std::random_device rd;
       for (int attempt = 0; fd < 0; ++attempt) {
         temp_path_ = temp_name(final_path_, rd());
-        const int slot = list_temp(temp_path_);
+        const int slot = scope_ ? scope_->list(temp_path_) : -1;
         fd = ::open(temp_path_.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);  // the umask applies
         if (fd >= 0) {
           slot_ = slot;
           break;
         }
         const int e = errno;
-        unlist_temp(slot);
+        if (scope_) scope_->unlist(slot);
         temp_path_.clear();
         if (e != EEXIST || attempt > 100)
           throw DataError(path_, 0,
@@ -343,7 +310,7 @@ void AtomicOutput::discard() noexcept {
   buf_.reset();  // closes the descriptor
   if (!temp_path_.empty()) {
     ::unlink(temp_path_.c_str());
-    unlist_temp(slot_);
+    if (scope_) scope_->unlist(slot_);
     slot_ = -1;
     temp_path_.clear();
   }
@@ -401,16 +368,13 @@ void AtomicOutput::finish(bool hold) {
     throw_write_error(path_, e, false);
   }
   buf_.reset();
-  if (hold) {
-    std::lock_guard<std::mutex> lock(held_mutex);
-    if (holding) {
-      // Still listed in the registry: a signal before publish() removes it.
-      held.push_back({path_, final_path_, temp_path_, slot_});
-      slot_ = -1;
-      temp_path_.clear();
-      committed_ = true;
-      return;
-    }
+  if (hold && scope_ && !scope_->published_) {
+    // Still listed in the scope: a signal before publish() removes it.
+    scope_->held_.push_back({path_, final_path_, temp_path_, slot_});
+    slot_ = -1;
+    temp_path_.clear();
+    committed_ = true;
+    return;
   }
   try {
     rename_into_place(temp_path_, final_path_, path_);
@@ -418,38 +382,75 @@ void AtomicOutput::finish(bool hold) {
     discard();
     throw;
   }
-  unlist_temp(slot_);
+  if (scope_) scope_->unlist(slot_);
   slot_ = -1;
   temp_path_.clear();
   committed_ = true;
 }
 
-// ------------------------------------------------ HeldOutputs
+// ------------------------------------------------ OutputScope
 
-HeldOutputs::HeldOutputs() {
-  std::lock_guard<std::mutex> lock(held_mutex);
-  holding = true;
-}
+OutputScope::OutputScope() : slots_(new Slot[max_live]) {}
 
-HeldOutputs::~HeldOutputs() {
-  remove_held();
-  std::lock_guard<std::mutex> lock(held_mutex);
-  holding = false;
-}
-
-void HeldOutputs::publish() {
-  std::vector<HeldFile> files;
-  {
-    std::lock_guard<std::mutex> lock(held_mutex);
-    files.swap(held);
-    holding = false;
+OutputScope::~OutputScope() {
+  for (const Held& h : held_) {
+    ::unlink(h.temp_path.c_str());
+    unlist(h.slot);
   }
+  if (handlers_installed_) {
+    // The handlers go first: one that runs now finds no scope and only ends
+    // the program, as the signal would have.
+    for (std::size_t i = 0; i < std::size(cleanup_signals); ++i)
+      if (replaced_[i]) ::sigaction(cleanup_signals[i], &old_actions_[i], nullptr);
+    signal_scope.store(nullptr);
+  }
+}
+
+int OutputScope::list(const std::string& path) noexcept {
+  if (path.size() >= PATH_MAX) return -1;
+  for (std::size_t k = 0; k < max_live; ++k) {
+    const std::size_t i = next_slot_.fetch_add(1) % max_live;
+    int expected = 0;
+    if (!slots_[i].state.compare_exchange_strong(expected, 1)) continue;
+    std::memcpy(slots_[i].path, path.c_str(), path.size() + 1);
+    slots_[i].state.store(2);
+    return static_cast<int>(i);
+  }
+  return -1;
+}
+
+void OutputScope::unlist(int slot) noexcept {
+  if (slot >= 0) slots_[slot].state.store(0);
+}
+
+void OutputScope::remove_on_signals() {
+  OutputScope* none = nullptr;
+  if (!signal_scope.compare_exchange_strong(none, this))
+    throw std::logic_error("OutputScope::remove_on_signals: another scope's temporary files are removed on signals");
+  static_assert(std::size(cleanup_signals) == std::size(decltype(old_actions_){}), "one saved handler per signal");
+  handlers_installed_ = true;
+  struct sigaction sa {};
+  sa.sa_handler = on_cleanup_signal;
+  sa.sa_mask = cleanup_signal_set();
+  sa.sa_flags = 0;
+  for (std::size_t i = 0; i < std::size(cleanup_signals); ++i) {
+    struct sigaction old {};
+    if (::sigaction(cleanup_signals[i], nullptr, &old) == 0 && old.sa_handler == SIG_IGN)
+      continue;  // nohup, a shell's &
+    if (::sigaction(cleanup_signals[i], &sa, &old_actions_[i]) == 0) replaced_[i] = true;
+  }
+}
+
+void OutputScope::publish() {
+  published_ = true;
+  std::vector<Held> files;
+  files.swap(held_);
   if (files.empty()) return;
   // From here the outcome is the exit status: a signal from now on stays
   // pending until the program ends, and is then discarded.
   const sigset_t set = cleanup_signal_set();
   ::pthread_sigmask(SIG_BLOCK, &set, nullptr);
-  if (cleaning.test_and_set()) {
+  if (cleaning_.test_and_set()) {
     for (;;) ::pause();  // a handler on another thread removes the files and ends the program
   }
   for (std::size_t i = 0; i < files.size(); ++i) {
@@ -458,27 +459,15 @@ void HeldOutputs::publish() {
     } catch (...) {
       for (std::size_t k = i; k < files.size(); ++k) {
         ::unlink(files[k].temp_path.c_str());
-        unlist_temp(files[k].slot);
+        unlist(files[k].slot);
       }
       throw;
     }
-    unlist_temp(files[i].slot);
+    unlist(files[i].slot);
   }
 }
 
-// ------------------------------------------------ signals and standard output
-
-void remove_temp_files_on_signals() {
-  struct sigaction sa {};
-  sa.sa_handler = remove_live_temps_and_reraise;
-  sa.sa_mask = cleanup_signal_set();
-  sa.sa_flags = 0;
-  for (int sig : cleanup_signals) {
-    struct sigaction old {};
-    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;  // nohup, a shell's &
-    ::sigaction(sig, &sa, nullptr);
-  }
-}
+// ------------------------------------------------ standard output
 
 StandardOutput::StandardOutput() : buf_(STDOUT_FILENO), old_(std::cout.rdbuf(&buf_)) {}
 

@@ -12,22 +12,30 @@
 // or nothing. Every write, the flush and the close are checked: a failure is
 // a DataError naming the output and the system's reason.
 //
-// While a HeldOutputs lives (one, in main), commit() does all of that but
-// the rename, and the renames wait for HeldOutputs::publish(), the program's
-// last step once standard output has been written and checked: a command
-// that fails at any point, its standard output included, replaces nothing.
+// An output made with an OutputScope (one, the plumb tool's, in main) is
+// held by it: commit() does all of that but the rename, and the renames wait
+// for OutputScope::publish(), the program's last step once standard output
+// has been written and checked: a command that fails at any point, its
+// standard output included, replaces nothing. An output made without one is
+// renamed by commit() itself.
 //
-// A temporary file with a name is listed, from its creation to its rename,
-// in one registry of live temporary paths; remove_temp_files_on_signals()
-// makes SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ remove them before the
-// signal ends the program as it would have (the exit status still says which
-// signal). From the start of publish() these signals no longer end it.
+// A temporary file with a name is listed in its output's scope, from its
+// creation to its rename; OutputScope::remove_on_signals() makes SIGINT,
+// SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ remove them before the signal ends
+// the program as it would have (the exit status still says which signal).
+// From the start of publish() these signals no longer end it.
 #pragma once
 
+#include <signal.h>
+
+#include <atomic>
+#include <climits>
+#include <cstddef>
 #include <memory>
 #include <ostream>
 #include <streambuf>
 #include <string>
+#include <vector>
 
 namespace plumb {
 
@@ -60,6 +68,8 @@ class FdBuffer final : public std::streambuf {
   std::unique_ptr<char[]> buf_;
 };
 
+class OutputScope;
+
 /// An output that is written whole or not at all (see above).
 class AtomicOutput {
  public:
@@ -67,6 +77,8 @@ class AtomicOutput {
   /// temporary file next to `path`; failure (no such directory, no
   /// permission, a directory given, an empty name) is a DataError.
   explicit AtomicOutput(std::string path);
+  /// The same, the output held by `scope` (see above), which outlives it.
+  AtomicOutput(std::string path, OutputScope& scope);
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
   ~AtomicOutput();  ///< removes the temporary file unless committed
@@ -78,13 +90,13 @@ class AtomicOutput {
   const std::string& temp_path() const noexcept { return temp_path_; }
   /// Flushes and renames the temporary file into place (or writes the spool
   /// to standard output, the device or the pipe). DataError on a failure;
-  /// the previous content of a regular file is then untouched. While a
-  /// HeldOutputs lives, the file is flushed, closed and checked now and
-  /// renamed by HeldOutputs::publish().
+  /// the previous content of a regular file is then untouched. For an output
+  /// of an OutputScope not yet published, the file is flushed, closed and
+  /// checked now and renamed by OutputScope::publish().
   void commit();
-  /// commit(), the rename done now even while a HeldOutputs lives: for a file
-  /// read again before the command ends (plumb demo's steps read the files
-  /// the earlier steps made).
+  /// commit(), the rename done now even for an output of an OutputScope: for
+  /// a file read again before the command ends (plumb demo's steps read the
+  /// files the earlier steps made).
   void commit_now();
   /// DataError "write error: REASON" (the system's reason of the first
   /// failed write) when a write to stream() has failed; nothing otherwise.
@@ -92,41 +104,85 @@ class AtomicOutput {
   void check_writes() const;
 
  private:
+  AtomicOutput(std::string path, OutputScope* scope);
   void discard() noexcept;
   void finish(bool hold);
   std::string path_;
   std::string final_path_;  ///< path_ with a symbolic link followed
   std::string temp_path_;
-  int slot_ = -1;  ///< the temporary file's place in the registry of live temporary files
+  OutputScope* scope_ = nullptr;  ///< the scope that lists it and holds its rename; none: renamed at commit()
+  int slot_ = -1;                 ///< the temporary file's place in the scope's list of live temporary files
   std::unique_ptr<FdBuffer> buf_;
   std::unique_ptr<std::ostream> out_;
   bool spooled_ = false;  ///< standard output, a device or a pipe: the spool is written there at commit()
   bool committed_ = false;
 };
 
-/// Installs the handler of SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ (a
-/// file larger than `ulimit -f`) that removes every live temporary file of an
-/// AtomicOutput, then ends the program by the same signal at its default
-/// action. A signal that is ignored (as nohup ignores SIGHUP) stays ignored.
-/// Call once, from main, before any output is opened.
-void remove_temp_files_on_signals();
-
-/// The renames of the file outputs, held back to the end of the program (see
-/// above). One, in main, made before any output is opened.
-class HeldOutputs {
+/// The outputs of a program's command (see above): the list of their live
+/// temporary files, which a signal removes, and their renames, held back to
+/// the end. One, in main, made before any output is opened and given to
+/// every output; used from the thread that made it (a signal handler reads
+/// the list from any thread).
+class OutputScope {
  public:
-  HeldOutputs();
-  HeldOutputs(const HeldOutputs&) = delete;
-  HeldOutputs& operator=(const HeldOutputs&) = delete;
-  ~HeldOutputs();  ///< removes the temporary files of the outputs not published
+  OutputScope();
+  OutputScope(const OutputScope&) = delete;
+  OutputScope& operator=(const OutputScope&) = delete;
+  /// Removes the temporary files of the outputs not published, then gives
+  /// the signals of remove_on_signals() their previous handlers back.
+  ~OutputScope();
+  /// Installs the handler of SIGINT, SIGTERM, SIGHUP, SIGPIPE and SIGXFSZ (a
+  /// file larger than `ulimit -f`) that removes every live temporary file of
+  /// this scope's outputs, then ends the program by the same signal at its
+  /// default action. A signal that is ignored (as nohup ignores SIGHUP) stays
+  /// ignored. Once per program (std::logic_error for a second scope while
+  /// one has them), before any output is opened.
+  void remove_on_signals();
   /// Renames every held output into place, in the order they were committed:
-  /// the program's last step. It first blocks the signals of
-  /// remove_temp_files_on_signals() for good (one that arrives from then on
-  /// is never delivered: the program ends by its exit status, which says
-  /// what became of the outputs); a handler already running on another
-  /// thread ends the program first. DataError when a rename fails: the
-  /// outputs renamed before it stay in place, the others are removed.
+  /// the program's last step; an output committed after it is renamed at
+  /// once. It first blocks the signals of remove_on_signals() for good (one
+  /// that arrives from then on is never delivered: the program ends by its
+  /// exit status, which says what became of the outputs); a handler already
+  /// running on another thread ends the program first. DataError when a
+  /// rename fails: the outputs renamed before it stay in place, the others
+  /// are removed.
   void publish();
+  /// The signal handler's work (src/io/output_file.cpp); async-signal-safe.
+  static void remove_live_temps_and_reraise(int sig);
+  /// Lists `path`, a temporary file of an output, as live: a slot, or -1
+  /// when it cannot be listed (too long, every slot taken): its output still
+  /// removes it, only a signal would not.
+  int list(const std::string& path) noexcept;
+  /// The slot of list() free again (-1: none).
+  void unlist(int slot) noexcept;
+
+ private:
+  friend class AtomicOutput;  // holds its rename in held_
+
+  /// A slot the signal handler reads without allocating or locking: 0
+  /// (free), 1 (being written) or 2 (live: `path` is a temporary file to
+  /// remove). Slots are taken round-robin, so a slot is written again only
+  /// after every other one was: a handler running on another thread never
+  /// reads a path while it is rewritten in practice (plumb has one or two
+  /// outputs open at a time).
+  struct Slot {
+    std::atomic<int> state{0};
+    char path[PATH_MAX] = {};
+  };
+  static constexpr std::size_t max_live = 64;
+  /// A finished temporary file waiting for its rename.
+  struct Held {
+    std::string path, final_path, temp_path;
+    int slot;
+  };
+  std::unique_ptr<Slot[]> slots_;  ///< max_live slots, on the heap: main runs in a small stack
+  std::atomic<std::size_t> next_slot_{0};
+  std::atomic_flag cleaning_ = ATOMIC_FLAG_INIT;  ///< taken by the first signal's handler, or by publish()
+  std::vector<Held> held_;
+  bool published_ = false;
+  bool handlers_installed_ = false;
+  struct sigaction old_actions_[5] = {};  ///< the handlers remove_on_signals() replaced, one per signal
+  bool replaced_[5] = {};
 };
 
 /// Standard output, checked: while it lives, std::cout writes through an

@@ -134,6 +134,13 @@ void write_table_file(const std::string& path, const CalibrationTable& table) {
   out.commit();
 }
 
+void write_table_file(const std::string& path, const CalibrationTable& table, OutputScope& outputs) {
+  const std::string text = table_to_json(table);
+  AtomicOutput out(path, outputs);
+  out.stream() << text;
+  out.commit();
+}
+
 namespace {
 
 MethodLimits limits_from_json(const detail::JsonField& f) {

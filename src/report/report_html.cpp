@@ -278,15 +278,28 @@ std::string html_document(const Report& report, const RenderOptions& options) {
   return out;
 }
 
-void render_html(const Report& report, const std::string& path, const RenderOptions& options) {
-  std::string text;
+namespace {
+/// html_document(report), everything that can fail, before the output opens.
+std::string document_for(const Report& report, const std::string& path, const RenderOptions& options) {
   try {
-    text = html_document(report, options);  // everything that can fail, first
+    return html_document(report, options);
   } catch (const DataError& e) {
     // "figure fig1: gnuplot failed ...": said of the report it stopped.
     throw DataError(path, 0, e.what());
   }
+}
+}  // namespace
+
+void render_html(const Report& report, const std::string& path, const RenderOptions& options) {
+  const std::string text = document_for(report, path, options);
   AtomicOutput output(path);
+  output.stream() << text;
+  output.commit();
+}
+
+void render_html(const Report& report, const std::string& path, const RenderOptions& options, OutputScope& outputs) {
+  const std::string text = document_for(report, path, options);
+  AtomicOutput output(path, outputs);
   output.stream() << text;
   output.commit();
 }

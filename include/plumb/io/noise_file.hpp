@@ -10,6 +10,8 @@
 
 namespace plumb {
 
+class OutputScope;  // src/io/output_file.hpp
+
 /// Reads a samples CSV (gx, gy, gz required; bx, by, bz all or none; t
 /// optional, increasing). DataError names file, line, column, value.
 StationaryRecord read_stationary_csv(std::istream& in, const std::string& name);
@@ -23,6 +25,8 @@ StationaryRecord read_stationary_csv(std::istream& in, const std::string& name);
 void write_noise_json(std::ostream& out, const NoiseReport& report);
 /// Writes the document to `path` whole or not at all ("-" = standard output).
 void write_noise_file(const std::string& path, const NoiseReport& report);
+/// The same, the output held by `outputs` (the plumb tool's: src/io/output_file.hpp).
+void write_noise_file(const std::string& path, const NoiseReport& report, OutputScope& outputs);
 /// Parses a whole document: every key written by write_noise_json is
 /// required (`magnetometer` only when present); numbers finite, counts JSON
 /// integers >= 0, the triads' `sigma` and `mean` equal to their axes', the

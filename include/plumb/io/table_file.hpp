@@ -11,6 +11,8 @@
 
 namespace plumb {
 
+class OutputScope;  // src/io/output_file.hpp
+
 /// The table's file, schema plumb.calibration_table, version 1 (docs/formats.md):
 /// JSON with 2-space indentation, keys in alphabetical order, numbers that
 /// read back exactly; `limits`, `model` and `default_method` only when the
@@ -62,6 +64,8 @@ void check_table_source(const CalibrationTable& table, const std::string& table_
                         std::string_view bytes);
 /// Writes table_to_json(table) to `path` whole or not at all ("-" = standard output).
 void write_table_file(const std::string& path, const CalibrationTable& table);
+/// The same, the output held by `outputs` (the plumb tool's: src/io/output_file.hpp).
+void write_table_file(const std::string& path, const CalibrationTable& table, OutputScope& outputs);
 /// Parses and validates a table. Every key is required except `units`,
 /// `limits`, `limits.inc_upper_deg` and `model` (whose own keys are all
 /// required when it is there: one entry per row in `model.rows`, a symmetric

@@ -27,6 +27,10 @@
 #include <variant>
 #include <vector>
 
+namespace plumb {
+class OutputScope;  // src/io/output_file.hpp
+}  // namespace plumb
+
 namespace plumb::report {
 
 /// One axis of a plot.
@@ -173,6 +177,8 @@ std::string html_document(const Report& report, const RenderOptions& options = {
 /// Writes html_document(report) to `path` whole or not at all (temporary file
 /// and rename; "-" = standard output). On any error no file is left.
 void render_html(const Report& report, const std::string& path, const RenderOptions& options = {});
+/// The same, the output held by `outputs` (the plumb tool's: src/io/output_file.hpp).
+void render_html(const Report& report, const std::string& path, const RenderOptions& options, OutputScope& outputs);
 
 /// Text with & < > " ' replaced by character references.
 std::string escape_html(std::string_view text);
