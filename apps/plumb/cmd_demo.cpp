@@ -144,13 +144,13 @@ void run_demo(const DemoOptions& o, OutputScope& outputs) {
   if (ec) throw DataError(o.dir, 0, "cannot create the output directory: " + ec.message());
   const auto f = [&](const char* name) { return (fs::path(dir) / name).string(); };
   const std::string s0 = std::to_string(o.seed), s1 = std::to_string(o.seed + 1), s2 = std::to_string(o.seed + 2);
-  const std::string acc = fmt::format("{}", o.inc_accuracy_deg);
+  const std::string acc = csv::format_number(o.inc_accuracy_deg);
   const auto t0 = std::chrono::steady_clock::now();
   Steps steps(dir, outputs);
   // The default sensor samples every paper::sample_period_s; the noise step
   // averages the paper's samples_per_frame into a frame.
   steps.run(fmt::format("stationary record ({:g} h at {:g} ms)", o.duration_s / 3600, paper::sample_period_s * 1e3),
-            {"simulate", "stationary", "--seed", s0, "--duration", fmt::format("{}", o.duration_s), "-o",
+            {"simulate", "stationary", "--seed", s0, "--duration", csv::format_number(o.duration_s), "-o",
              f("stationary.csv")});
   steps.run("noise of the primary converters", {"noise", f("stationary.csv"), "--average",
                                                 std::to_string(paper::samples_per_frame), "-o", f("noise.json")});

@@ -56,7 +56,10 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
-std::string str(double v) {
+// A value in a range message: 17 significant digits, printf's %.17g ("nan"
+// and "inf" as they are), from which every double reads back, if not in its
+// shortest text (csv::format_number, in io above core, writes that).
+std::string digits17(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
@@ -478,7 +481,7 @@ std::string noise_sd_problem(double v) {
   // before; at least min_model_sigma: the noise must survive the rounding.
   if (v >= min_model_sigma && v <= max_model_sigma) return {};
   return fmt::format("must be in [{:g}, {:g}] (a fraction of the reading's magnitude), got {}", min_model_sigma,
-                     max_model_sigma, str(v));
+                     max_model_sigma, digits17(v));
 }
 
 std::string sample_period_problem(double s) {
@@ -498,24 +501,25 @@ void validate(const ModelOptions& o) {
     if (!(std::abs(v) <= max_model_mean))
       throw ParameterError("mu", fmt::format("every noise mean must be in [-{0:g}, {0:g}] (a fraction of the "
                                              "reading's magnitude), got {1}",
-                                             max_model_mean, str(v)));
+                                             max_model_mean, digits17(v)));
   }
   if (o.samples < 2 || o.samples > max_model_draws)
     throw ParameterError("samples", "the number of draws per point must be from 2 to " +
                                         std::to_string(max_model_draws) + ", got " + std::to_string(o.samples));
   if (!(vmath::positive_finite(o.tf_step_deg) && o.tf_step_deg <= 360))
-    throw ParameterError("tf_step_deg", "the toolface grid step must be in (0, 360] deg, got " + str(o.tf_step_deg));
+    throw ParameterError("tf_step_deg",
+                         "the toolface grid step must be in (0, 360] deg, got " + digits17(o.tf_step_deg));
   if (360.0 / o.tf_step_deg > double(max_model_toolfaces))
-    throw ParameterError("tf_step_deg", "the toolface grid step " + str(o.tf_step_deg) + " deg makes more than " +
+    throw ParameterError("tf_step_deg", "the toolface grid step " + digits17(o.tf_step_deg) + " deg makes more than " +
                                             std::to_string(max_model_toolfaces) + " toolfaces (step >= " +
                                             fmt::format("{:g}", 360.0 / double(max_model_toolfaces)) + " deg)");
   if (o.threads > max_model_threads)
     throw ParameterError("threads", "the number of worker threads must be from 0 (all cores) to " +
                                         std::to_string(max_model_threads) + ", got " + std::to_string(o.threads));
   if (!(o.azi_deg >= -360 && o.azi_deg <= 360))
-    throw ParameterError("azi_deg", "the tool's azimuth must be in [-360, 360] deg, got " + str(o.azi_deg));
+    throw ParameterError("azi_deg", "the tool's azimuth must be in [-360, 360] deg, got " + digits17(o.azi_deg));
   if (!(std::isfinite(o.dip_deg) && std::fabs(o.dip_deg) < 90))
-    throw ParameterError("dip_deg", "the magnetic dip must be in (-90, 90) deg, got " + str(o.dip_deg));
+    throw ParameterError("dip_deg", "the magnetic dip must be in (-90, 90) deg, got " + digits17(o.dip_deg));
 }
 
 std::vector<double> toolface_grid_rad(const ModelOptions& o) {

@@ -610,7 +610,7 @@ void LasReader::Impl::finish() {
     const std::optional<double> v = item_number(item, mnemonic);
     if (v && !close(*v, actual)) {
       las.warnings.push_back(fmt::format("{}:{}: {} is {} but the {} index value is {}", file, item->line, mnemonic,
-                                         item->value, what, fmt::format("{}", actual)));
+                                         item->value, what, csv::format_number(actual)));
     }
   };
   check("STRT", first, "first");

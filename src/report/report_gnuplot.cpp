@@ -59,8 +59,6 @@ std::string gp_quote(std::string_view text) {
   return s + "'";
 }
 
-std::string num(double v) { return csv::format_number(v); }
-
 // ---------------------------------------------------------------- styles
 
 // Okabe & Ito (2008) colour-blind-safe colours; dash patterns and point
@@ -129,9 +127,9 @@ std::string log_tics(const std::string& axis, double lo, double hi) {
       if (v < lo * (1 - tol) || v > hi * (1 + tol)) continue;
       const bool major = std::find(majors.begin(), majors.end(), m) != majors.end() && (k % stride == 0);
       if (major)
-        items.push_back(fmt::format("{} {}", gp_quote(tick_label(m, k)), num(v)));
+        items.push_back(fmt::format("{} {}", gp_quote(tick_label(m, k)), csv::format_number(v)));
       else if (minors)
-        items.push_back(fmt::format("'' {} 1", num(v)));
+        items.push_back(fmt::format("'' {} 1", csv::format_number(v)));
     }
   }
   std::string s = fmt::format("set {}tics ({})\n", axis, fmt::join(items, ", "));
@@ -142,7 +140,7 @@ std::string log_tics(const std::string& axis, double lo, double hi) {
 /// drawn on it (values, bar edges, marks).
 std::string explicit_tics(const std::string& name, const std::vector<double>& ticks) {
   std::vector<std::string> items;
-  for (double t : ticks) items.push_back(fmt::format("{} {}", gp_quote(fmt::format("{:g}", t)), num(t)));
+  for (double t : ticks) items.push_back(fmt::format("{} {}", gp_quote(fmt::format("{:g}", t)), csv::format_number(t)));
   return fmt::format("set {}tics ({})\nunset m{}tics\n", name, fmt::join(items, ", "), name);
 }
 
@@ -171,14 +169,15 @@ std::string axis_commands(const std::string& name, const Axis& axis, Extent data
       if (!axis.min) lo /= pad;
       if (!axis.max) hi *= pad;
     }
-    s += fmt::format("set logscale {} 10\nset {}range [{}:{}]\n", name, name, num(lo), num(hi));
+    s += fmt::format("set logscale {} 10\nset {}range [{}:{}]\n", name, name, csv::format_number(lo),
+                     csv::format_number(hi));
     s += axis.ticks.empty() ? log_tics(name, lo, hi) : explicit_tics(name, axis.ticks);
     return s;
   }
   if (!axis.ticks.empty())
     s += explicit_tics(name, axis.ticks);
   else if (axis.tick_step)
-    s += fmt::format("set {}tics {}\nset m{}tics default\n", name, num(*axis.tick_step), name);
+    s += fmt::format("set {}tics {}\nset m{}tics default\n", name, csv::format_number(*axis.tick_step), name);
   else
     s += fmt::format("set {}tics autofreq\nset m{}tics default\n", name, name);
   std::optional<double> lo = axis.min, hi = axis.max;
@@ -195,7 +194,8 @@ std::string axis_commands(const std::string& name, const Axis& axis, Extent data
     }
   }
   if (lo || hi)
-    s += fmt::format("set {}range [{}:{}]\n", name, lo ? num(*lo) : "*", hi ? num(*hi) : "*");
+    s += fmt::format("set {}range [{}:{}]\n", name, lo ? csv::format_number(*lo) : "*",
+                     hi ? csv::format_number(*hi) : "*");
   else
     s += fmt::format("set autoscale {}\n", name);
   return s;
@@ -390,23 +390,23 @@ std::string panel_script(const Panel& panel, std::size_t p) {
   int tag = 1;
   for (const Mark& m : panel.x_marks) {
     cmd += fmt::format("set arrow {} from {}, graph 0 to {}, graph 1 nohead front lw 1.2 lc rgb '#444444' dt (6,3)\n",
-                       tag, num(m.at), num(m.at));
+                       tag, csv::format_number(m.at), csv::format_number(m.at));
     if (!m.label.empty())
       cmd += fmt::format(
           "set label {} {} at {}, graph 0.97 right rotate by 90 offset character -0.7, 0 front boxed noenhanced "
           "textcolor rgb '#222222'\n",
-          tag, gp_quote(m.label), num(m.at));
+          tag, gp_quote(m.label), csv::format_number(m.at));
     ++tag;
   }
   for (const Mark& m : panel.y_marks) {
     cmd += fmt::format(
         "set arrow {} from graph 0, first {} to graph 1, first {} nohead front lw 1.2 lc rgb '#444444' dt (6,3)\n", tag,
-        num(m.at), num(m.at));
+        csv::format_number(m.at), csv::format_number(m.at));
     if (!m.label.empty())
       cmd += fmt::format(
           "set label {} {} at graph 0.985, first {} right offset 0, character 0.7 front boxed noenhanced textcolor rgb "
           "'#222222'\n",
-          tag, gp_quote(m.label), num(m.at));
+          tag, gp_quote(m.label), csv::format_number(m.at));
     ++tag;
   }
 
@@ -421,13 +421,15 @@ std::string panel_script(const Panel& panel, std::size_t p) {
     if (s.style == Style::bars) {
       const auto& g = bars[bar_index];
       for (std::size_t k = 0; k < s.x.size(); ++k)
-        data += fmt::format("{} {} {} {} {} {}\n", num(g[k].x), num(s.y[k]), num(g[k].x_lo), num(g[k].x_hi),
-                            num(bar_base), num(s.y[k]));
+        data += fmt::format("{} {} {} {} {} {}\n", csv::format_number(g[k].x), csv::format_number(s.y[k]),
+                            csv::format_number(g[k].x_lo), csv::format_number(g[k].x_hi), csv::format_number(bar_base),
+                            csv::format_number(s.y[k]));
       const std::string fill = bar_index % 2 == 0 ? "fs solid 0.55 border" : "fs pattern 4 border";
       plots.push_back(fmt::format("{} using 1:2:3:4:5:6 with boxxyerror lt {} dt 1 {} {}", block, lt, fill, title));
       ++bar_index;
     } else {
-      for (std::size_t k = 0; k < s.x.size(); ++k) data += fmt::format("{} {}\n", num(s.x[k]), num(s.y[k]));
+      for (std::size_t k = 0; k < s.x.size(); ++k)
+        data += fmt::format("{} {}\n", csv::format_number(s.x[k]), csv::format_number(s.y[k]));
       const char* with = s.style == Style::lines ? "lines" : s.style == Style::points ? "points" : "linespoints";
       plots.push_back(fmt::format("{} using 1:2 with {} lt {} {}", block, with, lt, title));
     }
@@ -470,7 +472,8 @@ std::string gnuplot_script(const SurfaceFigure& f) {
   double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
   for (std::size_t iy = 0; iy < f.y.size(); ++iy) {
     for (std::size_t ix = 0; ix < f.x.size(); ++ix) {
-      s += fmt::format("{} {} {}\n", num(f.x[ix]), num(f.y[iy]), num(f.z[iy][ix]));
+      s += fmt::format("{} {} {}\n", csv::format_number(f.x[ix]), csv::format_number(f.y[iy]),
+                       csv::format_number(f.z[iy][ix]));
       zmin = std::min(zmin, f.z[iy][ix]);
       zmax = std::max(zmax, f.z[iy][ix]);
     }
@@ -480,7 +483,8 @@ std::string gnuplot_script(const SurfaceFigure& f) {
   const bool nodes = !f.node_x.empty();
   if (nodes) {
     s += "$nodes << EOD\n";
-    for (std::size_t i = 0; i < f.node_x.size(); ++i) s += fmt::format("{} {}\n", num(f.node_x[i]), num(f.node_y[i]));
+    for (std::size_t i = 0; i < f.node_x.size(); ++i)
+      s += fmt::format("{} {}\n", csv::format_number(f.node_x[i]), csv::format_number(f.node_y[i]));
     s += "EOD\n";
   }
   s += "set view map\nset pm3d at b corners2color mean\nset border 15 front lw 1 lc rgb '#333333'\n";
@@ -492,7 +496,7 @@ std::string gnuplot_script(const SurfaceFigure& f) {
   if (f.diverging) {
     double m = std::max(std::abs(zmin), std::abs(zmax));
     if (!(m > 0)) m = 1.0;
-    s += fmt::format("set cbrange [{}:{}]\n", num(-m), num(m));
+    s += fmt::format("set cbrange [{}:{}]\n", csv::format_number(-m), csv::format_number(m));
     // ColorBrewer RdBu (Brewer 2003), reversed: negative blue, positive red.
     s += "set palette defined (0 '#2166ac', 0.25 '#92c5de', 0.5 '#f7f7f7', 0.75 '#f4a582', 1 '#b2182b')\n";
   } else {
@@ -500,7 +504,7 @@ std::string gnuplot_script(const SurfaceFigure& f) {
       zmin -= 0.5;
       zmax += 0.5;
     }
-    s += fmt::format("set cbrange [{}:{}]\n", num(zmin), num(zmax));
+    s += fmt::format("set cbrange [{}:{}]\n", csv::format_number(zmin), csv::format_number(zmax));
     // viridis (van der Walt & Smith 2015), sampled at five points.
     s += "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n";
   }
@@ -524,13 +528,13 @@ std::string gnuplot_script(const SurfaceFigure& f) {
       }
     const double first = std::ceil(lo / step) * step;
     s += fmt::format("set contour base\nset cntrparam linear levels incremental {}, {}, {}\nset cntrlabel onecolor\n",
-                     num(first), num(step), num(hi));
+                     csv::format_number(first), csv::format_number(step), csv::format_number(hi));
     plots.push_back("$grid using 1:2:3 nosurface with lines lc rgb '#303030' lw 0.7 dt 1 notitle");
   }
   if (nodes)
     plots.push_back(
         fmt::format("$nodes using 1:2:({}) nocontour with points pt 7 ps 0.55 lc rgb '#000000' title {} noenhanced",
-                    num(zmin), gp_quote(f.node_label)));
+                    csv::format_number(zmin), gp_quote(f.node_label)));
   s += "splot " + fmt::format("{}", fmt::join(plots, ", \\\n      ")) + "\n";
   return s;
 }
