@@ -22,6 +22,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -587,12 +588,41 @@ TEST(OutputScope, RenamesLastAndASignalAfterThemIsNotDelivered) {
     }
     EXPECT_EQ(list_dir(d.path()), std::vector<std::string>{"out.csv"});
   }
-  // Without an OutputScope (a program of the library's own) commit() renames at once.
+  // Without an OutputScope (a program of the library's own) commit() renames
+  // at once, even while a scope of others' outputs lives and holds them.
   TempDir d;
+  OutputScope others;
+  AtomicOutput held(d.file("held.csv"), others);
+  held.stream() << "held\n";
+  held.commit();
   AtomicOutput out(d.file("now.csv"));
   out.stream() << "now\n";
   out.commit();
   EXPECT_EQ(read_file(d.file("now.csv")), "now\n");
+  EXPECT_FALSE(fs::exists(d.file("held.csv")));
+  others.publish();
+  EXPECT_EQ(read_file(d.file("held.csv")), "held\n");
+}
+
+// One scope at a time has the signals: a second is refused until the first
+// has gone, which gives the handlers it replaced back.
+TEST(OutputScope, OneScopeHasTheSignals) {
+  struct sigaction before {};
+  ASSERT_EQ(::sigaction(SIGTERM, nullptr, &before), 0);
+  {
+    OutputScope first;
+    first.remove_on_signals();
+    struct sigaction now {};
+    ASSERT_EQ(::sigaction(SIGTERM, nullptr, &now), 0);
+    EXPECT_NE(now.sa_handler, before.sa_handler);
+    OutputScope second;
+    EXPECT_THROW(second.remove_on_signals(), std::logic_error);
+  }
+  struct sigaction after {};
+  ASSERT_EQ(::sigaction(SIGTERM, nullptr, &after), 0);
+  EXPECT_EQ(after.sa_handler, before.sa_handler);
+  OutputScope again;
+  EXPECT_NO_THROW(again.remove_on_signals());
 }
 
 // A stand file whose name is not UTF-8: the table stores it as U+FFFD and

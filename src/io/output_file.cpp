@@ -398,8 +398,8 @@ OutputScope::~OutputScope() {
     unlist(h.slot);
   }
   if (handlers_installed_) {
-    // The handlers go first: one that runs now finds no scope and only ends
-    // the program, as the signal would have.
+    // The handlers there were before, once nothing is left to remove: a
+    // signal from now on ends the program as it would have.
     for (std::size_t i = 0; i < std::size(cleanup_signals); ++i)
       if (replaced_[i]) ::sigaction(cleanup_signals[i], &old_actions_[i], nullptr);
     signal_scope.store(nullptr);
