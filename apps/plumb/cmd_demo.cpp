@@ -62,7 +62,8 @@ std::string quoted(const std::string& s) {
 // step is a DataError naming it, after the step's own message.
 class Steps {
  public:
-  explicit Steps(const std::string& dir) : dir_(dir), script_path_(dir + "/commands.sh") {
+  Steps(const std::string& dir, OutputScope& outputs)
+      : dir_(dir), script_path_(dir + "/commands.sh"), outputs_(outputs) {
     exe_ = std::filesystem::read_symlink("/proc/self/exe").string();
     script_ = "#!/bin/sh\n# The steps of plumb demo, to run by hand from this directory's parent.\nset -e\n";
   }
@@ -74,7 +75,7 @@ class Steps {
     if (!stdout_path.empty()) line += " > " + quoted(stdout_path);
     script_ += line + "\n";
     {  // written again after every step: it lists the steps run so far, whole
-      AtomicOutput script(script_path_);
+      AtomicOutput script(script_path_, outputs_);
       script.stream() << script_;
       script.commit_now();  // in place now: it lists the steps so far, whatever ends the demo
     }
@@ -88,7 +89,7 @@ class Steps {
       throw DataError(dir_, 0, fmt::format("demo step '{}' failed: {}", what, line));
     }
     if (!stdout_path.empty()) {
-      AtomicOutput out(stdout_path);
+      AtomicOutput out(stdout_path, outputs_);
       out.stream() << r.out;
       out.commit_now();  // in place now: a later step reads it (report --model)
     }
@@ -100,6 +101,7 @@ class Steps {
  private:
   std::string dir_, exe_, script_path_;
   std::string script_;
+  OutputScope& outputs_;
 };
 
 /// The evaluation of the check positions by every method (the method
@@ -117,7 +119,7 @@ Evaluation evaluation_of(const CalibrationTable& table, const std::string& table
   return evaluate_methods(table, every, checks, options).evaluation;
 }
 
-void run_demo(const DemoOptions& o) {
+void run_demo(const DemoOptions& o, OutputScope& outputs) {
   namespace fs = std::filesystem;
   // The steps' options are checked before the first step runs (by the
   // library's own checks): a bad one is a usage error that leaves nothing.
@@ -141,13 +143,13 @@ void run_demo(const DemoOptions& o) {
   if (ec) throw DataError(o.dir, 0, "cannot create the output directory: " + ec.message());
   const auto f = [&](const char* name) { return (fs::path(dir) / name).string(); };
   const std::string s0 = std::to_string(o.seed), s1 = std::to_string(o.seed + 1), s2 = std::to_string(o.seed + 2);
-  const std::string acc = fmt::format("{}", o.inc_accuracy_deg);
+  const std::string acc = csv::format_number(o.inc_accuracy_deg);
   const auto t0 = std::chrono::steady_clock::now();
-  Steps steps(dir);
+  Steps steps(dir, outputs);
   // The default sensor samples every paper::sample_period_s; the noise step
   // averages the paper's samples_per_frame into a frame.
   steps.run(fmt::format("stationary record ({:g} h at {:g} ms)", o.duration_s / 3600, paper::sample_period_s * 1e3),
-            {"simulate", "stationary", "--seed", s0, "--duration", fmt::format("{}", o.duration_s), "-o",
+            {"simulate", "stationary", "--seed", s0, "--duration", csv::format_number(o.duration_s), "-o",
              f("stationary.csv")});
   steps.run("noise of the primary converters", {"noise", f("stationary.csv"), "--average",
                                                 std::to_string(paper::samples_per_frame), "-o", f("noise.json")});
@@ -185,36 +187,38 @@ void run_demo(const DemoOptions& o) {
   }
   CheckNoiseModel noise;
   noise.record = read_noise_file(f("noise.json"));
-  const Evaluation ev = evaluation_of(table, f("table.json"), checks, f("check.csv"), noise);
-  const std::string default_method = method_name(recorded_default_method(table));
-  const MethodLimits& limits = *table.limits;
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::cout << fmt::format("plumb demo: done in {:.1f} s; the report is {}\n", secs,
-                           one_line(fs::absolute(f("report.html")).string()));
-  std::cout << fmt::format("  dead zone theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n", limits.inc_lim_deg,
-                           limits.inc_min_deg ? fmt::format("{:.4f} deg", *limits.inc_min_deg) : std::string("none"));
-  std::cout << fmt::format(
-      "  default method: {} ({})\n", default_method,
-      table.default_method ? "calibrate's cross-validation, recorded in the table" : "the table records none");
-  if (table.default_method) std::cout << "    why: " << table.default_method->reason << "\n";
-  std::cout << fmt::format("  toolface mean |error| per band, deg, and corrected / noise limit ({}); * default\n",
-                           ev.has_clean ? "limit from the clean readings" : "limit from the noise model");
-  std::string head = fmt::format("    {:>7} {:>7} {:>7}", "<inc>", "raw", "limit");
-  for (const auto& m : ev.methods) head += fmt::format(" {:>15}", m == default_method ? m + "*" : m);
-  std::cout << head << "\n";
-  const auto ratio = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}x", *v) : std::string("-"); };
-  for (const BandStats& b : ev.bands) {
-    std::string line = fmt::format("    {:7.3f} {:7.4f} {:>7}", b.inc_mean_deg, b.tf_raw_mean,
-                                   b.tf_limit_mean ? fmt::format("{:.4f}", *b.tf_limit_mean) : std::string("-"));
-    for (const MethodBand& m : b.methods) line += fmt::format(" {:7.4f} {:>7}", m.tf.mean, ratio(m.tf_to_limit));
-    std::cout << line << "\n";
-  }
-  std::cout << "  every step can be re-run by hand: " << one_line(f("commands.sh")) << "\n";
+  naming_input_on_bad_alloc(f("noise.json"), [&] {  // the input read last is the one worked on
+    const Evaluation ev = evaluation_of(table, f("table.json"), checks, f("check.csv"), noise);
+    const std::string default_method = method_name(recorded_default_method(table));
+    const MethodLimits& limits = *table.limits;
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << fmt::format("plumb demo: done in {:.1f} s; the report is {}\n", secs,
+                             one_line(fs::absolute(f("report.html")).string()));
+    std::cout << fmt::format("  dead zone theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n", limits.inc_lim_deg,
+                             limits.inc_min_deg ? fmt::format("{:.4f} deg", *limits.inc_min_deg) : std::string("none"));
+    std::cout << fmt::format(
+        "  default method: {} ({})\n", default_method,
+        table.default_method ? "calibrate's cross-validation, recorded in the table" : "the table records none");
+    if (table.default_method) std::cout << "    why: " << table.default_method->reason << "\n";
+    std::cout << fmt::format("  toolface mean |error| per band, deg, and corrected / noise limit ({}); * default\n",
+                             ev.has_clean ? "limit from the clean readings" : "limit from the noise model");
+    std::string head = fmt::format("    {:>7} {:>7} {:>7}", "<inc>", "raw", "limit");
+    for (const auto& m : ev.methods) head += fmt::format(" {:>15}", m == default_method ? m + "*" : m);
+    std::cout << head << "\n";
+    const auto ratio = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}x", *v) : std::string("-"); };
+    for (const BandStats& b : ev.bands) {
+      std::string line = fmt::format("    {:7.3f} {:7.4f} {:>7}", b.inc_mean_deg, b.tf_raw_mean,
+                                     b.tf_limit_mean ? fmt::format("{:.4f}", *b.tf_limit_mean) : std::string("-"));
+      for (const MethodBand& m : b.methods) line += fmt::format(" {:7.4f} {:>7}", m.tf.mean, ratio(m.tf_to_limit));
+      std::cout << line << "\n";
+    }
+    std::cout << "  every step can be re-run by hand: " << one_line(f("commands.sh")) << "\n";
+  });
 }
 
 }  // namespace
 
-void add_demo(CLI::App& app) {
+void add_demo(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<DemoOptions>();
   auto* cmd = app.add_subcommand("demo", "The whole method on a virtual inclinometer, into DIR/report.html");
   output_file(cmd->add_option("-o,--output", o->dir, "output directory"))->capture_default_str();
@@ -224,7 +228,7 @@ void add_demo(CLI::App& app) {
   cmd->add_option("--inc-accuracy", o->inc_accuracy_deg, "the virtual tool's permitted inclination error, deg")
       ->capture_default_str();
   cmd->add_option("--duration", o->duration_s, "length of the stationary record, s")->capture_default_str();
-  cmd->callback([o] { run_demo(*o); });
+  cmd->callback([o, &outputs] { run_demo(*o, outputs); });
 }
 
 }  // namespace plumb::cli

@@ -18,6 +18,7 @@
 #include "commands.hpp"
 #include "core/text_escape.hpp"
 #include "io/input_file.hpp"
+#include "io/output_file.hpp"
 
 namespace plumb::cli {
 
@@ -28,11 +29,12 @@ struct LimitsOptions {
   bool json = false, accept_edited_table = false;
 };
 
-void run_limits(const LimitsOptions& o) {
+void run_limits(const LimitsOptions& o, OutputScope& outputs) {
   refuse_json_beside_stdout_output(o.json, o.output);
   if (o.sigma.empty() == o.noise.empty()) throw UsageError("give exactly one of --sigma and --noise");
   CalibrationTable table = load_table(o.table, o.accept_edited_table);
-  if (!o.stand.empty()) check_table_source(table, o.table, o.stand, read_whole(o.stand));
+  if (!o.stand.empty())
+    naming_input_on_bad_alloc(o.stand, [&] { check_table_source(table, o.table, o.stand, read_whole(o.stand)); });
   Vec3<double> sigma{}, mu = parse_triple("--mu", o.mu);
   if (!o.sigma.empty()) {
     sigma = parse_triple("--sigma", o.sigma);
@@ -42,7 +44,7 @@ void run_limits(const LimitsOptions& o) {
   const MethodLimits l = noise_limits(table, sigma, mu, o.inc_accuracy_deg);
   if (!o.output.empty()) {
     table.limits = l;
-    write_table_file(o.output, table);
+    write_table_file(o.output, table, outputs);
     if (o.output == "-") return;  // the table is all that standard output carries
   }
   auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
@@ -91,7 +93,7 @@ void run_limits(const LimitsOptions& o) {
 }
 }  // namespace
 
-void add_limits(CLI::App& app) {
+void add_limits(CLI::App& app, OutputScope& outputs) {
   auto o = std::make_shared<LimitsOptions>();
   auto* cmd = app.add_subcommand("limits", "Dead zone (eq. 7) and applicability (eq. 9) of the correction");
   updated_input_file(cmd->add_option("table", o->table, "table JSON (-o may name it: the limits stored in it)"))
@@ -108,7 +110,11 @@ void add_limits(CLI::App& app) {
       "--stand", o->stand,
       "the stand CSV the table was built from: refused unless its SHA-256 is the table's source_sha256"));
   add_accept_edited_table(*cmd, o->accept_edited_table);
-  cmd->callback([o] { run_limits(*o); });
+  // The input read last (the table, then --stand, then --noise) is the one worked on.
+  cmd->callback([o, &outputs] {
+    const std::string& last = !o->noise.empty() ? o->noise : !o->stand.empty() ? o->stand : o->table;
+    naming_input_on_bad_alloc(last, [&] { run_limits(*o, outputs); });
+  });
 }
 
 }  // namespace plumb::cli

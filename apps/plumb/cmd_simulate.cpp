@@ -93,7 +93,7 @@ std::string list_text(const std::vector<double>& v) {
 }
 
 // ------------------------------------------------------------------ stand --
-void add_stand(CLI::App* sim) {
+void add_stand(CLI::App* sim, OutputScope& outputs) {
   struct Opts {
     CommonOptions c;
     StandPlan plan;
@@ -131,27 +131,29 @@ void add_stand(CLI::App* sim) {
                   "--frame-samples 1 writes raw samples. station T<tilt>R<roll> labels a position; set_* are the true\n"
                   "(not nominal) settings.",
                   o->plan.samples_per_position, o->plan.frame_samples));
-  cmd->callback([o] {
-    const SensorModel s = load_sensor(o->c);
-    const auto rows = simulate_stand(s, o->plan, o->c.seed);
-    AtomicOutput out(o->c.output);
-    csv::RowWriter w(out.stream());
-    provenance(w, "stand", o->c, s);
-    const StandPlan& p = o->plan;
-    w.comment(
-        fmt::format("plan: incs {} deg; {} rolls from {} deg step {} deg; azimuth {} deg; {} rows per position, "
-                    "each the mean of {} raw samples; "
-                    "inc setting error sd {} deg; roll jitter sd {} deg",
-                    list_text(p.incs_deg), p.n_rolls, p.roll_offset_deg, p.roll_step_deg, p.azimuth_deg,
-                    p.samples_per_position, p.frame_samples, p.inc_setting_error_deg, p.roll_jitter_deg));
-    write_stand_rows(w, rows);
-    w.flush();
-    out.commit();
+  cmd->callback([o, &outputs] {
+    naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
+      const SensorModel s = load_sensor(o->c);
+      const auto rows = simulate_stand(s, o->plan, o->c.seed);
+      AtomicOutput out(o->c.output, outputs);
+      csv::RowWriter w(out.stream());
+      provenance(w, "stand", o->c, s);
+      const StandPlan& p = o->plan;
+      w.comment(
+          fmt::format("plan: incs {} deg; {} rolls from {} deg step {} deg; azimuth {} deg; {} rows per position, "
+                      "each the mean of {} raw samples; "
+                      "inc setting error sd {} deg; roll jitter sd {} deg",
+                      list_text(p.incs_deg), p.n_rolls, p.roll_offset_deg, p.roll_step_deg, p.azimuth_deg,
+                      p.samples_per_position, p.frame_samples, p.inc_setting_error_deg, p.roll_jitter_deg));
+      write_stand_rows(w, rows);
+      w.flush();
+      out.commit();
+    });
   });
 }
 
 // ------------------------------------------------------------------ check --
-void add_check(CLI::App* sim) {
+void add_check(CLI::App* sim, OutputScope& outputs) {
   struct Opts {
     CommonOptions c;
     CheckPlan plan;
@@ -182,29 +184,31 @@ void add_check(CLI::App* sim) {
       "position's noise-free reading (every systematic error, no noise), for the exact noise limit of\n"
       "`plumb evaluate`. Station A<azimuth>T<inc>R<tf> labels a position, tilt and roll index the\n"
       "inclination and toolface lists; set_* are the true settings.");
-  cmd->callback([o] {
-    const SensorModel s = load_sensor(o->c);
-    const auto rows = simulate_check(s, o->plan, o->c.seed);
-    AtomicOutput out(o->c.output);
-    csv::RowWriter w(out.stream());
-    provenance(w, "check", o->c, s);
-    const CheckPlan& p = o->plan;
-    w.comment(
-        fmt::format("plan: incs {} deg; toolfaces {} deg; azimuths {} deg; {} rows per position, each the mean of {} "
-                    "raw samples; "
-                    "inc setting error sd {} deg; toolface jitter sd {} deg",
-                    list_text(p.incs_deg), list_text(p.tfs_deg), list_text(p.azimuths_deg), p.samples_per_position,
-                    p.frame_samples, p.inc_setting_error_deg, p.tf_jitter_deg));
-    if (!o->no_clean)
-      w.comment("*_clean: the position's reading without noise (every systematic error kept), in every row");
-    write_stand_rows(w, rows, !o->no_clean);
-    w.flush();
-    out.commit();
+  cmd->callback([o, &outputs] {
+    naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
+      const SensorModel s = load_sensor(o->c);
+      const auto rows = simulate_check(s, o->plan, o->c.seed);
+      AtomicOutput out(o->c.output, outputs);
+      csv::RowWriter w(out.stream());
+      provenance(w, "check", o->c, s);
+      const CheckPlan& p = o->plan;
+      w.comment(
+          fmt::format("plan: incs {} deg; toolfaces {} deg; azimuths {} deg; {} rows per position, each the mean of {} "
+                      "raw samples; "
+                      "inc setting error sd {} deg; toolface jitter sd {} deg",
+                      list_text(p.incs_deg), list_text(p.tfs_deg), list_text(p.azimuths_deg), p.samples_per_position,
+                      p.frame_samples, p.inc_setting_error_deg, p.tf_jitter_deg));
+      if (!o->no_clean)
+        w.comment("*_clean: the position's reading without noise (every systematic error kept), in every row");
+      write_stand_rows(w, rows, !o->no_clean);
+      w.flush();
+      out.commit();
+    });
   });
 }
 
 // ------------------------------------------------------------- stationary --
-void add_stationary(CLI::App* sim) {
+void add_stationary(CLI::App* sim, OutputScope& outputs) {
   struct Opts {
     CommonOptions c;
     StationaryPlan plan;
@@ -217,29 +221,31 @@ void add_stationary(CLI::App* sim) {
   cmd->add_option("--tf", o->plan.orientation.tf_deg, "toolface, deg")->capture_default_str();
   cmd->add_option("--azi", o->plan.orientation.azi_deg, "azimuth, deg")->capture_default_str();
   cmd->footer("Columns: t,gx,gy,gz,bx,by,bz (one row per raw sample). The orientation is in a # comment.");
-  cmd->callback([o] {
-    const SensorModel s = load_sensor(o->c);
-    const auto rows = simulate_stationary(s, o->plan, o->c.seed);
-    AtomicOutput out(o->c.output);
-    csv::RowWriter w(out.stream());
-    provenance(w, "stationary", o->c, s);
-    const Orientation& q = o->plan.orientation;
-    w.comment(fmt::format("orientation: set_inc {} deg, set_tf {} deg, set_azi {} deg; {} samples", q.inc_deg,
-                          wrap_360(q.tf_deg), wrap_360(q.azi_deg), rows.size()));
-    w.line("t,gx,gy,gz,bx,by,bz");
-    for (const TimedSample& r : rows) {
-      w.number(r.t_s);
-      write_vec(w, r.reading.g);
-      write_vec(w, r.reading.b);
-      w.end_row();
-    }
-    w.flush();
-    out.commit();
+  cmd->callback([o, &outputs] {
+    naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
+      const SensorModel s = load_sensor(o->c);
+      const auto rows = simulate_stationary(s, o->plan, o->c.seed);
+      AtomicOutput out(o->c.output, outputs);
+      csv::RowWriter w(out.stream());
+      provenance(w, "stationary", o->c, s);
+      const Orientation& q = o->plan.orientation;
+      w.comment(fmt::format("orientation: set_inc {} deg, set_tf {} deg, set_azi {} deg; {} samples", q.inc_deg,
+                            wrap_360(q.tf_deg), wrap_360(q.azi_deg), rows.size()));
+      w.line("t,gx,gy,gz,bx,by,bz");
+      for (const TimedSample& r : rows) {
+        w.number(r.t_s);
+        write_vec(w, r.reading.g);
+        write_vec(w, r.reading.b);
+        w.end_row();
+      }
+      w.flush();
+      out.commit();
+    });
   });
 }
 
 // ----------------------------------------------------------------- survey --
-void add_survey(CLI::App* sim) {
+void add_survey(CLI::App* sim, OutputScope& outputs) {
   struct Opts {
     CommonOptions c;
     SurveyPlan plan;
@@ -265,63 +271,67 @@ void add_survey(CLI::App* sim) {
   cmd->footer(
       "Columns: md,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi; each row the mean of --samples raw\n"
       "samples (t their mean time). Profile: docs/simulator.md.");
-  cmd->callback([o] {
-    const SensorModel s = load_sensor(o->c);
-    const auto rows = simulate_survey(s, o->plan, o->c.seed);
-    AtomicOutput out(o->c.output);
-    csv::RowWriter w(out.stream());
-    provenance(w, "survey", o->c, s);
-    const SurveyPlan& q = o->plan;
-    w.comment(fmt::format(
-        "plan: md {} m + {} m step {} m; {} samples per frame; inc {} -> {} deg (wobble {} deg, "
-        "period {} m); azi {} -> {} deg; tf from {} deg, {} turns per 100 m",
-        q.md_start_m, q.length_m, q.md_step_m, q.samples_per_frame, q.inc_start_deg, q.inc_end_deg, q.inc_wobble_deg,
-        q.wobble_period_m, q.azi_start_deg, q.azi_end_deg, q.tf_start_deg, q.tf_turns_per_100m));
-    w.line("md,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi");
-    for (const SurveyFrame& r : rows) {
-      w.number(r.md_m);
-      w.number(r.t_s);
-      write_vec(w, r.reading.g);
-      write_vec(w, r.reading.b);
-      w.number(r.set.inc_deg);
-      w.number(r.set.tf_deg);
-      w.number(r.set.azi_deg);
-      w.end_row();
-    }
-    w.flush();
-    out.commit();
+  cmd->callback([o, &outputs] {
+    naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
+      const SensorModel s = load_sensor(o->c);
+      const auto rows = simulate_survey(s, o->plan, o->c.seed);
+      AtomicOutput out(o->c.output, outputs);
+      csv::RowWriter w(out.stream());
+      provenance(w, "survey", o->c, s);
+      const SurveyPlan& q = o->plan;
+      w.comment(fmt::format(
+          "plan: md {} m + {} m step {} m; {} samples per frame; inc {} -> {} deg (wobble {} deg, "
+          "period {} m); azi {} -> {} deg; tf from {} deg, {} turns per 100 m",
+          q.md_start_m, q.length_m, q.md_step_m, q.samples_per_frame, q.inc_start_deg, q.inc_end_deg, q.inc_wobble_deg,
+          q.wobble_period_m, q.azi_start_deg, q.azi_end_deg, q.tf_start_deg, q.tf_turns_per_100m));
+      w.line("md,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi");
+      for (const SurveyFrame& r : rows) {
+        w.number(r.md_m);
+        w.number(r.t_s);
+        write_vec(w, r.reading.g);
+        write_vec(w, r.reading.b);
+        w.number(r.set.inc_deg);
+        w.number(r.set.tf_deg);
+        w.number(r.set.azi_deg);
+        w.end_row();
+      }
+      w.flush();
+      out.commit();
+    });
   });
 }
 
 // ----------------------------------------------------------------- sensor --
-void add_sensor(CLI::App* sim) {
+void add_sensor(CLI::App* sim, OutputScope& outputs) {
   auto c = std::make_shared<CommonOptions>();
   auto* cmd = sim->add_subcommand("sensor", "write the sensor file (the built-in default, or --sensor checked)");
   input_file(
       cmd->add_option("--sensor", c->sensor_file, "sensor file to read and check; default: the built-in sensor"));
   cmd->add_flag("--ideal", c->ideal, "zero every error and noise term");
   output_file(cmd->add_option("-o,--output", c->output, "sensor JSON; - for stdout"))->capture_default_str();
-  cmd->callback([c] {
-    const SensorModel s = load_sensor(*c);
-    AtomicOutput out(c->output);
-    out.stream() << sensor_to_json(s);
-    out.commit();
+  cmd->callback([c, &outputs] {
+    naming_input_on_bad_alloc(c->sensor_file, [&] {  // the sensor file, when given, is the one input
+      const SensorModel s = load_sensor(*c);
+      AtomicOutput out(c->output, outputs);
+      out.stream() << sensor_to_json(s);
+      out.commit();
+    });
   });
 }
 
 }  // namespace
 
-void add_simulate(CLI::App& app) {
+void add_simulate(CLI::App& app, OutputScope& outputs) {
   auto* sim = app.add_subcommand("simulate", "a virtual inclinometer: stand, check, stationary and survey files");
   sim->require_subcommand(1);
   sim->footer(
       "The default sensor has the paper's noise and residual calibration errors (docs/simulator.md).\n"
       "Readings: gx,gy,gz in m/s^2, bx,by,bz in nT, tool axes (docs/conventions.md).");
-  add_stand(sim);
-  add_check(sim);
-  add_stationary(sim);
-  add_survey(sim);
-  add_sensor(sim);
+  add_stand(sim, outputs);
+  add_check(sim, outputs);
+  add_stationary(sim, outputs);
+  add_survey(sim, outputs);
+  add_sensor(sim, outputs);
 }
 
 }  // namespace plumb::cli

@@ -25,9 +25,9 @@
 
 namespace {
 
-int run(int argc, char** argv) {
+int run(int argc, char** argv, plumb::OutputScope& outputs) {
   CLI::App app{"plumb - accurate toolface and azimuth of a borehole inclinometer near vertical"};
-  plumb::cli::add_commands(app);
+  plumb::cli::add_commands(app, outputs);
   try {
     app.parse(argc, argv);
     plumb::cli::print_deferred_messages();
@@ -55,12 +55,13 @@ int run(int argc, char** argv) {
   } catch (const plumb::DataError& e) {
     std::cerr << "plumb: error: " << plumb::one_line(e.what()) << "\n";
     return 1;
-  } catch (const std::bad_alloc&) {
-    // The stack is unwound: what the command held is freed, the message can be made.
-    const std::string file = plumb::input_left_by_exception();
+  } catch (const std::bad_alloc& e) {
+    // The stack is unwound: what the command held is freed, the message can
+    // be made. The input named is the one read or worked on (io/input_file.hpp).
+    const auto* named = dynamic_cast<const plumb::InputOutOfMemory*>(&e);
     const std::string what =
         "out of memory: the command needs more than the process may use (the machine's memory, or ulimit -v)";
-    std::cerr << "plumb: error: " << (file.empty() ? what : plumb::one_line(plumb::DataError(file, 0, what).what()))
+    std::cerr << "plumb: error: " << (named ? plumb::one_line(plumb::DataError(named->file(), 0, what).what()) : what)
               << "\n";
     return 1;
   } catch (const std::exception& e) {
@@ -73,14 +74,15 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  plumb::remove_temp_files_on_signals();
+  // Every output of the command: renamed into place last, once the command
+  // and its standard output have succeeded (src/io/output_file.hpp): a
+  // failure anywhere, standard output included, leaves every existing file
+  // as it was; a signal removes their temporary files.
+  plumb::OutputScope outputs;
+  outputs.remove_on_signals();
   plumb::StandardOutput standard_output;
-  // The file outputs are renamed into place last, once the command and its
-  // standard output have succeeded (src/io/output_file.hpp): a failure
-  // anywhere, standard output included, leaves every existing file as it was.
-  plumb::HeldOutputs outputs;
-  const int code = run(argc, argv);
-  if (code != 0) return code;  // its one line is printed; ~HeldOutputs removes the temporary files
+  const int code = run(argc, argv, outputs);
+  if (code != 0) return code;  // its one line is printed; ~OutputScope removes the temporary files
   try {
     standard_output.finish();
     outputs.publish();  // the last step: from here a signal no longer ends plumb

@@ -13,7 +13,9 @@
 
 namespace plumb {
 
-std::vector<CheckPosition> read_check_positions(std::istream& in, const std::string& file, const AxisMap& axes) {
+namespace {
+
+std::vector<CheckPosition> check_positions(std::istream& in, const std::string& file, const AxisMap& axes) {
   // Two passes over the text: the station means, then the row step from `t`
   // (which the station means do not keep).
   const std::string text = read_whole(in, file, SIZE_MAX, max_line_bytes);
@@ -76,6 +78,12 @@ std::vector<CheckPosition> read_check_positions(std::istream& in, const std::str
     out.push_back(std::move(p));
   }
   return out;
+}
+
+}  // namespace
+
+std::vector<CheckPosition> read_check_positions(std::istream& in, const std::string& file, const AxisMap& axes) {
+  return naming_input_on_bad_alloc(file, [&] { return check_positions(in, file, axes); });
 }
 
 }  // namespace plumb

@@ -162,6 +162,14 @@ void write_noise_file(const std::string& path, const NoiseReport& report) {
   out.commit();
 }
 
+void write_noise_file(const std::string& path, const NoiseReport& report, OutputScope& outputs) {
+  std::ostringstream text;
+  write_noise_json(text, report);
+  AtomicOutput out(path, outputs);
+  out.stream() << text.str();
+  out.commit();
+}
+
 namespace {
 
 AxisNoise axis_from_json(const JsonField& f) {
@@ -275,10 +283,12 @@ NoiseReport noise_from_json(const std::string& text, const std::string& file) {
   return r;
 }
 
-NoiseReport read_noise_file(const std::string& path) { return noise_from_json(read_whole(path), path); }
+NoiseReport read_noise_file(const std::string& path) {
+  return naming_input_on_bad_alloc(path, [&] { return noise_from_json(read_whole(path), path); });
+}
 
 NoiseSummary parse_noise_json(std::istream& in, const std::string& name) {
-  return noise_summary(noise_from_json(read_whole(in, name), name));
+  return naming_input_on_bad_alloc(name, [&] { return noise_summary(noise_from_json(read_whole(in, name), name)); });
 }
 
 NoiseSummary read_noise_json(const std::string& path) { return noise_summary(read_noise_file(path)); }

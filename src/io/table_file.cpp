@@ -135,6 +135,13 @@ void write_table_file(const std::string& path, const CalibrationTable& table) {
   out.commit();
 }
 
+void write_table_file(const std::string& path, const CalibrationTable& table, OutputScope& outputs) {
+  const std::string text = table_to_json(table);
+  AtomicOutput out(path, outputs);
+  out.stream() << text;
+  out.commit();
+}
+
 namespace {
 
 MethodLimits limits_from_json(const detail::JsonField& f) {
@@ -389,7 +396,7 @@ TableFile read_table(const std::string& text, const std::string& file, const Tab
 }
 
 TableFile read_table_file(const std::string& path, const TableReadOptions& options) {
-  return read_table(read_whole(path), path, options);
+  return naming_input_on_bad_alloc(path, [&] { return read_table(read_whole(path), path, options); });
 }
 
 CalibrationTable table_from_json(const std::string& text, const std::string& file) {
