@@ -17,11 +17,13 @@
 #include <string>
 #include <string_view>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <plumb/core/correction.hpp>
 #include <plumb/core/frame_block.hpp>
 #include <plumb/io/csv.hpp>
+#include <plumb/io/log_columns.hpp>
 
 namespace plumb {
 
@@ -57,8 +59,17 @@ class FlagWords {
 /// What a frame's computed columns are.
 struct FrameTextFormat {
   int digits = default_angle_digits;  ///< decimals of the angles, 0 .. csv::max_fixed_decimals
-  bool corrected = false;             ///< tf_corr_deg, azi_corr_deg after the station columns
-  bool with_sd = false;               ///< tf_corr_sd_deg after the flags (method model)
+  bool corrected = false;             ///< the corrector's columns (ColumnWhen::corrected)
+  bool with_sd = false;               ///< the model's columns (ColumnWhen::model)
+
+  /// Whether the kernel's text holds output_columns[k]: a column of the
+  /// selection whose value the kernel computes (not the averaged frame's
+  /// count, which follows the input's columns, nor a smoothed column, whose
+  /// value the moving mean gives later).
+  constexpr bool holds(const OutputColumn& c) const noexcept {
+    if (c.kind == ColumnKind::count || c.smooths) return false;
+    return ColumnSelection{false, corrected, with_sd, false}.has(c.when);
+  }
 };
 
 /// An angle (deg, NaN: undefined) as frame_text writes it; `wrap` 360 for
@@ -67,26 +78,44 @@ inline void append_angle(std::string& out, double deg, int digits, double wrap) 
   if (!std::isnan(deg)) csv::append_fixed(out, deg, digits, wrap);
 }
 
+namespace detail {
+template <std::size_t K, class Angle, class Magnitude, class Word>
+void frame_column(const AnglesBlock& b, std::size_t i, const FrameTextFormat& f, const FlagWords& words, Angle& angle,
+                  Magnitude& magnitude, Word& word) {
+  constexpr const OutputColumn& c = output_columns[K];
+  if constexpr (c.kind == ColumnKind::count || c.smooths != nullptr) {
+    return;  // not the kernel's (FrameTextFormat::holds)
+  } else {
+    if (!f.holds(c)) return;
+    if constexpr (c.kind == ColumnKind::flags)
+      word(words(b.flags[i]));
+    else if constexpr (c.kind == ColumnKind::magnitude)
+      magnitude((b.*c.value)[i]);
+    else
+      angle((b.*c.value)[i], c.kind == ColumnKind::circular_angle ? 360.0 : 0.0);
+  }
+}
+}  // namespace detail
+
 /// Calls angle(deg, wrap), magnitude(value) and word(text) for the
-/// computed columns of frame i of `b`, in the columns' order: inc_deg,
-/// tf_deg, azi_deg, gtotal, btotal, dip_deg, then (corrected) tf_corr_deg,
-/// azi_corr_deg, then the flags' words, then (with_sd) tf_corr_sd_deg. A
-/// value is NaN when undefined; `wrap` is 360 for angles in [0, 360), else 0.
+/// computed columns of frame i of `b` that `f` holds, in output_columns'
+/// order (plumb/io/log_columns.hpp). A value is NaN when undefined; `wrap` is
+/// 360 for angles in [0, 360), else 0. The table is walked at compile time:
+/// no loop, no branch on a column's kind per frame.
 template <class Angle, class Magnitude, class Word>
 void for_each_frame_column(const AnglesBlock& b, std::size_t i, const FrameTextFormat& f, const FlagWords& words,
                            Angle&& angle, Magnitude&& magnitude, Word&& word) {
-  angle(b.inc_deg[i], 0.0);
-  angle(b.tf_deg[i], 360.0);
-  angle(b.azi_deg[i], 360.0);
-  magnitude(b.g_total[i]);
-  magnitude(b.b_total[i]);
-  angle(b.dip_deg[i], 0.0);
-  if (f.corrected) {
-    angle(b.tf_corr_deg[i], 360.0);
-    angle(b.azi_corr_deg[i], 360.0);
+  [&]<std::size_t... K>(std::index_sequence<K...>) {
+    (detail::frame_column<K>(b, i, f, words, angle, magnitude, word), ...);
   }
-  word(words(b.flags[i]));
-  if (f.with_sd) angle(b.tf_corr_sd_deg[i], 0.0);
+  (std::make_index_sequence<output_columns.size()>{});
+}
+
+/// The number of computed columns the kernel's text of a frame holds.
+constexpr std::size_t frame_column_count(const FrameTextFormat& f) noexcept {
+  std::size_t n = 0;
+  for (const OutputColumn& c : output_columns) n += f.holds(c) ? 1 : 0;
+  return n;
 }
 
 /// Writes the computed columns of frame i of `b` through `sink`, in the
@@ -107,7 +136,7 @@ void write_frame_text(const AnglesBlock& b, std::size_t i, const FrameTextFormat
 
 /// The most characters write_frame_csv writes for a frame.
 inline std::size_t frame_csv_room(const FlagWords& words) {
-  return 10 * (1 + csv::max_fixed_chars) + 1 + words.max_length();
+  return output_columns.size() * (1 + csv::max_fixed_chars) + 1 + words.max_length();
 }
 
 /// The computed columns of frame i of `b` as write_frame_text writes them,

@@ -31,6 +31,7 @@ class MovingCircularMean {
   MovingCircularMean(std::size_t window, std::size_t channels);
 
   std::size_t window() const noexcept { return window_; }
+  std::size_t channels() const noexcept { return channels_; }
 
   /// Adds the next frame: one angle per channel, rad (nullopt: absent);
   /// `new_segment` true when this frame begins a new segment (a change of

@@ -1,0 +1,577 @@
+#include "io/log_pipeline.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <iostream>
+#include <memory>
+#include <thread>
+#include <utility>
+
+#include <plumb/core/correction_flags.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/median.hpp>
+#include <plumb/core/smoothing.hpp>
+#include <plumb/io/csv.hpp>
+#include <plumb/io/frames.hpp>
+#include <plumb/io/log_columns.hpp>
+
+#include "core/text_escape.hpp"
+#include "io/csv_blocks.hpp"
+#include "io/input_file.hpp"
+
+namespace plumb {
+
+unsigned log_threads(unsigned threads) {
+  if (threads > 0) return std::min(threads, 64u);
+  return std::clamp(std::thread::hardware_concurrency(), 1u, 64u);
+}
+
+namespace {
+
+// ------------------------------------------------------------------ the input
+
+// A stream of `prefix` then what `rest` holds: standard input after the
+// lines read from it to tell its format.
+class PrefixedBuffer final : public std::streambuf {
+ public:
+  PrefixedBuffer(std::string prefix, std::streambuf& rest) : prefix_(std::move(prefix)), rest_(rest) {
+    setg(prefix_.data(), prefix_.data(), prefix_.data() + prefix_.size());
+  }
+
+ private:
+  int_type underflow() override {
+    const std::streamsize n = rest_.sgetn(block_.data(), static_cast<std::streamsize>(block_.size()));
+    // (block_ is on the heap: a PrefixedBuffer is a local of the commands,
+    // and plumb runs in a 100 KiB stack, docs/cli.md.)
+    if (n <= 0) return traits_type::eof();
+    setg(block_.data(), block_.data(), block_.data() + n);
+    return traits_type::to_int_type(block_[0]);
+  }
+  std::string prefix_;
+  std::streambuf& rest_;
+  std::vector<char> block_ = std::vector<char>(std::size_t{1} << 16);
+};
+
+// An opened input log: its rows (a csv::Reader or a LasRows), the triads'
+// columns and their units.
+struct LogInput {
+  std::unique_ptr<Input> file;  // the file the reader reads (CSV or LAS)
+  std::unique_ptr<RowSource> rows;
+  LogFormat format = LogFormat::csv;
+  AxisMap axes;
+  LasRows::Units units;  // LAS: the triads' units; CSV: none given
+  // stderr lines written once the output is in place: an error stays one line.
+  std::vector<std::string> messages;
+  std::unique_ptr<std::streambuf> sniffed_buf;  // standard input looked into
+  std::unique_ptr<std::istream> sniffed;
+  std::istream* stream = nullptr;  // what the rows are read from
+
+  const LasRows* las() const noexcept { return dynamic_cast<const LasRows*>(rows.get()); }
+};
+
+LogFormat file_format(const LogJob& job) {
+  if (job.input_format) return *job.input_format;
+  if (const auto by_name = log_format_of_name(job.input)) return *by_name;
+  Input f(job.input);
+  std::string head(4096, '\0');
+  f.stream().read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(f.stream().gcount()));
+  return log_format_of_text(head);
+}
+
+// Standard input up to its first line that is not blank or a comment, into
+// in.sniffed (whichever reader reads it then reads those lines again); the
+// format those lines tell.
+LogFormat sniff_standard_input(LogInput& in) {
+  std::string head, line;
+  std::size_t line_no = 0;
+  while (read_line_bounded(std::cin, line)) {
+    if (++line_no, line.size() > max_line_bytes) throw DataError("-", line_no, line_too_long());
+    head += line;
+    head += '\n';
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first != std::string::npos && line[first] != '#') break;
+  }
+  if (std::cin.bad()) throw DataError("-", 0, "read error");
+  const LogFormat format = log_format_of_text(head);
+  in.sniffed_buf = std::make_unique<PrefixedBuffer>(std::move(head), *std::cin.rdbuf());
+  in.sniffed = std::make_unique<std::istream>(in.sniffed_buf.get());
+  return format;
+}
+
+// The stream the reader reads: standard input as sniffed, else the file.
+std::istream& input_stream(const LogJob& job, LogInput& in) {
+  if (in.sniffed) {
+    in.stream = in.sniffed.get();
+  } else {
+    in.file = std::make_unique<Input>(job.input);
+    in.stream = &in.file->stream();
+  }
+  return *in.stream;
+}
+
+std::string input_name(const LogInput& in) { return in.file ? in.file->name() : std::string("-"); }
+
+void open_csv(const LogJob& job, LogInput& in) {
+  std::istream& stream = input_stream(job, in);
+  auto reader = std::make_unique<csv::Reader>(stream, input_name(in));
+  if (reader->header().size() == 1 && !reader->header()[0].empty() && reader->header()[0][0] == '~')
+    reader->fail(reader->header_line(), "this is a LAS file, not a CSV: give --input-format las");
+  for (std::size_t k = 0; k < 6; ++k)
+    if (in.axes.given[k] && !reader->find(in.axes.channel[k].column))
+      reader->fail(reader->header_line(), fmt::format("no column '{}' for {} (named by {})", in.axes.channel[k].column,
+                                                      AxisMap::names[k], job.axes_option));
+  in.rows = std::move(reader);
+}
+
+// "gx=GX [m/s2], ...": the curves the triads are read from.
+std::string channel_note(const LogInput& in) {
+  const auto& header = in.rows->header();
+  std::string out;
+  for (std::size_t k = 0; k < 6; ++k) {
+    const auto col = in.rows->find(in.axes.channel[k].column);
+    if (!col) continue;
+    const std::string& unit = in.las()->las().curves[*col].unit;
+    if (!out.empty()) out += ", ";
+    out += fmt::format("{}={}{} [{}]", AxisMap::names[k], in.axes.channel[k].sign < 0 ? "-" : "", header[*col],
+                       unit.empty() ? "no unit" : unit);
+  }
+  return out;
+}
+
+// Every gravity channel must have its curve, and a magnetometer channel named
+// by the mapping too (a misspelt name must not drop the azimuth).
+void require_las_curves(const LogJob& job, const LasRows& rows, const AxisMap& axes) {
+  for (std::size_t k = 0; k < 6; ++k) {
+    if (rows.find(axes.channel[k].column) || (k >= 3 && !axes.given[k])) continue;
+    std::string candidates, curves;
+    for (std::string_view m : default_curve_mnemonics[k])
+      candidates += (candidates.empty() ? "" : ", ") + std::string(m);
+    for (const std::string& c : rows.header()) curves += (curves.empty() ? "" : " ") + c;
+    rows.fail(rows.header_line(),
+              axes.given[k]
+                  ? fmt::format("no curve {} for {} in ~C (named by {}; its curves: {})", axes.channel[k].column,
+                                AxisMap::names[k], job.axes_option, curves)
+                  : fmt::format("no curve for {} (none of {}): name it with --curves {}=MNEMONIC (the curves: {})",
+                                AxisMap::names[k], candidates, AxisMap::names[k], curves));
+  }
+}
+
+// The depth steps are read as the frames need them: the reader's warnings
+// are known at the end (write_messages).
+void open_las(const LogJob& job, LogInput& in) {
+  std::istream& stream = input_stream(job, in);
+  auto rows = std::make_unique<LasRows>(LasReader(stream, input_name(in)));
+  in.axes = resolve_las_curves(*rows, in.axes);
+  require_las_curves(job, *rows, in.axes);
+  in.units = rows->set_triads(in.axes);
+  in.rows = std::move(rows);
+  const std::string& file = in.rows->file();
+  in.messages.push_back("plumb: note: " + file + ": " + channel_note(in));
+  if (!in.units.gravity)
+    in.messages.push_back("plumb: note: " + file +
+                          ": the accelerometer curves have no unit: GTOT is written in their unknown unit, unchecked");
+  const bool magnetic = in.rows->find(in.axes.channel[3].column) && in.rows->find(in.axes.channel[4].column) &&
+                        in.rows->find(in.axes.channel[5].column);
+  if (magnetic && !in.units.magnetic)
+    in.messages.push_back("plumb: note: " + file +
+                          ": the magnetometer curves have no unit: BTOT is written in their unknown unit, unchecked");
+}
+
+// Opens job.input. Standard input is LAS when its first line that is not
+// blank or a comment starts with '~'.
+LogInput open_input(const LogJob& job) {
+  LogInput in;
+  in.axes = job.axes;
+  if (job.input == "-")
+    in.format = job.input_format ? *job.input_format : sniff_standard_input(in);
+  else
+    in.format = file_format(job);
+  if (in.format == LogFormat::csv)
+    open_csv(job, in);
+  else
+    open_las(job, in);
+  return in;
+}
+
+// ----------------------------------------------------------------- the output
+
+// The writer's view of the columns the run adds: `inserted` (after the
+// input's) and `computed`, from output_columns.
+struct WriterColumns {
+  std::vector<LogColumn> inserted, computed;
+};
+
+// The flags column: words in CSV (`none` when no bit is set), the number in
+// LAS; its description and the ~O legend from the flags' own table.
+LogColumn flags_log_column(const OutputColumn& c, const std::string& none) {
+  std::string bits;
+  std::vector<std::string> legend{"FLAG: the sum of these bits (the words of the CSV output's flags column):"};
+  for (const CorrectionFlagInfo& f : correction_flags) {
+    bits += fmt::format("{}{} {}", bits.empty() ? "bits: " : ", ", unsigned(f.flag), f.word);
+    legend.push_back(fmt::format("  {} {}: {}", unsigned(f.flag), f.word, f.meaning));
+  }
+  return {std::string(c.csv_name),
+          std::string(c.mnemonic),
+          "",
+          bits,
+          [none](unsigned flags) {
+            std::string w = correction_flag_words(flags);
+            return w.empty() ? none : w;
+          },
+          legend};
+}
+
+WriterColumns writer_columns(const LogJob& job, const ColumnSelection& selection, const LasRows::Units& units) {
+  WriterColumns out;
+  for (const OutputColumn& c : output_columns) {
+    if (!selection.has(c.when)) continue;
+    LogColumn column =
+        c.kind == ColumnKind::flags
+            ? flags_log_column(c, job.no_flags_word)
+            : LogColumn{std::string(c.csv_name), std::string(c.mnemonic),
+                        column_unit_text(c.unit, units.gravity_text, units.magnetic_text),
+                        c.smooths ? fmt::format(fmt::runtime(c.description), job.smooth) : std::string(c.description)};
+    column.mnemonic += job.suffix;
+    (c.when == ColumnWhen::averaged ? out.inserted : out.computed).push_back(std::move(column));
+  }
+  return out;
+}
+
+LogFormat output_format(const LogJob& job, LogFormat input) {
+  if (job.output_format) return *job.output_format;
+  if (job.output != "-")
+    if (const auto by_name = log_format_of_name(job.output)) return *by_name;
+  return input;
+}
+
+// The writer of the output; a clash with an input curve says to use --suffix.
+std::unique_ptr<LogWriter> open_writer(const LogJob& job, const LogInput& in, std::ostream& out, WriterColumns columns,
+                                       bool same_rows) {
+  try {
+    return make_log_writer(output_format(job, in.format), out, *in.rows, std::move(columns.inserted),
+                           std::move(columns.computed), same_rows);
+  } catch (const DataError& e) {
+    if (e.message().find("already has a curve") == std::string::npos) throw;
+    throw DataError(
+        e.file(), e.line(),
+        e.message() + fmt::format("; or name plumb's curves apart with --suffix (e.g. --suffix _PL: INC_PL)"));
+  }
+}
+
+// ------------------------------------------------------------------ the notes
+
+void note_axes(const LogInput& in, LogWriter& out) {
+  if (in.format == LogFormat::las) {
+    out.note("triads read from: " + channel_note(in));
+    return;
+  }
+  if (!in.axes.is_identity()) out.note("--axes " + in.axes.to_string());
+}
+
+void note_auto_average(LogInput& in, LogWriter& out) {
+  const AutoAverage rule;
+  const std::string text = fmt::format(
+      "--average auto: {} raw rows per frame where the mean of the first {} is below {} deg inclination, {} from "
+      "there up (paper, \"Problem statement\": 100 points are advisable only at small theta, at theta >= 7 deg "
+      "frames may come much more often; more than 50 points filter the high-frequency noise)",
+      rule.near_vertical, rule.inclined, rule.switch_inc_deg, rule.inclined);
+  out.note(text);
+  in.messages.push_back("plumb: note: " + text);
+}
+
+void note_smoothing(std::size_t smooth, LogWriter& out) {
+  std::string names, mnemonics;
+  for (const OutputColumn& c : output_columns) {
+    if (c.when != ColumnWhen::smoothed) continue;
+    names += fmt::format("{}{}", names.empty() ? "" : ", ", c.csv_name);
+    mnemonics += fmt::format("{}{}", mnemonics.empty() ? "" : ", ", c.mnemonic);
+  }
+  out.note(fmt::format(
+      "{} (LAS: {}): moving circular mean of the corrected toolface and azimuth over {} frames (centred, truncated "
+      "at a change of station and at an empty or NULL value; paper, \"Problem statement\": filter the corrected "
+      "curves)",
+      names, mnemonics, smooth));
+}
+
+// |G| from the table's stand: in the stand file's unit, which a LAS log that
+// states an implausible unit for it cannot be held to.
+double stand_g_total(const StandGTotal& stand, const LogInput& in) {
+  if (!stand.table->stand_g_total)
+    throw DataError(stand.table_file, 0,
+                    "the table records no stand |G| (made.stand_g_total: a table of an older plumb): give "
+                    "--g-total as a number");
+  const double g = *stand.table->stand_g_total;
+  if (const auto w = in.format == LogFormat::las ? implausible_magnitudes(in.units, g, std::nullopt) : std::nullopt)
+    throw DataError(in.rows->file(), 0,
+                    fmt::format("--g-total stand: the table's stand |G| {:.9g} is not in this log's gravity unit "
+                                "({}); give --g-total in the log's unit",
+                                g, *w));
+  return g;
+}
+
+// The QC expectations (validated: ParameterError, named by its flag), noted
+// in the output when there are any.
+FrameQc resolve_qc(const LogJob& job, const LogInput& in, LogWriter& out) {
+  FrameQc qc = job.qc;
+  std::string g_from = "--g-total";
+  if (job.g_total_stand) {
+    qc.g_total = stand_g_total(*job.g_total_stand, in);
+    g_from = fmt::format("the stand of {}", job.g_total_stand->table_file);
+  }
+  validate(qc);
+  if (!qc.any()) return qc;
+  std::string text = "QC:";
+  if (qc.g_total)
+    text += fmt::format(" |G| {:.9g} +- {:g} % ({}), else gtotal_off;", *qc.g_total, 100 * qc.g_tol, g_from);
+  if (qc.b_total) text += fmt::format(" |B| {:.9g} +- {:g} %, else btotal_off;", *qc.b_total, 100 * qc.b_tol);
+  if (qc.dip_deg) text += fmt::format(" dip {:g} +- {:g} deg, else dip_off;", *qc.dip_deg, qc.dip_tol_deg);
+  text.pop_back();
+  out.note(text);
+  return qc;
+}
+
+// Checks the magnitudes against the units (LAS only; implausible_magnitudes)
+// on the first `rows` frames (or all, when fewer), warns on stderr and in an
+// output note, then closes the output's header (at once for a CSV input).
+class MagnitudeCheck {
+ public:
+  static constexpr std::size_t rows = 1000;
+  // |G| and |B| of a frame (|B| NaN when it has none).
+  void add(double g_total, double b_total, LogInput& in, LogWriter& out) {
+    if (done_) return;
+    if (in.format != LogFormat::las) return finish(in, out);  // a CSV gives no unit: nothing to check
+    g_.push_back(g_total);
+    if (!std::isnan(b_total)) b_.push_back(b_total);
+    if (g_.size() == rows) finish(in, out);
+  }
+  void finish(LogInput& in, LogWriter& out) {
+    if (done_) return;
+    done_ = true;
+    if (in.format == LogFormat::las && !g_.empty()) {
+      const double g = median(g_);
+      const std::optional<double> b = b_.empty() ? std::nullopt : std::optional<double>(median(b_));
+      if (const auto w = implausible_magnitudes(in.units, g, b)) {
+        in.messages.push_back("plumb: warning: " + in.rows->file() + ": " + *w);
+        out.note("warning: " + *w);
+      }
+    }
+    out.close_header();
+  }
+
+ private:
+  std::vector<double> g_, b_;
+  bool done_ = false;
+};
+
+// ------------------------------------------------------------------- the run
+
+class LogRun {
+ public:
+  LogRun(const LogJob& job, OutputScope& outputs)
+      : job_(job),
+        in_(open_input(job)),
+        frames_(job.average ? FrameReader(*in_.rows, in_.axes, *job.average)
+                            : FrameReader(*in_.rows, in_.axes, AutoAverage{})),
+        smoother_(job.smooth, smoothed_count()),  // ParameterError "smooth" unless odd >= 1
+        selection_{!job.average || *job.average > 1, job.corrector != nullptr,
+                   job.corrector && job.corrector->residual_model() != nullptr, job.smooth > 1},
+        format_{job.digits, selection_.corrected, selection_.model},
+        words_(job.no_flags_word),
+        out_(job.output, outputs) {
+    WriterColumns columns = writer_columns(job, selection_, in_.units);
+    n_computed_ = columns.computed.size();
+    writer_ = open_writer(job, in_, out_.stream(), std::move(columns), !selection_.averaged);
+    write_notes();
+    qc_ = resolve_qc(job, in_, *writer_);
+  }
+
+  void run(std::ostream& messages) {
+    if (block_path())
+      write_csv_blocks();
+    else
+      write_frames();
+    out_.commit();
+    write_messages(messages);
+  }
+
+ private:
+  static std::size_t smoothed_count() {
+    return static_cast<std::size_t>(std::count_if(output_columns.begin(), output_columns.end(),
+                                                  [](const OutputColumn& c) { return c.smooths != nullptr; }));
+  }
+
+  void write_notes() {
+    note_axes(in_, *writer_);
+    for (const std::string& n : job_.notes) writer_->note(n);
+    in_.messages.insert(in_.messages.end(), job_.messages.begin(), job_.messages.end());
+    if (!job_.average) note_auto_average(in_, *writer_);
+    if (selection_.smoothed) note_smoothing(job_.smooth, *writer_);
+  }
+
+  // A CSV in and out, one row per frame, nothing smoothed.
+  bool block_path() const {
+    return in_.format == LogFormat::csv && output_format(job_, in_.format) == LogFormat::csv && job_.average &&
+           *job_.average == 1 && !selection_.smoothed;
+  }
+
+  // The rows through correct_csv_blocks after the writer's header, each
+  // block's write checked (a full disk stops the run with the system's
+  // reason); a file without data rows is a DataError at its header line.
+  void write_csv_blocks() {
+    writer_->finish();  // the notes and the header, written
+    CsvBlockJob job;
+    job.reader = dynamic_cast<const csv::Reader*>(in_.rows.get());
+    job.frames = &frames_;
+    job.corrector = job_.corrector;
+    job.qc = qc_.any() ? &qc_ : nullptr;
+    job.format = format_;
+    job.words = &words_;
+    job.stream.threads = log_threads(job_.threads);
+    const std::size_t rows = correct_csv_blocks(*in_.stream, job, [this](std::string_view text) {
+      out_.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+      out_.check_writes();
+    });
+    if (rows == 0) in_.rows->fail(in_.rows->header_line(), "header only: the file has no data rows");
+  }
+
+  // The angles of `frame` (with a corrector, its correction too) and its QC
+  // flags in results_[0]: the block kernel on a block of one, as the block
+  // path computes it. A G or B whose magnitude overflows is a DataError at
+  // the frame's line (FrameReader::check_magnitudes).
+  void compute(const Frame& frame) {
+    block_.clear();
+    block_.gx.push_back(frame.G.x);
+    block_.gy.push_back(frame.G.y);
+    block_.gz.push_back(frame.G.z);
+    if (frame.B) {
+      block_.bx.push_back(frame.B->x);
+      block_.by.push_back(frame.B->y);
+      block_.bz.push_back(frame.B->z);
+    }
+    if (job_.corrector)
+      job_.corrector->correct_block(block_, results_);
+    else
+      station_angles_block(block_, results_);
+    apply_qc(qc_, results_);
+    frames_.check_magnitudes(frame.line, block_, results_, 0);
+  }
+
+  // The computed columns' texts of results_[0], one per column (the flags'
+  // place holds their words).
+  void append_text(std::vector<std::string>& text) const {
+    struct Sink {
+      std::vector<std::string>& text;
+      std::string& field() { return text.emplace_back(); }
+    } sink{text};
+    write_frame_text(results_, 0, format_, words_, sink);
+  }
+
+  // The values of the smoothed columns' sources in results_[0], rad.
+  void smoothing_input(std::vector<std::optional<double>>& angles) const {
+    angles.clear();
+    for (const OutputColumn& c : output_columns) {
+      if (!c.smooths) continue;
+      const double deg = (results_.*c.smooths)[0];
+      angles.push_back(std::isnan(deg) ? std::nullopt : std::optional<double>(deg_to_rad(deg)));
+    }
+  }
+
+  void write_frames() {
+    const std::optional<std::size_t> station_col = in_.rows->find("station");
+    MagnitudeCheck magnitudes;
+    std::string last_station;
+    bool last_null = false;
+    LogValues values;
+    Frame frame;
+    std::vector<std::optional<double>> to_smooth;
+    std::size_t n_frames = 0;
+    while (frames_.next(frame)) {
+      values.text.clear();
+      values.flags = frame.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
+      values.line = frame.line;
+      to_smooth.assign(smoother_.channels(), std::nullopt);
+      if (frame.has_gravity) {
+        compute(frame);
+        append_text(values.text);
+        values.flags |= results_.flags[0];
+        if (selection_.smoothed) smoothing_input(to_smooth);
+        magnitudes.add(results_.g_total[0], results_.b_total[0], in_, *writer_);
+      }
+      values.text.resize(n_computed_);  // a NULL gravity reading: nothing computed
+      if (selection_.averaged) frame.fields.push_back(std::to_string(frame.count));
+      if (selection_.smoothed) {
+        const bool new_station = station_col && (n_frames == 0 || frame.fields[*station_col] != last_station);
+        if (station_col) last_station = frame.fields[*station_col];
+        // A row with a NULL triad value is a segment of its own: the window never crosses it.
+        smoother_.push(to_smooth, n_frames == 0 || new_station || frame.null_input || last_null);
+        last_null = frame.null_input;
+        pending_.push_back({frame.fields, values});
+        write_smoothed();
+      } else {
+        writer_->row(frame.fields, values);
+      }
+      ++n_frames;
+    }
+    smoother_.finish();
+    write_smoothed();
+    if (n_frames == 0) in_.rows->fail(in_.rows->header_line(), "header only: the file has no data rows");
+    magnitudes.finish(in_, *writer_);
+    writer_->finish();
+  }
+
+  // The rows whose window is complete (at most M / 2 + 1 of them wait).
+  void write_smoothed() {
+    const std::size_t first = n_computed_ - smoother_.channels();  // the smoothed columns are last
+    while (smoother_.pop(smoothed_)) {
+      Pending& p = pending_.front();
+      for (std::size_t i = 0; i < smoothed_.size(); ++i) {
+        std::string& text = p.values.text[first + i];
+        text.clear();
+        if (smoothed_[i]) append_angle(text, rad_to_deg(*smoothed_[i]), job_.digits, 360);
+      }
+      writer_->row(p.fields, p.values);
+      pending_.pop_front();
+    }
+  }
+
+  void write_messages(std::ostream& messages) const {
+    if (const auto* las = in_.las())
+      for (const std::string& w : las->warnings()) messages << "plumb: warning: " << one_line(w) << '\n';
+    for (const std::string& m : in_.messages) messages << one_line(m) << '\n';  // a file name may hold a newline
+  }
+
+  // An output row waiting for its smoothed values.
+  struct Pending {
+    std::vector<std::string> fields;
+    LogValues values;
+  };
+
+  const LogJob& job_;
+  LogInput in_;
+  FrameReader frames_;
+  MovingCircularMean smoother_;
+  ColumnSelection selection_;
+  FrameTextFormat format_;
+  FlagWords words_;
+  AtomicOutput out_;
+  std::unique_ptr<LogWriter> writer_;
+  std::size_t n_computed_ = 0;
+  FrameQc qc_;
+  TriadBlock block_;
+  AnglesBlock results_;
+  std::deque<Pending> pending_;
+  std::vector<std::optional<double>> smoothed_;
+};
+
+}  // namespace
+
+void run_log(const LogJob& job, OutputScope& outputs, std::ostream& messages) {
+  LogRun run(job, outputs);
+  run.run(messages);
+}
+
+}  // namespace plumb
