@@ -1,5 +1,5 @@
-// Per-query cost of the table interpolators (plumb/core/triangulation.hpp,
-// plumb/core/spline_surface.hpp, plumb/core/linear_surface.hpp) on a stand-shaped
+// Per-query cost of the table interpolators (core/triangulation.hpp,
+// core/spline_surface.hpp, core/linear_surface.hpp) on a stand-shaped
 // table: 7 rows x 12 positions.
 #include <benchmark/benchmark.h>
 
@@ -8,11 +8,12 @@
 #include <random>
 #include <vector>
 
-#include <plumb/core/linear_surface.hpp>
 #include <plumb/core/node_grid.hpp>
 #include <plumb/core/paper.hpp>
-#include <plumb/core/spline_surface.hpp>
-#include <plumb/core/triangulation.hpp>
+
+#include "core/linear_surface.hpp"
+#include "core/spline_surface.hpp"
+#include "core/triangulation.hpp"
 
 namespace {
 

@@ -40,13 +40,14 @@
 #include <plumb/core/correction.hpp>
 #include <plumb/core/evaluation.hpp>
 #include <plumb/core/hermite.hpp>
-#include <plumb/core/linear_surface.hpp>
 #include <plumb/core/paper.hpp>
-#include <plumb/core/row_locator.hpp>
-#include <plumb/core/spline_surface.hpp>
-#include <plumb/core/triangulation.hpp>
 #include <plumb/io/check_file.hpp>
 #include <plumb/io/table_file.hpp>
+
+#include "core/linear_surface.hpp"
+#include "core/row_locator.hpp"
+#include "core/spline_surface.hpp"
+#include "core/triangulation.hpp"
 
 namespace {
 

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include <plumb/core/angles.hpp>
-#include <plumb/core/circular.hpp>
 
+#include "core/circular.hpp"
 #include "forward_model.hpp"
 
 namespace plumb {

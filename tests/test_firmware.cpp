@@ -28,10 +28,10 @@
 #include <plumb/core/error.hpp>
 #include <plumb/core/node_grid.hpp>
 #include <plumb/core/paper.hpp>
-#include <plumb/core/triangulation.hpp>
 #include <plumb/io/table_file.hpp>
 
 #include "cli_runner.hpp"
+#include "core/triangulation.hpp"
 #include "firmware_grid_bounds.hpp"
 #include "firmware_header_table.h"
 #include "forward_model.hpp"

@@ -37,10 +37,10 @@
 #include <plumb/core/calibration_table.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/frame_block.hpp>
-#include <plumb/core/spline_surface.hpp>
 #include <plumb/sim/sensor.hpp>
 #include <plumb/sim/simulate.hpp>
 
+#include "core/spline_surface.hpp"
 #include "core/vector_math.hpp"  // src/: the kernels' positive_finite
 
 namespace plumb {

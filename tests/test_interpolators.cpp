@@ -1,5 +1,5 @@
-// What the three table interpolators (plumb/core/triangulation.hpp,
-// plumb/core/spline_surface.hpp, plumb/core/linear_surface.hpp) share, as one typed
+// What the three table interpolators (core/triangulation.hpp,
+// core/spline_surface.hpp, core/linear_surface.hpp) share, as one typed
 // suite over all three, and the
 // validation of the node grid they share (plumb/core/node_grid.hpp). Independent
 // truth: closed-form data (v = a + b ln theta, v = a + c phi, v = a + c /
@@ -19,10 +19,10 @@
 #include <vector>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/linear_surface.hpp>
-#include <plumb/core/spline_surface.hpp>
-#include <plumb/core/triangulation.hpp>
 
+#include "core/linear_surface.hpp"
+#include "core/spline_surface.hpp"
+#include "core/triangulation.hpp"
 #include "interp_grid.hpp"
 
 namespace {

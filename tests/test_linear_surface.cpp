@@ -1,4 +1,4 @@
-// The linear surface's own properties (plumb/core/linear_surface.hpp); what it
+// The linear surface's own properties (core/linear_surface.hpp); what it
 // shares with the other interpolators is in test_interpolators.cpp. Truth:
 // closed forms exactly linear in the interpolation variables (toolface along
 // the rows, ln theta or 1 / sin theta across them), and each row's nodes
@@ -11,9 +11,9 @@
 #include <vector>
 
 #include <plumb/core/correction.hpp>
-#include <plumb/core/linear_surface.hpp>
-#include <plumb/core/triangulation.hpp>
 
+#include "core/linear_surface.hpp"
+#include "core/triangulation.hpp"
 #include "interp_grid.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Tests of plumb::median (plumb/core/median.hpp) against closed forms: the
+// Tests of plumb::median (core/median.hpp) against closed forms: the
 // element at index n / 2 of the sorted values (the upper of the two middle
 // ones for even n, never their mean), NaN for no values.
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <random>
 #include <vector>
 
-#include <plumb/core/median.hpp>
+#include "core/median.hpp"
 
 namespace {
 

@@ -13,7 +13,8 @@
 
 #include <plumb/core/noise_model.hpp>
 #include <plumb/core/paper.hpp>
-#include <plumb/core/random.hpp>
+
+#include "core/random.hpp"
 
 namespace {
 

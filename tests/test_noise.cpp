@@ -15,8 +15,9 @@
 #include <plumb/core/error.hpp>
 #include <plumb/core/noise.hpp>
 #include <plumb/core/paper.hpp>
-#include <plumb/core/random.hpp>
 #include <plumb/io/noise_file.hpp>
+
+#include "core/random.hpp"
 
 namespace {
 

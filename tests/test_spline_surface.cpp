@@ -1,4 +1,4 @@
-// Spline surface over the node grid (plumb/core/spline_surface.hpp): what is its
+// Spline surface over the node grid (core/spline_surface.hpp): what is its
 // own. Independent truth: Boost.Math's makima across rows, and the defining
 // property of Hyman's limit (monotone data stay monotone). What it shares with
 // the triangulation (nodes, linear data, seam, regions, extrapolation) is
@@ -11,8 +11,7 @@
 #include <random>
 #include <stdexcept>
 
-#include <plumb/core/spline_surface.hpp>
-
+#include "core/spline_surface.hpp"
 #include "interp_grid.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Triangulation of the node grid (plumb/core/triangulation.hpp): what is its own.
+// Triangulation of the node grid (core/triangulation.hpp): what is its own.
 // Independent truth: planes in (u, phi), the defining property that the
 // surface is linear along every row edge, and the triangle count of the
 // zipper. What it shares with the spline surface (nodes, linear data, seam,
@@ -13,8 +13,8 @@
 #include <string>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/triangulation.hpp>
 
+#include "core/triangulation.hpp"
 #include "interp_grid.hpp"
 
 namespace {

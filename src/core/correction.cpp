@@ -10,13 +10,13 @@
 #include <variant>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/linear_surface.hpp>
 #include <plumb/core/residual_fit.hpp>
 #include <plumb/core/residual_model.hpp>
-#include <plumb/core/spline_surface.hpp>
-#include <plumb/core/triangulation.hpp>
 
 #include "core/frame_block_detail.hpp"
+#include "core/linear_surface.hpp"
+#include "core/spline_surface.hpp"
+#include "core/triangulation.hpp"
 
 namespace plumb {
 
@@ -138,7 +138,7 @@ std::optional<CorrectedReading> Corrector::correct_reading(const Vec3<double>& G
                                                            const std::optional<Vec3<double>>& B) const {
   const auto s = station_angles(G, B);
   if (!s) return std::nullopt;
-  CorrectedReading r{*s};
+  CorrectedReading r{*s, 0, std::nullopt, std::nullopt, 0};
   if (s->flags & unsigned(StationFlag::no_magnetic)) r.flags |= unsigned(CorrectionFlag::no_magnetic);
   if (!s->tf_rad) {  // no toolface: nothing to correct
     r.flags |= unsigned(CorrectionFlag::vertical);

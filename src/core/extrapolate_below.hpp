@@ -1,6 +1,6 @@
 // Internal: the Extrapolation rules below the lowest row, applied for both
 // the triangulation and the spline surface by their shared core
-// (RowLocator::evaluate, plumb/core/row_locator.hpp; the rules: plumb/core/node_grid.hpp
+// (RowLocator::evaluate, core/row_locator.hpp; the rules: plumb/core/node_grid.hpp
 // and docs/interpolation.md).
 #pragma once
 

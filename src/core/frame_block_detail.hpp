@@ -12,7 +12,8 @@
 #include <plumb/core/hermite.hpp>
 #include <plumb/core/node_grid.hpp>
 #include <plumb/core/residual_model.hpp>
-#include <plumb/core/row_locator.hpp>
+
+#include "core/row_locator.hpp"
 
 namespace plumb::detail {
 

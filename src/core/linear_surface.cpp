@@ -1,5 +1,5 @@
-// Piecewise-linear surface over a NodeGrid; see plumb/core/linear_surface.hpp.
-#include "plumb/core/linear_surface.hpp"
+// Piecewise-linear surface over a NodeGrid; see core/linear_surface.hpp.
+#include "core/linear_surface.hpp"
 
 #include <cmath>
 

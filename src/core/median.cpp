@@ -1,5 +1,5 @@
-// The median; see plumb/core/median.hpp.
-#include "plumb/core/median.hpp"
+// The median; see core/median.hpp.
+#include "core/median.hpp"
 
 #include <algorithm>
 #include <cstddef>

@@ -5,7 +5,7 @@
 // of the computed angles; here toolface and azimuth spreads are taken around
 // the circular mean with wrapped deviations (docs/noise.md, "plumb model"),
 // and the azimuth uses the consistent form of eq. (3) (docs/conventions.md). Normals are Box-Muller,
-// as in the paper (plumb/core/random.hpp).
+// as in the paper (core/random.hpp).
 //
 // Fast path of a Monte Carlo point. Every angle is taken as a deviation from
 // the angle of the noise-free mean point, e = atan2(s, c) with (c, s) the
@@ -45,9 +45,9 @@
 #include <thread>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/random.hpp>
 
 #include "core/memory_budget.hpp"
+#include "core/random.hpp"
 #include "core/thread_start.hpp"
 #include "core/vector_math.hpp"
 

@@ -1,4 +1,4 @@
-// Counter-based random numbers and Box-Muller normals; see plumb/core/random.hpp.
+// Counter-based random numbers and Box-Muller normals; see core/random.hpp.
 //
 // Layout of a stream's normals: block b holds normals 32 b .. 32 b + 31 and
 // is made from words 16 b .. 16 b + 15. Word 16 b + l gives the pair
@@ -25,7 +25,7 @@
 // Why float: the noise is multiplied by sigma ~ 1e-4 of a unit projection,
 // so a relative error of 1e-7 in a deviate is 1e-11 in the reading, far below
 // anything the model measures; float doubles the vector width.
-#include "plumb/core/random.hpp"
+#include "core/random.hpp"
 
 #include <algorithm>
 #include <array>

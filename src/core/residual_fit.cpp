@@ -10,12 +10,11 @@
 #include <numbers>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/spline_surface.hpp>
 
 #include "core/model_transverse.hpp"
+#include "core/spline_surface.hpp"
 
 namespace plumb {
-
 
 namespace {
 

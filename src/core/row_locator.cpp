@@ -1,5 +1,5 @@
-// The core shared by the table interpolators; see plumb/core/row_locator.hpp.
-#include "plumb/core/row_locator.hpp"
+// The core shared by the table interpolators; see core/row_locator.hpp.
+#include "core/row_locator.hpp"
 
 #include <fmt/format.h>
 

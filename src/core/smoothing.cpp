@@ -3,8 +3,9 @@
 #include <cmath>
 
 #include <plumb/core/angles.hpp>
-#include <plumb/core/circular.hpp>
 #include <plumb/core/error.hpp>
+
+#include "core/circular.hpp"
 
 namespace plumb {
 

@@ -1,8 +1,8 @@
-// Spline surface over a NodeGrid; see plumb/core/spline_surface.hpp.
+// Spline surface over a NodeGrid; see core/spline_surface.hpp.
 // Departure from a tensor-product spline: the grid is not rectangular (the
 // toolface nodes differ between rows), so rows are splined in phi first and
 // the across-row spline is rebuilt at every query phi from the rows' values.
-#include "plumb/core/spline_surface.hpp"
+#include "core/spline_surface.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,8 +1,8 @@
 // Triangulation of a NodeGrid in (phi, u = ln theta); see
-// plumb/core/triangulation.hpp. Departure from the paper: the paper's "plane
+// core/triangulation.hpp. Departure from the paper: the paper's "plane
 // through the three nearest nodes" is replaced by the plane of the enclosing
 // triangle of a fixed triangulation (continuous; the nearest-three rule is not).
-#include "plumb/core/triangulation.hpp"
+#include "core/triangulation.hpp"
 
 #include <fmt/format.h>
 

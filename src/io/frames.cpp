@@ -7,8 +7,8 @@
 #include <map>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/median.hpp>
 
+#include "core/median.hpp"
 #include "core/triad_overflow.hpp"
 
 namespace plumb {

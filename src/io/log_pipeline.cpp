@@ -12,12 +12,12 @@
 
 #include <plumb/core/correction_flags.hpp>
 #include <plumb/core/error.hpp>
-#include <plumb/core/median.hpp>
 #include <plumb/core/smoothing.hpp>
 #include <plumb/io/csv.hpp>
 #include <plumb/io/frames.hpp>
 #include <plumb/io/log_columns.hpp>
 
+#include "core/median.hpp"
 #include "core/text_escape.hpp"
 #include "io/csv_blocks.hpp"
 #include "io/input_file.hpp"

@@ -9,11 +9,11 @@
 #include <sstream>
 
 #include <plumb/core/error.hpp>
-#include <plumb/core/median.hpp>
 #include <plumb/core/noise_model.hpp>
 #include <plumb/core/paper.hpp>
 #include <plumb/io/csv.hpp>
 
+#include "core/median.hpp"
 #include "core/triad_overflow.hpp"
 #include "io/input_file.hpp"
 #include "io/json_reader.hpp"

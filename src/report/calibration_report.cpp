@@ -9,7 +9,6 @@
 #include <map>
 #include <sstream>
 
-#include <plumb/core/circular.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/limits.hpp>
 #include <plumb/core/noise_model.hpp>
@@ -21,6 +20,7 @@
 #include <plumb/io/stand_file.hpp>
 #include <plumb/io/table_file.hpp>
 
+#include "core/circular.hpp"
 #include "io/input_file.hpp"
 
 namespace plumb {

@@ -1,7 +1,7 @@
 // plumb/core/hermite.hpp - 1-D piecewise cubic Hermite interpolation with
 // "modified Akima" (makima) slopes and Hyman's monotonicity limit, in a
 // non-periodic and a periodic flavour. The building block of the spline
-// surface (plumb/core/spline_surface.hpp; docs/interpolation.md).
+// surface (core/spline_surface.hpp; docs/interpolation.md).
 //
 // Sources:
 //  * Hermite cubic on [x_k, x_k+1] with end values y and end slopes s: the

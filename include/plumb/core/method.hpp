@@ -9,10 +9,10 @@
 
 namespace plumb {
 
-/// spline: Hyman-limited makima (plumb/core/spline_surface.hpp);
+/// spline: Hyman-limited makima (core/spline_surface.hpp);
 /// triangulation: planes of a fixed triangulation
-/// (plumb/core/triangulation.hpp); linear: linear along each row and across
-/// rows (plumb/core/linear_surface.hpp); model: the absolute correction of
+/// (core/triangulation.hpp); linear: linear along each row and across
+/// rows (core/linear_surface.hpp); model: the absolute correction of
 /// the physical residual-error model (plumb/core/residual_model.hpp,
 /// docs/model.md) plus the table's gated residual after it, interpolated by
 /// the spline surface.

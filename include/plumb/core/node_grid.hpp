@@ -1,7 +1,7 @@
 // plumb/core/node_grid.hpp - the node set shared by the two table interpolators
 // (docs/interpolation.md; the table itself: docs/method.md, paper eq. 5):
 // rows of nodes at computed (theta, phi) with a value, and what a query of
-// the interpolators returns (the region rules: plumb/core/row_locator.hpp).
+// the interpolators returns (the region rules: core/row_locator.hpp).
 //
 // A calibration table has rows i = 0..R-1 (one per stand inclination, about
 // 0.25, 0.5, 1, 2, 4, 8, 16 deg; the last row is the reference, whose values
@@ -75,7 +75,7 @@ ToolfaceGap largest_toolface_gap(std::span<const double> phi_rad);
 
 /// Rows of nodes, validated on construction. Row i, position j is node(i, j)
 /// in the order given (position j = the stand's roll position j); the
-/// interpolators' shared core (plumb/core/row_locator.hpp) sorts each row by phi.
+/// interpolators' shared core (core/row_locator.hpp) sorts each row by phi.
 ///
 /// Validation (throws plumb::DataError with file "" and line 0, message naming
 /// the row i and position j, 0-based; a caller that knows the file rethrows

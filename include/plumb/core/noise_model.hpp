@@ -31,7 +31,7 @@
 // defined, so its numbers differ between standard libraries. Normal deviates
 // come from Box-Muller (Box & Muller 1958, the paper's ref. [3]) in single
 // precision with polynomial log/sin/cos of proven accuracy, vectorized
-// (plumb/core/random.hpp); the deviates' relative error, ~1e-7, is 1e-11 of a unit
+// (core/random.hpp); the deviates' relative error, ~1e-7, is 1e-11 of a unit
 // projection after scaling by sigma ~ 1e-4.
 //
 // Analytic model (run_analytic): first-order propagation (accurate where

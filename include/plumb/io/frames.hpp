@@ -127,7 +127,7 @@ std::vector<StationMean> read_station_means(RowSource& reader, const AxisMap& ax
                                             std::size_t average, const std::vector<std::string>& constant_columns,
                                             bool keep_readings = false);
 
-/// The median time step (plumb/core/median.hpp: the upper median) between
+/// The median time step (core/median.hpp: the upper median) between
 /// consecutive rows of one station, over every station of a station file
 /// read from its first data row: none without a `t` or a `station` column,
 /// or when no station has two rows. DataError on a `t` that is no number.

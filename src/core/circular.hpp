@@ -1,4 +1,4 @@
-// plumb/core/circular.hpp - statistics of angles (averages of angles are circular
+// src/core/circular.hpp - statistics of angles (averages of angles are circular
 // means, docs/conventions.md). Header-only, allocation-free.
 //
 // For angles a_k: C = mean cos a_k, S = mean sin a_k, mean resultant length

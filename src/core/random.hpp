@@ -1,4 +1,4 @@
-// plumb/core/random.hpp - reproducible random numbers for the noise model and the
+// src/core/random.hpp - reproducible random numbers for the noise model and the
 // tests: a counter-based generator and exact normal deviates.
 //
 // Counter-based: the k-th word of a stream is a pure function of (key, k),

@@ -1,4 +1,4 @@
-// plumb/core/median.hpp - the median every part of plumb takes (of a row
+// src/core/median.hpp - the median every part of plumb takes (of a row
 // step, of a record's magnitudes): one definition, one std::nth_element.
 #pragma once
 

@@ -1,6 +1,6 @@
-// plumb/core/row_locator.hpp - the core shared by the table interpolators,
-// plumb/core/triangulation.hpp, plumb/core/spline_surface.hpp and
-// plumb/core/linear_surface.hpp: a NodeGrid's rows in
+// src/core/row_locator.hpp - the core shared by the table interpolators,
+// core/triangulation.hpp, core/spline_surface.hpp and
+// core/linear_surface.hpp: a NodeGrid's rows in
 // the interpolation coordinates (phi, u = ln theta), the piece of a row that
 // holds a toolface, the pair of rows that encloses a query, and the region
 // rules (below the lowest row: an Extrapolation rule; inside; above the top

@@ -1,4 +1,4 @@
-// plumb/core/spline_surface.hpp - smooth interpolation of a NodeGrid that passes
+// src/core/spline_surface.hpp - smooth interpolation of a NodeGrid that passes
 // exactly through every node, built from modified-Akima cubic Hermite pieces
 // with Hyman's 1983 limit: the second of the paper's two interpolation
 // methods (its Fig. 5 and ref. [4], Hyman 1983; slopes after Akima 1970;
@@ -24,7 +24,7 @@
 // does not reach the seam phi = 0/2 pi.
 //
 // The row interval and the region come from the core shared with the
-// triangulation (plumb/core/row_locator.hpp), the row curves being the row
+// triangulation (core/row_locator.hpp), the row curves being the row
 // splines (u_i(phi), v_i(phi)): one row curve is evaluated only when u falls
 // inside a row's node u-range, then the six rows of the across-row stencil.
 // No heap at query time.
@@ -36,7 +36,8 @@
 
 #include <plumb/core/hermite.hpp>
 #include <plumb/core/node_grid.hpp>
-#include <plumb/core/row_locator.hpp>
+
+#include "core/row_locator.hpp"
 
 namespace plumb {
 

@@ -1,4 +1,4 @@
-// plumb/core/triangulation.hpp - piecewise-linear interpolation of a NodeGrid on a
+// src/core/triangulation.hpp - piecewise-linear interpolation of a NodeGrid on a
 // triangulation of the node grid in (phi, u = ln theta), phi periodic: the
 // first of the paper's two interpolation methods (docs/interpolation.md).
 //
@@ -15,7 +15,7 @@
 //    order of the phi values, so it does not depend on how phi and u are
 //    scaled against each other (a "shorter diagonal" rule would).
 //  * A query (theta, phi) finds its strip and region with the core shared
-//    with the spline surface (plumb/core/row_locator.hpp), the row curves being
+//    with the spline surface (core/row_locator.hpp), the row curves being
 //    the polylines; inside, orientation tests against the strip's rungs
 //    (binary search) find its triangle, and the value is the barycentric
 //    interpolation of the triangle's three node values in the unrolled
@@ -36,7 +36,8 @@
 #include <vector>
 
 #include <plumb/core/node_grid.hpp>
-#include <plumb/core/row_locator.hpp>
+
+#include "core/row_locator.hpp"
 
 namespace plumb {
 

@@ -1,9 +1,9 @@
-// plumb/core/linear_surface.hpp - piecewise-linear interpolation of a NodeGrid:
+// src/core/linear_surface.hpp - piecewise-linear interpolation of a NodeGrid:
 // linear in toolface along each row, linear across rows in a chosen
 // inclination variable (docs/interpolation.md, "Linear surface").
 //
 // Query (theta, phi), rows found by the core shared with the other two
-// methods (plumb/core/row_locator.hpp), the row curves being the polylines
+// methods (core/row_locator.hpp), the row curves being the polylines
 // through each row's nodes sorted by phi, linear in phi on each piece both
 // in the value and in the across-row variable (for ln theta:
 // RowLocator::polyline, the triangulation's row curves):
@@ -30,7 +30,8 @@
 #include <vector>
 
 #include <plumb/core/node_grid.hpp>
-#include <plumb/core/row_locator.hpp>
+
+#include "core/row_locator.hpp"
 
 namespace plumb {
 
