@@ -31,17 +31,17 @@ struct MethodInfo {
 
 /// Every method, in the order help texts, error messages, cross-validation
 /// and the evaluation list them.
-inline constexpr std::array<MethodInfo, 4> methods{{
-    {InterpolationMethod::spline, "spline", "Hyman-limited Akima surface over the table's dphi",
-     "the table's node grid", true, true},
-    {InterpolationMethod::triangulation, "triangulation", "planes of a fixed triangulation of the table's nodes",
-     "the table's node grid", true, true},
-    {InterpolationMethod::linear, "linear", "linear along each row and across rows", "the table's node grid", true,
-     false},
-    {InterpolationMethod::model, "model",
-     "the residual-error model's absolute correction plus the table's gated residual, docs/model.md",
-     "the table's fitted model (fitted now when it has none) and its residual grid", false, true},
-}};
+inline constexpr std::array methods{
+    MethodInfo{InterpolationMethod::spline, "spline", "Hyman-limited Akima surface over the table's dphi",
+               "the table's node grid", true, true},
+    MethodInfo{InterpolationMethod::triangulation, "triangulation",
+               "planes of a fixed triangulation of the table's nodes", "the table's node grid", true, true},
+    MethodInfo{InterpolationMethod::linear, "linear", "linear along each row and across rows", "the table's node grid",
+               true, false},
+    MethodInfo{InterpolationMethod::model, "model",
+               "the residual-error model's absolute correction plus the table's gated residual, docs/model.md",
+               "the table's fitted model (fitted now when it has none) and its residual grid", false, true},
+};
 
 /// The method's entry of `methods`.
 const MethodInfo& method_info(InterpolationMethod m);
