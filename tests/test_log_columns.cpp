@@ -109,9 +109,8 @@ TEST(LogColumns, NamesAndMnemonicsAreUniqueAndLasSafe) {
 TEST(LogColumns, FrameTextFollowsTheTable) {
   AnglesBlock b;
   double v = 1.0;
-  for (auto* field : {&b.inc_deg, &b.tf_deg, &b.azi_deg, &b.g_total, &b.b_total, &b.dip_deg, &b.tf_corr_deg,
-                      &b.azi_corr_deg, &b.tf_corr_sd_deg})
-    field->push_back(v++);
+  for (const OutputColumn& c : output_columns)
+    if (c.value) (b.*c.value).push_back(v++);  // each value its own number
   b.flags.push_back(0);
   const FlagWords words("none");
   for (const bool corrected : {false, true})
