@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <span>
+#include <string>
+#include <vector>
 
 #include <plumb/core/error.hpp>
 #include <plumb/io/csv.hpp>
@@ -51,6 +54,50 @@ LogFormat log_format_of_text(std::string_view head) {
   return LogFormat::csv;
 }
 
+namespace {
+
+// A unit's spellings (lower case, as parse_triad_unit folds them), its
+// canonical name and its factor to SI. Adding a unit is one entry here.
+struct UnitEntry {
+  const char* spelling;
+  const char* name;
+  double to_si;
+};
+constexpr double g0 = 9.80665;  // standard gravity, m/s^2 (CGPM 1901)
+constexpr UnitEntry acceleration_units[] = {{"m/s2", "m/s2", 1.0},
+                                            {"m/s/s", "m/s2", 1.0},
+                                            {"mps2", "m/s2", 1.0},
+                                            {"m/sec2", "m/s2", 1.0},
+                                            {"ft/s2", "ft/s2", 0.3048},
+                                            {"ft/s/s", "ft/s2", 0.3048},
+                                            {"fps2", "ft/s2", 0.3048},
+                                            {"g", "g", g0},
+                                            {"gn", "g", g0},
+                                            {"mg", "mg", g0 * 1e-3},
+                                            {"mgn", "mg", g0 * 1e-3}};
+constexpr UnitEntry field_units[] = {{"nt", "nT", 1e-9}, {"gamma", "nT", 1e-9},  {"ut", "uT", 1e-6},
+                                     {"mt", "mT", 1e-3}, {"g", "G", 1e-4},       {"gauss", "G", 1e-4},
+                                     {"mg", "mG", 1e-7}, {"mgauss", "mG", 1e-7}, {"t", "T", 1.0}};
+
+std::span<const UnitEntry> triad_units(bool magnetic) {
+  if (magnetic) return field_units;
+  return acceleration_units;
+}
+
+// "m/s2, ft/s2, g, mg": the canonical names, in the table's order.
+std::string triad_unit_names(bool magnetic) {
+  std::string out;
+  std::vector<std::string_view> seen;
+  for (const UnitEntry& e : triad_units(magnetic)) {
+    if (std::find(seen.begin(), seen.end(), e.name) != seen.end()) continue;
+    seen.push_back(e.name);
+    out += (out.empty() ? "" : ", ") + std::string(e.name);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::optional<TriadUnit> parse_triad_unit(std::string_view text, bool magnetic) {
   // Lower-case ASCII, micro signs (U+00B5, U+03BC) as 'u', "^" and "**" dropped:
   // "M/S^2", "m/s**2" and "m/s2" are one unit.
@@ -65,32 +112,9 @@ std::optional<TriadUnit> parse_triad_unit(std::string_view text, bool magnetic) 
       u += lower(text[i]);
     }
   }
-  struct Entry {
-    const char* spelling;
-    const char* name;
-    double to_si;
-  };
-  static constexpr double g0 = 9.80665;  // standard gravity, m/s^2 (CGPM 1901)
-  static constexpr Entry accelerations[] = {{"m/s2", "m/s2", 1.0},
-                                            {"m/s/s", "m/s2", 1.0},
-                                            {"mps2", "m/s2", 1.0},
-                                            {"m/sec2", "m/s2", 1.0},
-                                            {"ft/s2", "ft/s2", 0.3048},
-                                            {"ft/s/s", "ft/s2", 0.3048},
-                                            {"fps2", "ft/s2", 0.3048},
-                                            {"g", "g", g0},
-                                            {"gn", "g", g0},
-                                            {"mg", "mg", g0 * 1e-3},
-                                            {"mgn", "mg", g0 * 1e-3}};
-  static constexpr Entry fields[] = {{"nt", "nT", 1e-9}, {"gamma", "nT", 1e-9},  {"ut", "uT", 1e-6},
-                                     {"mt", "mT", 1e-3}, {"g", "G", 1e-4},       {"gauss", "G", 1e-4},
-                                     {"mg", "mG", 1e-7}, {"mgauss", "mG", 1e-7}, {"t", "T", 1.0}};
-  const auto find = [&](const auto& table) -> std::optional<TriadUnit> {
-    for (const Entry& e : table)
-      if (u == e.spelling) return TriadUnit{e.name, e.to_si};
-    return std::nullopt;
-  };
-  return magnetic ? find(fields) : find(accelerations);
+  for (const UnitEntry& e : triad_units(magnetic))
+    if (u == e.spelling) return TriadUnit{e.name, e.to_si};
+  return std::nullopt;
 }
 
 const std::array<std::vector<std::string_view>, 6> default_curve_mnemonics{{
@@ -195,9 +219,9 @@ LasRows::Units LasRows::set_triads(const AxisMap& axes) {
       }
       unit[i] = parse_triad_unit(c.unit, magnetic);
       if (!unit[i])
-        fail(curve_line(*col[i]), fmt::format("curve {}: unit '{}' is not {} unit ({})", c.mnemonic, c.unit,
-                                              magnetic ? "a magnetic-field" : "an acceleration",
-                                              magnetic ? "nT, uT, mT, G, mG" : "m/s2, ft/s2, g, mg"));
+        fail(curve_line(*col[i]),
+             fmt::format("curve {}: unit '{}' is not {} unit ({})", c.mnemonic, c.unit,
+                         magnetic ? "a magnetic-field" : "an acceleration", triad_unit_names(magnetic)));
     }
     if (empty != 0 && empty != 3) {
       std::size_t i = 0;
