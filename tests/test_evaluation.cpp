@@ -212,8 +212,8 @@ TEST(NoiseLimitFromCleanReadings, OnANoiseOnlySensorItIsTheRawErrorItself) {
   for (const auto& b : ev.bands) {
     ASSERT_TRUE(b.tf_limit_clean);
     EXPECT_NEAR(b.tf_limit_clean->mean, b.tf_raw_mean, 1e-9);
-    ASSERT_TRUE(b.tf_to_limit);
-    EXPECT_NEAR(*b.tf_to_limit, 1.0, 1e-9) << "a zero correction of a perfect tool is perfect";
+    ASSERT_TRUE(b.first().tf_to_limit);
+    EXPECT_NEAR(*b.first().tf_to_limit, 1.0, 1e-9) << "a zero correction of a perfect tool is perfect";
   }
 }
 
@@ -225,7 +225,7 @@ TEST(NoiseLimitFromCleanReadings, IsZeroWithoutNoise) {
   const Corrector flat(flat_table(), CorrectorOptions{}, "flat.json");
   const Evaluation ev = evaluate_checks(checks, flat, "check.csv");
   for (const auto& r : ev.positions) EXPECT_NEAR(*r.dtf_clean_deg, 0.0, 1e-10);
-  EXPECT_FALSE(ev.bands[0].tf_to_limit.has_value()) << "no ratio to a zero limit";
+  EXPECT_FALSE(ev.bands[0].first().tf_to_limit.has_value()) << "no ratio to a zero limit";
 }
 
 /// Dense check positions (36 toolfaces x 8 azimuths per band) for sampling errors of a few percent.
@@ -333,7 +333,7 @@ TEST(NoiseLimitFromTheModel, ASigmaForTheMeanReadingAndNoCleanColumns) {
   EXPECT_THROW(evaluate_checks(checks, flat, "check.csv", CheckNoiseModel{}), ParameterError);
 }
 
-TEST(EvaluationMethods, EveryMethodGetsItsOwnBandStatsAndTheFirstFillsTheMainFields) {
+TEST(EvaluationMethods, EveryMethodGetsItsOwnBandStatsAndTheFirstIsTheMainOne) {
   CheckPlan plan;
   plan.incs_deg = {3.0, 0.8};
   plan.samples_per_position = 10;
@@ -350,10 +350,10 @@ TEST(EvaluationMethods, EveryMethodGetsItsOwnBandStatsAndTheFirstFillsTheMainFie
   for (std::size_t i = 0; i < both.bands.size(); ++i) {
     const BandStats& b = both.bands[i];
     ASSERT_EQ(b.methods.size(), 2u);
-    EXPECT_EQ(b.methods[1].tf.mean, alone.bands[i].tf_corr_mean);
-    EXPECT_EQ(b.methods[1].tf_to_limit, alone.bands[i].tf_to_limit);
+    EXPECT_EQ(b.methods[1].tf.mean, alone.bands[i].first().tf.mean);
+    EXPECT_EQ(b.methods[1].tf_to_limit, alone.bands[i].first().tf_to_limit);
     // The flat table leaves every reading as it was: corrected = raw.
-    EXPECT_DOUBLE_EQ(b.tf_corr_mean, b.tf_raw_mean);
+    EXPECT_DOUBLE_EQ(b.first().tf.mean, b.tf_raw_mean);
     EXPECT_DOUBLE_EQ(b.methods[0].tf_ratio, 1.0);
   }
   EXPECT_THROW(evaluate_checks(checks, std::vector<NamedCorrector>{}, "check.csv"), ParameterError);

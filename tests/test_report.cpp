@@ -367,9 +367,11 @@ CheckResult check(double inc, double set_tf, double set_azi, double dtf_raw, dou
   r.set_tf_deg = set_tf;
   r.set_azi_deg = set_azi;
   r.dtf_raw_deg = dtf_raw;
-  r.dtf_corr_deg = dtf_corr;
   r.dazi_raw_deg = dazi_raw;
-  r.dazi_corr_deg = dazi_corr;
+  plumb::MethodResult m;
+  m.dtf_corr_deg = dtf_corr;
+  m.dazi_corr_deg = dazi_corr;
+  r.methods.push_back(m);
   return r;
 }
 
@@ -382,10 +384,12 @@ Evaluation two_bands() {
   plumb::BandStats a, b;
   a.band = "tilt 4";
   a.inc_mean_deg = 4.03;
-  a.tf_ratio = 2.5;
+  a.methods.resize(1);
+  a.methods[0].tf_ratio = 2.5;
   b.band = "tilt 1";
   b.inc_mean_deg = 0.51;
-  b.tf_ratio = 2.75;
+  b.methods.resize(1);
+  b.methods[0].tf_ratio = 2.75;
   ev.bands = {a, b};
   return ev;
 }
@@ -436,10 +440,10 @@ Evaluation two_bands_with_limit() {
   }
   ev.bands[0].tf_limit_clean = plumb::ErrorStats{0.11 / 3, 0.05};
   ev.bands[0].tf_limit_model_mean = 0.04;
-  ev.bands[0].tf_to_limit = 2.0;
+  ev.bands[0].methods[0].tf_to_limit = 2.0;
   ev.bands[1].tf_limit_clean = plumb::ErrorStats{0.25, 0.3};
   ev.bands[1].tf_limit_model_mean = 0.3;
-  ev.bands[1].tf_to_limit = 1.6;
+  ev.bands[1].methods[0].tf_to_limit = 1.6;
   return ev;
 }
 

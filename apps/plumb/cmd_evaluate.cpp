@@ -90,11 +90,12 @@ void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
                     "dtf_clean_deg", "dazi_clean_deg", "tf_limit_model_deg", "azi_limit_model_deg"});
     const auto cell = [](const std::optional<double>& v) { return v ? csv::format_number(*v) : std::string(); };
     for (const auto& r : ev.positions) {
+      const MethodResult& m = r.first();
       std::vector<std::string> f{r.station};
-      for (double v : {r.inc_deg, r.set_inc_deg, r.set_tf_deg, r.set_azi_deg, r.tf_deg, r.tf_corr_deg, r.azi_deg,
-                       r.azi_corr_deg, r.dtf_raw_deg, r.dtf_corr_deg, r.dazi_raw_deg, r.dazi_corr_deg})
+      for (double v : {r.inc_deg, r.set_inc_deg, r.set_tf_deg, r.set_azi_deg, r.tf_deg, m.tf_corr_deg, r.azi_deg,
+                       m.azi_corr_deg, r.dtf_raw_deg, m.dtf_corr_deg, r.dazi_raw_deg, m.dazi_corr_deg})
         f.push_back(csv::format_number(v));
-      f.push_back(correction_flag_words(r.flags));
+      f.push_back(correction_flag_words(m.flags));
       for (const auto& v : {r.dtf_clean_deg, r.dazi_clean_deg, r.tf_limit_model_deg, r.azi_limit_model_deg})
         f.push_back(cell(v));
       csv::write_row(out.stream(), f);
@@ -129,24 +130,24 @@ void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
                        {"inc_mean_deg", b.inc_mean_deg},
                        {"tf_raw_mean_deg", b.tf_raw_mean},
                        {"tf_raw_max_deg", b.tf_raw_max},
-                       {"tf_corr_mean_deg", b.tf_corr_mean},
-                       {"tf_corr_max_deg", b.tf_corr_max},
-                       {"tf_ratio", b.tf_ratio},
+                       {"tf_corr_mean_deg", b.first().tf.mean},
+                       {"tf_corr_max_deg", b.first().tf.max},
+                       {"tf_ratio", b.first().tf_ratio},
                        {"tf_limit_clean_mean_deg", clean_mean(b.tf_limit_clean)},
                        {"tf_limit_clean_max_deg", clean_max(b.tf_limit_clean)},
                        {"tf_limit_model_mean_deg", opt_json(b.tf_limit_model_mean)},
                        {"tf_limit_mean_deg", opt_json(b.tf_limit_mean)},
-                       {"tf_corr_to_limit", opt_json(b.tf_to_limit)},
+                       {"tf_corr_to_limit", opt_json(b.first().tf_to_limit)},
                        {"azi_raw_mean_deg", b.azi_raw_mean},
                        {"azi_raw_max_deg", b.azi_raw_max},
-                       {"azi_corr_mean_deg", b.azi_corr_mean},
-                       {"azi_corr_max_deg", b.azi_corr_max},
-                       {"azi_ratio", b.azi_ratio},
+                       {"azi_corr_mean_deg", b.first().azi.mean},
+                       {"azi_corr_max_deg", b.first().azi.max},
+                       {"azi_ratio", b.first().azi_ratio},
                        {"azi_limit_clean_mean_deg", clean_mean(b.azi_limit_clean)},
                        {"azi_limit_clean_max_deg", clean_max(b.azi_limit_clean)},
                        {"azi_limit_model_mean_deg", opt_json(b.azi_limit_model_mean)},
                        {"azi_limit_mean_deg", opt_json(b.azi_limit_mean)},
-                       {"azi_corr_to_limit", opt_json(b.azi_to_limit)},
+                       {"azi_corr_to_limit", opt_json(b.first().azi_to_limit)},
                        {"corrected", corrected}});
     }
     nlohmann::json summary{
@@ -173,13 +174,14 @@ void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
   for (const auto& b : ev.bands) {
     const std::optional<double> tc = b.tf_limit_clean ? std::optional<double>(b.tf_limit_clean->mean) : std::nullopt;
     const std::optional<double> ac = b.azi_limit_clean ? std::optional<double>(b.azi_limit_clean->mean) : std::nullopt;
+    const MethodBand& m0 = b.first();
     std::cout << fmt::format(
         "  {:<14} {:>4} {:>9.3f} | {:>7.3f} {:>7.3f}  {:>7.3f} {:>7.3f}  {:>6.2f}  {:>7} {:>7}  {:>7} | {:>7.3f} "
         "{:>7.3f}  {:>7.3f} {:>7.3f}  {:>6.2f}  {:>7} {:>7}  {:>7}\n",
-        b.band, b.n, b.inc_mean_deg, b.tf_raw_mean, b.tf_raw_max, b.tf_corr_mean, b.tf_corr_max, b.tf_ratio,
-        opt_text(tc, "{:.4f}"), opt_text(b.tf_limit_model_mean, "{:.4f}"), opt_text(b.tf_to_limit, "{:.2f}x"),
-        b.azi_raw_mean, b.azi_raw_max, b.azi_corr_mean, b.azi_corr_max, b.azi_ratio, opt_text(ac, "{:.4f}"),
-        opt_text(b.azi_limit_model_mean, "{:.4f}"), opt_text(b.azi_to_limit, "{:.2f}x"));
+        b.band, b.n, b.inc_mean_deg, b.tf_raw_mean, b.tf_raw_max, m0.tf.mean, m0.tf.max, m0.tf_ratio,
+        opt_text(tc, "{:.4f}"), opt_text(b.tf_limit_model_mean, "{:.4f}"), opt_text(m0.tf_to_limit, "{:.2f}x"),
+        b.azi_raw_mean, b.azi_raw_max, m0.azi.mean, m0.azi.max, m0.azi_ratio, opt_text(ac, "{:.4f}"),
+        opt_text(b.azi_limit_model_mean, "{:.4f}"), opt_text(m0.azi_to_limit, "{:.2f}x"));
   }
   if (ev.methods.size() > 1) {
     std::cout << "per method: corrected mean |error| (raw / corrected; corrected / noise limit)\n";

@@ -58,32 +58,43 @@ struct PositionSigma {
   std::string note;
 };
 
-PositionSigma position_sigmas(const std::vector<CheckPosition>& checks, const CheckNoiseModel& noise,
-                              const std::string& file) {
+/// The sigma given for every position's mean reading.
+PositionSigma given_sigmas(const std::vector<CheckPosition>& checks, const CheckNoiseModel& noise) {
   PositionSigma out;
-  if (noise.sigma.has_value() == noise.record.has_value())
-    throw ParameterError("noise", "give exactly one of a sigma and a noise record for the noise limit");
-  if (noise.sigma) {
-    out.accel.assign(checks.size(), *noise.sigma);
-    out.mag.assign(checks.size(), noise.mag_sigma);
-    out.samples.assign(checks.size(), 0);
-    out.note =
-        fmt::format("sigma given for the check positions' mean readings: {:.4g}, {:.4g}, {:.4g}{}", noise.sigma->x,
-                    noise.sigma->y, noise.sigma->z, noise.mag_sigma ? "" : "; magnetometer noise-free");
-    return out;
-  }
-  const NoiseReport& rec = *noise.record;
-  std::size_t row_samples = rec.average;
-  std::string row_how = fmt::format("assumed frames of the record's N = {} (no t column)", rec.average);
+  out.accel.assign(checks.size(), *noise.sigma);
+  out.mag.assign(checks.size(), noise.mag_sigma);
+  out.samples.assign(checks.size(), 0);
+  out.note = fmt::format("sigma given for the check positions' mean readings: {:.4g}, {:.4g}, {:.4g}{}", noise.sigma->x,
+                         noise.sigma->y, noise.sigma->z, noise.mag_sigma ? "" : "; magnetometer noise-free");
+  return out;
+}
+
+/// Raw samples averaged into each row of the check file, and how that was found.
+struct RowSamples {
+  std::size_t n = 0;
+  std::string how;
+};
+
+RowSamples row_samples_of(const std::vector<CheckPosition>& checks, const CheckNoiseModel& noise,
+                          const NoiseReport& rec) {
   if (noise.row_samples) {
     if (*noise.row_samples == 0) throw ParameterError("row_samples", "raw samples per row must be at least 1, got 0");
-    row_samples = *noise.row_samples;
-    row_how = "given";
-  } else if (!checks.empty() && checks.front().row_step_s && *checks.front().row_step_s > 0) {
-    const double step = *checks.front().row_step_s;
-    row_samples = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(step / rec.period_s)));
-    row_how = fmt::format("row step {:.6g} s / record period {:.6g} s", step, rec.period_s);
+    return {*noise.row_samples, "given"};
   }
+  if (!checks.empty() && checks.front().row_step_s && *checks.front().row_step_s > 0) {
+    const double step = *checks.front().row_step_s;
+    return {std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(step / rec.period_s))),
+            fmt::format("row step {:.6g} s / record period {:.6g} s", step, rec.period_s)};
+  }
+  return {rec.average, fmt::format("assumed frames of the record's N = {} (no t column)", rec.average)};
+}
+
+/// The sigma of each position's mean reading from the noise record's sweep.
+PositionSigma record_sigmas(const std::vector<CheckPosition>& checks, const CheckNoiseModel& noise,
+                            const std::string& file) {
+  PositionSigma out;
+  const NoiseReport& rec = *noise.record;
+  const auto [row_samples, row_how] = row_samples_of(checks, noise, rec);
   // A position's mean of n raw samples whose sd falls outside the noise sd's
   // range (or n beyond 64 bits): the option's error when --row-samples set
   // row_samples, else the check file's (its rows' time step).
@@ -123,6 +134,13 @@ PositionSigma position_sigmas(const std::vector<CheckPosition>& checks, const Ch
   out.note = fmt::format("noise record {}: raw samples per check row {} ({}); {}{}", rec.source, row_samples, row_how,
                          per_n, rec.mag ? "" : "; magnetometer noise-free (the record has none)");
   return out;
+}
+
+PositionSigma position_sigmas(const std::vector<CheckPosition>& checks, const CheckNoiseModel& noise,
+                              const std::string& file) {
+  if (noise.sigma.has_value() == noise.record.has_value())
+    throw ParameterError("noise", "give exactly one of a sigma and a noise record for the noise limit");
+  return noise.sigma ? given_sigmas(checks, noise) : record_sigmas(checks, noise, file);
 }
 
 ErrorStats stats_of(const std::vector<double>& abs_values) {
@@ -169,6 +187,201 @@ MethodEvaluation evaluate_methods(const CalibrationTable& table, const std::vect
   return out;
 }
 
+namespace {
+
+// The steps of evaluate_checks: each position corrected by every method,
+// its noise limits, the bands and their statistics.
+
+/// One method's correction of a check position, or the DataError of a
+/// reading without direction, toolface or azimuth.
+CorrectedReading checked_correction(const Corrector& corrector, const CheckPosition& c, const std::string& file) {
+  auto corr = corrector.correct_reading(c.G, c.B);
+  if (!corr)
+    throw DataError(file, c.line, fmt::format("check station '{}': gravity reading has no direction", c.station));
+  const StationAngles<double>& s = corr->angles;
+  if (!s.tf_rad)
+    throw DataError(file, c.line, fmt::format("check station '{}' has no toolface (vertical reading)", c.station));
+  if (!s.azi_rad)
+    throw DataError(file, c.line,
+                    fmt::format("check station '{}' has no azimuth (no magnetic field reading, or no horizontal "
+                                "part of it)",
+                                c.station));
+  return *corr;
+}
+
+/// A position's raw angles (those of the first method's correction: the
+/// same reading) against its set values.
+void set_raw_angles(CheckResult& r, const CheckPosition& c, const StationAngles<double>& s) {
+  r.station = c.station;
+  r.inc_deg = rad_to_deg(s.inc_rad);
+  r.set_inc_deg = c.set_inc_deg;
+  r.set_tf_deg = c.set_tf_deg;
+  r.set_azi_deg = c.set_azi_deg;
+  r.tf_deg = rad_to_deg(*s.tf_rad);
+  r.azi_deg = rad_to_deg(*s.azi_rad);
+  r.dtf_raw_deg = wrap_180(r.tf_deg - c.set_tf_deg);
+  r.dazi_raw_deg = wrap_180(r.azi_deg - c.set_azi_deg);
+}
+
+/// One method's corrected angles against the set values.
+MethodResult method_result(const CorrectedReading& corr, const CheckPosition& c, double raw_azi_deg) {
+  MethodResult m;
+  m.tf_corr_deg = rad_to_deg(*corr.tf_corr_rad);
+  // Eq. (3) may lose the azimuth at the corrected toolface alone (the field's
+  // horizontal part vanishes there): the raw azimuth then stands.
+  m.azi_corr_deg = corr.azi_corr_rad ? rad_to_deg(*corr.azi_corr_rad) : raw_azi_deg;
+  m.dtf_corr_deg = wrap_180(m.tf_corr_deg - c.set_tf_deg);
+  m.dazi_corr_deg = wrap_180(m.azi_corr_deg - c.set_azi_deg);
+  m.flags = corr.flags;
+  return m;
+}
+
+/// A position corrected by every corrector, in their order.
+CheckResult correct_position(const CheckPosition& c, const std::vector<NamedCorrector>& correctors,
+                             const std::string& file) {
+  CheckResult r;
+  for (std::size_t mi = 0; mi < correctors.size(); ++mi) {
+    const CorrectedReading corr = checked_correction(*correctors[mi].corrector, c, file);
+    if (mi == 0) set_raw_angles(r, c, corr.angles);
+    r.methods.push_back(method_result(corr, c, r.azi_deg));
+  }
+  return r;
+}
+
+/// The noise limit from the clean reading: noisy minus noise-free angles.
+void add_clean_limit(CheckResult& r, const CheckPosition& c, const std::string& file) {
+  const auto s = station_angles(*c.G_clean, std::optional<Vec3<double>>(*c.B_clean));
+  if (!s || !s->tf_rad || !s->azi_rad)
+    throw DataError(file, c.line,
+                    fmt::format("check station '{}': the clean reading has no toolface or azimuth", c.station));
+  r.dtf_clean_deg = wrap_180(r.tf_deg - rad_to_deg(*s->tf_rad));
+  r.dazi_clean_deg = wrap_180(r.azi_deg - rad_to_deg(*s->azi_rad));
+}
+
+/// The noise limit from the model, at the position's measured (noise-free
+/// estimate) inclination, toolface, azimuth and dip; position `ci` of `sig`.
+void add_model_limit(CheckResult& r, const CheckPosition& c, const PositionSigma& sig, std::size_t ci,
+                     const CheckNoiseModel& noise) {
+  const auto g = normalized(c.G);
+  const auto s = station_angles(c.G, std::optional<Vec3<double>>(c.B));
+  const Vec3<double>& sa = sig.accel[ci];
+  // Toolface = atan2(x, y): u = y (sd sy), v = x (sd sx).
+  const AngleSpread tf = projected_normal_spread(g->y, g->x, sa.y, sa.x);
+  r.tf_limit_model_deg = rad_to_deg(tf.mean_abs_rad);
+  ModelOptions mo;
+  mo.sigma = sa;
+  mo.mag_sigma = sig.mag[ci];
+  mo.samples = noise.mc_samples;
+  mo.seed = noise.seed;
+  mo.threads = 1;
+  mo.azi_deg = rad_to_deg(*s->azi_rad);
+  mo.dip_deg = rad_to_deg(*s->dip_rad);
+  const ModelRow row = monte_carlo_point(mo, s->inc_rad, *s->tf_rad, ci);
+  r.azi_limit_model_deg = rad_to_deg(row.sigma_azi_rad) * mean_abs_normal_factor();
+  r.samples = sig.samples[ci];
+}
+
+/// A band's name ("tilt N", or empty for an inclination range) and its positions.
+using BandGroup = std::pair<std::string, std::vector<std::size_t>>;
+
+/// The bands: by `tilt` when every position has one, else a new band where
+/// the inclination falls below the band's first by more than 25 %; each
+/// band's positions and the bands in descending inclination.
+std::vector<BandGroup> band_groups(const std::vector<CheckResult>& positions,
+                                   const std::vector<std::optional<long long>>& tilt_of) {
+  std::vector<std::size_t> order(positions.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return positions[a].inc_deg > positions[b].inc_deg; });
+  std::vector<BandGroup> groups;
+  const bool by_tilt =
+      !positions.empty() && std::all_of(tilt_of.begin(), tilt_of.end(), [](auto& t) { return t.has_value(); });
+  if (by_tilt) {
+    std::map<long long, std::vector<std::size_t>> m;
+    for (std::size_t i : order) m[*tilt_of[i]].push_back(i);
+    for (auto& [t, v] : m) groups.push_back({fmt::format("tilt {}", t), v});
+    std::sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) {
+      return positions[a.second.front()].inc_deg > positions[b.second.front()].inc_deg;
+    });
+  } else {
+    for (std::size_t i : order) {
+      if (groups.empty() || positions[groups.back().second.front()].inc_deg > 1.25 * positions[i].inc_deg)
+        groups.push_back({"", {}});
+      groups.back().second.push_back(i);
+    }
+  }
+  return groups;
+}
+
+/// A band's raw errors, inclination and noise limits (no method yet);
+/// `with_model`: the positions have the model's limit.
+BandStats raw_band(const std::vector<CheckResult>& positions, const BandGroup& group, bool has_clean, bool with_model) {
+  const auto& [name, idx] = group;
+  BandStats b;
+  b.n = idx.size();
+  double lo = 1e300, hi = 0;
+  std::vector<double> tf_raw, azi_raw, tf_clean, azi_clean, tf_model, azi_model;
+  for (std::size_t i : idx) {
+    const auto& r = positions[i];
+    b.inc_mean_deg += r.inc_deg;
+    lo = std::min(lo, r.inc_deg);
+    hi = std::max(hi, r.inc_deg);
+    tf_raw.push_back(std::abs(r.dtf_raw_deg));
+    azi_raw.push_back(std::abs(r.dazi_raw_deg));
+    if (r.dtf_clean_deg) {
+      tf_clean.push_back(std::abs(*r.dtf_clean_deg));
+      azi_clean.push_back(std::abs(*r.dazi_clean_deg));
+    }
+    if (r.tf_limit_model_deg) {
+      tf_model.push_back(*r.tf_limit_model_deg);
+      azi_model.push_back(*r.azi_limit_model_deg);
+    }
+  }
+  b.inc_mean_deg /= static_cast<double>(b.n);
+  const ErrorStats tr = stats_of(tf_raw), ar = stats_of(azi_raw);
+  b.tf_raw_mean = tr.mean;
+  b.tf_raw_max = tr.max;
+  b.azi_raw_mean = ar.mean;
+  b.azi_raw_max = ar.max;
+  if (has_clean) {
+    b.tf_limit_clean = stats_of(tf_clean);
+    b.azi_limit_clean = stats_of(azi_clean);
+    b.tf_limit_mean = b.tf_limit_clean->mean;
+    b.azi_limit_mean = b.azi_limit_clean->mean;
+  }
+  if (with_model) {
+    b.tf_limit_model_mean = stats_of(tf_model).mean;
+    b.azi_limit_model_mean = stats_of(azi_model).mean;
+    if (!has_clean) {
+      b.tf_limit_mean = b.tf_limit_model_mean;
+      b.azi_limit_mean = b.azi_limit_model_mean;
+    }
+  }
+  b.band = name.empty() ? fmt::format("{:.3g}-{:.3g} deg", lo, hi) : name;
+  return b;
+}
+
+/// Method `mi` (named `method`) in band `b` of the positions `idx`.
+MethodBand method_band(const std::vector<CheckResult>& positions, const std::vector<std::size_t>& idx, std::size_t mi,
+                       const std::string& method, const BandStats& b) {
+  std::vector<double> tf, azi;
+  for (std::size_t i : idx) {
+    tf.push_back(std::abs(positions[i].methods[mi].dtf_corr_deg));
+    azi.push_back(std::abs(positions[i].methods[mi].dazi_corr_deg));
+  }
+  MethodBand mb;
+  mb.method = method;
+  mb.tf = stats_of(tf);
+  mb.azi = stats_of(azi);
+  mb.tf_ratio = mb.tf.mean > 0 ? b.tf_raw_mean / mb.tf.mean : 0;
+  mb.azi_ratio = mb.azi.mean > 0 ? b.azi_raw_mean / mb.azi.mean : 0;
+  mb.tf_to_limit = ratio(mb.tf.mean, b.tf_limit_mean);
+  mb.azi_to_limit = ratio(mb.azi.mean, b.azi_limit_mean);
+  return mb;
+}
+
+}  // namespace
+
 Evaluation evaluate_checks(const std::vector<CheckPosition>& checks, const std::vector<NamedCorrector>& correctors,
                            const std::string& file, const std::optional<CheckNoiseModel>& noise) {
   if (correctors.empty() ||
@@ -187,169 +400,16 @@ Evaluation evaluate_checks(const std::vector<CheckPosition>& checks, const std::
   std::vector<std::optional<long long>> tilt_of;
   for (std::size_t ci = 0; ci < checks.size(); ++ci) {
     const CheckPosition& c = checks[ci];
-    CheckResult r;
-    for (std::size_t mi = 0; mi < correctors.size(); ++mi) {
-      const auto corr = correctors[mi].corrector->correct_reading(c.G, c.B);
-      if (!corr)
-        throw DataError(file, c.line, fmt::format("check station '{}': gravity reading has no direction", c.station));
-      const StationAngles<double>& s = corr->angles;
-      if (!s.tf_rad)
-        throw DataError(file, c.line, fmt::format("check station '{}' has no toolface (vertical reading)", c.station));
-      if (!s.azi_rad)
-        throw DataError(file, c.line,
-                        fmt::format("check station '{}' has no azimuth (no magnetic field reading, or no horizontal "
-                                    "part of it)",
-                                    c.station));
-      if (mi == 0) {
-        r.station = c.station;
-        r.inc_deg = rad_to_deg(s.inc_rad);
-        r.set_inc_deg = c.set_inc_deg;
-        r.set_tf_deg = c.set_tf_deg;
-        r.set_azi_deg = c.set_azi_deg;
-        r.tf_deg = rad_to_deg(*s.tf_rad);
-        r.azi_deg = rad_to_deg(*s.azi_rad);
-        r.dtf_raw_deg = wrap_180(r.tf_deg - c.set_tf_deg);
-        r.dazi_raw_deg = wrap_180(r.azi_deg - c.set_azi_deg);
-      }
-      MethodResult m;
-      m.tf_corr_deg = rad_to_deg(*corr->tf_corr_rad);
-      // Eq. (3) may lose the azimuth at the corrected toolface alone (the field's
-      // horizontal part vanishes there): the raw azimuth then stands.
-      m.azi_corr_deg = corr->azi_corr_rad ? rad_to_deg(*corr->azi_corr_rad) : r.azi_deg;
-      m.dtf_corr_deg = wrap_180(m.tf_corr_deg - c.set_tf_deg);
-      m.dazi_corr_deg = wrap_180(m.azi_corr_deg - c.set_azi_deg);
-      m.flags = corr->flags;
-      r.methods.push_back(m);
-    }
-    const MethodResult& m0 = r.methods.front();
-    r.tf_corr_deg = m0.tf_corr_deg;
-    r.azi_corr_deg = m0.azi_corr_deg;
-    r.dtf_corr_deg = m0.dtf_corr_deg;
-    r.dazi_corr_deg = m0.dazi_corr_deg;
-    r.flags = m0.flags;
-
-    // The noise limit from the clean reading: noisy minus noise-free angles.
-    if (ev.has_clean) {
-      const auto s = station_angles(*c.G_clean, std::optional<Vec3<double>>(*c.B_clean));
-      if (!s || !s->tf_rad || !s->azi_rad)
-        throw DataError(file, c.line,
-                        fmt::format("check station '{}': the clean reading has no toolface or azimuth", c.station));
-      r.dtf_clean_deg = wrap_180(r.tf_deg - rad_to_deg(*s->tf_rad));
-      r.dazi_clean_deg = wrap_180(r.azi_deg - rad_to_deg(*s->azi_rad));
-    }
-    // The noise limit from the model, at the position's measured (noise-free
-    // estimate) inclination, toolface, azimuth and dip.
-    if (sig) {
-      const auto g = normalized(c.G);
-      const auto s = station_angles(c.G, std::optional<Vec3<double>>(c.B));
-      const Vec3<double>& sa = sig->accel[ci];
-      // Toolface = atan2(x, y): u = y (sd sy), v = x (sd sx).
-      const AngleSpread tf = projected_normal_spread(g->y, g->x, sa.y, sa.x);
-      r.tf_limit_model_deg = rad_to_deg(tf.mean_abs_rad);
-      ModelOptions mo;
-      mo.sigma = sa;
-      mo.mag_sigma = sig->mag[ci];
-      mo.samples = noise->mc_samples;
-      mo.seed = noise->seed;
-      mo.threads = 1;
-      mo.azi_deg = rad_to_deg(*s->azi_rad);
-      mo.dip_deg = rad_to_deg(*s->dip_rad);
-      const ModelRow row = monte_carlo_point(mo, s->inc_rad, *s->tf_rad, ci);
-      r.azi_limit_model_deg = rad_to_deg(row.sigma_azi_rad) * mean_abs_normal_factor();
-      r.samples = sig->samples[ci];
-    }
+    CheckResult r = correct_position(c, correctors, file);
+    if (ev.has_clean) add_clean_limit(r, c, file);
+    if (sig) add_model_limit(r, c, *sig, ci, *noise);
     ev.positions.push_back(std::move(r));
     tilt_of.push_back(c.tilt);
   }
-  // Bands.
-  std::vector<std::size_t> order(ev.positions.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return ev.positions[a].inc_deg > ev.positions[b].inc_deg; });
-  std::vector<std::pair<std::string, std::vector<std::size_t>>> groups;
-  const bool by_tilt =
-      !checks.empty() && std::all_of(tilt_of.begin(), tilt_of.end(), [](auto& t) { return t.has_value(); });
-  if (by_tilt) {
-    std::map<long long, std::vector<std::size_t>> m;
-    for (std::size_t i : order) m[*tilt_of[i]].push_back(i);
-    for (auto& [t, v] : m) groups.push_back({fmt::format("tilt {}", t), v});
-    std::sort(groups.begin(), groups.end(), [&](const auto& a, const auto& b) {
-      return ev.positions[a.second.front()].inc_deg > ev.positions[b.second.front()].inc_deg;
-    });
-  } else {
-    for (std::size_t i : order) {
-      if (groups.empty() || ev.positions[groups.back().second.front()].inc_deg > 1.25 * ev.positions[i].inc_deg)
-        groups.push_back({"", {}});
-      groups.back().second.push_back(i);
-    }
-  }
-  for (auto& [name, idx] : groups) {
-    BandStats b;
-    b.n = idx.size();
-    double lo = 1e300, hi = 0;
-    std::vector<double> tf_raw, azi_raw, tf_clean, azi_clean, tf_model, azi_model;
-    for (std::size_t i : idx) {
-      const auto& r = ev.positions[i];
-      b.inc_mean_deg += r.inc_deg;
-      lo = std::min(lo, r.inc_deg);
-      hi = std::max(hi, r.inc_deg);
-      tf_raw.push_back(std::abs(r.dtf_raw_deg));
-      azi_raw.push_back(std::abs(r.dazi_raw_deg));
-      if (r.dtf_clean_deg) {
-        tf_clean.push_back(std::abs(*r.dtf_clean_deg));
-        azi_clean.push_back(std::abs(*r.dazi_clean_deg));
-      }
-      if (r.tf_limit_model_deg) {
-        tf_model.push_back(*r.tf_limit_model_deg);
-        azi_model.push_back(*r.azi_limit_model_deg);
-      }
-    }
-    b.inc_mean_deg /= static_cast<double>(b.n);
-    const ErrorStats tr = stats_of(tf_raw), ar = stats_of(azi_raw);
-    b.tf_raw_mean = tr.mean;
-    b.tf_raw_max = tr.max;
-    b.azi_raw_mean = ar.mean;
-    b.azi_raw_max = ar.max;
-    if (ev.has_clean) {
-      b.tf_limit_clean = stats_of(tf_clean);
-      b.azi_limit_clean = stats_of(azi_clean);
-      b.tf_limit_mean = b.tf_limit_clean->mean;
-      b.azi_limit_mean = b.azi_limit_clean->mean;
-    }
-    if (sig) {
-      b.tf_limit_model_mean = stats_of(tf_model).mean;
-      b.azi_limit_model_mean = stats_of(azi_model).mean;
-      if (!ev.has_clean) {
-        b.tf_limit_mean = b.tf_limit_model_mean;
-        b.azi_limit_mean = b.azi_limit_model_mean;
-      }
-    }
-    for (std::size_t mi = 0; mi < correctors.size(); ++mi) {
-      std::vector<double> tf, azi;
-      for (std::size_t i : idx) {
-        tf.push_back(std::abs(ev.positions[i].methods[mi].dtf_corr_deg));
-        azi.push_back(std::abs(ev.positions[i].methods[mi].dazi_corr_deg));
-      }
-      MethodBand mb;
-      mb.method = correctors[mi].method;
-      mb.tf = stats_of(tf);
-      mb.azi = stats_of(azi);
-      mb.tf_ratio = mb.tf.mean > 0 ? b.tf_raw_mean / mb.tf.mean : 0;
-      mb.azi_ratio = mb.azi.mean > 0 ? b.azi_raw_mean / mb.azi.mean : 0;
-      mb.tf_to_limit = ratio(mb.tf.mean, b.tf_limit_mean);
-      mb.azi_to_limit = ratio(mb.azi.mean, b.azi_limit_mean);
-      b.methods.push_back(mb);
-    }
-    const MethodBand& m0 = b.methods.front();
-    b.tf_corr_mean = m0.tf.mean;
-    b.tf_corr_max = m0.tf.max;
-    b.azi_corr_mean = m0.azi.mean;
-    b.azi_corr_max = m0.azi.max;
-    b.tf_ratio = m0.tf_ratio;
-    b.azi_ratio = m0.azi_ratio;
-    b.tf_to_limit = m0.tf_to_limit;
-    b.azi_to_limit = m0.azi_to_limit;
-    b.band = name.empty() ? fmt::format("{:.3g}-{:.3g} deg", lo, hi) : name;
+  for (const BandGroup& group : band_groups(ev.positions, tilt_of)) {
+    BandStats b = raw_band(ev.positions, group, ev.has_clean, sig.has_value());
+    for (std::size_t mi = 0; mi < correctors.size(); ++mi)
+      b.methods.push_back(method_band(ev.positions, group.second, mi, ev.methods[mi], b));
     ev.bands.push_back(std::move(b));
   }
   return ev;

@@ -612,7 +612,7 @@ Figure toolface_gain_figure(const Evaluation& ev) {
     std::vector<Point> pts;
     for (const auto& p : ev.positions)
       if (std::abs(std::log(p.inc_deg / b.inc_mean_deg)) < 0.2)
-        pts.push_back({p.set_tf_deg, std::abs(p.dtf_raw_deg), std::abs(p.dtf_corr_deg),
+        pts.push_back({p.set_tf_deg, std::abs(p.dtf_raw_deg), std::abs(p.first().dtf_corr_deg),
                        p.dtf_clean_deg ? std::optional<double>(std::abs(*p.dtf_clean_deg)) : std::nullopt});
     std::sort(pts.begin(), pts.end(), [](const Point& a, const Point& c) { return a.tf < c.tf; });
     Series raw{"raw", {}, {}, Style::points}, cor{"corrected", {}, {}, Style::points},
@@ -633,9 +633,10 @@ Figure toolface_gain_figure(const Evaluation& ev) {
     xa.tick_step = 90;
     std::vector<Series> series{raw, cor};
     if (!lim.x.empty()) series.push_back(lim);
-    const std::string title = b.tf_to_limit ? fmt::format("<inc> = {:.2f} deg: {:.2f}x, {:.2f}x the noise limit",
-                                                          b.inc_mean_deg, b.tf_ratio, *b.tf_to_limit)
-                                            : fmt::format("<inc> = {:.2f} deg: {:.2f}x", b.inc_mean_deg, b.tf_ratio);
+    const MethodBand& m0 = b.first();
+    const std::string title = m0.tf_to_limit ? fmt::format("<inc> = {:.2f} deg: {:.2f}x, {:.2f}x the noise limit",
+                                                           b.inc_mean_deg, m0.tf_ratio, *m0.tf_to_limit)
+                                             : fmt::format("<inc> = {:.2f} deg: {:.2f}x", b.inc_mean_deg, m0.tf_ratio);
     Panel p = panel(title, xa, axis("|dphi| (deg)"), series);
     if (b.tf_limit_model_mean) p.y_marks.push_back({*b.tf_limit_model_mean, "noise limit, model mean"});
     if (!panels.empty()) p.legend = report::Legend::none;
@@ -667,7 +668,7 @@ Figure azimuth_gain_figure(const Evaluation& ev) {
       auto& a = band[k];
       a[0] += p->inc_deg;
       a[1] += std::abs(p->dazi_raw_deg);
-      a[2] += std::abs(p->dazi_corr_deg);
+      a[2] += std::abs(p->first().dazi_corr_deg);
       a[3] += 1;
       if (p->dazi_clean_deg) {
         a[4] += std::abs(*p->dazi_clean_deg);
@@ -738,12 +739,14 @@ report::Table band_table(const Evaluation& ev, InterpolationMethod method) {
   const auto opt = [](const std::optional<double>& v) { return v ? num(*v) : std::string("-"); };
   const auto times = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}", *v) : std::string("-"); };
   const auto mean = [](const std::optional<ErrorStats>& s) { return s ? num(s->mean) : std::string("-"); };
-  for (const auto& b : ev.bands)
+  for (const auto& b : ev.bands) {
+    const MethodBand& m0 = b.first();
     t.rows.push_back({b.band, std::to_string(b.n), fmt::format("{:.3f}", b.inc_mean_deg), num(b.tf_raw_mean),
-                      num(b.tf_raw_max), num(b.tf_corr_mean), num(b.tf_corr_max), fmt::format("{:.2f}", b.tf_ratio),
-                      mean(b.tf_limit_clean), opt(b.tf_limit_model_mean), times(b.tf_to_limit), num(b.azi_raw_mean),
-                      num(b.azi_raw_max), num(b.azi_corr_mean), num(b.azi_corr_max), fmt::format("{:.2f}", b.azi_ratio),
-                      mean(b.azi_limit_clean), opt(b.azi_limit_model_mean), times(b.azi_to_limit)});
+                      num(b.tf_raw_max), num(m0.tf.mean), num(m0.tf.max), fmt::format("{:.2f}", m0.tf_ratio),
+                      mean(b.tf_limit_clean), opt(b.tf_limit_model_mean), times(m0.tf_to_limit), num(b.azi_raw_mean),
+                      num(b.azi_raw_max), num(m0.azi.mean), num(m0.azi.max), fmt::format("{:.2f}", m0.azi_ratio),
+                      mean(b.azi_limit_clean), opt(b.azi_limit_model_mean), times(m0.azi_to_limit)});
+  }
   t.note = fmt::format(
       "Noise limit: the mean |error| a perfect correction would leave (the check readings' own noise): 'clean' "
       "from the check file's noise-free readings (simulated files), 'model' from the noise model at each position's "
@@ -905,11 +908,13 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
                                  options.method ? ""
                                                 : (table.default_method ? " (the table's recorded default)"
                                                                         : " (spline: the table records no default)"))});
-  for (const auto& b : ev.bands)
+  for (const auto& b : ev.bands) {
+    const MethodBand& m0 = b.first();
     r.facts.push_back({fmt::format("gain at {:.2f} deg (toolface / azimuth)", b.inc_mean_deg),
-                       b.tf_to_limit ? fmt::format("{:.2f}x / {:.2f}x; toolface {:.2f}x the noise limit", b.tf_ratio,
-                                                   b.azi_ratio, *b.tf_to_limit)
-                                     : fmt::format("{:.2f}x / {:.2f}x", b.tf_ratio, b.azi_ratio)});
+                       m0.tf_to_limit ? fmt::format("{:.2f}x / {:.2f}x; toolface {:.2f}x the noise limit", m0.tf_ratio,
+                                                    m0.azi_ratio, *m0.tf_to_limit)
+                                      : fmt::format("{:.2f}x / {:.2f}x", m0.tf_ratio, m0.azi_ratio)});
+  }
 
   report::Section noise_sec;
   noise_sec.heading = "Noise of the primary converters and its propagation";

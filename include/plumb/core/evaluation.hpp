@@ -91,11 +91,12 @@ struct MethodResult {
 struct CheckResult {
   std::string station;
   double inc_deg = 0, set_inc_deg = 0, set_tf_deg = 0, set_azi_deg = 0;
-  double tf_deg = 0, tf_corr_deg = 0, azi_deg = 0, azi_corr_deg = 0;
-  double dtf_raw_deg = 0, dtf_corr_deg = 0, dazi_raw_deg = 0, dazi_corr_deg = 0;  ///< wrapped, computed - set
-  unsigned flags = 0;                                                             ///< CorrectionFlag bits
-  /// Every method evaluated, in the order given; the fields above hold the first.
+  double tf_deg = 0, azi_deg = 0;            ///< computed, raw
+  double dtf_raw_deg = 0, dazi_raw_deg = 0;  ///< wrapped, computed - set
+  /// Every method evaluated, in the order given; at least one.
   std::vector<MethodResult> methods;
+  /// The first method's correction (the main one).
+  const MethodResult& first() const { return methods.front(); }
   /// The noise: noisy minus clean reading, wrapped, deg (clean columns only).
   std::optional<double> dtf_clean_deg, dazi_clean_deg;
   /// Expected |error| of a perfect correction from the noise model, deg (with a CheckNoiseModel).
@@ -120,17 +121,17 @@ struct BandStats {
   std::string band;  ///< "tilt N" or the inclination range
   std::size_t n = 0;
   double inc_mean_deg = 0;
-  double tf_raw_mean = 0, tf_raw_max = 0, tf_corr_mean = 0, tf_corr_max = 0;      ///< |dphi|, deg
-  double azi_raw_mean = 0, azi_raw_max = 0, azi_corr_mean = 0, azi_corr_max = 0;  ///< |dalpha|, deg
-  double tf_ratio = 0, azi_ratio = 0;                                             ///< raw mean / corrected mean
-  std::vector<MethodBand> methods;  ///< every method; the corr fields above are the first's
+  double tf_raw_mean = 0, tf_raw_max = 0;    ///< |dphi| raw, deg
+  double azi_raw_mean = 0, azi_raw_max = 0;  ///< |dalpha| raw, deg
+  std::vector<MethodBand> methods;           ///< every method, in the evaluation's order; at least one
+  /// The first method's errors (the main one).
+  const MethodBand& first() const { return methods.front(); }
   /// The noise limit from the clean readings (|dtf_clean|, |dazi_clean|).
   std::optional<ErrorStats> tf_limit_clean, azi_limit_clean;
   /// The noise limit from the noise model: mean expected |error|.
   std::optional<double> tf_limit_model_mean, azi_limit_model_mean;
   /// The limit the ratios use: the clean readings' when known, else the model's.
   std::optional<double> tf_limit_mean, azi_limit_mean;
-  std::optional<double> tf_to_limit, azi_to_limit;  ///< the first method's corrected mean / limit
 };
 
 struct Evaluation {
