@@ -43,9 +43,11 @@ add_library(plumb_core STATIC
 add_library(plumb_io STATIC
   io/block_stream.cpp
   io/check_file.cpp
+  io/check_results_file.cpp
   io/csv.cpp
   io/csv_blocks.cpp
   io/digest.cpp
+  io/evaluation_file.cpp
   io/frames.cpp
   io/input_file.cpp
   io/json_reader.cpp

@@ -14,9 +14,13 @@
 #include <string>
 
 #include <plumb/core/calibration_table.hpp>
+#include <plumb/core/correction_flags.hpp>
 #include <plumb/core/error.hpp>
+#include <plumb/core/evaluation.hpp>
 #include <plumb/core/model_run.hpp>
 #include <plumb/core/noise.hpp>
+#include <plumb/io/check_results_file.hpp>
+#include <plumb/io/evaluation_file.hpp>
 #include <plumb/io/model_run_file.hpp>
 #include <plumb/io/noise_file.hpp>
 #include <plumb/io/table_file.hpp>
@@ -345,6 +349,233 @@ TEST(ModelFile, UnknownMethodIsAParameterError) {
     EXPECT_EQ(e.parameter(), "method");
     EXPECT_STREQ(e.what(), "the noise model is mc, analytic or both, got 'exact'");
   }
+}
+
+// ---------------------------------------------------------------- evaluation
+
+/// An evaluation of two methods over two bands, with numbers that need all
+/// 17 digits, unknown values and an accepted edit: what evaluate writes.
+EvaluationSummary sample_evaluation(bool with_noise) {
+  EvaluationSummary s;
+  s.table = "table \"1\".json";
+  s.check = "check.csv";
+  s.accepted_edit = with_noise ? "the table was edited by hand" : "";
+  Evaluation& ev = s.evaluation;
+  ev.methods = {"model", "spline"};
+  ev.has_clean = with_noise;
+  if (with_noise) ev.noise_model_note = "noise record n.json: raw samples per check row 100 (given)";
+  for (int i = 0; i < 2; ++i) {
+    BandStats b;
+    b.band = i ? "0.2-0.3 deg" : "tilt 0";
+    b.n = 48 + i;
+    b.inc_mean_deg = 7.0201306460430795 / (i + 1);
+    b.tf_raw_mean = 0.1 + 0.2;
+    b.tf_raw_max = 1.0 / 3.0;
+    b.azi_raw_mean = 5e-324;
+    b.azi_raw_max = 179.99999999999997;
+    if (with_noise) {
+      b.tf_limit_clean = ErrorStats{0.050417453696063284, 0.1463155126027118};
+      b.azi_limit_clean = ErrorStats{0.05268160980434988, 0.17899831826372292};
+      b.tf_limit_model_mean = 0.046518687815848815;
+      b.azi_limit_model_mean = 0.0493688538214772;
+      b.tf_limit_mean = b.tf_limit_clean->mean;
+      b.azi_limit_mean = b.azi_limit_clean->mean;
+    }
+    for (const auto& name : ev.methods) {
+      MethodBand m;
+      m.method = name;
+      m.tf = {0.07912296180975309 * (name == "model" ? 0.5 : 1.0), 0.2532792355681295};
+      m.azi = {0.0, 0.30513334987003304};
+      m.tf_ratio = b.tf_raw_mean / m.tf.mean;
+      m.azi_ratio = 0;
+      if (with_noise) m.tf_to_limit = m.tf.mean / *b.tf_limit_mean;
+      b.methods.push_back(m);
+    }
+    ev.bands.push_back(b);
+  }
+  return s;
+}
+
+bool same_evaluation(const Evaluation& a, const Evaluation& b) {
+  const auto same_stats = [](const ErrorStats& x, const ErrorStats& y) { return x.mean == y.mean && x.max == y.max; };
+  const auto same_optional = [&](const std::optional<ErrorStats>& x, const std::optional<ErrorStats>& y) {
+    return x.has_value() == y.has_value() && (!x || same_stats(*x, *y));
+  };
+  if (a.methods != b.methods || a.has_clean != b.has_clean || a.noise_model_note != b.noise_model_note ||
+      a.bands.size() != b.bands.size())
+    return false;
+  for (std::size_t i = 0; i < a.bands.size(); ++i) {
+    const BandStats &x = a.bands[i], &y = b.bands[i];
+    if (x.band != y.band || x.n != y.n || x.inc_mean_deg != y.inc_mean_deg || x.tf_raw_mean != y.tf_raw_mean ||
+        x.tf_raw_max != y.tf_raw_max || x.azi_raw_mean != y.azi_raw_mean || x.azi_raw_max != y.azi_raw_max ||
+        !same_optional(x.tf_limit_clean, y.tf_limit_clean) || !same_optional(x.azi_limit_clean, y.azi_limit_clean) ||
+        x.tf_limit_model_mean != y.tf_limit_model_mean || x.azi_limit_model_mean != y.azi_limit_model_mean ||
+        x.tf_limit_mean != y.tf_limit_mean || x.azi_limit_mean != y.azi_limit_mean ||
+        x.methods.size() != y.methods.size())
+      return false;
+    for (std::size_t k = 0; k < x.methods.size(); ++k) {
+      const MethodBand &m = x.methods[k], &n = y.methods[k];
+      if (m.method != n.method || !same_stats(m.tf, n.tf) || !same_stats(m.azi, n.azi) || m.tf_ratio != n.tf_ratio ||
+          m.azi_ratio != n.azi_ratio || m.tf_to_limit != n.tf_to_limit || m.azi_to_limit != n.azi_to_limit)
+        return false;
+    }
+  }
+  return true;
+}
+
+TEST(EvaluationFile, RoundTripsExactlyWithAndWithoutTheNoiseLimit) {
+  for (bool with_noise : {true, false}) {
+    const EvaluationSummary s = sample_evaluation(with_noise);
+    const std::string text = evaluation_to_json(s);
+    const EvaluationSummary back = evaluation_from_json(text, "e.json");
+    EXPECT_EQ(back.table, s.table);
+    EXPECT_EQ(back.check, s.check);
+    EXPECT_EQ(back.accepted_edit, s.accepted_edit);
+    EXPECT_TRUE(same_evaluation(back.evaluation, s.evaluation)) << text;
+    EXPECT_EQ(evaluation_to_json(back), text);
+    const json j = json::parse(text);
+    EXPECT_EQ(j["noise_limit"]["from"], with_noise ? "clean" : "none");
+    EXPECT_EQ(j["bands"][0]["tf_corr_mean_deg"], j["bands"][0]["corrected"][0]["tf_mean_deg"]);
+  }
+}
+
+TEST(EvaluationFile, MalformedDocumentNamesFileAndField) {
+  const std::string text = evaluation_to_json(sample_evaluation(true));
+  auto read = [](const std::string& s) { return error_of([&] { (void)evaluation_from_json(s, "e.json"); }); };
+  EXPECT_EQ(read(without(text, "/bands/1/corrected/0/tf_mean_deg")),
+            "e.json: field 'bands[1].corrected[0].tf_mean_deg': missing");
+  EXPECT_EQ(read(without(text, "/noise_limit/model")), "e.json: field 'noise_limit.model': missing");
+  EXPECT_EQ(read(with(text, "/methods/1", "cubic")),
+            "e.json: field 'methods[1]': 'cubic' is not a correction method (spline, triangulation, linear, model)");
+  EXPECT_EQ(read(with(text, "/methods/1", "model")), "e.json: field 'methods[1]': 'model' is given twice");
+  EXPECT_EQ(read(with(text, "/method", "spline")),
+            "e.json: field 'method': expected \"model\", the first of \"methods\", got \"spline\"");
+  EXPECT_EQ(read(with(text, "/bands/0/corrected/1/method", "linear")),
+            "e.json: field 'bands[0].corrected[1].method': expected \"spline\" (the methods' order), got \"linear\"");
+  EXPECT_EQ(read(with(text, "/bands/0/corrected", json::array())),
+            "e.json: field 'bands[0].corrected': expected 2 elements, got 0");
+  EXPECT_EQ(read(with(text, "/bands/0/tf_corr_mean_deg", 0.5)),
+            "e.json: field 'bands[0].tf_corr_mean_deg': not the first method's value (0.039561480904876545 in "
+            "corrected[0])");
+  EXPECT_EQ(read(with(text, "/bands/1/tf_raw_max_deg", 181.0)),
+            "e.json: field 'bands[1].tf_raw_max_deg': 181 is outside [0, 180]: a mean or largest |error| in degrees");
+  EXPECT_EQ(read(with(text, "/bands/1/corrected/1/tf_ratio", -1.0)),
+            "e.json: field 'bands[1].corrected[1].tf_ratio': a ratio of mean |errors| is >= 0, got -1");
+  EXPECT_EQ(read(with(text, "/bands/0/n", 0)), "e.json: field 'bands[0].n': a band has at least one position, got 0");
+  EXPECT_EQ(read(with(text, "/bands/0/tf_limit_clean_max_deg", nullptr)),
+            "e.json: field 'bands[0].tf_limit_clean_max_deg': null beside a number in tf_limit_clean_mean_deg and "
+            "tf_limit_clean_max_deg: both or neither");
+  EXPECT_EQ(read(with(text, "/noise_limit/from", "model")),
+            "e.json: field 'noise_limit.from': expected \"clean\" (clean_readings true, model given), got \"model\"");
+  EXPECT_EQ(read("[]"), "e.json: not a plumb evaluation: the document is not a JSON object");
+  EXPECT_EQ(read("{\"bands\": [1, 2"),
+            "e.json:1: not valid JSON: parse error at line 1, column 16: syntax error "
+            "while parsing array - unexpected end of input; expected ']'");
+}
+
+/// Positions as evaluate writes them: one method, numbers that need every
+/// digit, unknown limits, a station that must be quoted.
+std::vector<CheckResult> sample_results() {
+  std::vector<CheckResult> out;
+  for (int i = 0; i < 3; ++i) {
+    CheckResult r;
+    r.station = i == 1 ? "#T0, \"R1\"" : "T0R" + std::to_string(i);
+    r.inc_deg = 7.0201306460430795 + i;
+    r.set_inc_deg = 7;
+    r.set_tf_deg = 30.0 * i;
+    r.set_azi_deg = 45;
+    r.tf_deg = 0.1 + 0.2 + 30.0 * i;
+    r.azi_deg = 45.00000000000001;
+    r.dtf_raw_deg = -0.0;
+    r.dazi_raw_deg = 1.0 / 3.0;
+    MethodResult m;
+    m.tf_corr_deg = 30.0 * i - 1e-17;
+    m.azi_corr_deg = -179.99999999999997;
+    m.dtf_corr_deg = 5e-324;
+    m.dazi_corr_deg = -0.25;
+    m.flags = i == 0 ? 0u : unsigned(CorrectionFlag::corrected) | (i == 2 ? unsigned(CorrectionFlag::dip_off) : 0u);
+    r.methods.push_back(m);
+    if (i != 1) {
+      r.dtf_clean_deg = 0.050417453696063284;
+      r.dazi_clean_deg = -0.05268160980434988;
+    }
+    if (i != 2) {
+      r.tf_limit_model_deg = 0.046518687815848815;
+      r.azi_limit_model_deg = 0.0493688538214772;
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+TEST(CheckResultsFile, RoundTripsExactly) {
+  const auto results = sample_results();
+  for (const std::string warning : {"", "the table was edited by hand"}) {
+    std::ostringstream out;
+    write_check_results(out, results, warning);
+    std::istringstream in(out.str());
+    const auto back = read_check_results(in, "p.csv");
+    ASSERT_EQ(back.size(), results.size());
+    for (std::size_t i = 0; i < back.size(); ++i) {
+      const CheckResult &a = back[i], &b = results[i];
+      EXPECT_EQ(a.station, b.station);
+      for (auto f :
+           {&CheckResult::inc_deg, &CheckResult::set_inc_deg, &CheckResult::set_tf_deg, &CheckResult::set_azi_deg,
+            &CheckResult::tf_deg, &CheckResult::azi_deg, &CheckResult::dtf_raw_deg, &CheckResult::dazi_raw_deg})
+        EXPECT_EQ(std::signbit(a.*f), std::signbit(b.*f)) << i;
+      EXPECT_EQ(a.inc_deg, b.inc_deg);
+      EXPECT_EQ(a.tf_deg, b.tf_deg);
+      EXPECT_EQ(a.dazi_raw_deg, b.dazi_raw_deg);
+      ASSERT_EQ(a.methods.size(), 1u);
+      EXPECT_EQ(a.first().tf_corr_deg, b.first().tf_corr_deg);
+      EXPECT_EQ(a.first().azi_corr_deg, b.first().azi_corr_deg);
+      EXPECT_EQ(a.first().dtf_corr_deg, b.first().dtf_corr_deg);
+      EXPECT_EQ(a.first().dazi_corr_deg, b.first().dazi_corr_deg);
+      EXPECT_EQ(a.first().flags, b.first().flags);
+      EXPECT_EQ(a.dtf_clean_deg, b.dtf_clean_deg);
+      EXPECT_EQ(a.dazi_clean_deg, b.dazi_clean_deg);
+      EXPECT_EQ(a.tf_limit_model_deg, b.tf_limit_model_deg);
+      EXPECT_EQ(a.azi_limit_model_deg, b.azi_limit_model_deg);
+    }
+    std::ostringstream again;
+    write_check_results(again, back, warning);
+    EXPECT_EQ(again.str(), out.str());
+  }
+}
+
+TEST(CheckResultsFile, MalformedFileNamesFileAndLine) {
+  std::ostringstream out;
+  write_check_results(out, sample_results(), "");
+  const std::string text = out.str();
+  auto read = [](const std::string& s) {
+    return error_of([&] {
+      std::istringstream in(s);
+      (void)read_check_results(in, "p.csv");
+    });
+  };
+  const auto replaced = [&](const std::string& from, const std::string& to) {
+    std::string t = text;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+  };
+  EXPECT_EQ(read(replaced("corrected|dip_off", "corrected|tilted")),
+            "p.csv:4: column 'flags': 'corrected|tilted' is not flag words as correct writes them");
+  EXPECT_EQ(read(replaced("corrected|dip_off", "corrected|corrected")),
+            "p.csv:4: column 'flags': 'corrected|corrected' is not flag words as correct writes them");
+  EXPECT_EQ(read(replaced("dazi_clean_deg,", "dazi_clean,")), "p.csv:1: missing required column 'dazi_clean_deg'");
+  EXPECT_EQ(read(replaced(",0.050417453696063284,", ",,")),
+            "p.csv:2: columns 'dtf_clean_deg' and 'dazi_clean_deg': both empty or neither");
+  const std::string e = read(replaced(",45,", ",4x5,"));
+  EXPECT_EQ(e.rfind("p.csv:2: ", 0), 0u) << e;
+  EXPECT_NE(e.find("set_azi"), std::string::npos) << e;
+}
+
+TEST(CorrectionFlagWords, ParseBackWhatTheyWrite) {
+  for (unsigned flags = 0; flags < (1u << correction_flags.size()); ++flags)
+    ASSERT_EQ(parse_correction_flag_words(correction_flag_words(flags)), flags);
+  for (const char* bad : {"|", "corrected|", "|corrected", "Corrected", "corrected||dead_zone", "dead_zone|dead_zone"})
+    EXPECT_FALSE(parse_correction_flag_words(bad).has_value()) << bad;
 }
 
 }  // namespace

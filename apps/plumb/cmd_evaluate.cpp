@@ -9,14 +9,14 @@
 
 #include <iostream>
 #include <memory>
-#include <nlohmann/json.hpp>
 
 #include <plumb/core/cross_validation.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/evaluation.hpp>
 #include <plumb/core/noise.hpp>
 #include <plumb/io/check_file.hpp>
-#include <plumb/io/csv.hpp>
+#include <plumb/io/check_results_file.hpp>
+#include <plumb/io/evaluation_file.hpp>
 #include <plumb/io/noise_file.hpp>
 
 #include "cli_options.hpp"
@@ -35,31 +35,35 @@ struct EvaluateOptions {
   bool json = false, accept_edited_table = false;
 };
 
-nlohmann::json opt_json(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
-
 std::string opt_text(const std::optional<double>& v, const char* fmt_spec) {
   return v ? fmt::format(fmt::runtime(fmt_spec), *v) : std::string("-");
 }
 
-void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
+// The mean of a limit from the clean readings, or "-".
+std::string mean_text(const std::optional<ErrorStats>& s) { return s ? fmt::format("{:.4f}", s->mean) : "-"; }
+
+void check_option_pairs(const EvaluateOptions& o) {
   refuse_json_beside_stdout_output(o.json, o.positions);
   if (!o.noise.empty() && !o.sigma.empty()) throw UsageError("give at most one of --noise and --sigma");
   if (!o.mag_sigma.empty() && o.sigma.empty()) throw UsageError("--mag-sigma goes with --sigma");
   if (o.row_samples && o.noise.empty()) throw UsageError("--row-samples goes with --noise");
-  const AxisMap axes = AxisMap::parse(o.axes);
-  const CalibrationTable table = load_table(o.table, o.accept_edited_table);
-  const std::vector<std::string> methods =
+}
+
+// --method, none twice; without it the table's recorded default.
+std::vector<InterpolationMethod> methods_of(const EvaluateOptions& o, const CalibrationTable& table) {
+  const std::vector<std::string> names =
       o.methods.empty() ? std::vector<std::string>{method_name(recorded_default_method(table))} : o.methods;
   std::vector<InterpolationMethod> parsed;
-  for (std::size_t i = 0; i < methods.size(); ++i) {
-    parsed.push_back(parse_method(methods[i]));
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    parsed.push_back(parse_method(names[i]));
     for (std::size_t k = 0; k < i; ++k)
-      if (parsed[i] == parsed[k]) throw UsageError(fmt::format("--method: '{}' is given twice", methods[i]));
+      if (parsed[i] == parsed[k]) throw UsageError(fmt::format("--method: '{}' is given twice", names[i]));
   }
-  MethodEvaluationOptions eval_options;
-  eval_options.below = parse_extrapolation(o.extrapolate);
-  eval_options.table_file = o.table;
+  return parsed;
+}
 
+// The noise model of --sigma (with --mag-sigma) or --noise (with --row-samples); none without either.
+std::optional<CheckNoiseModel> noise_model_of(const EvaluateOptions& o) {
   std::optional<CheckNoiseModel> noise;
   if (!o.sigma.empty()) {
     noise = CheckNoiseModel{};
@@ -70,128 +74,76 @@ void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
     noise->record = read_noise_file(o.noise);
     noise->row_samples = o.row_samples;
   }
-  Input in(o.input);
-  const auto checks = read_check_positions(in.stream(), in.name(), axes);
-  eval_options.check_file = in.name();
-  eval_options.noise = noise;
-  const Evaluation ev = evaluate_methods(table, parsed, checks, eval_options).evaluation;
-  if (noise && noise->record && !o.row_samples && !checks.empty() && !checks.front().row_step_s)
-    std::cerr << fmt::format(
-        "plumb: note: {} has no t column: each check row is taken as a frame of the noise record's N = {} raw "
-        "samples for the model's noise limit (--row-samples to say otherwise)\n",
-        one_line(in.name()), noise->record->average);
+  return noise;
+}
 
-  if (!o.positions.empty()) {
-    AtomicOutput out(o.positions, outputs);
-    if (!table.accepted_edit.empty()) out.stream() << "# warning: " << one_line(table.accepted_edit) << "\n";
-    csv::write_row(out.stream(),
-                   {"station", "inc_deg", "set_inc", "set_tf", "set_azi", "tf_deg", "tf_corr_deg", "azi_deg",
-                    "azi_corr_deg", "dtf_raw_deg", "dtf_corr_deg", "dazi_raw_deg", "dazi_corr_deg", "flags",
-                    "dtf_clean_deg", "dazi_clean_deg", "tf_limit_model_deg", "azi_limit_model_deg"});
-    const auto cell = [](const std::optional<double>& v) { return v ? csv::format_number(*v) : std::string(); };
-    for (const auto& r : ev.positions) {
-      const MethodResult& m = r.first();
-      std::vector<std::string> f{r.station};
-      for (double v : {r.inc_deg, r.set_inc_deg, r.set_tf_deg, r.set_azi_deg, r.tf_deg, m.tf_corr_deg, r.azi_deg,
-                       m.azi_corr_deg, r.dtf_raw_deg, m.dtf_corr_deg, r.dazi_raw_deg, m.dazi_corr_deg})
-        f.push_back(csv::format_number(v));
-      f.push_back(correction_flag_words(m.flags));
-      for (const auto& v : {r.dtf_clean_deg, r.dazi_clean_deg, r.tf_limit_model_deg, r.azi_limit_model_deg})
-        f.push_back(cell(v));
-      csv::write_row(out.stream(), f);
-    }
-    out.commit();
-    if (o.positions == "-") return;  // the positions are all that standard output carries
-  }
-  const std::string limit_source =
-      ev.has_clean ? "clean readings" : (noise ? "noise model" : "none (no clean readings; give --noise or --sigma)");
-  if (o.json) {
-    nlohmann::json bands = nlohmann::json::array();
-    for (const auto& b : ev.bands) {
-      nlohmann::json corrected = nlohmann::json::array();
-      for (const auto& m : b.methods)
-        corrected.push_back({{"method", m.method},
-                             {"tf_mean_deg", m.tf.mean},
-                             {"tf_max_deg", m.tf.max},
-                             {"tf_ratio", m.tf_ratio},
-                             {"tf_to_limit", opt_json(m.tf_to_limit)},
-                             {"azi_mean_deg", m.azi.mean},
-                             {"azi_max_deg", m.azi.max},
-                             {"azi_ratio", m.azi_ratio},
-                             {"azi_to_limit", opt_json(m.azi_to_limit)}});
-      const auto clean_mean = [](const std::optional<ErrorStats>& s) {
-        return s ? nlohmann::json(s->mean) : nlohmann::json(nullptr);
-      };
-      const auto clean_max = [](const std::optional<ErrorStats>& s) {
-        return s ? nlohmann::json(s->max) : nlohmann::json(nullptr);
-      };
-      bands.push_back({{"band", b.band},
-                       {"n", b.n},
-                       {"inc_mean_deg", b.inc_mean_deg},
-                       {"tf_raw_mean_deg", b.tf_raw_mean},
-                       {"tf_raw_max_deg", b.tf_raw_max},
-                       {"tf_corr_mean_deg", b.first().tf.mean},
-                       {"tf_corr_max_deg", b.first().tf.max},
-                       {"tf_ratio", b.first().tf_ratio},
-                       {"tf_limit_clean_mean_deg", clean_mean(b.tf_limit_clean)},
-                       {"tf_limit_clean_max_deg", clean_max(b.tf_limit_clean)},
-                       {"tf_limit_model_mean_deg", opt_json(b.tf_limit_model_mean)},
-                       {"tf_limit_mean_deg", opt_json(b.tf_limit_mean)},
-                       {"tf_corr_to_limit", opt_json(b.first().tf_to_limit)},
-                       {"azi_raw_mean_deg", b.azi_raw_mean},
-                       {"azi_raw_max_deg", b.azi_raw_max},
-                       {"azi_corr_mean_deg", b.first().azi.mean},
-                       {"azi_corr_max_deg", b.first().azi.max},
-                       {"azi_ratio", b.first().azi_ratio},
-                       {"azi_limit_clean_mean_deg", clean_mean(b.azi_limit_clean)},
-                       {"azi_limit_clean_max_deg", clean_max(b.azi_limit_clean)},
-                       {"azi_limit_model_mean_deg", opt_json(b.azi_limit_model_mean)},
-                       {"azi_limit_mean_deg", opt_json(b.azi_limit_mean)},
-                       {"azi_corr_to_limit", opt_json(b.first().azi_to_limit)},
-                       {"corrected", corrected}});
-    }
-    nlohmann::json summary{
-        {"table", o.table},
-        {"check", o.input},
-        {"method", methods.front()},
-        {"methods", methods},
-        {"noise_limit",
-         {{"from", ev.has_clean ? "clean" : (noise ? "model" : "none")},
-          {"clean_readings", ev.has_clean},
-          {"model", ev.noise_model_note.empty() ? nlohmann::json(nullptr) : nlohmann::json(ev.noise_model_note)}}},
-        {"bands", bands}};
-    if (!table.accepted_edit.empty()) summary["accepted_edit"] = table.accepted_edit;
-    std::cout << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-    return;
-  }
-  std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", one_line(o.table),
-                           one_line(o.input), methods.front());
-  if (!table.accepted_edit.empty()) std::cout << "warning: " << one_line(table.accepted_edit) << "\n";
-  std::cout << fmt::format("noise limit (the error a perfect correction would leave): {}\n", one_line(limit_source));
-  if (!ev.noise_model_note.empty()) std::cout << "  model: " << ev.noise_model_note << "\n";
+void print_bands(const Evaluation& ev) {
   std::cout << "  band              n   inc_deg | tf raw mean/max   corr mean/max   ratio  limit clean/model  "
                "corr/lim | azi raw mean/max  corr mean/max   ratio  limit clean/model  corr/lim\n";
   for (const auto& b : ev.bands) {
-    const std::optional<double> tc = b.tf_limit_clean ? std::optional<double>(b.tf_limit_clean->mean) : std::nullopt;
-    const std::optional<double> ac = b.azi_limit_clean ? std::optional<double>(b.azi_limit_clean->mean) : std::nullopt;
     const MethodBand& m0 = b.first();
     std::cout << fmt::format(
         "  {:<14} {:>4} {:>9.3f} | {:>7.3f} {:>7.3f}  {:>7.3f} {:>7.3f}  {:>6.2f}  {:>7} {:>7}  {:>7} | {:>7.3f} "
         "{:>7.3f}  {:>7.3f} {:>7.3f}  {:>6.2f}  {:>7} {:>7}  {:>7}\n",
         b.band, b.n, b.inc_mean_deg, b.tf_raw_mean, b.tf_raw_max, m0.tf.mean, m0.tf.max, m0.tf_ratio,
-        opt_text(tc, "{:.4f}"), opt_text(b.tf_limit_model_mean, "{:.4f}"), opt_text(m0.tf_to_limit, "{:.2f}x"),
-        b.azi_raw_mean, b.azi_raw_max, m0.azi.mean, m0.azi.max, m0.azi_ratio, opt_text(ac, "{:.4f}"),
+        mean_text(b.tf_limit_clean), opt_text(b.tf_limit_model_mean, "{:.4f}"), opt_text(m0.tf_to_limit, "{:.2f}x"),
+        b.azi_raw_mean, b.azi_raw_max, m0.azi.mean, m0.azi.max, m0.azi_ratio, mean_text(b.azi_limit_clean),
         opt_text(b.azi_limit_model_mean, "{:.4f}"), opt_text(m0.azi_to_limit, "{:.2f}x"));
   }
-  if (ev.methods.size() > 1) {
-    std::cout << "per method: corrected mean |error| (raw / corrected; corrected / noise limit)\n";
-    std::cout << "  band           method          tf mean   ratio  corr/lim |  azi mean   ratio  corr/lim\n";
-    for (const auto& b : ev.bands)
-      for (const auto& m : b.methods)
-        std::cout << fmt::format("  {:<14} {:<14} {:>8.4f}  {:>6.2f}  {:>8} | {:>8.4f}  {:>6.2f}  {:>8}\n", b.band,
-                                 m.method, m.tf.mean, m.tf_ratio, opt_text(m.tf_to_limit, "{:.2f}x"), m.azi.mean,
-                                 m.azi_ratio, opt_text(m.azi_to_limit, "{:.2f}x"));
+}
+
+void print_methods(const Evaluation& ev) {
+  std::cout << "per method: corrected mean |error| (raw / corrected; corrected / noise limit)\n";
+  std::cout << "  band           method          tf mean   ratio  corr/lim |  azi mean   ratio  corr/lim\n";
+  for (const auto& b : ev.bands)
+    for (const auto& m : b.methods)
+      std::cout << fmt::format("  {:<14} {:<14} {:>8.4f}  {:>6.2f}  {:>8} | {:>8.4f}  {:>6.2f}  {:>8}\n", b.band,
+                               m.method, m.tf.mean, m.tf_ratio, opt_text(m.tf_to_limit, "{:.2f}x"), m.azi.mean,
+                               m.azi_ratio, opt_text(m.azi_to_limit, "{:.2f}x"));
+}
+
+void print_text(const EvaluateOptions& o, const CalibrationTable& table, const Evaluation& ev, bool with_noise) {
+  const std::string limit_source = ev.has_clean ? "clean readings"
+                                   : with_noise ? "noise model"
+                                                : "none (no clean readings; give --noise or --sigma)";
+  std::cout << fmt::format("evaluate {} on {} ({}): |error| against the set values, deg\n", one_line(o.table),
+                           one_line(o.input), ev.methods.front());
+  if (!table.accepted_edit.empty()) std::cout << "warning: " << one_line(table.accepted_edit) << "\n";
+  std::cout << fmt::format("noise limit (the error a perfect correction would leave): {}\n", one_line(limit_source));
+  if (!ev.noise_model_note.empty()) std::cout << "  model: " << ev.noise_model_note << "\n";
+  print_bands(ev);
+  if (ev.methods.size() > 1) print_methods(ev);
+}
+
+void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
+  check_option_pairs(o);
+  const AxisMap axes = AxisMap::parse(o.axes);
+  const CalibrationTable table = load_table(o.table, o.accept_edited_table);
+  const std::vector<InterpolationMethod> methods = methods_of(o, table);
+  MethodEvaluationOptions eval_options;
+  eval_options.below = parse_extrapolation(o.extrapolate);
+  eval_options.table_file = o.table;
+  const std::optional<CheckNoiseModel> noise = noise_model_of(o);
+  Input in(o.input);
+  const auto checks = read_check_positions(in.stream(), in.name(), axes);
+  eval_options.check_file = in.name();
+  eval_options.noise = noise;
+  const Evaluation ev = evaluate_methods(table, methods, checks, eval_options).evaluation;
+  if (noise && noise->record && !o.row_samples && !checks.empty() && !checks.front().row_step_s)
+    std::cerr << fmt::format(
+        "plumb: note: {} has no t column: each check row is taken as a frame of the noise record's N = {} raw "
+        "samples for the model's noise limit (--row-samples to say otherwise)\n",
+        one_line(in.name()), noise->record->average);
+  if (!o.positions.empty()) {
+    AtomicOutput out(o.positions, outputs);
+    write_check_results(out.stream(), ev.positions, table.accepted_edit);
+    out.commit();
+    if (o.positions == "-") return;  // the positions are all that standard output carries
   }
+  if (o.json)
+    std::cout << evaluation_to_json({o.table, o.input, table.accepted_edit, ev});
+  else
+    print_text(o, table, ev, noise.has_value());
 }
 }  // namespace
 

@@ -1,6 +1,8 @@
 // The flag bits of a corrected row; see plumb/core/correction_flags.hpp.
 #include "plumb/core/correction_flags.hpp"
 
+#include <algorithm>
+
 namespace plumb {
 
 const std::array<CorrectionFlagInfo, 11> correction_flags{{
@@ -27,6 +29,21 @@ std::string correction_flag_words(unsigned flags) {
     out += f.word;
   }
   return out;
+}
+
+std::optional<unsigned> parse_correction_flag_words(std::string_view words) {
+  unsigned flags = 0;
+  if (words.empty()) return flags;
+  for (std::size_t start = 0;;) {
+    const std::size_t end = std::min(words.find('|', start), words.size());
+    const std::string_view word = words.substr(start, end - start);
+    const auto it = std::find_if(correction_flags.begin(), correction_flags.end(),
+                                 [&](const CorrectionFlagInfo& f) { return word == f.word; });
+    if (it == correction_flags.end() || (flags & unsigned(it->flag))) return std::nullopt;
+    flags |= unsigned(it->flag);
+    if (end == words.size()) return flags;
+    start = end + 1;
+  }
 }
 
 }  // namespace plumb

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace plumb {
 
@@ -34,5 +36,8 @@ extern const std::array<CorrectionFlagInfo, 11> correction_flags;
 
 /// The words of the bits set in `flags`, joined by '|' ("" when none).
 std::string correction_flag_words(unsigned flags);
+/// The bits of words as correction_flag_words writes them ("" is none);
+/// empty for a word that is not a flag's, an empty word or a word given twice.
+std::optional<unsigned> parse_correction_flag_words(std::string_view words);
 
 }  // namespace plumb
