@@ -122,6 +122,37 @@ class Guards : public ::testing::Test {
     dir_->write("sensor_period.json",
                 std::string(sensor).replace(period_at, period_end - period_at, "\"sample_period_s\": 1e300"));
     run({"simulate", "stationary", "--ideal", "--duration", "20", "-o", f("ideal.csv")});
+    // The evaluation evaluate writes of the stand (as a check file), and
+    // copies with one fault each, for report --evaluation and --positions.
+    const auto evaluated = run_plumb(
+        {"evaluate", f("table.json"), f("stand.csv"), "--noise", f("noise.json"), "--json", "-o", f("positions.csv")});
+    ASSERT_EQ(evaluated.exit_code, 0) << evaluated.err;
+    dir_->write("evaluation.json", evaluated.out);
+    auto evaluation = nlohmann::json::parse(evaluated.out);
+    evaluation["bands"][0].erase("n");
+    dir_->write("evaluation_no_n.json", evaluation.dump(2));
+    evaluation = nlohmann::json::parse(evaluated.out);
+    evaluation["bands"][0]["corrected"][0]["tf_mean_deg"] = -1;
+    dir_->write("evaluation_negative.json", evaluation.dump(2));
+    std::vector<std::string> positions;
+    {
+      std::istringstream in(read_file(f("positions.csv")));
+      for (std::string line; std::getline(in, line);) positions.push_back(line);
+    }
+    ASSERT_EQ(positions.at(0).rfind("station,", 0), 0u) << "the case positions_flags names line 2";
+    std::vector<std::string> row2;
+    {
+      std::istringstream r(positions.at(1));
+      for (std::string field; std::getline(r, field, ',');) row2.push_back(field);
+    }
+    row2.at(13) = "tilted";
+    std::string bad_flags = positions[0] + "\n", one_short = positions[0] + "\n";
+    for (std::size_t k = 0; k < row2.size(); ++k) bad_flags += (k ? "," : "") + row2[k];
+    bad_flags += "\n";
+    for (std::size_t i = 2; i < positions.size(); ++i) bad_flags += positions[i] + "\n";
+    for (std::size_t i = 1; i + 1 < positions.size(); ++i) one_short += positions[i] + "\n";
+    dir_->write("positions_flags.csv", bad_flags);
+    dir_->write("positions_one_short.csv", one_short);
     // A table with one edit each (read with --accept-edited-table).
     const std::string table = read_file(f("table.json"));
     const auto edited = [&](const std::string& name, const std::string& from, const std::string& to) {
@@ -691,6 +722,34 @@ const std::vector<Case> kCases = {
      {"simulate", "stationary", "--sensor", "/dev/zero", "-o", "OUT"},
      1,
      R"(plumb: error: /dev/zero: larger than 256 MiB.*)"},
+    // The evaluation report --evaluation reads, as evaluate wrote it: a bad
+    // one is that file's error (the field, or the line), and the two files
+    // go together.
+    {"report_evaluation_field_missing",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
+      "--evaluation", "@evaluation_no_n.json", "--positions", "@positions.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*evaluation_no_n\.json: field 'bands\[0\]\.n': missing)"},
+    {"report_evaluation_error_negative",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
+      "--evaluation", "@evaluation_negative.json", "--positions", "@positions.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*evaluation_negative\.json: field 'bands\[0\]\.corrected\[0\]\.tf_mean_deg': -1 is outside \[0, 180\]: a mean or largest \|error\| in degrees)"},
+    {"report_positions_flags",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
+      "--evaluation", "@evaluation.json", "--positions", "@positions_flags.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*positions_flags\.csv:2: column 'flags': 'tilted' is not flag words as correct writes them)"},
+    {"report_positions_of_another_check_file",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
+      "--evaluation", "@evaluation.json", "--positions", "@positions_one_short.csv", "-o", "OUT"},
+     1,
+     R"(plumb: error: .*positions_one_short\.csv: (\d+) positions, the check file .*stand\.csv has \d+: not an evaluation of it)"},
+    {"report_evaluation_without_positions",
+     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
+      "--evaluation", "@evaluation.json", "-o", "OUT"},
+     2,
+     R"(plumb: usage: --evaluation and --positions go together: the bands of every method and the positions of the report's)"},
 };
 
 // One ctest entry per case (the /dev/zero cases read 64 or 256 MiB each).

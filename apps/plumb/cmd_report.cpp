@@ -1,5 +1,6 @@
 // plumb report TABLE.json --noise NOISE.json --stand STAND.csv --check CHECK.csv
-//   [--model MODEL.json] [--axes MAP] [--method ...] [--extrapolate ...] [--seed N] -o report.html
+//   [--model MODEL.json] [--evaluation EVALUATION.json --positions POSITIONS.csv]
+//   [--axes MAP] [--method ...] [--extrapolate ...] [--seed N] -o report.html
 // The calibration report from a lab's own artifacts, the same as plumb demo's
 // (docs/report.md).
 #include <iostream>
@@ -23,6 +24,9 @@ struct ReportOptions {
 };
 
 void run_report(ReportOptions& o, OutputScope& outputs) {
+  if (o.files.evaluation_path.empty() != o.files.positions_path.empty())
+    throw UsageError(
+        "--evaluation and --positions go together: the bands of every method and the positions of the report's");
   o.files.axes = AxisMap::parse(o.axes);
   if (!o.method.empty()) o.report.method = parse_method(o.method);
   o.report.below = parse_extrapolation(o.extrapolate);
@@ -46,20 +50,31 @@ void add_report(CLI::App& app, OutputScope& outputs) {
       ->required();
   input_file(cmd->add_option("--check", o->files.check_path, "check CSV with set_inc,set_tf,set_azi"))->required();
   input_file(cmd->add_option("--model", o->files.model_path, "plumb model --json output; default: run the model here"));
+  input_file(cmd->add_option("--evaluation", o->files.evaluation_path,
+                             "plumb evaluate --json output on the check file (with --noise; the report's method among "
+                             "its methods), shown as it is; with --positions. Default: the report evaluates the check "
+                             "positions here, by every method (the noise limit from --noise, --seed)"));
+  input_file(cmd->add_option("--positions", o->files.positions_path,
+                             "plumb evaluate -o output on the check file by the report's method (Figs. 6-7); with "
+                             "--evaluation"));
   add_axes(*cmd, o->axes);
   cmd->add_option("--method", o->method,
                   "correction method of Figs. 5-7 (every method is compared beside it): " + method_help() +
                       "; default: the table's recorded default, spline for a table without one");
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row")->capture_default_str();
-  cmd->add_option("--seed", o->report.seed, "Monte Carlo seed (without --model)")
+  cmd->add_option("--seed", o->report.seed,
+                  "Monte Carlo seed: of the model run (without --model), of Fig. 3's model and of the evaluation's "
+                  "noise limit (without --evaluation)")
       ->check(whole_number())
       ->capture_default_str();
   output_file(cmd->add_option("-o,--output", o->output, "report HTML to write"))->capture_default_str();
   add_accept_edited_table(*cmd, o->files.accept_edited_table);
-  // The input read last (--check, then --model when given) is the one worked on.
+  // The input read last (--check, then --model and --positions when given) is the one worked on.
   cmd->callback([o, &outputs] {
-    naming_input_on_bad_alloc(o->files.model_path.empty() ? o->files.check_path : o->files.model_path,
-                              [&] { run_report(*o, outputs); });
+    const CalibrationReportFiles& f = o->files;
+    const std::string& last =
+        !f.positions_path.empty() ? f.positions_path : (f.model_path.empty() ? f.check_path : f.model_path);
+    naming_input_on_bad_alloc(last, [&] { run_report(*o, outputs); });
   });
 }
 

@@ -16,6 +16,8 @@
 #include <plumb/core/paper.hpp>
 #include <plumb/core/version.hpp>
 #include <plumb/io/check_file.hpp>
+#include <plumb/io/check_results_file.hpp>
+#include <plumb/io/evaluation_file.hpp>
 #include <plumb/io/model_run_file.hpp>
 #include <plumb/io/noise_file.hpp>
 #include <plumb/io/stand_file.hpp>
@@ -122,6 +124,52 @@ StandSpreads read_stand_spreads(std::istream& input, const std::string& name, co
   return out;
 }
 
+namespace {
+
+/// The positions of an evaluation file are those of the check file: as
+/// many, the same stations with the same set values, in its order.
+void check_positions_of(const std::vector<CheckResult>& positions, const CalibrationReportData& d) {
+  if (positions.size() != d.checks.size())
+    throw DataError(d.positions_file, 0,
+                    fmt::format("{} positions, the check file {} has {}: not an evaluation of it", positions.size(),
+                                d.check_file, d.checks.size()));
+  for (std::size_t k = 0; k < positions.size(); ++k) {
+    const CheckResult& p = positions[k];
+    const CheckPosition& c = d.checks[k];
+    if (p.station != c.station || p.set_inc_deg != c.set_inc_deg || p.set_tf_deg != c.set_tf_deg ||
+        p.set_azi_deg != c.set_azi_deg)
+      throw DataError(d.positions_file, 0,
+                      fmt::format("position {} is station '{}' set at {}, {}, {} deg; the check file {} has '{}' at "
+                                  "{}, {}, {} deg there: not an evaluation of it",
+                                  k + 1, p.station, p.set_inc_deg, p.set_tf_deg, p.set_azi_deg, d.check_file, c.station,
+                                  c.set_inc_deg, c.set_tf_deg, c.set_azi_deg));
+  }
+}
+
+/// The evaluation evaluate wrote, when the files name one: the evaluation
+/// file's bands with the positions file's positions.
+void load_evaluation(const CalibrationReportFiles& files, CalibrationReportData& d) {
+  if (files.evaluation_path.empty() && files.positions_path.empty()) return;
+  if (files.positions_path.empty())
+    throw ParameterError("positions_path", "an evaluation file needs the positions file evaluate -o wrote with it");
+  if (files.evaluation_path.empty())
+    throw ParameterError("evaluation_path", "a positions file needs the evaluation file evaluate --json wrote");
+  d.evaluation_file = files.evaluation_path;
+  d.evaluation = read_evaluation_file(files.evaluation_path).evaluation;
+  Input in(files.positions_path);
+  d.positions_file = in.name();
+  d.evaluation->positions = read_check_results(in.stream(), in.name());
+  check_positions_of(d.evaluation->positions, d);
+  std::size_t in_bands = 0;
+  for (const BandStats& b : d.evaluation->bands) in_bands += b.n;
+  if (in_bands != d.evaluation->positions.size())
+    throw DataError(d.evaluation_file, 0,
+                    fmt::format("its bands hold {} positions, {} has {}: not the same evaluation", in_bands,
+                                d.positions_file, d.evaluation->positions.size()));
+}
+
+}  // namespace
+
 CalibrationReportData load_calibration_report_data(const CalibrationReportFiles& files) {
   CalibrationReportData d;
   TableFile table = read_table_file(files.table_path, TableReadOptions{files.accept_edited_table});
@@ -147,6 +195,7 @@ CalibrationReportData load_calibration_report_data(const CalibrationReportFiles&
     d.model = read_model_file(files.model_path);
     d.model_file = files.model_path;
   }
+  load_evaluation(files, d);
   return d;
 }
 
@@ -853,19 +902,21 @@ Figure methods_figure(const Evaluation& ev, const std::string& default_method) {
 
 // ---------------------------------------------------------------- the report
 
-CalibrationReport build_calibration_report(const CalibrationReportData& data, const CalibrationReportOptions& options) {
-  const CalibrationTable& table = data.table;
-  const NoiseReport& noise = data.noise;
-  const Vec3<double> sigma = accel_sigma(noise);
-  const ModelOptions mo = report_model(noise, options);
+namespace {
 
-  CalibrationReport out;
-  const InterpolationMethod method = options.method ? *options.method : recorded_default_method(table);
-  out.method = method;
-  const std::string method_text = method_name(method);
-  // The report's method first, then every other method that can be built (a
-  // table the model cannot be fitted to has no model method).
-  const Corrector corrector(table, CorrectorOptions{method, options.below, std::nullopt}, data.table_file);
+// The steps of build_calibration_report: the evaluation it shows, the
+// model curves, the facts and the four sections.
+
+/// The evaluation shown and the methods that could not be built for it.
+struct ShownEvaluation {
+  Evaluation evaluation;
+  std::string not_built;  ///< " Method M could not be built: why." per method left out
+};
+
+/// The report's method first, then every other method that can be built (a
+/// table the model cannot be fitted to has no model method), evaluated here.
+ShownEvaluation evaluate_here(const CalibrationReportData& data, const CalibrationReportOptions& options,
+                              InterpolationMethod method) {
   std::vector<InterpolationMethod> compared{method};
   for (const MethodInfo& info : methods)
     if (info.method != method) compared.push_back(info.method);
@@ -874,32 +925,77 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
   eval_options.table_file = data.table_file;
   eval_options.check_file = data.check_file;
   eval_options.noise = CheckNoiseModel{};
-  eval_options.noise->record = noise;
+  eval_options.noise->record = data.noise;
   eval_options.noise->seed = options.seed;
   eval_options.skip_unbuildable = true;
-  MethodEvaluation evaluated = evaluate_methods(table, compared, data.checks, eval_options);
-  std::string not_built;
+  MethodEvaluation evaluated = evaluate_methods(data.table, compared, data.checks, eval_options);
+  ShownEvaluation out{std::move(evaluated.evaluation), {}};
   for (const UnbuiltMethod& u : evaluated.not_built)
-    not_built += fmt::format(" Method {} could not be built: {}.", u.method, u.why);
-  out.evaluation = std::move(evaluated.evaluation);
-  const Evaluation& ev = out.evaluation;
+    out.not_built += fmt::format(" Method {} could not be built: {}.", u.method, u.why);
+  return out;
+}
 
-  // The model curves: from plumb model's output when given, else run here.
-  const NoiseCurves curves =
-      data.model ? noise_curves(*data.model, mo, data.model_file, "plumb model output " + data.model_file)
-                 : noise_curves(run_model(mo, ModelMethod::monte_carlo, log_grid(0.05, 20.0, 36)), mo, "",
-                                fmt::format("Monte Carlo run here, {} draws per point, seed {}", options.mc_samples,
-                                            options.seed));
+/// The evaluation read from evaluate's files with the report's method moved
+/// first (the others keep their order); its positions must be that method's:
+/// their mean |corrected toolface error| that of its bands.
+Evaluation read_evaluation_first(const CalibrationReportData& data, InterpolationMethod method) {
+  Evaluation ev = *data.evaluation;
+  const std::string name = method_name(method);
+  const auto it = std::find(ev.methods.begin(), ev.methods.end(), name);
+  if (it == ev.methods.end()) {
+    std::string has;
+    for (const auto& m : ev.methods) has += (has.empty() ? "" : ", ") + m;
+    throw DataError(data.evaluation_file, 0,
+                    fmt::format("the evaluation has no method '{}', the report's (it has {})", name, has));
+  }
+  const auto k = it - ev.methods.begin();
+  std::rotate(ev.methods.begin(), it, it + 1);
+  for (BandStats& b : ev.bands) {
+    if (b.methods.size() != ev.methods.size())
+      throw DataError(
+          data.evaluation_file, 0,
+          fmt::format("band '{}' has {} methods, the evaluation {}", b.band, b.methods.size(), ev.methods.size()));
+    std::rotate(b.methods.begin(), b.methods.begin() + k, b.methods.begin() + k + 1);
+  }
+  double of_positions = 0, of_bands = 0;
+  for (const CheckResult& p : ev.positions) of_positions += std::abs(p.first().dtf_corr_deg);
+  for (const BandStats& b : ev.bands) of_bands += static_cast<double>(b.n) * b.first().tf.mean;
+  const double n = static_cast<double>(std::max<std::size_t>(1, ev.positions.size()));
+  of_positions /= n;
+  of_bands /= n;
+  if (!(std::abs(of_positions - of_bands) <= 1e-9 * std::max(of_positions, of_bands) + 1e-12))
+    throw DataError(data.positions_file, 0,
+                    fmt::format("the positions' mean |corrected toolface error| {:.6g} deg is not that of method '{}' "
+                                "in {} ({:.6g} deg): give the positions evaluate -o wrote by the report's method",
+                                of_positions, name, data.evaluation_file, of_bands));
+  return ev;
+}
 
-  report::Report& r = out.report;
-  r.title = "plumb calibration report";
-  r.subtitle = fmt::format("sensor '{}' - table {} - made by {}", table.sensor_id, data.table_file,
-                           options.made_by.empty() ? fmt::format("plumb {}", version_string) : options.made_by);
+/// The model curves: from plumb model's output when given, else run here.
+NoiseCurves model_curves(const CalibrationReportData& data, const ModelOptions& mo,
+                         const CalibrationReportOptions& options) {
+  if (data.model) return noise_curves(*data.model, mo, data.model_file, "plumb model output " + data.model_file);
+  return noise_curves(
+      run_model(mo, ModelMethod::monte_carlo, log_grid(0.05, 20.0, 36)), mo, "",
+      fmt::format("Monte Carlo run here, {} draws per point, seed {}", options.mc_samples, options.seed));
+}
+
+/// Where the report's method comes from, for the text.
+const char* method_source(const CalibrationTable& table, const CalibrationReportOptions& options, const char* asked) {
+  return options.method
+             ? asked
+             : (table.default_method ? "the table's recorded default" : "spline: the table records no default");
+}
+
+void add_facts(report::Report& r, const CalibrationReportData& data, const CalibrationReportOptions& options,
+               const NoiseCurves& curves, const std::string& method_text, const Evaluation& ev) {
+  const CalibrationTable& table = data.table;
+  const Vec3<double> sigma = accel_sigma(data.noise);
   const auto& lim = table.limits;
   r.facts.push_back({"dead zone theta_lim (eq. 7)", lim ? fmt::format("{:.4f} deg", lim->inc_lim_deg) : "not known"});
   r.facts.push_back({"applicability theta_min (eq. 9)",
                      lim && lim->inc_min_deg ? fmt::format("{:.4f} deg", *lim->inc_min_deg) : "none"});
-  r.facts.push_back({"noise sigma x, y, z (N = " + std::to_string(noise.average) + ")",
+  r.facts.push_back({"noise sigma x, y, z (N = " + std::to_string(data.noise.average) + ")",
                      fmt::format("{:.4g}, {:.4g}, {:.4g}", sigma.x, sigma.y, sigma.z)});
   r.facts.push_back({"model <sigma_inc>", fmt::format("{:.3e} deg (paper: {})", curves.mean_sigma_inc_deg,
                                                       paper_notation(paper::mean_sigma_inc_deg))});
@@ -915,96 +1011,144 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
                                                     m0.azi_ratio, *m0.tf_to_limit)
                                       : fmt::format("{:.2f}x / {:.2f}x", m0.tf_ratio, m0.azi_ratio)});
   }
+}
 
-  report::Section noise_sec;
-  noise_sec.heading = "Noise of the primary converters and its propagation";
-  noise_sec.blocks.push_back(report::Paragraph{
+report::Section noise_section(const CalibrationReportData& data, const NoiseCurves& curves, const ModelOptions& mo) {
+  const NoiseReport& noise = data.noise;
+  report::Section sec;
+  sec.heading = "Noise of the primary converters and its propagation";
+  sec.blocks.push_back(report::Paragraph{
       fmt::format("Stationary record {} ({} samples, period {} s), frames of N = {} samples. Noise model: {}.",
                   noise.source, noise.samples, noise.period_s, noise.average, curves.source)});
-  noise_sec.blocks.push_back(toolface_noise_figure(curves));
-  noise_sec.blocks.push_back(inclination_noise_figure(curves));
-  noise_sec.blocks.push_back(stand_spread_figure(compare_stand_spreads(data.stand, noise, mo, data.noise_file)));
-  noise_sec.blocks.push_back(noise_table(noise.accel));
-  r.sections.push_back(std::move(noise_sec));
+  sec.blocks.push_back(toolface_noise_figure(curves));
+  sec.blocks.push_back(inclination_noise_figure(curves));
+  sec.blocks.push_back(stand_spread_figure(compare_stand_spreads(data.stand, noise, mo, data.noise_file)));
+  sec.blocks.push_back(noise_table(noise.accel));
+  return sec;
+}
 
-  report::Section table_sec;
-  table_sec.heading = "Calibration table and limits of the method";
-  table_sec.blocks.push_back(report::Paragraph{fmt::format(
+report::Section table_section(const CalibrationReportData& data, const CalibrationReportOptions& options,
+                              InterpolationMethod method, const Corrector& corrector, const NoiseCurves& curves) {
+  const CalibrationTable& table = data.table;
+  report::Section sec;
+  sec.heading = "Calibration table and limits of the method";
+  sec.blocks.push_back(report::Paragraph{fmt::format(
       "Table from {} (sha256 {}), {} rows x {} roll positions, reference tilt {} at {:.4f} deg. Correction method "
       "of Figs. 5-7: {} ({}); below the lowest row: {}.",
       table.source_file, table.source_sha256, table.rows.size(), table.rows.front().nodes.size(), table.reference_tilt,
-      table.reference_inc_deg, method_text,
-      options.method ? "as asked"
-                     : (table.default_method ? "the table's recorded default" : "spline: the table records no default"),
+      table.reference_inc_deg, method_name(method), method_source(table, options, "as asked"),
       extrapolation_name(options.below))});
-  if (!table.accepted_edit.empty())
-    table_sec.blocks.push_back(report::Paragraph{"Warning: " + table.accepted_edit + "."});
-  table_sec.blocks.push_back(pmax_figure(table, curves));
-  table_sec.blocks.push_back(error_surface_figure(table, corrector, method));
-  table_sec.blocks.push_back(limits_table(table.limits));
-  table_sec.blocks.push_back(table_table(table));
-  r.sections.push_back(std::move(table_sec));
+  if (!table.accepted_edit.empty()) sec.blocks.push_back(report::Paragraph{"Warning: " + table.accepted_edit + "."});
+  sec.blocks.push_back(pmax_figure(table, curves));
+  sec.blocks.push_back(error_surface_figure(table, corrector, method));
+  sec.blocks.push_back(limits_table(table.limits));
+  sec.blocks.push_back(table_table(table));
+  return sec;
+}
 
-  report::Section model_sec;
-  model_sec.heading = "The residual-error model and the choice of method";
-  if (const auto& model = table.model) {
-    const ReferenceError ref = reference_row_error(table, *model);
-    model_sec.blocks.push_back(report::Paragraph{fmt::format(
-        "The physical model of the toolface error near vertical (docs/model.md): a transverse offset d0 and an "
-        "axial tilt mu of the accelerometer's x, y axes, fitted to every node of the table by weighted least "
-        "squares ({} weighting, {} nodes, {} degrees of freedom). By it the reference row's own error - which eq. "
-        "(5) takes as 0 and copies into every corrected reading - is {:.4f} deg mean, {:.4f} deg at most over "
-        "toolface.",
-        model->weighting, model->nodes, model->dof, ref.mean_deg, ref.max_deg)});
-    model_sec.blocks.push_back(model_rows_figure(table, *model));
-    model_sec.blocks.push_back(model_rows_table(table, *model));
-    model_sec.blocks.push_back(model_parameters_table(table, *model));
-    model_sec.blocks.push_back(model_fit_table(table, *model));
-  } else {
-    model_sec.blocks.push_back(report::Paragraph{
+/// The stored model against the table, or the sentence that there is none.
+void add_model_blocks(report::Section& sec, const CalibrationTable& table) {
+  const auto& model = table.model;
+  if (!model) {
+    sec.blocks.push_back(report::Paragraph{
         "No model in this table: it was made before calibrate fitted the residual-error model, or the table "
         "cannot determine it (re-run plumb calibrate to fit it). The fitted model against the table, its parameters "
         "and their uncertainties are not shown."});
+    return;
   }
+  const ReferenceError ref = reference_row_error(table, *model);
+  sec.blocks.push_back(report::Paragraph{fmt::format(
+      "The physical model of the toolface error near vertical (docs/model.md): a transverse offset d0 and an "
+      "axial tilt mu of the accelerometer's x, y axes, fitted to every node of the table by weighted least "
+      "squares ({} weighting, {} nodes, {} degrees of freedom). By it the reference row's own error - which eq. "
+      "(5) takes as 0 and copies into every corrected reading - is {:.4f} deg mean, {:.4f} deg at most over "
+      "toolface.",
+      model->weighting, model->nodes, model->dof, ref.mean_deg, ref.max_deg)});
+  sec.blocks.push_back(model_rows_figure(table, *model));
+  sec.blocks.push_back(model_rows_table(table, *model));
+  sec.blocks.push_back(model_parameters_table(table, *model));
+  sec.blocks.push_back(model_fit_table(table, *model));
+}
+
+/// Every method's cross-validation and the default method: recorded, and
+/// what this cross-validation would choose.
+void add_default_method_blocks(report::Section& sec, const CalibrationTable& table,
+                               const CalibrationReportOptions& options) {
   const MethodComparison cmp = compare_methods(table, options.below);  // every method, and the default
   const std::string recorded = table.default_method ? table.default_method->method : std::string();
-  model_sec.blocks.push_back(cross_validation_table(cmp, recorded.empty() ? cmp.default_method.method : recorded));
+  sec.blocks.push_back(cross_validation_table(cmp, recorded.empty() ? cmp.default_method.method : recorded));
   if (table.default_method) {
     std::string text = fmt::format("Default method recorded by calibrate: {}. {}", table.default_method->method,
                                    table.default_method->reason);
     if (cmp.default_method.method != table.default_method->method)
       text += fmt::format("\n\nThis cross-validation (extrapolation {}) would choose {}: {}",
                           extrapolation_name(options.below), cmp.default_method.method, cmp.default_method.reason);
-    model_sec.blocks.push_back(report::Paragraph{text});
+    sec.blocks.push_back(report::Paragraph{text});
   } else {
-    model_sec.blocks.push_back(report::Paragraph{fmt::format(
+    sec.blocks.push_back(report::Paragraph{fmt::format(
         "This table records no default method (made before calibrate chose one; correct and evaluate then use the "
         "spline). This cross-validation would choose {}. {}",
         cmp.default_method.method, cmp.default_method.reason)});
   }
-  r.sections.push_back(std::move(model_sec));
+}
 
-  report::Section ev_sec;
-  ev_sec.heading = "Validation on check positions between the nodes";
-  ev_sec.blocks.push_back(report::Paragraph{fmt::format(
+report::Section model_section(const CalibrationTable& table, const CalibrationReportOptions& options) {
+  report::Section sec;
+  sec.heading = "The residual-error model and the choice of method";
+  add_model_blocks(sec, table);
+  add_default_method_blocks(sec, table, options);
+  return sec;
+}
+
+report::Section validation_section(const CalibrationReportData& data, InterpolationMethod method,
+                                   const ShownEvaluation& shown) {
+  const Evaluation& ev = shown.evaluation;
+  report::Section sec;
+  sec.heading = "Validation on check positions between the nodes";
+  sec.blocks.push_back(report::Paragraph{fmt::format(
       "Check file {}: {} positions between the nodes in inclination and toolface, corrected by {} (Figs. 6-7, the "
       "band table) and by every other method (the last figure and table). Errors are against the set values. "
       "The noise limit is the error a perfect correction would leave - the check readings' own noise: {}.",
-      data.check_file, ev.positions.size(), method_text,
+      data.check_file, ev.positions.size(), method_name(method),
       ev.has_clean ? "exactly, from the check file's clean (noise-free) readings, and as the noise model expects it"
                    : "as the noise model expects it (the check file has no clean readings)")});
-  ev_sec.blocks.push_back(toolface_gain_figure(ev));
-  ev_sec.blocks.push_back(azimuth_gain_figure(ev));
-  ev_sec.blocks.push_back(band_table(ev, method));
-  const std::string default_text = method_name(recorded_default_method(table));  // what correct uses unless told
-  ev_sec.blocks.push_back(methods_figure(ev, default_text));
-  ev_sec.blocks.push_back(methods_table(ev, default_text));
-  if (!not_built.empty()) ev_sec.blocks.push_back(report::Paragraph{not_built.substr(1)});
-  r.sections.push_back(std::move(ev_sec));
+  sec.blocks.push_back(toolface_gain_figure(ev));
+  sec.blocks.push_back(azimuth_gain_figure(ev));
+  sec.blocks.push_back(band_table(ev, method));
+  const std::string default_text = method_name(recorded_default_method(data.table));  // what correct uses unless told
+  sec.blocks.push_back(methods_figure(ev, default_text));
+  sec.blocks.push_back(methods_table(ev, default_text));
+  if (!shown.not_built.empty()) sec.blocks.push_back(report::Paragraph{shown.not_built.substr(1)});
+  return sec;
+}
+
+}  // namespace
+
+CalibrationReport build_calibration_report(const CalibrationReportData& data, const CalibrationReportOptions& options) {
+  const CalibrationTable& table = data.table;
+  const ModelOptions mo = report_model(data.noise, options);
+  CalibrationReport out;
+  const InterpolationMethod method = options.method ? *options.method : recorded_default_method(table);
+  out.method = method;
+  const Corrector corrector(table, CorrectorOptions{method, options.below, std::nullopt}, data.table_file);
+  ShownEvaluation shown =
+      data.evaluation ? ShownEvaluation{read_evaluation_first(data, method), {}} : evaluate_here(data, options, method);
+  const NoiseCurves curves = model_curves(data, mo, options);
+
+  report::Report& r = out.report;
+  r.title = "plumb calibration report";
+  r.subtitle = fmt::format("sensor '{}' - table {} - made by {}", table.sensor_id, data.table_file,
+                           options.made_by.empty() ? fmt::format("plumb {}", version_string) : options.made_by);
+  add_facts(r, data, options, curves, method_name(method), shown.evaluation);
+  r.sections.push_back(noise_section(data, curves, mo));
+  r.sections.push_back(table_section(data, options, method, corrector, curves));
+  r.sections.push_back(model_section(table, options));
+  r.sections.push_back(validation_section(data, method, shown));
   r.footer = fmt::format(
       "plumb {} - Grinev, Korolev, Sitnikov, \"Increasing the accuracy of inclinometric "
       "measurements in subvertical wells\"",
       version_string);
+  out.evaluation = std::move(shown.evaluation);
   return out;
 }
 

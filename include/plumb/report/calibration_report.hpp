@@ -64,6 +64,12 @@ struct CalibrationReportFiles {
   std::string model_path;            ///< plumb model --json output (Figs. 1, 2, 4); empty: the builder runs the model
   bool accept_edited_table = false;  ///< read a table whose content digest does not match (TableReadOptions)
   AxisMap axes;                      ///< the axis mapping of the stand and the check file (--axes)
+  /// plumb evaluate --json output on the check file (its methods, the
+  /// report's among them), shown instead of evaluating here; with
+  /// positions_path. Empty: the builder evaluates the check positions.
+  std::string evaluation_path;
+  /// plumb evaluate -o output on the check file by the report's method (Figs. 6-7); with evaluation_path.
+  std::string positions_path;
 };
 
 /// What a report shows, loaded; each with the name of the file it came from,
@@ -79,11 +85,21 @@ struct CalibrationReportData {
   std::string check_file;
   std::optional<ModelRun> model;  ///< none: the builder runs the model
   std::string model_file;
+  /// The evaluation evaluate wrote: the bands of every method of the
+  /// evaluation file, the positions of the positions file (each with the one
+  /// method that file has). None: the builder evaluates the check positions.
+  std::optional<Evaluation> evaluation;
+  std::string evaluation_file, positions_file;
 };
 
 /// Reads every file (DataError naming the file on bad data), the table with
 /// its content digest checked (read_table_file) and the stand file against
-/// the table's made.source_sha256 (check_table_source).
+/// the table's made.source_sha256 (check_table_source). With an evaluation
+/// file, the positions file must hold the check file's positions (the same
+/// stations with the same set values, in its order) and as many as the
+/// evaluation's bands (DataError naming the positions file, or the
+/// evaluation file); ParameterError "positions_path" (or "evaluation_path")
+/// when one of the two is given without the other.
 CalibrationReportData load_calibration_report_data(const CalibrationReportFiles& files);
 
 // ---- Building
@@ -102,7 +118,8 @@ struct CalibrationReportOptions {
 struct CalibrationReport {
   report::Report report;
   /// The evaluation shown (Figs. 6-7, band table): the report's method first,
-  /// then every other method of the method table that can be built.
+  /// then every other method of the method table that can be built (or, from
+  /// an evaluation file, every other method it has, in its order).
   Evaluation evaluation;
   InterpolationMethod method = InterpolationMethod::spline;  ///< the report's method (options or the table's default)
 };
@@ -114,7 +131,9 @@ struct CalibrationReport {
 /// model in this table"), the validation section (Figs. 6-7, band table,
 /// every method against the noise limit). DataError when the data cannot make it
 /// (a model with fewer than two inclinations, a noise sweep without the
-/// stand rows' N, a table that cannot be interpolated, ...).
+/// stand rows' N, a table that cannot be interpolated, an evaluation read
+/// without the report's method, or whose positions are not of that method,
+/// ...).
 CalibrationReport build_calibration_report(const CalibrationReportData& data, const CalibrationReportOptions& options);
 
 // ---- The parts, one function per figure and per table
