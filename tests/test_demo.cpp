@@ -10,9 +10,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include <plumb/core/model_run.hpp>
 #include <plumb/core/paper.hpp>
+#include <plumb/io/check_results_file.hpp>
+#include <plumb/io/evaluation_file.hpp>
 #include <plumb/io/model_run_file.hpp>
 
 #include "browser_check.hpp"
@@ -220,6 +223,31 @@ TEST_F(Demo, CommandsShListsEveryStepAndTheStepsOutputsAreWhole) {
   EXPECT_EQ(evaluation["bands"].size(), 6u);
   // The report step's own note reaches standard error after its progress line.
   EXPECT_NE(result_->err.find(" s\nplumb: wrote "), std::string::npos) << result_->err;
+}
+
+// The report step shows the evaluation the evaluate steps wrote, read back
+// to the bit: the same page as the report that evaluates here, and both
+// files read back write the same bytes.
+TEST_F(Demo, ReportReadsTheEvaluationEvaluateWrote) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const std::string script = test::read_file(file("commands.sh"));
+  EXPECT_NE(script.find(" --evaluation " + file("evaluation_methods.json") + " --positions " +
+                        file("check_positions.csv") + " "),
+            std::string::npos)
+      << script;
+  const std::string here = dir_->file("evaluated_here.html");
+  const auto r = run_plumb({"report", file("table.json"), "--noise", file("noise.json"), "--stand", file("stand.csv"),
+                            "--check", file("check.csv"), "--model", file("model.json"), "-o", here});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(test::read_file(here) == test::read_file(file("report.html")))
+      << "the report of the evaluation read back differs from the one evaluated here";
+  const std::string json = test::read_file(file("evaluation_methods.json"));
+  EXPECT_EQ(evaluation_to_json(evaluation_from_json(json, "evaluation_methods.json")), json);
+  const std::string csv = test::read_file(file("check_positions.csv"));
+  std::istringstream in(csv);
+  std::ostringstream out;
+  write_check_results(out, read_check_results(in, "check_positions.csv"), "");
+  EXPECT_EQ(out.str(), csv);
 }
 
 TEST(DemoUsage, BadOutputDirectoryIsADataError) {

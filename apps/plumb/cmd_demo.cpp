@@ -8,20 +8,20 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <memory>
 
 #include <plumb/core/calibration_table.hpp>
-#include <plumb/core/correction.hpp>
 #include <plumb/core/cross_validation.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/evaluation.hpp>
 #include <plumb/core/limits.hpp>
+#include <plumb/core/method.hpp>
 #include <plumb/core/noise.hpp>
 #include <plumb/core/paper.hpp>
-#include <plumb/io/check_file.hpp>
 #include <plumb/io/csv.hpp>
-#include <plumb/io/noise_file.hpp>
+#include <plumb/io/evaluation_file.hpp>
 #include <plumb/io/table_file.hpp>
 #include <plumb/sim/sensor.hpp>
 #include <plumb/sim/simulate.hpp>
@@ -29,7 +29,6 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "core/text_escape.hpp"
-#include "io/input_file.hpp"
 #include "io/output_file.hpp"
 #include "report/process.hpp"
 
@@ -104,25 +103,9 @@ class Steps {
   OutputScope& outputs_;
 };
 
-/// The evaluation of the check positions by every method (the method
-/// table's order), as the evaluate step "every method" made it (with the
-/// noise record for the model's noise limit).
-Evaluation evaluation_of(const CalibrationTable& table, const std::string& table_path,
-                         const std::vector<CheckPosition>& checks, const std::string& check_path,
-                         const CheckNoiseModel& noise) {
-  std::vector<InterpolationMethod> every;
-  for (const MethodInfo& info : methods) every.push_back(info.method);
-  MethodEvaluationOptions options;
-  options.table_file = table_path;
-  options.check_file = check_path;
-  options.noise = noise;
-  return evaluate_methods(table, every, checks, options).evaluation;
-}
-
-void run_demo(const DemoOptions& o, OutputScope& outputs) {
-  namespace fs = std::filesystem;
-  // The steps' options are checked before the first step runs (by the
-  // library's own checks): a bad one is a usage error that leaves nothing.
+// The steps' options, checked before the first step runs (by the library's
+// own checks): a bad one is a usage error that leaves nothing.
+void check_demo_options(const DemoOptions& o) {
   StationaryPlan record;
   record.duration_s = o.duration_s;
   validate(default_sensor(), record);
@@ -135,17 +118,22 @@ void run_demo(const DemoOptions& o, OutputScope& outputs) {
                     min_noise_frames, paper::samples_per_frame, min_duration_s, o.duration_s));
   if (o.dir == "-")
     throw UsageError("-o: the demo writes a directory of files; '-' (standard output) cannot hold them");
-  // A directory named "-x" is given to the steps as "./-x": a name that
-  // starts with '-' would be read as an option by every step.
+}
+
+// The output directory, made; as the steps are given it (a name that starts
+// with '-' as "./-x": every step would read it as an option).
+std::string demo_directory(const DemoOptions& o) {
   const std::string dir = o.dir.front() == '-' ? "./" + o.dir : o.dir;
   std::error_code ec;
-  fs::create_directories(dir, ec);
+  std::filesystem::create_directories(dir, ec);
   if (ec) throw DataError(o.dir, 0, "cannot create the output directory: " + ec.message());
-  const auto f = [&](const char* name) { return (fs::path(dir) / name).string(); };
+  return dir;
+}
+
+// Every step, as a user would type it; `f` names a file in the directory.
+void run_steps(Steps& steps, const DemoOptions& o, const std::function<std::string(const char*)>& f) {
   const std::string s0 = std::to_string(o.seed), s1 = std::to_string(o.seed + 1), s2 = std::to_string(o.seed + 2);
   const std::string acc = csv::format_number(o.inc_accuracy_deg);
-  const auto t0 = std::chrono::steady_clock::now();
-  Steps steps(dir, outputs);
   // The default sensor samples every paper::sample_period_s; the noise step
   // averages the paper's samples_per_frame into a frame.
   steps.run(fmt::format("stationary record ({:g} h at {:g} ms)", o.duration_s / 3600, paper::sample_period_s * 1e3),
@@ -173,47 +161,60 @@ void run_demo(const DemoOptions& o, OutputScope& outputs) {
   steps.run("evaluation (every method)",
             {"evaluate", f("table.json"), f("check.csv"), "--method", every, "--noise", f("noise.json"), "--json"},
             f("evaluation_methods.json"));
+  // The report shows the evaluations the two steps wrote: every method's
+  // bands, and the positions of the table's default method (the report's).
   steps.run("report", {"report", f("table.json"), "--noise", f("noise.json"), "--stand", f("stand.csv"), "--check",
-                       f("check.csv"), "--model", f("model.json"), "-o", f("report.html")});
+                       f("check.csv"), "--model", f("model.json"), "--evaluation", f("evaluation_methods.json"),
+                       "--positions", f("check_positions.csv"), "-o", f("report.html")});
+}
 
-  // The summary from the files the steps made: the limits stored in the
-  // table, the check positions evaluated as the evaluate steps did.
+// Per band: <inc>, raw and the noise limit, then each method's corrected
+// mean and its ratio to the limit; the default method starred.
+void print_bands(const Evaluation& ev, const std::string& default_method) {
+  std::cout << fmt::format("  toolface mean |error| per band, deg, and corrected / noise limit ({}); * default\n",
+                           ev.has_clean ? "limit from the clean readings" : "limit from the noise model");
+  std::string head = fmt::format("    {:>7} {:>7} {:>7}", "<inc>", "raw", "limit");
+  for (const auto& m : ev.methods) head += fmt::format(" {:>15}", m == default_method ? m + "*" : m);
+  std::cout << head << "\n";
+  const auto ratio = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}x", *v) : std::string("-"); };
+  for (const BandStats& b : ev.bands) {
+    std::string line = fmt::format("    {:7.3f} {:7.4f} {:>7}", b.inc_mean_deg, b.tf_raw_mean,
+                                   b.tf_limit_mean ? fmt::format("{:.4f}", *b.tf_limit_mean) : std::string("-"));
+    for (const MethodBand& m : b.methods) line += fmt::format(" {:7.4f} {:>7}", m.tf.mean, ratio(m.tf_to_limit));
+    std::cout << line << "\n";
+  }
+}
+
+// The summary: the limits the table stores, its default method, and the
+// evaluation of every method as its step wrote it.
+void print_summary(const CalibrationTable& table, const Evaluation& ev, double secs, const std::string& report,
+                   const std::string& script) {
+  const std::string default_method = method_name(recorded_default_method(table));
+  const MethodLimits& limits = *table.limits;
+  std::cout << fmt::format("plumb demo: done in {:.1f} s; the report is {}\n", secs, one_line(report));
+  std::cout << fmt::format("  dead zone theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n", limits.inc_lim_deg,
+                           limits.inc_min_deg ? fmt::format("{:.4f} deg", *limits.inc_min_deg) : std::string("none"));
+  std::cout << fmt::format(
+      "  default method: {} ({})\n", default_method,
+      table.default_method ? "calibrate's cross-validation, recorded in the table" : "the table records none");
+  if (table.default_method) std::cout << "    why: " << table.default_method->reason << "\n";
+  print_bands(ev, default_method);
+  std::cout << "  every step can be re-run by hand: " << one_line(script) << "\n";
+}
+
+void run_demo(const DemoOptions& o, OutputScope& outputs) {
+  check_demo_options(o);
+  const std::string dir = demo_directory(o);
+  const auto f = [&](const char* name) { return (std::filesystem::path(dir) / name).string(); };
+  const auto t0 = std::chrono::steady_clock::now();
+  Steps steps(dir, outputs);
+  run_steps(steps, o, f);
   const CalibrationTable table = read_table_file(f("table.json"));
   if (!table.limits) throw DataError(f("table.json"), 0, "the limits step stored no limits in the table");
-  std::vector<CheckPosition> checks;
-  {
-    Input in(f("check.csv"));
-    checks = read_check_positions(in.stream(), in.name());
-  }
-  CheckNoiseModel noise;
-  noise.record = read_noise_file(f("noise.json"));
-  naming_input_on_bad_alloc(f("noise.json"), [&] {  // the input read last is the one worked on
-    const Evaluation ev = evaluation_of(table, f("table.json"), checks, f("check.csv"), noise);
-    const std::string default_method = method_name(recorded_default_method(table));
-    const MethodLimits& limits = *table.limits;
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cout << fmt::format("plumb demo: done in {:.1f} s; the report is {}\n", secs,
-                             one_line(fs::absolute(f("report.html")).string()));
-    std::cout << fmt::format("  dead zone theta_lim = {:.4f} deg (eq. 7), theta_min = {} (eq. 9)\n", limits.inc_lim_deg,
-                             limits.inc_min_deg ? fmt::format("{:.4f} deg", *limits.inc_min_deg) : std::string("none"));
-    std::cout << fmt::format(
-        "  default method: {} ({})\n", default_method,
-        table.default_method ? "calibrate's cross-validation, recorded in the table" : "the table records none");
-    if (table.default_method) std::cout << "    why: " << table.default_method->reason << "\n";
-    std::cout << fmt::format("  toolface mean |error| per band, deg, and corrected / noise limit ({}); * default\n",
-                             ev.has_clean ? "limit from the clean readings" : "limit from the noise model");
-    std::string head = fmt::format("    {:>7} {:>7} {:>7}", "<inc>", "raw", "limit");
-    for (const auto& m : ev.methods) head += fmt::format(" {:>15}", m == default_method ? m + "*" : m);
-    std::cout << head << "\n";
-    const auto ratio = [](const std::optional<double>& v) { return v ? fmt::format("{:.2f}x", *v) : std::string("-"); };
-    for (const BandStats& b : ev.bands) {
-      std::string line = fmt::format("    {:7.3f} {:7.4f} {:>7}", b.inc_mean_deg, b.tf_raw_mean,
-                                     b.tf_limit_mean ? fmt::format("{:.4f}", *b.tf_limit_mean) : std::string("-"));
-      for (const MethodBand& m : b.methods) line += fmt::format(" {:7.4f} {:>7}", m.tf.mean, ratio(m.tf_to_limit));
-      std::cout << line << "\n";
-    }
-    std::cout << "  every step can be re-run by hand: " << one_line(f("commands.sh")) << "\n";
-  });
+  const EvaluationSummary evaluated = read_evaluation_file(f("evaluation_methods.json"));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  print_summary(table, evaluated.evaluation, secs, std::filesystem::absolute(f("report.html")).string(),
+                f("commands.sh"));
 }
 
 }  // namespace
