@@ -40,12 +40,15 @@ struct CalibrateOptions {
   bool json = false;
 };
 
-void run_calibrate(const CalibrateOptions& o, OutputScope& outputs) {
-  refuse_json_beside_stdout_output(o.json, o.output);
-  if (o.inc_accuracy_deg.has_value() != !o.sigma.empty())
-    throw UsageError("--sigma and --inc-accuracy go together: both are needed to store the method's limits");
-  // The table is JSON: its strings are UTF-8 (a control character is escaped there).
-  if (!is_valid_utf8(o.sensor_id)) throw UsageError("--sensor-id: not valid UTF-8 text");
+// The table of the stand file, checked for every interpolator, with its
+// source's digest, the residual-error model, the limits when asked and the
+// default method of every method's cross-validation (`cmp`).
+struct Calibrated {
+  CalibrationTable table;
+  MethodComparison cmp;
+};
+
+Calibrated calibrated_table(const CalibrateOptions& o) {
   const Extrapolation below = parse_extrapolation(o.extrapolate);
   const AxisMap axes = AxisMap::parse(o.axes);
   const std::string bytes = read_whole(o.input, SIZE_MAX, max_line_bytes);
@@ -64,42 +67,41 @@ void run_calibrate(const CalibrateOptions& o, OutputScope& outputs) {
   if (!o.sigma.empty())
     table.limits =
         noise_limits(table, parse_triple("--sigma", o.sigma), parse_triple("--mu", o.mu), *o.inc_accuracy_deg);
-
   // Every method's leave-out cross-validation, and the default it gives (plumb/core/cross_validation.hpp).
-  const MethodComparison cmp = compare_methods(table, below);
+  MethodComparison cmp = compare_methods(table, below);
   table.default_method = cmp.default_method;
-  write_table_file(o.output, table, outputs);
-  if (o.output == "-") return;  // the table is all that standard output carries
+  return {std::move(table), std::move(cmp)};
+}
 
-  if (o.json) {
-    nlohmann::json cv_json;
-    auto stats = [](const LeaveOutStats& s) {
-      return nlohmann::json{
-          {"n", s.n}, {"rms_deg", s.rms_deg}, {"max_abs_deg", s.max_abs_deg}, {"rms_scaled_deg", s.rms_scaled_deg}};
-    };
-    auto cv_entry = [&](const CrossValidation& cv) {
-      return nlohmann::json{
-          {"roll_out", stats(cv.roll_out)}, {"row_out", stats(cv.row_out)}, {"score_deg", cv.score_deg()}};
-    };
-    for (const auto& [m, cv] : cmp.methods) cv_json[method_name(m)] = cv_entry(cv);
-    if (cmp.model_only) cv_json["model_only"] = cv_entry(*cmp.model_only);
-    nlohmann::json rows = nlohmann::json::array();
-    for (const auto& r : table.rows)
-      rows.push_back({{"tilt", r.tilt}, {"inc_deg", r.inc_deg}, {"p_max_deg", r.p_max_deg}, {"rolls", r.nodes.size()}});
-    nlohmann::json j{
-        {"table", o.output},
-        {"rows", rows},
-        {"reference_inc_deg", table.reference_inc_deg},
-        {"source_sha256", table.source_sha256},
-        {"cross_validation", cv_json},
-        {"default_method", {{"method", cmp.default_method.method}, {"reason", cmp.default_method.reason}}}};
-    if (table.limits)
-      j["limits"] = {{"inc_lim_deg", table.limits->inc_lim_deg},
-                     {"inc_min_deg", table.limits->inc_min_deg ? nlohmann::json(*table.limits->inc_min_deg)
-                                                               : nlohmann::json(nullptr)}};
-    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-    return;
-  }
+void print_json(const CalibrateOptions& o, const CalibrationTable& table, const MethodComparison& cmp) {
+  nlohmann::json cv_json;
+  auto stats = [](const LeaveOutStats& s) {
+    return nlohmann::json{
+        {"n", s.n}, {"rms_deg", s.rms_deg}, {"max_abs_deg", s.max_abs_deg}, {"rms_scaled_deg", s.rms_scaled_deg}};
+  };
+  auto cv_entry = [&](const CrossValidation& cv) {
+    return nlohmann::json{
+        {"roll_out", stats(cv.roll_out)}, {"row_out", stats(cv.row_out)}, {"score_deg", cv.score_deg()}};
+  };
+  for (const auto& [m, cv] : cmp.methods) cv_json[method_name(m)] = cv_entry(cv);
+  if (cmp.model_only) cv_json["model_only"] = cv_entry(*cmp.model_only);
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : table.rows)
+    rows.push_back({{"tilt", r.tilt}, {"inc_deg", r.inc_deg}, {"p_max_deg", r.p_max_deg}, {"rolls", r.nodes.size()}});
+  nlohmann::json j{{"table", o.output},
+                   {"rows", rows},
+                   {"reference_inc_deg", table.reference_inc_deg},
+                   {"source_sha256", table.source_sha256},
+                   {"cross_validation", cv_json},
+                   {"default_method", {{"method", cmp.default_method.method}, {"reason", cmp.default_method.reason}}}};
+  if (table.limits)
+    j["limits"] = {{"inc_lim_deg", table.limits->inc_lim_deg},
+                   {"inc_min_deg",
+                    table.limits->inc_min_deg ? nlohmann::json(*table.limits->inc_min_deg) : nlohmann::json(nullptr)}};
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+}
+
+void print_text(const CalibrateOptions& o, const CalibrationTable& table, const MethodComparison& cmp) {
   std::cout << fmt::format("table {}: {} rows x {} roll positions, reference tilt {} at {:.4f} deg\n",
                            one_line(o.output), table.rows.size(), table.rows.front().nodes.size(), table.reference_tilt,
                            table.reference_inc_deg);
@@ -120,6 +122,21 @@ void run_calibrate(const CalibrateOptions& o, OutputScope& outputs) {
                              table.limits->inc_lim_deg,
                              table.limits->inc_min_deg ? fmt::format("{:.4f} deg", *table.limits->inc_min_deg)
                                                        : std::string("none: ") + table.limits->inc_min_note);
+}
+
+void run_calibrate(const CalibrateOptions& o, OutputScope& outputs) {
+  refuse_json_beside_stdout_output(o.json, o.output);
+  if (o.inc_accuracy_deg.has_value() != !o.sigma.empty())
+    throw UsageError("--sigma and --inc-accuracy go together: both are needed to store the method's limits");
+  // The table is JSON: its strings are UTF-8 (a control character is escaped there).
+  if (!is_valid_utf8(o.sensor_id)) throw UsageError("--sensor-id: not valid UTF-8 text");
+  const Calibrated c = calibrated_table(o);
+  write_table_file(o.output, c.table, outputs);
+  if (o.output == "-") return;  // the table is all that standard output carries
+  if (o.json)
+    print_json(o, c.table, c.cmp);
+  else
+    print_text(o, c.table, c.cmp);
 }
 }  // namespace
 

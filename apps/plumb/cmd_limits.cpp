@@ -29,6 +29,54 @@ struct LimitsOptions {
   bool json = false, accept_edited_table = false;
 };
 
+void print_json(const CalibrationTable& table, const MethodLimits& l) {
+  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  nlohmann::json j{{"inc_lim_deg", l.inc_lim_deg},
+                   {"inc_min_deg", opt(l.inc_min_deg)},
+                   {"inc_upper_deg", opt(l.inc_upper_deg)},
+                   {"sigma_inc_deg", l.sigma_inc_deg},
+                   {"inc_accuracy_deg", l.inc_accuracy_deg},
+                   {"sigma_xyz", l.sigma_xyz},
+                   {"note", l.inc_min_note}};
+  if (!table.accepted_edit.empty()) j["accepted_edit"] = table.accepted_edit;
+  if (l.model)
+    j["model"] = {{"inc_min_deg", opt(l.model->inc_min_deg)},
+                  {"inc_extrap_deg", opt(l.model->inc_extrap_deg)},
+                  {"residual_ratio_max", l.model->residual_ratio_max},
+                  {"note", l.model->note}};
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+}
+
+// The residual-error model's limits (docs/model.md).
+void print_model_limits(const ModelLimits& m) {
+  std::cout << fmt::format("model: applicability (eq. 9 with the model's correction): theta_min = {}\n",
+                           m.inc_min_deg ? fmt::format("{:.4f} deg", *m.inc_min_deg) : std::string("none"));
+  std::cout << fmt::format(
+      "model: extrapolation below the lowest row holds down to {}\n",
+      m.inc_extrap_deg ? fmt::format("{:.4f} deg", *m.inc_extrap_deg) : std::string("the bottom of the search"));
+  std::cout << fmt::format("model: largest residual after the model = {:.2f} x 4 sigma_tf\n", m.residual_ratio_max);
+  std::cout << "model: " << m.note << "\n";
+}
+
+void print_text(const CalibrationTable& table, const MethodLimits& l) {
+  if (!table.accepted_edit.empty()) std::cout << "warning: " << one_line(table.accepted_edit) << "\n";
+  std::cout << fmt::format("dead zone (eq. 7): theta_lim = |{}| + 2 x {:.5f} = {:.4f} deg\n", l.inc_accuracy_deg,
+                           l.sigma_inc_deg, l.inc_lim_deg);
+  if (l.inc_min_deg)
+    std::cout << fmt::format("applicability (eq. 9): theta_min = {:.4f} deg\n", *l.inc_min_deg);
+  else
+    std::cout << "applicability (eq. 9): no theta_min\n";
+  if (l.inc_upper_deg)
+    std::cout << fmt::format(
+        "above {:.3f} deg P_max < 4 sigma_tf again: eq. (8) fails, the table's largest error is "
+        "within the frame noise there\n",
+        *l.inc_upper_deg);
+  std::cout << l.inc_min_note << "\n";
+  const double from = l.inc_min_deg ? std::max(*l.inc_min_deg, l.inc_lim_deg) : l.inc_lim_deg;
+  std::cout << fmt::format("the correction is trustworthy from {:.4f} deg up\n", from);
+  if (l.model) print_model_limits(*l.model);
+}
+
 void run_limits(const LimitsOptions& o, OutputScope& outputs) {
   refuse_json_beside_stdout_output(o.json, o.output);
   if (o.sigma.empty() == o.noise.empty()) throw UsageError("give exactly one of --sigma and --noise");
@@ -47,49 +95,10 @@ void run_limits(const LimitsOptions& o, OutputScope& outputs) {
     write_table_file(o.output, table, outputs);
     if (o.output == "-") return;  // the table is all that standard output carries
   }
-  auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  if (o.json) {
-    nlohmann::json j{{"inc_lim_deg", l.inc_lim_deg},
-                     {"inc_min_deg", opt(l.inc_min_deg)},
-                     {"inc_upper_deg", opt(l.inc_upper_deg)},
-                     {"sigma_inc_deg", l.sigma_inc_deg},
-                     {"inc_accuracy_deg", l.inc_accuracy_deg},
-                     {"sigma_xyz", l.sigma_xyz},
-                     {"note", l.inc_min_note}};
-    if (!table.accepted_edit.empty()) j["accepted_edit"] = table.accepted_edit;
-    if (l.model)
-      j["model"] = {{"inc_min_deg", opt(l.model->inc_min_deg)},
-                    {"inc_extrap_deg", opt(l.model->inc_extrap_deg)},
-                    {"residual_ratio_max", l.model->residual_ratio_max},
-                    {"note", l.model->note}};
-    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-    return;
-  }
-  if (!table.accepted_edit.empty()) std::cout << "warning: " << one_line(table.accepted_edit) << "\n";
-  std::cout << fmt::format("dead zone (eq. 7): theta_lim = |{}| + 2 x {:.5f} = {:.4f} deg\n", l.inc_accuracy_deg,
-                           l.sigma_inc_deg, l.inc_lim_deg);
-  if (l.inc_min_deg)
-    std::cout << fmt::format("applicability (eq. 9): theta_min = {:.4f} deg\n", *l.inc_min_deg);
+  if (o.json)
+    print_json(table, l);
   else
-    std::cout << "applicability (eq. 9): no theta_min\n";
-  if (l.inc_upper_deg)
-    std::cout << fmt::format(
-        "above {:.3f} deg P_max < 4 sigma_tf again: eq. (8) fails, the table's largest error is "
-        "within the frame noise there\n",
-        *l.inc_upper_deg);
-  std::cout << l.inc_min_note << "\n";
-  const double from = l.inc_min_deg ? std::max(*l.inc_min_deg, l.inc_lim_deg) : l.inc_lim_deg;
-  std::cout << fmt::format("the correction is trustworthy from {:.4f} deg up\n", from);
-  if (l.model) {  // the residual-error model's limits (docs/model.md)
-    const ModelLimits& m = *l.model;
-    std::cout << fmt::format("model: applicability (eq. 9 with the model's correction): theta_min = {}\n",
-                             m.inc_min_deg ? fmt::format("{:.4f} deg", *m.inc_min_deg) : std::string("none"));
-    std::cout << fmt::format(
-        "model: extrapolation below the lowest row holds down to {}\n",
-        m.inc_extrap_deg ? fmt::format("{:.4f} deg", *m.inc_extrap_deg) : std::string("the bottom of the search"));
-    std::cout << fmt::format("model: largest residual after the model = {:.2f} x 4 sigma_tf\n", m.residual_ratio_max);
-    std::cout << "model: " << m.note << "\n";
-  }
+    print_text(table, l);
 }
 }  // namespace
 
