@@ -250,6 +250,15 @@ struct Case {
 // gtest prints a case by its name (not its bytes).
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
 
+// report on the fixture's table, noise and stand (the stand as its check file too), with `more`.
+std::vector<std::string> report_args(const std::vector<std::string>& more) {
+  std::vector<std::string> args{"report",  "@table.json", "--noise", "@noise.json",
+                                "--stand", "@stand.csv",  "--check", "@stand.csv"};
+  args.insert(args.end(), more.begin(), more.end());
+  args.insert(args.end(), {"-o", "OUT"});
+  return args;
+}
+
 const std::vector<Case> kCases = {
     // Numbers that overflow.
     // The block path (CSV to CSV, one or two threads) and the frame path
@@ -726,29 +735,17 @@ const std::vector<Case> kCases = {
     // one is that file's error (the field, or the line), and the two files
     // go together.
     {"report_evaluation_field_missing",
-     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
-      "--evaluation", "@evaluation_no_n.json", "--positions", "@positions.csv", "-o", "OUT"},
-     1,
+     report_args({"--evaluation", "@evaluation_no_n.json", "--positions", "@positions.csv"}), 1,
      R"(plumb: error: .*evaluation_no_n\.json: field 'bands\[0\]\.n': missing)"},
     {"report_evaluation_error_negative",
-     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
-      "--evaluation", "@evaluation_negative.json", "--positions", "@positions.csv", "-o", "OUT"},
-     1,
+     report_args({"--evaluation", "@evaluation_negative.json", "--positions", "@positions.csv"}), 1,
      R"(plumb: error: .*evaluation_negative\.json: field 'bands\[0\]\.corrected\[0\]\.tf_mean_deg': -1 is outside \[0, 180\]: a mean or largest \|error\| in degrees)"},
-    {"report_positions_flags",
-     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
-      "--evaluation", "@evaluation.json", "--positions", "@positions_flags.csv", "-o", "OUT"},
-     1,
-     R"(plumb: error: .*positions_flags\.csv:2: column 'flags': 'tilted' is not flag words as correct writes them)"},
+    {"report_positions_flags", report_args({"--evaluation", "@evaluation.json", "--positions", "@positions_flags.csv"}),
+     1, R"(plumb: error: .*positions_flags\.csv:2: column 'flags': 'tilted' is not flag words as correct writes them)"},
     {"report_positions_of_another_check_file",
-     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
-      "--evaluation", "@evaluation.json", "--positions", "@positions_one_short.csv", "-o", "OUT"},
-     1,
+     report_args({"--evaluation", "@evaluation.json", "--positions", "@positions_one_short.csv"}), 1,
      R"(plumb: error: .*positions_one_short\.csv: (\d+) positions, the check file .*stand\.csv has \d+: not an evaluation of it)"},
-    {"report_evaluation_without_positions",
-     {"report", "@table.json", "--noise", "@noise.json", "--stand", "@stand.csv", "--check", "@stand.csv",
-      "--evaluation", "@evaluation.json", "-o", "OUT"},
-     2,
+    {"report_evaluation_without_positions", report_args({"--evaluation", "@evaluation.json"}), 2,
      R"(plumb: usage: --evaluation and --positions go together: the bands of every method and the positions of the report's)"},
 };
 

@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <utility>
@@ -32,48 +33,60 @@ const char* noise_limit_from(const Evaluation& ev) {
   return ev.has_clean ? "clean" : (ev.noise_model_note.empty() ? "none" : "model");
 }
 
+// The two angles a band and each of its methods hold alike, their keys
+// PREFIX_...: the toolface ("tf") and the azimuth ("azi").
+struct Angle {
+  const char* prefix;
+  double BandStats::*raw_mean;
+  double BandStats::*raw_max;
+  std::optional<ErrorStats> BandStats::*limit_clean;
+  std::optional<double> BandStats::*limit_model_mean;
+  std::optional<double> BandStats::*limit_mean;
+  ErrorStats MethodBand::*corrected;
+  double MethodBand::*ratio;
+  std::optional<double> MethodBand::*to_limit;
+};
+constexpr std::array<Angle, 2> kAngles{{
+    {"tf", &BandStats::tf_raw_mean, &BandStats::tf_raw_max, &BandStats::tf_limit_clean, &BandStats::tf_limit_model_mean,
+     &BandStats::tf_limit_mean, &MethodBand::tf, &MethodBand::tf_ratio, &MethodBand::tf_to_limit},
+    {"azi", &BandStats::azi_raw_mean, &BandStats::azi_raw_max, &BandStats::azi_limit_clean,
+     &BandStats::azi_limit_model_mean, &BandStats::azi_limit_mean, &MethodBand::azi, &MethodBand::azi_ratio,
+     &MethodBand::azi_to_limit},
+}};
+
+// The key PREFIX_NAME of `angle`.
+std::string key(const Angle& angle, const char* name) { return std::string(angle.prefix) + "_" + name; }
+
 json method_band_to_json(const MethodBand& m) {
-  return {{"method", m.method},
-          {"tf_mean_deg", m.tf.mean},
-          {"tf_max_deg", m.tf.max},
-          {"tf_ratio", m.tf_ratio},
-          {"tf_to_limit", value(m.tf_to_limit)},
-          {"azi_mean_deg", m.azi.mean},
-          {"azi_max_deg", m.azi.max},
-          {"azi_ratio", m.azi_ratio},
-          {"azi_to_limit", value(m.azi_to_limit)}};
+  json j{{"method", m.method}};
+  for (const Angle& a : kAngles) {
+    j[key(a, "mean_deg")] = (m.*a.corrected).mean;
+    j[key(a, "max_deg")] = (m.*a.corrected).max;
+    j[key(a, "ratio")] = m.*a.ratio;
+    j[key(a, "to_limit")] = value(m.*a.to_limit);
+  }
+  return j;
 }
 
 json band_to_json(const BandStats& b) {
   json corrected = json::array();
   for (const auto& m : b.methods) corrected.push_back(method_band_to_json(m));
-  const auto mean = [](const std::optional<ErrorStats>& s) { return s ? json(s->mean) : json(nullptr); };
-  const auto max = [](const std::optional<ErrorStats>& s) { return s ? json(s->max) : json(nullptr); };
+  json j{{"band", b.band}, {"n", b.n}, {"inc_mean_deg", b.inc_mean_deg}, {"corrected", corrected}};
   const MethodBand& m0 = b.first();
-  return {{"band", b.band},
-          {"n", b.n},
-          {"inc_mean_deg", b.inc_mean_deg},
-          {"tf_raw_mean_deg", b.tf_raw_mean},
-          {"tf_raw_max_deg", b.tf_raw_max},
-          {"tf_corr_mean_deg", m0.tf.mean},
-          {"tf_corr_max_deg", m0.tf.max},
-          {"tf_ratio", m0.tf_ratio},
-          {"tf_limit_clean_mean_deg", mean(b.tf_limit_clean)},
-          {"tf_limit_clean_max_deg", max(b.tf_limit_clean)},
-          {"tf_limit_model_mean_deg", value(b.tf_limit_model_mean)},
-          {"tf_limit_mean_deg", value(b.tf_limit_mean)},
-          {"tf_corr_to_limit", value(m0.tf_to_limit)},
-          {"azi_raw_mean_deg", b.azi_raw_mean},
-          {"azi_raw_max_deg", b.azi_raw_max},
-          {"azi_corr_mean_deg", m0.azi.mean},
-          {"azi_corr_max_deg", m0.azi.max},
-          {"azi_ratio", m0.azi_ratio},
-          {"azi_limit_clean_mean_deg", mean(b.azi_limit_clean)},
-          {"azi_limit_clean_max_deg", max(b.azi_limit_clean)},
-          {"azi_limit_model_mean_deg", value(b.azi_limit_model_mean)},
-          {"azi_limit_mean_deg", value(b.azi_limit_mean)},
-          {"azi_corr_to_limit", value(m0.azi_to_limit)},
-          {"corrected", corrected}};
+  for (const Angle& a : kAngles) {
+    const std::optional<ErrorStats>& clean = b.*a.limit_clean;
+    j[key(a, "raw_mean_deg")] = b.*a.raw_mean;
+    j[key(a, "raw_max_deg")] = b.*a.raw_max;
+    j[key(a, "corr_mean_deg")] = (m0.*a.corrected).mean;
+    j[key(a, "corr_max_deg")] = (m0.*a.corrected).max;
+    j[key(a, "ratio")] = m0.*a.ratio;
+    j[key(a, "limit_clean_mean_deg")] = clean ? json(clean->mean) : json(nullptr);
+    j[key(a, "limit_clean_max_deg")] = clean ? json(clean->max) : json(nullptr);
+    j[key(a, "limit_model_mean_deg")] = value(b.*a.limit_model_mean);
+    j[key(a, "limit_mean_deg")] = value(b.*a.limit_mean);
+    j[key(a, "corr_to_limit")] = value(m0.*a.to_limit);
+  }
+  return j;
 }
 
 }  // namespace
@@ -124,26 +137,28 @@ MethodBand method_band_from_json(const detail::JsonField& f, const std::string& 
   m.method = f["method"].text();
   if (m.method != method)
     f["method"].fail(fmt::format("expected \"{}\" (the methods' order), got \"{}\"", method, m.method));
-  m.tf = {f["tf_mean_deg"].number_in(0, 180, kError), f["tf_max_deg"].number_in(0, 180, kError)};
-  m.tf_ratio = ratio_of(f["tf_ratio"]);
-  m.tf_to_limit = ratio_or_null(f["tf_to_limit"]);
-  m.azi = {f["azi_mean_deg"].number_in(0, 180, kError), f["azi_max_deg"].number_in(0, 180, kError)};
-  m.azi_ratio = ratio_of(f["azi_ratio"]);
-  m.azi_to_limit = ratio_or_null(f["azi_to_limit"]);
+  for (const Angle& a : kAngles) {
+    m.*a.corrected = {f[key(a, "mean_deg").c_str()].number_in(0, 180, kError),
+                      f[key(a, "max_deg").c_str()].number_in(0, 180, kError)};
+    m.*a.ratio = ratio_of(f[key(a, "ratio").c_str()]);
+    m.*a.to_limit = ratio_or_null(f[key(a, "to_limit").c_str()]);
+  }
   return m;
 }
 
 // The first method's values a band repeats beside "corrected"[0]: each must be that one's.
 void check_first_method(const detail::JsonField& band, const MethodBand& m0) {
-  const std::pair<const char*, std::optional<double>> repeated[] = {
-      {"tf_corr_mean_deg", m0.tf.mean},     {"tf_corr_max_deg", m0.tf.max},        {"tf_ratio", m0.tf_ratio},
-      {"tf_corr_to_limit", m0.tf_to_limit}, {"azi_corr_mean_deg", m0.azi.mean},    {"azi_corr_max_deg", m0.azi.max},
-      {"azi_ratio", m0.azi_ratio},          {"azi_corr_to_limit", m0.azi_to_limit}};
-  for (const auto& [key, expected] : repeated) {
-    const auto f = band[key];
-    if (f.number_or_null() != expected)
-      f.fail(fmt::format("not the first method's value ({} in corrected[0])",
-                         expected ? fmt::format("{}", *expected) : std::string("null")));
+  for (const Angle& a : kAngles) {
+    const std::pair<std::string, std::optional<double>> repeated[] = {{key(a, "corr_mean_deg"), (m0.*a.corrected).mean},
+                                                                      {key(a, "corr_max_deg"), (m0.*a.corrected).max},
+                                                                      {key(a, "ratio"), m0.*a.ratio},
+                                                                      {key(a, "corr_to_limit"), m0.*a.to_limit}};
+    for (const auto& [name, expected] : repeated) {
+      const auto f = band[name.c_str()];
+      if (f.number_or_null() != expected)
+        f.fail(fmt::format("not the first method's value ({} in corrected[0])",
+                           expected ? fmt::format("{}", *expected) : std::string("null")));
+    }
   }
 }
 
@@ -153,16 +168,13 @@ BandStats band_from_json(const detail::JsonField& f, const std::vector<std::stri
   b.n = f["n"].count();
   if (b.n < 1) f["n"].fail("a band has at least one position, got 0");
   b.inc_mean_deg = f["inc_mean_deg"].number_in(0, 180, kInclination);
-  b.tf_raw_mean = f["tf_raw_mean_deg"].number_in(0, 180, kError);
-  b.tf_raw_max = f["tf_raw_max_deg"].number_in(0, 180, kError);
-  b.azi_raw_mean = f["azi_raw_mean_deg"].number_in(0, 180, kError);
-  b.azi_raw_max = f["azi_raw_max_deg"].number_in(0, 180, kError);
-  b.tf_limit_clean = stats_or_null(f, "tf_limit_clean");
-  b.azi_limit_clean = stats_or_null(f, "azi_limit_clean");
-  b.tf_limit_model_mean = f["tf_limit_model_mean_deg"].number_in_or_null(0, 180, kError);
-  b.azi_limit_model_mean = f["azi_limit_model_mean_deg"].number_in_or_null(0, 180, kError);
-  b.tf_limit_mean = f["tf_limit_mean_deg"].number_in_or_null(0, 180, kError);
-  b.azi_limit_mean = f["azi_limit_mean_deg"].number_in_or_null(0, 180, kError);
+  for (const Angle& a : kAngles) {
+    b.*a.raw_mean = f[key(a, "raw_mean_deg").c_str()].number_in(0, 180, kError);
+    b.*a.raw_max = f[key(a, "raw_max_deg").c_str()].number_in(0, 180, kError);
+    b.*a.limit_clean = stats_or_null(f, key(a, "limit_clean"));
+    b.*a.limit_model_mean = f[key(a, "limit_model_mean_deg").c_str()].number_in_or_null(0, 180, kError);
+    b.*a.limit_mean = f[key(a, "limit_mean_deg").c_str()].number_in_or_null(0, 180, kError);
+  }
   const auto corrected = f["corrected"];
   corrected.array_size(methods.size(), methods.size());
   for (std::size_t k = 0; k < methods.size(); ++k) b.methods.push_back(method_band_from_json(corrected[k], methods[k]));
