@@ -61,6 +61,24 @@ void provenance(csv::RowWriter& w, const char* what, const CommonOptions& c, con
   w.comment("units: gx,gy,gz m/s^2; bx,by,bz nT; t s; angles deg");
 }
 
+// One simulation to a CSV: the sensor loaded (the sensor file, when given,
+// is the one input, named if memory runs out), `simulate(sensor)` run, then
+// the output opened, the provenance comments and what `write(w, rows)`
+// writes, committed.
+template <class Simulate, class Write>
+void simulate_to_csv(const CommonOptions& c, OutputScope& outputs, const char* what, Simulate simulate, Write write) {
+  naming_input_on_bad_alloc(c.sensor_file, [&] {
+    const SensorModel s = load_sensor(c);
+    const auto rows = simulate(s);
+    AtomicOutput out(c.output, outputs);
+    csv::RowWriter w(out.stream());
+    provenance(w, what, c, s);
+    write(w, rows);
+    w.flush();
+    out.commit();
+  });
+}
+
 // With `clean`, the rows' clean readings in gx_clean..bz_clean after the
 // columns every reader knows.
 void write_stand_rows(csv::RowWriter& w, const std::vector<StandRow>& rows, bool clean = false) {
@@ -132,23 +150,18 @@ void add_stand(CLI::App* sim, OutputScope& outputs) {
                   "(not nominal) settings.",
                   o->plan.samples_per_position, o->plan.frame_samples));
   cmd->callback([o, &outputs] {
-    naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
-      const SensorModel s = load_sensor(o->c);
-      const auto rows = simulate_stand(s, o->plan, o->c.seed);
-      AtomicOutput out(o->c.output, outputs);
-      csv::RowWriter w(out.stream());
-      provenance(w, "stand", o->c, s);
-      const StandPlan& p = o->plan;
-      w.comment(
-          fmt::format("plan: incs {} deg; {} rolls from {} deg step {} deg; azimuth {} deg; {} rows per position, "
-                      "each the mean of {} raw samples; "
-                      "inc setting error sd {} deg; roll jitter sd {} deg",
-                      list_text(p.incs_deg), p.n_rolls, p.roll_offset_deg, p.roll_step_deg, p.azimuth_deg,
-                      p.samples_per_position, p.frame_samples, p.inc_setting_error_deg, p.roll_jitter_deg));
-      write_stand_rows(w, rows);
-      w.flush();
-      out.commit();
-    });
+    simulate_to_csv(
+        o->c, outputs, "stand", [&](const SensorModel& s) { return simulate_stand(s, o->plan, o->c.seed); },
+        [&](csv::RowWriter& w, const auto& rows) {
+          const StandPlan& p = o->plan;
+          w.comment(
+              fmt::format("plan: incs {} deg; {} rolls from {} deg step {} deg; azimuth {} deg; {} rows per position, "
+                          "each the mean of {} raw samples; "
+                          "inc setting error sd {} deg; roll jitter sd {} deg",
+                          list_text(p.incs_deg), p.n_rolls, p.roll_offset_deg, p.roll_step_deg, p.azimuth_deg,
+                          p.samples_per_position, p.frame_samples, p.inc_setting_error_deg, p.roll_jitter_deg));
+          write_stand_rows(w, rows);
+        });
   });
 }
 
@@ -185,25 +198,20 @@ void add_check(CLI::App* sim, OutputScope& outputs) {
       "`plumb evaluate`. Station A<azimuth>T<inc>R<tf> labels a position, tilt and roll index the\n"
       "inclination and toolface lists; set_* are the true settings.");
   cmd->callback([o, &outputs] {
-    naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
-      const SensorModel s = load_sensor(o->c);
-      const auto rows = simulate_check(s, o->plan, o->c.seed);
-      AtomicOutput out(o->c.output, outputs);
-      csv::RowWriter w(out.stream());
-      provenance(w, "check", o->c, s);
-      const CheckPlan& p = o->plan;
-      w.comment(
-          fmt::format("plan: incs {} deg; toolfaces {} deg; azimuths {} deg; {} rows per position, each the mean of {} "
-                      "raw samples; "
-                      "inc setting error sd {} deg; toolface jitter sd {} deg",
-                      list_text(p.incs_deg), list_text(p.tfs_deg), list_text(p.azimuths_deg), p.samples_per_position,
-                      p.frame_samples, p.inc_setting_error_deg, p.tf_jitter_deg));
-      if (!o->no_clean)
-        w.comment("*_clean: the position's reading without noise (every systematic error kept), in every row");
-      write_stand_rows(w, rows, !o->no_clean);
-      w.flush();
-      out.commit();
-    });
+    simulate_to_csv(
+        o->c, outputs, "check", [&](const SensorModel& s) { return simulate_check(s, o->plan, o->c.seed); },
+        [&](csv::RowWriter& w, const auto& rows) {
+          const CheckPlan& p = o->plan;
+          w.comment(fmt::format(
+              "plan: incs {} deg; toolfaces {} deg; azimuths {} deg; {} rows per position, each the mean of {} "
+              "raw samples; "
+              "inc setting error sd {} deg; toolface jitter sd {} deg",
+              list_text(p.incs_deg), list_text(p.tfs_deg), list_text(p.azimuths_deg), p.samples_per_position,
+              p.frame_samples, p.inc_setting_error_deg, p.tf_jitter_deg));
+          if (!o->no_clean)
+            w.comment("*_clean: the position's reading without noise (every systematic error kept), in every row");
+          write_stand_rows(w, rows, !o->no_clean);
+        });
   });
 }
 
@@ -222,25 +230,20 @@ void add_stationary(CLI::App* sim, OutputScope& outputs) {
   cmd->add_option("--azi", o->plan.orientation.azi_deg, "azimuth, deg")->capture_default_str();
   cmd->footer("Columns: t,gx,gy,gz,bx,by,bz (one row per raw sample). The orientation is in a # comment.");
   cmd->callback([o, &outputs] {
-    naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
-      const SensorModel s = load_sensor(o->c);
-      const auto rows = simulate_stationary(s, o->plan, o->c.seed);
-      AtomicOutput out(o->c.output, outputs);
-      csv::RowWriter w(out.stream());
-      provenance(w, "stationary", o->c, s);
-      const Orientation& q = o->plan.orientation;
-      w.comment(fmt::format("orientation: set_inc {} deg, set_tf {} deg, set_azi {} deg; {} samples", q.inc_deg,
-                            wrap_360(q.tf_deg), wrap_360(q.azi_deg), rows.size()));
-      w.line("t,gx,gy,gz,bx,by,bz");
-      for (const TimedSample& r : rows) {
-        w.number(r.t_s);
-        write_vec(w, r.reading.g);
-        write_vec(w, r.reading.b);
-        w.end_row();
-      }
-      w.flush();
-      out.commit();
-    });
+    simulate_to_csv(
+        o->c, outputs, "stationary", [&](const SensorModel& s) { return simulate_stationary(s, o->plan, o->c.seed); },
+        [&](csv::RowWriter& w, const auto& rows) {
+          const Orientation& q = o->plan.orientation;
+          w.comment(fmt::format("orientation: set_inc {} deg, set_tf {} deg, set_azi {} deg; {} samples", q.inc_deg,
+                                wrap_360(q.tf_deg), wrap_360(q.azi_deg), rows.size()));
+          w.line("t,gx,gy,gz,bx,by,bz");
+          for (const TimedSample& r : rows) {
+            w.number(r.t_s);
+            write_vec(w, r.reading.g);
+            write_vec(w, r.reading.b);
+            w.end_row();
+          }
+        });
   });
 }
 
@@ -272,32 +275,28 @@ void add_survey(CLI::App* sim, OutputScope& outputs) {
       "Columns: md,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi; each row the mean of --samples raw\n"
       "samples (t their mean time). Profile: docs/simulator.md.");
   cmd->callback([o, &outputs] {
-    naming_input_on_bad_alloc(o->c.sensor_file, [&] {  // the sensor file, when given, is the one input
-      const SensorModel s = load_sensor(o->c);
-      const auto rows = simulate_survey(s, o->plan, o->c.seed);
-      AtomicOutput out(o->c.output, outputs);
-      csv::RowWriter w(out.stream());
-      provenance(w, "survey", o->c, s);
-      const SurveyPlan& q = o->plan;
-      w.comment(fmt::format(
-          "plan: md {} m + {} m step {} m; {} samples per frame; inc {} -> {} deg (wobble {} deg, "
-          "period {} m); azi {} -> {} deg; tf from {} deg, {} turns per 100 m",
-          q.md_start_m, q.length_m, q.md_step_m, q.samples_per_frame, q.inc_start_deg, q.inc_end_deg, q.inc_wobble_deg,
-          q.wobble_period_m, q.azi_start_deg, q.azi_end_deg, q.tf_start_deg, q.tf_turns_per_100m));
-      w.line("md,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi");
-      for (const SurveyFrame& r : rows) {
-        w.number(r.md_m);
-        w.number(r.t_s);
-        write_vec(w, r.reading.g);
-        write_vec(w, r.reading.b);
-        w.number(r.set.inc_deg);
-        w.number(r.set.tf_deg);
-        w.number(r.set.azi_deg);
-        w.end_row();
-      }
-      w.flush();
-      out.commit();
-    });
+    simulate_to_csv(
+        o->c, outputs, "survey", [&](const SensorModel& s) { return simulate_survey(s, o->plan, o->c.seed); },
+        [&](csv::RowWriter& w, const auto& rows) {
+          const SurveyPlan& q = o->plan;
+          w.comment(
+              fmt::format("plan: md {} m + {} m step {} m; {} samples per frame; inc {} -> {} deg (wobble {} deg, "
+                          "period {} m); azi {} -> {} deg; tf from {} deg, {} turns per 100 m",
+                          q.md_start_m, q.length_m, q.md_step_m, q.samples_per_frame, q.inc_start_deg, q.inc_end_deg,
+                          q.inc_wobble_deg, q.wobble_period_m, q.azi_start_deg, q.azi_end_deg, q.tf_start_deg,
+                          q.tf_turns_per_100m));
+          w.line("md,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi");
+          for (const SurveyFrame& r : rows) {
+            w.number(r.md_m);
+            w.number(r.t_s);
+            write_vec(w, r.reading.g);
+            write_vec(w, r.reading.b);
+            w.number(r.set.inc_deg);
+            w.number(r.set.tf_deg);
+            w.number(r.set.azi_deg);
+            w.end_row();
+          }
+        });
   });
 }
 

@@ -57,6 +57,26 @@ namespace {
 
 constexpr double pi = std::numbers::pi;
 
+// Rows of a sweep from its points (row-major: inclination by toolface):
+// each row's inc_rad, and each of `fields` the mean over its toolfaces (the
+// sum in toolface order, then divided by their count).
+template <class Row, class... Field>
+std::vector<Row> mean_over_toolfaces(const std::vector<Row>& points, std::span<const double> inc_rad, std::size_t n_tf,
+                                     Field... fields) {
+  std::vector<Row> rows(inc_rad.size());
+  for (std::size_t i = 0; i < inc_rad.size(); ++i) {
+    Row& r = rows[i];
+    r.inc_rad = inc_rad[i];
+    for (std::size_t k = 0; k < n_tf; ++k) {
+      const Row& p = points[i * n_tf + k];
+      ((r.*fields += p.*fields), ...);
+    }
+    const double m = double(n_tf);
+    ((r.*fields /= m), ...);
+  }
+  return rows;
+}
+
 // A value in a range message: 17 significant digits, printf's %.17g ("nan"
 // and "inf" as they are), from which every double reads back, if not in its
 // shortest text (csv::format_number, in io above core, writes that).
@@ -592,24 +612,8 @@ std::vector<ModelRow> run_monte_carlo(const ModelOptions& o, std::span<const dou
   worker();
   for (auto& th : pool) th.join();
 
-  std::vector<ModelRow> rows(inc_rad.size());
-  for (std::size_t i = 0; i < inc_rad.size(); ++i) {
-    ModelRow& r = rows[i];
-    r.inc_rad = inc_rad[i];
-    for (std::size_t k = 0; k < tf.size(); ++k) {
-      const ModelRow& p = points[i * tf.size() + k];
-      r.sigma_tf_rad += p.sigma_tf_rad;
-      r.circ_sd_tf_rad += p.circ_sd_tf_rad;
-      r.sigma_inc_rad += p.sigma_inc_rad;
-      r.sigma_azi_rad += p.sigma_azi_rad;
-    }
-    const double m = double(tf.size());
-    r.sigma_tf_rad /= m;
-    r.circ_sd_tf_rad /= m;
-    r.sigma_inc_rad /= m;
-    r.sigma_azi_rad /= m;
-  }
-  return rows;
+  return mean_over_toolfaces(points, inc_rad, tf.size(), &ModelRow::sigma_tf_rad, &ModelRow::circ_sd_tf_rad,
+                             &ModelRow::sigma_inc_rad, &ModelRow::sigma_azi_rad);
 }
 
 // ---------------------------------------------------------------- analytic
@@ -767,27 +771,10 @@ std::vector<AnalyticRow> run_analytic(const ModelOptions& o, std::span<const dou
     r.sigma_inc_rad = first_order_sigma_inc_rad(o.sigma, th0, ph0);
     r.sigma_azi_rad = first_order_sigma_azi_rad(o, th, ph);
   });
-  std::vector<AnalyticRow> rows(inc_rad.size());
-  for (std::size_t i = 0; i < inc_rad.size(); ++i) {
-    AnalyticRow& r = rows[i];
-    r.inc_rad = inc_rad[i];
-    for (std::size_t k = 0; k < tf.size(); ++k) {
-      const AnalyticRow& p = points[i * tf.size() + k];
-      r.sigma_tf_rad += p.sigma_tf_rad;
-      r.circ_sd_tf_rad += p.circ_sd_tf_rad;
-      r.circ_sd_tf_closed_rad += p.circ_sd_tf_closed_rad;
-      r.sigma_tf_first_order_rad += p.sigma_tf_first_order_rad;
-      r.sigma_inc_rad += p.sigma_inc_rad;
-      r.sigma_azi_rad += p.sigma_azi_rad;
-    }
-    const double m = double(tf.size());
-    r.sigma_tf_rad /= m;
-    r.circ_sd_tf_rad /= m;
-    r.circ_sd_tf_closed_rad /= m;
-    r.sigma_tf_first_order_rad /= m;
-    r.sigma_inc_rad /= m;
-    r.sigma_azi_rad /= m;
-  }
+  std::vector<AnalyticRow> rows =
+      mean_over_toolfaces(points, inc_rad, tf.size(), &AnalyticRow::sigma_tf_rad, &AnalyticRow::circ_sd_tf_rad,
+                          &AnalyticRow::circ_sd_tf_closed_rad, &AnalyticRow::sigma_tf_first_order_rad,
+                          &AnalyticRow::sigma_inc_rad, &AnalyticRow::sigma_azi_rad);
   return rows;
 }
 
