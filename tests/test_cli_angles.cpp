@@ -155,7 +155,7 @@ TEST(CliUsage, LibraryParametersAreNamedByTheirFlags) {
   // A negative count is refused as such, not read as a huge unsigned number.
   r = run_plumb({"correct", "t.json", "-", "--average", "-1"}, in);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "plumb: usage: --average: expected a whole number from 0 to 18446744073709551615, got '-1'\n");
+  EXPECT_EQ(r.err, "plumb: usage: --average: expected 'auto' or a whole number, got '-1'\n");
   const std::string sigma = fmt::format("{},{},{}", paper::sigma_x, paper::sigma_y, paper::sigma_z);
   r = run_plumb({"model", "--sigma", sigma, "--inc", "1", "--tf-step", "400"});
   EXPECT_EQ(r.exit_code, 2);
@@ -216,6 +216,20 @@ TEST(CliAngles, AverageAutoTakesManyRowsNearVertical) {
   EXPECT_NEAR(t.num(2, "inc_deg"), 10.0, 1e-12);
   EXPECT_NE(r.err.find("plumb: note: --average auto: 100 raw rows per frame"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("# --average auto: 100 raw rows per frame"), std::string::npos);
+}
+
+// Standard input is told LAS from CSV by its first line of text: a
+// byte-order mark on a blank or comment line before it is no text (a file of
+// the same bytes is LAS too).
+TEST(CliAngles, StdinLasAfterAByteOrderMarkOnABlankOrCommentLineIsLas) {
+  const std::string las =
+      "~V\nVERS. 2.0 :\nWRAP. NO :\n~W\nNULL. -999.25 :\n~C\nDEPT.M :\nGX. :\nGY. :\nGZ. :\n~A\n1 0.1 0 9.8\n";
+  for (const std::string first : {"\xEF\xBB\xBF\n", "\xEF\xBB\xBF# made by hand\n", "\xEF\xBB\xBF"}) {
+    const auto r = run_plumb({"angles", "-"}, first + las);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out.rfind("~V", 0), 0u) << r.out.substr(0, 40);
+    EXPECT_NE(r.out.find("\n1 0.1 0 9.8 0.584631 90.000000 "), std::string::npos);
+  }
 }
 
 }  // namespace

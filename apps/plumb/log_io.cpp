@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
+#include <string>
 
 #include <plumb/core/error.hpp>
 #include <plumb/io/csv.hpp>
@@ -12,6 +12,16 @@
 #include "cli_options.hpp"
 
 namespace plumb::cli {
+
+namespace {
+// Why `text` is no --average (empty when it is one).
+std::string average_error(const std::string& text) {
+  if (text == "auto") return {};
+  std::string copy = text;
+  if (whole_number()(copy).empty()) return {};
+  return fmt::format("expected 'auto' or a whole number, got '{}'", text);
+}
+}  // namespace
 
 void add_log_options(CLI::App& cmd, LogOptions& o) {
   input_file(cmd.add_option("input", o.input,
@@ -57,22 +67,18 @@ void add_log_options(CLI::App& cmd, LogOptions& o) {
                  "average N consecutive rows into one frame (never across a station or a LAS row with a NULL triad "
                  "value); auto: 100 below 7 deg inclination, 50 from 7 deg (the paper's advice; docs/method.md, "
                  "section 6)")
-      ->check(
-          CLI::Validator([](std::string& text) { return text == "auto" ? std::string() : whole_number()(text); }, ""))
+      ->check(CLI::Validator([](std::string& text) { return average_error(text); }, ""))
       ->capture_default_str();
 }
 
 namespace {
 
-// --average: "auto" (nullopt: AutoAverage) or a whole number.
+// --average: "auto" (nullopt: AutoAverage) or a whole number (0 is refused
+// by the frame reader, which names the least count).
 std::optional<std::size_t> parse_average(const std::string& text) {
   if (text == "auto") return std::nullopt;
-  std::size_t value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (text.empty() || ec != std::errc() || ptr != end)
-    throw UsageError(fmt::format("--average: expected a whole number >= 1 or 'auto', got '{}'", text));
-  return value;
+  if (const std::string e = average_error(text); !e.empty()) throw UsageError("--average: " + e);
+  return std::stoull(text);
 }
 
 std::optional<LogFormat> format_option(const std::string& text) {

@@ -92,7 +92,9 @@ LogFormat sniff_standard_input(LogInput& in) {
     if (++line_no, line.size() > max_line_bytes) throw DataError("-", line_no, line_too_long());
     head += line;
     head += '\n';
-    const auto first = line.find_first_not_of(" \t\r");
+    // a byte-order mark before the first line's text is not text (log_format_of_text skips it too)
+    const std::size_t bom = line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+    const auto first = line.find_first_not_of(" \t\r", bom);
     if (first != std::string::npos && line[first] != '#') break;
   }
   if (std::cin.bad()) throw DataError("-", 0, "read error");
@@ -384,6 +386,9 @@ class LogRun {
         out_(job.output, outputs) {
     WriterColumns columns = writer_columns(job, selection_, in_.units);
     n_computed_ = columns.computed.size();
+    for (std::size_t k = 0; k < columns.computed.size(); ++k)
+      for (const OutputColumn& c : output_columns)
+        if (c.smooths && columns.computed[k].csv_name == c.csv_name) smoothed_at_.push_back(k);
     writer_ = open_writer(job, in_, out_.stream(), std::move(columns), !selection_.averaged);
     write_notes();
     qc_ = resolve_qc(job, in_, *writer_);
@@ -412,6 +417,10 @@ class LogRun {
     if (selection_.smoothed) note_smoothing(job_.smooth, *writer_);
   }
 
+  [[noreturn]] void refuse_header_only() const {
+    in_.rows->fail(in_.rows->header_line(), "header only: the file has no data rows");
+  }
+
   // A CSV in and out, one row per frame, nothing smoothed.
   bool block_path() const {
     return in_.format == LogFormat::csv && output_format(job_, in_.format) == LogFormat::csv && job_.average &&
@@ -435,7 +444,7 @@ class LogRun {
       out_.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
       out_.check_writes();
     });
-    if (rows == 0) in_.rows->fail(in_.rows->header_line(), "header only: the file has no data rows");
+    if (rows == 0) refuse_header_only();
   }
 
   // The angles of `frame` (with a corrector, its correction too) and its QC
@@ -518,18 +527,17 @@ class LogRun {
     }
     smoother_.finish();
     write_smoothed();
-    if (n_frames == 0) in_.rows->fail(in_.rows->header_line(), "header only: the file has no data rows");
+    if (n_frames == 0) refuse_header_only();
     magnitudes.finish(in_, *writer_);
     writer_->finish();
   }
 
   // The rows whose window is complete (at most M / 2 + 1 of them wait).
   void write_smoothed() {
-    const std::size_t first = n_computed_ - smoother_.channels();  // the smoothed columns are last
     while (smoother_.pop(smoothed_)) {
       Pending& p = pending_.front();
       for (std::size_t i = 0; i < smoothed_.size(); ++i) {
-        std::string& text = p.values.text[first + i];
+        std::string& text = p.values.text[smoothed_at_[i]];
         text.clear();
         if (smoothed_[i]) append_angle(text, rad_to_deg(*smoothed_[i]), job_.digits, 360);
       }
@@ -560,6 +568,7 @@ class LogRun {
   AtomicOutput out_;
   std::unique_ptr<LogWriter> writer_;
   std::size_t n_computed_ = 0;
+  std::vector<std::size_t> smoothed_at_;  // the smoothed columns' places among the computed ones, in table order
   FrameQc qc_;
   TriadBlock block_;
   AnglesBlock results_;
