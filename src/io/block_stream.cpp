@@ -27,16 +27,24 @@ void BlockText::grow(std::size_t n) {
 
 namespace {
 
+// A block of whole lines in storage of its own: buf[0, used), its storage
+// reused (it grows, never shrinks, so it is not cleared for every block).
+struct LineBlock {
+  std::string buf;
+  std::size_t used = 0, first_line = 0;
+};
+
 // Cuts the input into blocks of whole lines. `carry_` holds what followed the
 // last line end of the previous read.
-class BlockCutter {
+class BlockCutter final : public BlockSource<LineBlock> {
  public:
   BlockCutter(std::istream& in, const std::string& file, std::size_t first_line, std::size_t block_bytes)
       : in_(in), file_(file), next_line_(first_line), block_bytes_(std::max<std::size_t>(block_bytes, 1)) {}
 
-  /// The next block into buf[0, used) (buf's storage reused: it grows,
-  /// never shrinks, so it is not cleared for every block), false at the end.
-  bool next(std::string& buf, std::size_t& used, std::size_t& first_line) {
+  /// The next block, false at the end.
+  bool next(LineBlock& block) override {
+    std::string& buf = block.buf;
+    std::size_t& used = block.used;
     used = carry_.size();
     if (buf.size() < used + block_bytes_) buf.resize(used + block_bytes_);
     carry_.copy(buf.data(), used);
@@ -64,7 +72,7 @@ class BlockCutter {
     }
     if (used == 0) return false;
     const std::string_view text(buf.data(), used);
-    first_line = next_line_;
+    block.first_line = next_line_;
     next_line_ += scan::count_line_ends(text.data(), text.size());
     if (text.back() != '\n') ++next_line_;  // the input's last line, without its end
     return true;
@@ -80,7 +88,7 @@ class BlockCutter {
   bool eof_ = false;
 };
 
-// Every thread runs the same loop: take the next block from the input (one
+// Every thread runs the same loop: take the next block from the source (one
 // reader at a time, under a lock), process it, wait for its turn, write it.
 // So a block is read, made and written by one thread, on one core: the copy
 // of its output into the kernel (write(2)) reads memory that core has just
@@ -93,22 +101,23 @@ class BlockCutter {
 // first in input order; no later block is written and no new one is read.
 class Pipeline {
  public:
-  Pipeline(BlockCutter& cutter, const BlockProcessor& process, const BlockWriter& write)
-      : cutter_(cutter), process_(process), write_(write) {}
+  using Read = std::function<bool(unsigned worker)>;
+  using Process = std::function<void(unsigned worker, BlockText& out)>;
+  Pipeline(const Read& read, const Process& process, const BlockWriter& write)
+      : read_(read), process_(process), write_(write) {}
 
   /// One thread's loop (`worker`: its index for the processor's scratch).
   /// Never throws: what a block throws is kept for rethrow().
   void run(unsigned worker) noexcept {
-    std::string in;  // this thread's block, its storage reused
-    BlockText out;
+    BlockText out;  // this thread's output, its storage reused
     while (true) {
-      std::size_t used = 0, first_line = 0, seq = 0;
+      std::size_t seq = 0;
       std::exception_ptr error;
       {
         std::lock_guard lock(input_mutex_);
         if (input_done_ || failed_.load(std::memory_order_relaxed)) return;
         try {
-          if (!cutter_.next(in, used, first_line)) {
+          if (!read_(worker)) {
             input_done_ = true;
             return;
           }
@@ -121,7 +130,7 @@ class Pipeline {
       out.clear();
       if (!error) {
         try {
-          process_(TextBlock{std::string_view(in.data(), used), first_line}, worker, out);
+          process_(worker, out);
         } catch (...) {
           error = std::current_exception();
         }
@@ -152,10 +161,10 @@ class Pipeline {
   }
 
  private:
-  BlockCutter& cutter_;
-  const BlockProcessor& process_;
+  const Read& read_;
+  const Process& process_;
   const BlockWriter& write_;
-  std::mutex input_mutex_;  ///< guards the cutter, next_read_, input_done_
+  std::mutex input_mutex_;  ///< guards the source, next_read_, input_done_
   std::size_t next_read_ = 0;
   bool input_done_ = false;
   std::mutex output_mutex_;  ///< guards next_write_, first_error_
@@ -167,11 +176,12 @@ class Pipeline {
 
 }  // namespace
 
-std::size_t process_blocks(std::istream& in, const std::string& file, std::size_t first_line,
-                           const BlockStreamOptions& options, const BlockProcessor& process, const BlockWriter& write) {
-  BlockCutter cutter(in, file, first_line, options.block_bytes);
-  Pipeline pipeline(cutter, process, write);
-  const unsigned threads = std::max(options.threads, 1u);
+namespace detail {
+
+void run_block_pipeline(unsigned threads, const std::function<bool(unsigned worker)>& read,
+                        const std::function<void(unsigned worker, BlockText& out)>& process, const BlockWriter& write) {
+  Pipeline pipeline(read, process, write);
+  threads = std::max(threads, 1u);
   {
     std::vector<std::thread> helpers;
     // Fewer helpers if the system refuses some: the calling thread runs the
@@ -182,6 +192,19 @@ std::size_t process_blocks(std::istream& in, const std::string& file, std::size_
     for (auto& t : helpers) t.join();
   }
   pipeline.rethrow();
+}
+
+}  // namespace detail
+
+std::size_t process_blocks(std::istream& in, const std::string& file, std::size_t first_line,
+                           const BlockStreamOptions& options, const BlockProcessor& process, const BlockWriter& write) {
+  BlockCutter cutter(in, file, first_line, options.block_bytes);
+  process_blocks<LineBlock>(
+      cutter, options.threads,
+      [&process](const LineBlock& b, unsigned worker, BlockText& out) {
+        process(TextBlock{std::string_view(b.buf.data(), b.used), b.first_line}, worker, out);
+      },
+      write);
   return cutter.lines_read() - first_line;
 }
 
