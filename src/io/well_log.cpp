@@ -5,12 +5,14 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <type_traits>
 
 #include <plumb/core/error.hpp>
 #include <plumb/io/csv.hpp>
 
 #include "core/ascii_text.hpp"
 #include "core/text_escape.hpp"
+#include "io/well_log_detail.hpp"
 
 namespace plumb {
 
@@ -141,8 +143,12 @@ void LasRows::init() {
 
 std::optional<std::size_t> LasRows::find(std::string_view mnemonic) const { return las().find_curve(mnemonic); }
 
+bool LasRows::next_values(std::vector<std::string_view>& values, std::size_t& line) {
+  return reader_.next(values, line);
+}
+
 bool LasRows::next(csv::Row& row) {
-  if (!reader_.next(values_, row.line)) return false;
+  if (!next_values(values_, row.line)) return false;
   row.fields.resize(values_.size());
   for (std::size_t k = 0; k < values_.size(); ++k) row.fields[k].assign(values_[k]);
   return true;
@@ -360,10 +366,6 @@ std::string other_line(std::string_view text) {
   return out;
 }
 
-// plumb's own NULL where the input's cannot serve.
-constexpr std::string_view own_null_text = "-999.25";
-constexpr double own_null_value = -999.25;
-
 std::string curve_line_text(std::string_view mnemonic, std::string_view unit, std::string_view description) {
   return fmt::format("{:<8}.{:<8} : {}", mnemonic, unit, description);
 }
@@ -411,9 +413,24 @@ class LasLogWriter final : public LogWriter {
     for (const LogColumn& c : inserted) add(c);
     for (const LogColumn& c : computed) add(c);
     computed_ = std::move(computed);
+    std::size_t flags_column = computed_.size();
+    for (std::size_t k = 0; k < computed_.size(); ++k)
+      if (computed_[k].flag_words) flags_column = k;
+    row_text_ = LasRowText(las_in_, n_input_, null_text_, remap_null_, computed_.size(), flags_column);
   }
 
   ~LasLogWriter() override = default;
+
+  /// The rows' text, for rows written past the writer (streaming only).
+  const LasRowText& streamed_row_text() const {
+    if (!streaming_) throw std::logic_error("LasLogWriter: rows written past it need a streaming writer");
+    return row_text_;
+  }
+  void count_rows_written_past(std::size_t rows) {
+    if (!streaming_ || !header_closed())
+      throw std::logic_error("LasLogWriter: rows written past it go after the header of a streaming writer");
+    rows_ += rows;
+  }
 
  private:
   void add_other_lines() {
@@ -437,18 +454,8 @@ class LasLogWriter final : public LogWriter {
   void write_row(const std::vector<std::string>& fields, const LogValues& values) override {
     ++rows_;
     if (streaming_) {
-      for (std::size_t i = 0; i < fields.size(); ++i) {
-        if (i) buf_ += ' ';
-        buf_ += input_text(i, fields[i], values.line);
-      }
-      for (std::size_t i = 0; i < computed_.size(); ++i) {
-        buf_ += ' ';
-        if (computed_[i].flag_words)
-          buf_ += std::to_string(values.flags);
-        else
-          buf_ += values.text[i].empty() ? std::string_view(null_text_) : std::string_view(values.text[i]);
-      }
-      buf_ += '\n';
+      row_text_.append_inputs(buf_, fields, values.line);
+      row_text_.append_computed(buf_, values.text, values.flags);
       if (buf_.size() >= (1u << 20)) flush_buffer();
       return;
     }
@@ -456,17 +463,13 @@ class LasLogWriter final : public LogWriter {
       if (!las_in_ && i < n_input_) {
         csv_value(i, fields[i], values.line);
       } else {
-        las_.curves[curve_of_field(i)].text.push_back(input_text(i, fields[i], values.line));
+        las_.curves[curve_of_field(i)].text.push_back(row_text_.input(i, fields[i], values.line));
       }
     }
     const std::size_t first = las_.curves.size() - computed_.size();
-    for (std::size_t i = 0; i < computed_.size(); ++i) {
-      LasText& t = las_.curves[first + i].text;
-      if (computed_[i].flag_words)
-        t.push_back(std::to_string(values.flags));
-      else
-        t.push_back(values.text[i].empty() ? std::string_view(null_text_) : std::string_view(values.text[i]));
-    }
+    LasRowText::FlagsText room;
+    for (std::size_t i = 0; i < computed_.size(); ++i)
+      las_.curves[first + i].text.push_back(row_text_.computed(i, values.text[i], values.flags, room));
     if (!las_in_ && index_kind_ == Index::generated) las_.curves[0].text.push_back(std::to_string(rows_));
   }
 
@@ -504,22 +507,6 @@ class LasLogWriter final : public LogWriter {
                  : fmt::format("NULL {} added: the input declares no NULL, and the curves plumb writes need one "
                                "where a value cannot be computed",
                                own_null_text));
-  }
-
-  // An input value as the output writes it (NULL remapped; see choose_null).
-  std::string_view input_text(std::size_t i, const std::string& field, std::size_t line) const {
-    if (field.empty()) return null_text_;
-    if (!remap_null_ || !las_in_ || i >= n_input_) return field;
-    if (las_in_->is_null_text(field)) return null_text_;
-    if (parse_las_number(field) == own_null_value)
-      throw DataError(las_.file, line,
-                      fmt::format("curve {}: the value {} would read back as the NULL value {} that the output must "
-                                  "declare ({}): give the file a NULL below -90 (e.g. NULL. -9999)",
-                                  las_.curves[i].mnemonic, field, own_null_text,
-                                  las_in_->las().null_text ? "the input's NULL " + *las_in_->las().null_text +
-                                                                 " is a value plumb's curves can take"
-                                                           : std::string("the input declares none")));
-    return field;
   }
 
   void flush_buffer() {
@@ -714,6 +701,7 @@ class LasLogWriter final : public LogWriter {
   LasFile las_;
   std::string null_text_;
   bool remap_null_ = false;  ///< the input's NULL cannot serve: plumb's own (choose_null)
+  LasRowText row_text_;
   std::vector<LogColumn> computed_;
   std::vector<std::string> legend_;
   // CSV input
@@ -726,7 +714,34 @@ class LasLogWriter final : public LogWriter {
   std::vector<bool> csv_numeric_;
 };
 
+// The LAS writer that `writer` is (Writer: LogWriter or const LogWriter).
+template <class Writer>
+auto& las_writer(Writer& writer) {
+  auto* las = dynamic_cast<std::conditional_t<std::is_const_v<Writer>, const LasLogWriter, LasLogWriter>*>(&writer);
+  if (!las) throw std::logic_error("rows written past a log writer need a LAS writer");
+  return *las;
+}
+
 }  // namespace
+
+std::string_view LasRowText::input(std::size_t i, std::string_view field, std::size_t line) const {
+  if (field.empty()) return null_text_;
+  if (!remap_null_ || !in_ || i >= n_input_) return field;
+  if (in_->is_null_text(field)) return null_text_;
+  if (parse_las_number(field) == own_null_value)
+    throw DataError(in_->file(), line,
+                    fmt::format("curve {}: the value {} would read back as the NULL value {} that the output must "
+                                "declare ({}): give the file a NULL below -90 (e.g. NULL. -9999)",
+                                in_->header()[i], field, own_null_text,
+                                in_->las().null_text ? "the input's NULL " + *in_->las().null_text +
+                                                           " is a value plumb's curves can take"
+                                                     : std::string("the input declares none")));
+  return field;
+}
+
+const LasRowText& streamed_las_row_text(const LogWriter& writer) { return las_writer(writer).streamed_row_text(); }
+
+void count_streamed_las_rows(LogWriter& writer, std::size_t rows) { las_writer(writer).count_rows_written_past(rows); }
 
 std::unique_ptr<LogWriter> make_log_writer(LogFormat format, std::ostream& out, const RowSource& source,
                                            std::vector<LogColumn> inserted, std::vector<LogColumn> computed,

@@ -82,12 +82,13 @@ class FrameReader {
   /// the triad's columns. A zero-length G never gets here (next() refuses
   /// it); a zero-length B stays the frame's no_magnetic flag.
   void check_magnitudes(std::size_t line, const TriadBlock& triads, const AnglesBlock& results, std::size_t i) const;
+  /// Refuses (DataError at `line`) a frame whose running sum of a triad's
+  /// magnitude, or of another mean column, overflows a double; `sum` holds
+  /// the sums of number_columns(), in that order (the units not applied).
+  void check_sum(std::size_t line, const std::vector<double>& sum) const;
 
  private:
   bool read_row();
-  /// Refuses (DataError at `line`) a frame whose running sum of a triad's
-  /// magnitude, or of another mean column, overflows a double.
-  void check_sum(std::size_t line, const std::vector<double>& sum) const;
   unsigned null_mask(const csv::Row& row) const;
   RowSource& reader_;
   std::size_t average_;

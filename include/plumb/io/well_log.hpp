@@ -70,6 +70,10 @@ class LasRows final : public RowSource {
   std::size_t header_line() const noexcept override { return header_line_; }
   std::optional<std::size_t> find(std::string_view mnemonic) const override;
   bool next(csv::Row& row) override;
+  /// The next depth step as the reader gives it (LasReader::next): its
+  /// value texts, valid until the next call, and its line; false at the
+  /// end. next() is this with the texts copied into the row.
+  bool next_values(std::vector<std::string_view>& values, std::size_t& line);
   double number(const csv::Row& row, std::size_t col) const override;
   bool is_null(const csv::Row& row, std::size_t col) const override;
   /// True when `text` is the file's NULL value (as a number: -999.250 is -999.25).
