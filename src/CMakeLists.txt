@@ -50,6 +50,7 @@ add_library(plumb_io STATIC
   io/input_file.cpp
   io/json_reader.cpp
   io/las.cpp
+  io/las_blocks.cpp
   io/model_run_file.cpp
   io/noise_file.cpp
   io/output_file.cpp

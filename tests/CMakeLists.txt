@@ -291,6 +291,9 @@ plumb_test(test_numpy_reference test_numpy_reference.cpp SUITES NumpyReference)
 target_compile_definitions(test_numpy_reference PRIVATE PLUMB_PYTHON_NUMPY="${plumb_python_numpy}"
                                                         PLUMB_NUMPY_CORRECT="${PROJECT_SOURCE_DIR}/bench/numpy_correct.py")
 plumb_test(test_frame_block test_frame_block.cpp)
+# The LAS block path against the frame path, byte for byte (the corpus and made logs).
+plumb_test(test_las_blocks test_las_blocks.cpp)
+target_compile_definitions(test_las_blocks PRIVATE PLUMB_LAS_CORPUS="${plumb_las_corpus}")
 # plumb angles / correct, CSV to CSV on several threads (the block path):
 # four suites on one fixture (a table, 100,000 survey rows), side by side with ctest -j.
 plumb_test(test_cli_parallel test_cli_parallel.cpp SUITES CliParallelBytes CliParallelAwkward CliParallelDigits
