@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <optional>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -194,6 +195,67 @@ TEST(LasStream, AnIndexErrorIsMetWhereItIs) {
   EXPECT_EQ(r.error->line(), w.lines[50000]);
   EXPECT_EQ(r.error->message(), "index DEPT value '-999.250' is the NULL value: the depth step has no index");
   EXPECT_EQ(r.rows, 50000u);
+}
+
+// One line per depth step written with every blank the reader takes (' ',
+// tab, vertical tab, form feed, several of them, before the first value and
+// after the last), values of 1 to 40 bytes ('#' and '~' inside them, a
+// control byte, UTF-8), blank and comment lines between, CR, LF and CRLF
+// line ends: the reader gives each step's values and line as they were
+// written, whether its scan of 16 bytes at a time takes the line or it
+// falls back to its scan byte by byte (a comment, a blank line, the last
+// line without its line end).
+TEST(LasStream, OneLineStepsWithEveryBlankAndValueShape) {
+  std::mt19937_64 rng(23);
+  const auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
+  const std::string blanks[] = {" ", "  ", "\t", " \t ", "\v", "\f", "        "};
+  const std::string eols[] = {"\n", "\r\n", "\r"};
+  const std::string inner = "0123456789.+-eE#~xA\x01\xC3\xA9";  // a value's bytes ("\xC3\xA9": U+00E9)
+  for (const bool final_eol : {true, false}) {
+    Written w;
+    w.text = header(false, "\n");
+    std::size_t line = kHeaderLines + 1;
+    for (std::size_t r = 0; r < 20'000; ++r) {
+      const std::string& eol = eols[pick(3)];
+      if (pick(9) == 0) {  // a blank line or a comment between steps
+        w.text += (pick(2) ? std::string(" \t") : std::string("  # a comment, ~ and all")) + eol;
+        ++line;
+      }
+      std::vector<std::string> values = {fmt::format("{}", r)};
+      for (std::size_t k = 1; k < 4; ++k) {
+        std::string v;
+        for (std::size_t n = 1 + pick(pick(4) ? 12 : 40); v.size() < n;) {
+          const std::size_t c = pick(inner.size() - 1);
+          v += inner[c] == '\xC3' ? std::string("\xC3\xA9") : std::string(1, inner[c]);
+        }
+        values.push_back(v);
+      }
+      std::string l = pick(4) ? "" : blanks[pick(7)];
+      for (std::size_t k = 0; k < 4; ++k) l += (k ? blanks[pick(7)] : "") + values[k];
+      if (pick(5) == 0) l += blanks[pick(7)];
+      w.text += l + (r + 1 < 20'000 || final_eol ? eol : "");
+      w.rows.push_back(values);
+      w.lines.push_back(line++);
+    }
+    w.line_count = line - 1;
+    expect_read_as_written(w, final_eol ? "the last line ended" : "the last line without its end");
+  }
+}
+
+// A data line with a value too many or too few, however it is spaced, is
+// refused at its line with its count.
+TEST(LasStream, AWrongValueCountOnALineIsMetWhereItIs) {
+  for (const std::string bad : {"1 2 3", "1\t2 3 4 5", "  1 2 3 4 5  ", "1 2\v3"}) {
+    Written w = write_log(30'000, "\n", 1, 0, false);
+    const std::size_t at = w.text.find("\n00020000 ");
+    w.text.replace(at + 1, w.text.find('\n', at + 1) - at - 1, bad);
+    const ReadToError r = read_to_error(w.text);
+    ASSERT_TRUE(r.error.has_value()) << bad;
+    EXPECT_EQ(r.error->line(), w.lines[20000]) << bad;
+    const std::size_t count = bad.find('5') != std::string::npos ? 5 : 3;
+    EXPECT_EQ(r.error->message(), fmt::format("{} values on a data line; the ~C section defines 4 curves", count));
+    EXPECT_EQ(r.rows, 20000u);
+  }
 }
 
 }  // namespace

@@ -21,6 +21,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <plumb/core/error.hpp>
 #include <plumb/io/csv.hpp>
@@ -147,17 +150,22 @@ bool is_utf16(std::string_view bytes) {
          ((bytes[0] == '\xFF' && bytes[1] == '\xFE') || (bytes[0] == '\xFE' && bytes[1] == '\xFF'));
 }
 
-// Appends `bytes` to `out` as UTF-8: as they are when they are valid UTF-8,
-// else each valid UTF-8 sequence as it is and every other byte taken as
-// CP1252. Byte by byte, so a file may be decoded in pieces cut at line ends.
-void append_decoded(std::string& out, std::string_view bytes) {
-  bool valid = true;  // valid UTF-8 is the text as it is
+// True when `bytes` are valid UTF-8 (then they are their text as they are).
+bool valid_utf8(std::string_view bytes) {
+  bool valid = true;
   for (std::size_t i = first_non_ascii(bytes, 0); i < bytes.size() && valid; i = first_non_ascii(bytes, i)) {
     const std::size_t n = utf8_sequence(bytes, i);
     valid = n > 0;
     i += n;
   }
-  if (valid) {
+  return valid;
+}
+
+// Appends `bytes` to `out` as UTF-8: as they are when they are valid UTF-8,
+// else each valid UTF-8 sequence as it is and every other byte taken as
+// CP1252. Byte by byte, so a file may be decoded in pieces cut at line ends.
+void append_decoded(std::string& out, std::string_view bytes) {
+  if (valid_utf8(bytes)) {
     out.append(bytes);
     return;
   }
@@ -199,6 +207,63 @@ constexpr std::array<unsigned char, 256> data_classes = [] {
   return t;
 }();
 unsigned char data_class(char c) { return data_classes[static_cast<unsigned char>(c)]; }
+
+// The common data line of WRAP NO, scanned 16 bytes at a time: at p (a
+// line's start, p < end) exactly `n` values, the first not starting with
+// '#' or '~', and a line end before `end`. Their texts go into values[0, n)
+// and the result is the start of the next line (past CR, LF or CRLF); any
+// other line gives nullptr, for the byte-by-byte scan of LasReader::next
+// (which reads it as that scan reads every line: comments, blank lines,
+// errors, the last line without its line end). On SSE2 (every x86-64);
+// elsewhere every line takes the byte-by-byte scan.
+const char* scan_data_line(const char* p, const char* end, std::vector<std::string_view>& values, std::size_t n) {
+#if defined(__SSE2__)
+  std::size_t starts = 0, ends = 0;  // the values begun and ended so far
+  bool in_value = false;             // the byte before the chunk is a value's
+  for (const char* chunk = p; chunk < end; chunk += 16) {
+    __m128i v;
+    const std::size_t avail = static_cast<std::size_t>(end - chunk);
+    if (avail >= 16) {
+      v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(chunk));
+    } else {  // the text's last bytes, then blanks: no line end among them
+      alignas(16) char tail[16];
+      std::memset(tail, ' ', sizeof tail);
+      std::memcpy(tail, chunk, avail);
+      v = _mm_load_si128(reinterpret_cast<const __m128i*>(tail));
+    }
+    const auto eq = [&v](char c) { return _mm_cmpeq_epi8(v, _mm_set1_epi8(c)); };
+    const auto line_end = static_cast<unsigned>(_mm_movemask_epi8(_mm_or_si128(eq('\n'), eq('\r'))));
+    const auto blank = static_cast<unsigned>(
+        _mm_movemask_epi8(_mm_or_si128(_mm_or_si128(eq(' '), eq('\t')), _mm_or_si128(eq('\v'), eq('\f')))));
+    // The bytes of the line in this chunk: up to and including its end.
+    const unsigned upto = line_end ? (line_end ^ (line_end - 1)) : 0xffffu;
+    const unsigned value = ~(blank | line_end) & upto & 0xffffu;
+    const unsigned before = (value << 1) | (in_value ? 1u : 0u);  // bit i: byte i - 1 is a value's
+    for (unsigned begin = value & ~before; begin; begin &= begin - 1, ++starts) {
+      if (starts == n) return nullptr;  // a value too many
+      values[starts] = std::string_view(chunk + std::countr_zero(begin), 0);
+    }
+    for (unsigned stop = ~value & before & upto & 0xffffu; stop; stop &= stop - 1, ++ends) {
+      const char* const e = chunk + std::countr_zero(stop);
+      values[ends] = std::string_view(values[ends].data(), static_cast<std::size_t>(e - values[ends].data()));
+    }
+    in_value = (value >> 15) & 1u;
+    if (!line_end) continue;
+    const char* eol = chunk + std::countr_zero(line_end);
+    if (eol >= end || starts != n || ends != n) return nullptr;  // no line end in the text, or not n values
+    const char first = values[0].front();
+    if (first == '#' || first == '~') return nullptr;  // a comment, a section
+    if (*eol == '\r' && eol + 1 < end && eol[1] == '\n') ++eol;
+    return eol + 1;
+  }
+#else
+  (void)p;
+  (void)end;
+  (void)values;
+  (void)n;
+#endif
+  return nullptr;
+}
 
 // The number a LAS value stands for: what std::from_chars reads (after an
 // optional '+' not followed by another sign), finite. The common case of a log, a plain decimal "-12.345"
@@ -399,8 +464,17 @@ struct LasReader::Impl {
     for (;;) {
       const std::size_t split = input_end ? pending.size() : last_line_end(pending);
       if (split != std::string::npos && split > 0) {
-        append_decoded(text, std::string_view(pending).substr(0, split));
-        pending.erase(0, split);
+        const std::string_view bytes = std::string_view(pending).substr(0, split);
+        if (text.empty() && valid_utf8(bytes)) {
+          // The bytes are the text: the two change places (no copy of the
+          // block), and what follows the split (a line's start) goes back.
+          text.swap(pending);
+          pending.assign(text, split, std::string::npos);
+          text.resize(split);
+        } else {
+          append_decoded(text, bytes);
+          pending.erase(0, split);
+        }
         return true;
       }
       if (input_end) return false;
@@ -673,6 +747,13 @@ bool LasReader::next(std::vector<std::string_view>& values, std::size_t& row_lin
     const char* const base = s.text.data();
     const char* p = base + s.pos;
     const char* const end = base + s.text.size();
+    if (filled == 0 && !s.las.wrapped) {
+      if (const char* next = scan_data_line(p, end, values, ncurves)) {
+        row_start = s.line++;
+        s.pos = static_cast<std::size_t>(next - base);
+        break;
+      }
+    }
     auto skip_blanks = [&] {
       while (p < end && data_class(*p) == blank_char) ++p;
     };
