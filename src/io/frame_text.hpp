@@ -105,6 +105,34 @@ void write_frame_text(const AnglesBlock& b, std::size_t i, const FrameTextFormat
       [&](std::string_view w) { sink.field() += w; });
 }
 
+/// The most characters a column's text takes (write_frame_text's), the
+/// flags' words aside.
+inline constexpr std::size_t frame_value_room = std::max(csv::max_fixed_chars, csv::max_significant_chars);
+
+/// Calls column(put) for the computed columns of frame i of `b`, in the
+/// columns' order (for_each_frame_column), where put(p) writes the column's
+/// text as write_frame_text writes it at p (which has room for
+/// frame_value_room, or the flags' words) and returns its end (p itself
+/// for an undefined value). The block paths' form: no string per field.
+template <class Column>
+void for_each_frame_text(const AnglesBlock& b, std::size_t i, const FrameTextFormat& f, const FlagWords& words,
+                         Column&& column) {
+  for_each_frame_column(
+      b, i, f, words,
+      [&](double deg, double wrap) {
+        column([&](char* p) { return std::isnan(deg) ? p : csv::write_fixed(p, deg, f.digits, wrap); });
+      },
+      [&](double v) {
+        column([&](char* p) { return std::isnan(v) ? p : csv::write_significant(p, v, magnitude_digits); });
+      },
+      [&](std::string_view w) {
+        column([&](char* p) {
+          std::memcpy(p, w.data(), w.size());
+          return p + w.size();
+        });
+      });
+}
+
 /// The most characters write_frame_csv writes for a frame.
 inline std::size_t frame_csv_room(const FlagWords& words) {
   return 10 * (1 + csv::max_fixed_chars) + 1 + words.max_length();
@@ -112,25 +140,13 @@ inline std::size_t frame_csv_room(const FlagWords& words) {
 
 /// The computed columns of frame i of `b` as write_frame_text writes them,
 /// each after a comma, at `p`, which has room for frame_csv_room(words);
-/// returns the end of the text. The CSV block path's form: no string per
-/// field.
+/// returns the end of the text. The CSV block path's form.
 inline char* write_frame_csv(char* p, const AnglesBlock& b, std::size_t i, const FrameTextFormat& f,
                              const FlagWords& words) {
-  for_each_frame_column(
-      b, i, f, words,
-      [&](double deg, double wrap) {
-        *p++ = ',';
-        if (!std::isnan(deg)) p = csv::write_fixed(p, deg, f.digits, wrap);
-      },
-      [&](double v) {
-        *p++ = ',';
-        if (!std::isnan(v)) p = csv::write_significant(p, v, magnitude_digits);
-      },
-      [&](std::string_view w) {
-        *p++ = ',';
-        std::memcpy(p, w.data(), w.size());
-        p += w.size();
-      });
+  for_each_frame_text(b, i, f, words, [&](auto&& put) {
+    *p++ = ',';
+    p = put(p);
+  });
   return p;
 }
 

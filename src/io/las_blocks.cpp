@@ -3,8 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <exception>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -21,56 +25,88 @@ namespace plumb {
 namespace {
 
 // A block of depth steps: their value texts end to end, the values of a step
-// separated by single blanks (as the LAS output writes them), where each step
-// ends and its line; and what the reader threw when it read the step after
-// the last one. (The frame path reads a step ahead of the frame it makes, so
-// that error comes before the last step's late checks.)
+// separated by single blanks (as the LAS output writes them), where each
+// value starts and each step ends, each step's line; and what the reader
+// threw when it read the step after the last one. (The frame path reads a
+// step ahead of the frame it makes, so that error comes before the last
+// step's late checks.)
 struct StepBlock {
   BlockText text;
+  std::size_t curves = 0;             // values per step
+  std::vector<std::uint32_t> starts;  // value k of step i starts at starts[i * curves + k]
   std::vector<std::size_t> ends, lines;
   std::exception_ptr reader_error;
 
   std::size_t size() const noexcept { return ends.size(); }
   std::string_view step(std::size_t i) const noexcept {
-    const std::size_t begin = i ? ends[i - 1] : 0;
+    const std::size_t begin = starts[i * curves];
     return text.view().substr(begin, ends[i] - begin);
+  }
+  std::string_view value(std::size_t i, std::size_t k) const noexcept {
+    const std::size_t j = i * curves + k;
+    const std::size_t end = k + 1 < curves ? starts[j + 1] - 1 : ends[i];
+    return text.view().substr(starts[j], end - starts[j]);
   }
   void clear() noexcept {
     text.clear();
+    starts.clear();
     ends.clear();
     lines.clear();
     reader_error = nullptr;
   }
   void add(const std::vector<std::string_view>& values, std::size_t line) {
+    curves = values.size();
     std::size_t n = values.size() - 1;  // the blanks
     for (const std::string_view v : values) n += v.size();
-    char* p = text.room(n);
-    for (std::size_t k = 0; k < values.size(); ++k) {
-      if (k) *p++ = ' ';
-      std::memcpy(p, values[k].data(), values[k].size());
-      p += values[k].size();
+    char* const at = text.room(n);
+    const auto offset = static_cast<std::uint32_t>(text.view().size());
+    // A line of the values with a blank between each (as LAS writers write
+    // them) is copied at once.
+    const char* first = values.front().data();
+    bool one_blank = static_cast<std::size_t>(values.back().data() + values.back().size() - first) == n;
+    for (std::size_t k = 0; one_blank && k + 1 < values.size(); ++k)
+      one_blank = values[k].data()[values[k].size()] == ' ';
+    if (one_blank) {
+      std::memcpy(at, first, n);
+      for (const std::string_view v : values) starts.push_back(offset + static_cast<std::uint32_t>(v.data() - first));
+    } else {
+      char* p = at;
+      for (std::size_t k = 0; k < values.size(); ++k) {
+        if (k) *p++ = ' ';
+        starts.push_back(offset + static_cast<std::uint32_t>(p - at));
+        std::memcpy(p, values[k].data(), values[k].size());
+        p += values[k].size();
+      }
     }
-    text.end_at(p);
-    end_step(line);
+    text.end_at(at + n);
+    ends.push_back(text.view().size());
+    lines.push_back(line);
   }
-  void add(std::string_view joined, std::size_t line) {
-    text.append(joined);
-    end_step(line);
-  }
-  // The last step's text and line into `joined` and `line`, off the block.
-  void pop(std::string& joined, std::size_t& line) {
-    const std::string_view last = step(size() - 1);
-    joined.assign(last);
-    line = lines.back();
+  // The last step into `to` (a block of it alone), off this block.
+  void move_last(StepBlock& to) {
+    to.clear();
+    to.curves = curves;
+    const std::size_t i = size() - 1;
+    const std::string_view last = step(i);
+    const std::uint32_t begin = starts[i * curves];
+    to.text.append(last);
+    for (std::size_t k = 0; k < curves; ++k) to.starts.push_back(starts[i * curves + k] - begin);
+    to.ends.push_back(last.size());
+    to.lines.push_back(lines[i]);
     text.end_at(last.data());
+    starts.resize(i * curves);
     ends.pop_back();
     lines.pop_back();
   }
-
- private:
-  void end_step(std::size_t line) {
-    ends.push_back(text.view().size());
-    lines.push_back(line);
+  // Appends the steps of `from` (cleared).
+  void take(StepBlock& from) {
+    curves = from.curves;
+    const auto offset = static_cast<std::uint32_t>(text.view().size());
+    text.append(from.text.view());
+    for (const std::uint32_t v : from.starts) starts.push_back(offset + v);
+    for (const std::size_t e : from.ends) ends.push_back(offset + e);
+    lines.insert(lines.end(), from.lines.begin(), from.lines.end());
+    from.clear();
   }
 };
 
@@ -87,7 +123,7 @@ class StepSource final : public BlockSource<StepBlock> {
     b.clear();
     if (done_) return false;
     if (carried_) {
-      b.add(carry_, carry_line_);
+      b.take(carry_);
       carried_ = false;
     } else if (!read(b)) {  // the first step: what the reader throws here has no step before it
       done_ = true;
@@ -106,7 +142,7 @@ class StepSource final : public BlockSource<StepBlock> {
         break;
       }
       if (held >= block_bytes_) {
-        b.pop(carry_, carry_line_);
+        b.move_last(carry_);
         carried_ = true;
         break;
       }
@@ -128,8 +164,7 @@ class StepSource final : public BlockSource<StepBlock> {
   LasRows& rows_;
   std::size_t block_bytes_;
   std::vector<std::string_view> values_;
-  std::string carry_;  // the step read after the last block
-  std::size_t carry_line_ = 0;
+  StepBlock carry_;  // the step read after the last block
   bool carried_ = false;
   bool done_ = false;
   std::size_t steps_ = 0;
@@ -149,29 +184,6 @@ struct StepFrame {
   bool late_zero = false;   // a step without NULL: its zero-length G is refused after the look-ahead
 };
 
-// The computed columns' texts of a frame (write_frame_text's sink): each
-// column's text in one string, from its start.
-struct ColumnTexts {
-  std::string text;
-  std::size_t start[16] = {};
-  std::size_t n = 0;
-
-  void clear() noexcept {
-    text.clear();
-    n = 0;
-  }
-  std::string& field() {
-    if (n == std::size(start)) throw std::logic_error("ColumnTexts: more columns than it holds");
-    start[n++] = text.size();
-    return text;
-  }
-  std::string_view operator[](std::size_t k) const noexcept {
-    if (k >= n) return {};
-    const std::size_t end = k + 1 < n ? start[k + 1] : text.size();
-    return std::string_view(text).substr(start[k], end - start[k]);
-  }
-};
-
 // The first frames of the input, made on the calling thread before the
 // writer's header is closed: the |G| and |B| of the first `wanted` frames
 // with a gravity reading, and the first write error of their rows. (The
@@ -188,12 +200,12 @@ struct Head {
 // own (a push_back on one worker's vectors must not invalidate a line
 // another worker is reading).
 struct alignas(64) Scratch {
-  std::vector<std::string_view> fields;
-  std::vector<double> values;  // the number columns of a step
+  std::vector<double> parsed;  // the number columns of a step as read (NaN: not a number)
+  std::vector<char> is_null;   // and whether each is the NULL
+  std::vector<double> values;  // and as a sum of one
   std::vector<StepFrame> frames;
   TriadBlock triads[2];
   AnglesBlock results[2];
-  ColumnTexts texts;
 };
 
 // The words of the flags, which a LAS row does not write (its flags column
@@ -212,6 +224,17 @@ class StepProcessor {
     for (std::size_t k = 0; k < (magnetic_ ? 6u : 3u); ++k)
       for (std::size_t j = 0; j < number_cols.size(); ++j)
         if (number_cols[j] == frames_.triad_columns()[k]) position_[k] = j;
+    // The format's columns must be the writer's (a frame of undefined values counts them).
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    AnglesBlock one;
+    for (auto* v : {&one.inc_deg, &one.tf_deg, &one.azi_deg, &one.g_total, &one.b_total, &one.dip_deg, &one.tf_corr_deg,
+                    &one.azi_corr_deg, &one.tf_corr_sd_deg})
+      v->assign(1, nan);
+    one.flags.assign(1, 0);
+    std::size_t columns = 0;
+    for_each_frame_text(one, 0, job.format, unused_flag_words(), [&](auto&&) { ++columns; });
+    if (columns != text.columns())
+      throw std::logic_error("correct_las_blocks: the format's columns are not the writer's computed columns");
   }
 
   // The checks of a step come in the frame path's order: its values as it
@@ -238,54 +261,56 @@ class StepProcessor {
     s.frames.clear();
     for (TriadBlock& t : s.triads) t.clear();
     try {
-      for (std::size_t i = 0; i < b.size(); ++i) s.frames.push_back(read_step(b.step(i), b.lines[i], s));
+      for (std::size_t i = 0; i < b.size(); ++i) s.frames.push_back(read_step(b, i, s));
     } catch (const DataError&) {
       pending = std::current_exception();
     }
   }
 
-  double number(const Scratch& s, std::size_t col, std::size_t line) const {
-    if (const auto v = parse_las_number(s.fields[col])) return *v;
-    return rows_.number(csv::Row{std::vector<std::string>(s.fields.begin(), s.fields.end()), line},
-                        col);  // its message
+  // Number column j's value of step i (LasRows::number: its message when it is none).
+  double number(const StepBlock& b, std::size_t i, const Scratch& s, std::size_t j) const {
+    if (!std::isnan(s.parsed[j])) return s.parsed[j];
+    csv::Row row{{}, b.lines[i]};
+    for (std::size_t k = 0; k < b.curves; ++k) row.fields.emplace_back(b.value(i, k));
+    return rows_.number(row, frames_.number_columns()[j]);
   }
 
   // A step's values read as FrameReader::next reads a row into a frame of
   // one: with a NULL triad value a frame of its own (a NULL gravity value:
   // nothing to compute; a NULL magnetic one: no B), else every number column
   // parsed and the sums checked.
-  StepFrame read_step(std::string_view step, std::size_t line, Scratch& s) const {
-    s.fields.clear();
-    for (std::size_t start = 0;;) {
-      const std::size_t blank = step.find(' ', start);
-      s.fields.push_back(step.substr(start, blank - start));
-      if (blank == std::string_view::npos) break;
-      start = blank + 1;
-    }
+  StepFrame read_step(const StepBlock& b, std::size_t i, Scratch& s) const {
+    const std::size_t line = b.lines[i];
     const auto& number_cols = frames_.number_columns();
-    const auto& col = frames_.triad_columns();
     const auto& factor = frames_.triad_factors();
     const std::size_t channels = magnetic_ ? 6 : 3;
+    // Each number column read once: its number, and whether it is the NULL.
+    s.parsed.resize(number_cols.size());
+    s.is_null.resize(number_cols.size());
     unsigned nulls = 0;  // FrameReader's mask: bits 0-5 the triad channels, bit 6 any number column
+    for (std::size_t j = 0; j < number_cols.size(); ++j) {
+      const std::optional<double> v = parse_las_number(b.value(i, number_cols[j]));
+      s.parsed[j] = v ? *v : std::numeric_limits<double>::quiet_NaN();  // NaN: no number (a value read is finite)
+      s.is_null[j] = rows_.is_null_number(v);
+      if (s.is_null[j]) nulls |= 1u << 6;
+    }
     for (std::size_t k = 0; k < channels; ++k)
-      if (rows_.is_null_text(s.fields[col[k]])) nulls |= 1u << k;
-    for (const std::size_t c : number_cols)
-      if (rows_.is_null_text(s.fields[c])) nulls |= 1u << 6;
+      if (s.is_null[position_[k]]) nulls |= 1u << k;
     StepFrame f;
     double v[6] = {};
     if (nulls) {
       f.null_input = (nulls & 077u) != 0;
       if (nulls & 07u) return f;  // a NULL gravity value: nothing computed
-      for (std::size_t k = 0; k < 3; ++k) v[k] = factor[k] * number(s, col[k], line);
+      for (std::size_t k = 0; k < 3; ++k) v[k] = factor[k] * number(b, i, s, position_[k]);
       if (!(norm(Vec3<double>{v[0], v[1], v[2]}) > 0.0))
         rows_.fail(line, "gravity reading has zero length: no direction");
       f.block = magnetic_ && (nulls & 070u) == 0 ? with_b : without_b;
       if (f.block == with_b)
-        for (std::size_t k = 3; k < 6; ++k) v[k] = factor[k] * number(s, col[k], line);
+        for (std::size_t k = 3; k < 6; ++k) v[k] = factor[k] * number(b, i, s, position_[k]);
     } else {
       s.values.resize(number_cols.size());
       // As FrameReader's sum of one row: 0.0 + v (a -0 read becomes +0).
-      for (std::size_t j = 0; j < number_cols.size(); ++j) s.values[j] = 0.0 + number(s, number_cols[j], line);
+      for (std::size_t j = 0; j < number_cols.size(); ++j) s.values[j] = 0.0 + number(b, i, s, j);
       frames_.check_sum(line, s.values);
       for (std::size_t k = 0; k < channels; ++k) v[k] = factor[k] * s.values[position_[k]];
       f.block = magnetic_ ? with_b : without_b;
@@ -328,25 +353,28 @@ class StepProcessor {
     frames_.check_magnitudes(b.lines[i], t, s.results[f.block], j);
   }
 
-  void write_row(const StepBlock& b, Scratch& s, std::size_t i, BlockText& out) const {
+  void write_row(const StepBlock& b, const Scratch& s, std::size_t i, BlockText& out) const {
     const StepFrame& f = s.frames[i];
-    const unsigned null_bit = f.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
     text_.append_step(out, b.step(i), b.lines[i]);
-    s.texts.clear();
-    if (f.block == not_computed) {
-      text_.append_computed(out, s.texts, null_bit);  // every value undefined
-      return;
+    const std::size_t columns = text_.columns();
+    char* p = out.room(columns * text_.computed_room(frame_value_room) + 1);
+    const unsigned null_bit = f.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
+    if (f.block == not_computed) {  // every value undefined
+      for (std::size_t k = 0; k < columns; ++k) p = text_.put_computed(p, k, null_bit, [](char* q) { return q; });
+    } else {
+      const AnglesBlock& r = s.results[f.block];
+      const unsigned flags = null_bit | r.flags[f.index];
+      std::size_t k = 0;
+      for_each_frame_text(r, f.index, job_.format, unused_flag_words(),
+                          [&](auto&& put) { p = text_.put_computed(p, k++, flags, put); });
     }
-    const AnglesBlock& r = s.results[f.block];
-    write_frame_text(r, f.index, job_.format, unused_flag_words(), s.texts);
-    if (s.texts.n != text_.columns())
-      throw std::logic_error("correct_las_blocks: the format's columns are not the writer's computed columns");
-    text_.append_computed(out, s.texts, null_bit | r.flags[f.index]);
+    *p++ = '\n';
+    out.end_at(p);
   }
 
   // A row of the head (Head): its frame's magnitudes kept, its write error
   // deferred to the last frame of the head.
-  void write_held(const StepBlock& b, Scratch& s, std::size_t i, BlockText& out, Head& head) const {
+  void write_held(const StepBlock& b, const Scratch& s, std::size_t i, BlockText& out, Head& head) const {
     const StepFrame& f = s.frames[i];
     if (f.block != not_computed) {
       head.g.push_back(s.results[f.block].g_total[f.index]);

@@ -133,6 +133,7 @@ void LasRows::init() {
   factor_.assign(las.curves.size(), 1.0);
   for (const LasCurve& c : las.curves) header_.push_back(c.mnemonic);
   if (const LasSection* c = las.section('C')) header_line_ = c->line;
+  null_ = las.null_value;
   // The digit count of NULL's value as a plain decimal (-999.25: 3, negative);
   // from its text when it is one, else none (every value is then parsed).
   if (las.null_value && las.null_text && std::abs(*las.null_value) >= 1.0) {
@@ -169,8 +170,7 @@ bool LasRows::is_null_text(std::string_view text) const {
     const auto d = integer_digits(text);
     if (d && *d != *null_digits_) return false;
   }
-  const auto v = parse_las_number(text);
-  return v && *v == *las().null_value;
+  return is_null_number(parse_las_number(text));
 }
 
 bool LasRows::is_null(const csv::Row& row, std::size_t col) const { return is_null_text(row.fields[col]); }
@@ -467,9 +467,12 @@ class LasLogWriter final : public LogWriter {
       }
     }
     const std::size_t first = las_.curves.size() - computed_.size();
-    LasRowText::FlagsText room;
-    for (std::size_t i = 0; i < computed_.size(); ++i)
-      las_.curves[first + i].text.push_back(row_text_.computed(i, values.text[i], values.flags, room));
+    for (std::size_t i = 0; i < computed_.size(); ++i) {
+      const std::string& text = values.text[i];
+      held_text_.resize(row_text_.computed_room(text.size()));
+      const char* end = row_text_.put_computed(held_text_.data(), i, values.flags, LasRowText::copy_of(text));
+      las_.curves[first + i].text.push_back(std::string_view(held_text_.data() + 1, end));  // after its blank
+    }
     if (!las_in_ && index_kind_ == Index::generated) las_.curves[0].text.push_back(std::to_string(rows_));
   }
 
@@ -702,6 +705,7 @@ class LasLogWriter final : public LogWriter {
   std::string null_text_;
   bool remap_null_ = false;  ///< the input's NULL cannot serve: plumb's own (choose_null)
   LasRowText row_text_;
+  std::string held_text_;  ///< a computed value's text, for a row held whole
   std::vector<LogColumn> computed_;
   std::vector<std::string> legend_;
   // CSV input

@@ -9,9 +9,10 @@
 // the flags column as its number), separated by single blanks.
 #pragma once
 
-#include <array>
+#include <algorithm>
 #include <charconv>
 #include <cstddef>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -28,8 +29,8 @@ inline constexpr double own_null_value = -999.25;
 /// The values of a LAS output row as text.
 class LasRowText {
  public:
-  /// Room for the text of a flags value (an unsigned number).
-  using FlagsText = std::array<char, 16>;
+  /// The most characters of a flags value (an unsigned number).
+  static constexpr std::size_t flags_chars = 10;
 
   LasRowText() = default;
   /// `in`: the LAS input (nullptr for a CSV input), whose curves are the
@@ -55,14 +56,24 @@ class LasRowText {
   /// remap_null an input curve's NULL value as the output's NULL, and a
   /// DataError at `line` for an input value that would read back as it.
   std::string_view input(std::size_t i, std::string_view field, std::size_t line) const;
-  /// Computed column k as written: the flags column's `flags` as a number
-  /// (its text in `room`), another column's `text`, or the NULL when empty.
-  std::string_view computed(std::size_t k, std::string_view text, unsigned flags, FlagsText& room) const {
-    if (k == flags_column_) {
-      const auto end = std::to_chars(room.data(), room.data() + room.size(), flags).ptr;
-      return {room.data(), static_cast<std::size_t>(end - room.data())};
-    }
-    return text.empty() ? std::string_view(null_text_) : text;
+  /// Writes a blank and computed column k at p: the flags column's `flags`
+  /// as a number; another column's text, written by put_text(p), which
+  /// returns its end, or the NULL where it writes nothing (an undefined
+  /// value). Returns the end. p has room for computed_room(n), n the most
+  /// put_text writes.
+  template <class PutText>
+  char* put_computed(char* p, std::size_t k, unsigned flags, PutText&& put_text) const {
+    *p++ = ' ';
+    if (k == flags_column_) return std::to_chars(p, p + flags_chars, flags).ptr;
+    char* end = put_text(p);
+    if (end != p) return end;
+    std::memcpy(p, null_text_.data(), null_text_.size());
+    return p + null_text_.size();
+  }
+  /// The most characters put_computed writes for one column (its blank
+  /// included) when put_text writes at most `text_chars`.
+  std::size_t computed_room(std::size_t text_chars) const noexcept {
+    return 1 + std::max({text_chars, null_text_.size(), flags_chars});
   }
 
   /// Appends the fields of a row, each as input() writes it, separated by
@@ -91,16 +102,26 @@ class LasRowText {
       start = blank + 1;
     }
   }
-  /// Appends a blank and computed column k's text (computed()) for each of
-  /// the row's computed columns, `texts[k]` their texts, then the row's end.
-  template <class Out, class Texts>
-  void append_computed(Out& out, const Texts& texts, unsigned flags) const {
-    FlagsText room;
-    for (std::size_t k = 0; k < n_computed_; ++k) {
-      out.append(" ");
-      out.append(computed(k, texts[k], flags, room));
-    }
-    out.append("\n");
+  /// Appends each computed column (put_computed) of a row whose computed
+  /// texts are `texts` (texts[k] converts to std::string_view), then the
+  /// row's end.
+  template <class Texts>
+  void append_computed(std::string& out, const Texts& texts, unsigned flags) const {
+    std::size_t most = 0;
+    for (std::size_t k = 0; k < n_computed_; ++k) most = std::max(most, std::string_view(texts[k]).size());
+    const std::size_t old = out.size();
+    out.resize(old + n_computed_ * computed_room(most) + 1);
+    char* p = out.data() + old;
+    for (std::size_t k = 0; k < n_computed_; ++k) p = put_computed(p, k, flags, copy_of(texts[k]));
+    *p++ = '\n';
+    out.resize(static_cast<std::size_t>(p - out.data()));
+  }
+  /// put_computed's put_text for a text already made.
+  static auto copy_of(std::string_view text) {
+    return [text](char* p) {
+      std::memcpy(p, text.data(), text.size());
+      return p + text.size();
+    };
   }
 
  private:

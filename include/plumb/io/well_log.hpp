@@ -78,6 +78,9 @@ class LasRows final : public RowSource {
   bool is_null(const csv::Row& row, std::size_t col) const override;
   /// True when `text` is the file's NULL value (as a number: -999.250 is -999.25).
   bool is_null_text(std::string_view text) const;
+  /// is_null_text of a text whose number the caller has read
+  /// (parse_las_number of it: `number`).
+  bool is_null_number(std::optional<double> number) const { return number && null_ && *number == *null_; }
   double unit_factor(std::size_t col) const override;
   /// The index curve.
   std::vector<std::size_t> mean_columns() const override { return {0}; }
@@ -110,6 +113,7 @@ class LasRows final : public RowSource {
   std::size_t header_line_ = 0;
   std::vector<double> factor_;
   std::optional<std::pair<std::size_t, bool>> null_digits_;  ///< NULL's integer digits and sign
+  std::optional<double> null_;                               ///< the file's NULL value
 };
 
 /// Completes `axes` for a LAS file: each channel that the mapping did not
