@@ -10,6 +10,7 @@ plumb_benchmark(bench_correct bench_correct.cpp)
 plumb_benchmark(bench_interpolate bench_interpolate.cpp)
 plumb_benchmark(bench_las bench_las.cpp)
 plumb_benchmark(bench_csv_io bench_csv_io.cpp)
+plumb_benchmark(bench_log_blocks bench_log_blocks.cpp)
 # Not a benchmark: the interpolation variants measured for docs/interpolation.md
 # (run by bench/interpolation_sweep.sh).
 add_executable(interpolation_variants interpolation_variants.cpp)
