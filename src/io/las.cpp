@@ -104,9 +104,16 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 #endif
 }
 
-// Offset of the first byte >= 0x80 in s[from, size), or size (8 bytes at a time).
+// Offset of the first byte >= 0x80 in s[from, size), or size (64 bytes at a
+// time on SSE2, then 8).
 std::size_t first_non_ascii(std::string_view s, std::size_t from) {
   std::size_t i = from;
+#if defined(__SSE2__)
+  const auto load = [&s](std::size_t at) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(s.data() + at)); };
+  for (; i + 64 <= s.size(); i += 64)
+    if (_mm_movemask_epi8(_mm_or_si128(_mm_or_si128(load(i), load(i + 16)), _mm_or_si128(load(i + 32), load(i + 48)))))
+      break;
+#endif
   for (; i + 8 <= s.size(); i += 8) {
     std::uint64_t word;
     std::memcpy(&word, s.data() + i, 8);
@@ -218,36 +225,42 @@ unsigned char data_class(char c) { return data_classes[static_cast<unsigned char
 // elsewhere every line takes the byte-by-byte scan.
 const char* scan_data_line(const char* p, const char* end, std::vector<std::string_view>& values, std::size_t n) {
 #if defined(__SSE2__)
+  // 64 bytes at a time, as four masks of 16 in one of 64 bits: a line of a
+  // log is one or two of them, and the loops over its values' starts and
+  // ends leave it (a mispredicted branch each) once a 64 bytes.
   std::size_t starts = 0, ends = 0;  // the values begun and ended so far
   bool in_value = false;             // the byte before the chunk is a value's
-  for (const char* chunk = p; chunk < end; chunk += 16) {
-    __m128i v;
-    const std::size_t avail = static_cast<std::size_t>(end - chunk);
-    if (avail >= 16) {
-      v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(chunk));
-    } else {  // the text's last bytes, then blanks: no line end among them
-      alignas(16) char tail[16];
-      std::memset(tail, ' ', sizeof tail);
+  for (const char* chunk = p; chunk < end; chunk += 64) {
+    alignas(16) char tail[64];
+    const char* bytes = chunk;
+    if (const auto avail = static_cast<std::size_t>(end - chunk); avail < 64) {
+      std::memset(tail, ' ', sizeof tail);  // the text's last bytes, then blanks: no line end among them
       std::memcpy(tail, chunk, avail);
-      v = _mm_load_si128(reinterpret_cast<const __m128i*>(tail));
+      bytes = tail;
     }
-    const auto eq = [&v](char c) { return _mm_cmpeq_epi8(v, _mm_set1_epi8(c)); };
-    const auto line_end = static_cast<unsigned>(_mm_movemask_epi8(_mm_or_si128(eq('\n'), eq('\r'))));
-    const auto blank = static_cast<unsigned>(
-        _mm_movemask_epi8(_mm_or_si128(_mm_or_si128(eq(' '), eq('\t')), _mm_or_si128(eq('\v'), eq('\f')))));
+    std::uint64_t line_end = 0, blank = 0;
+    for (int q = 0; q < 4; ++q) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 16 * q));
+      const auto eq = [&v](char c) { return _mm_cmpeq_epi8(v, _mm_set1_epi8(c)); };
+      const auto e = static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_or_si128(eq('\n'), eq('\r'))));
+      const auto b = static_cast<std::uint32_t>(
+          _mm_movemask_epi8(_mm_or_si128(_mm_or_si128(eq(' '), eq('\t')), _mm_or_si128(eq('\v'), eq('\f')))));
+      line_end |= std::uint64_t(e) << (16 * q);
+      blank |= std::uint64_t(b) << (16 * q);
+    }
     // The bytes of the line in this chunk: up to and including its end.
-    const unsigned upto = line_end ? (line_end ^ (line_end - 1)) : 0xffffu;
-    const unsigned value = ~(blank | line_end) & upto & 0xffffu;
-    const unsigned before = (value << 1) | (in_value ? 1u : 0u);  // bit i: byte i - 1 is a value's
-    for (unsigned begin = value & ~before; begin; begin &= begin - 1, ++starts) {
+    const std::uint64_t upto = line_end ? (line_end ^ (line_end - 1)) : ~std::uint64_t(0);
+    const std::uint64_t value = ~(blank | line_end) & upto;
+    const std::uint64_t before = (value << 1) | (in_value ? 1u : 0u);  // bit i: byte i - 1 is a value's
+    for (std::uint64_t begin = value & ~before; begin; begin &= begin - 1, ++starts) {
       if (starts == n) return nullptr;  // a value too many
       values[starts] = std::string_view(chunk + std::countr_zero(begin), 0);
     }
-    for (unsigned stop = ~value & before & upto & 0xffffu; stop; stop &= stop - 1, ++ends) {
+    for (std::uint64_t stop = ~value & before & upto; stop; stop &= stop - 1, ++ends) {
       const char* const e = chunk + std::countr_zero(stop);
       values[ends] = std::string_view(values[ends].data(), static_cast<std::size_t>(e - values[ends].data()));
     }
-    in_value = (value >> 15) & 1u;
+    in_value = (value >> 63) != 0;
     if (!line_end) continue;
     const char* eol = chunk + std::countr_zero(line_end);
     if (eol >= end || starts != n || ends != n) return nullptr;  // no line end in the text, or not n values
