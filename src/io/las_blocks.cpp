@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -32,8 +31,8 @@ namespace {
 // step's late checks.)
 struct StepBlock {
   BlockText text;
-  std::size_t curves = 0;             // values per step
-  std::vector<std::uint32_t> starts;  // value k of step i starts at starts[i * curves + k]
+  std::size_t curves = 0;           // values per step
+  std::vector<std::size_t> starts;  // value k of step i starts at starts[i * curves + k]
   std::vector<std::size_t> ends, lines;
   std::exception_ptr reader_error;
 
@@ -59,7 +58,9 @@ struct StepBlock {
     std::size_t n = values.size() - 1;  // the blanks
     for (const std::string_view v : values) n += v.size();
     char* const at = text.room(n);
-    const auto offset = static_cast<std::uint32_t>(text.view().size());
+    const std::size_t offset = text.view().size();
+    starts.resize(starts.size() + curves);
+    std::size_t* start = starts.data() + starts.size() - curves;
     // A line of the values with a blank between each (as LAS writers write
     // them) is copied at once.
     const char* first = values.front().data();
@@ -68,12 +69,12 @@ struct StepBlock {
       one_blank = values[k].data()[values[k].size()] == ' ';
     if (one_blank) {
       std::memcpy(at, first, n);
-      for (const std::string_view v : values) starts.push_back(offset + static_cast<std::uint32_t>(v.data() - first));
+      for (std::size_t k = 0; k < curves; ++k) start[k] = offset + static_cast<std::size_t>(values[k].data() - first);
     } else {
       char* p = at;
-      for (std::size_t k = 0; k < values.size(); ++k) {
+      for (std::size_t k = 0; k < curves; ++k) {
         if (k) *p++ = ' ';
-        starts.push_back(offset + static_cast<std::uint32_t>(p - at));
+        start[k] = offset + static_cast<std::size_t>(p - at);
         std::memcpy(p, values[k].data(), values[k].size());
         p += values[k].size();
       }
@@ -88,7 +89,7 @@ struct StepBlock {
     to.curves = curves;
     const std::size_t i = size() - 1;
     const std::string_view last = step(i);
-    const std::uint32_t begin = starts[i * curves];
+    const std::size_t begin = starts[i * curves];
     to.text.append(last);
     for (std::size_t k = 0; k < curves; ++k) to.starts.push_back(starts[i * curves + k] - begin);
     to.ends.push_back(last.size());
@@ -101,9 +102,9 @@ struct StepBlock {
   // Appends the steps of `from` (cleared).
   void take(StepBlock& from) {
     curves = from.curves;
-    const auto offset = static_cast<std::uint32_t>(text.view().size());
+    const std::size_t offset = text.view().size();
     text.append(from.text.view());
-    for (const std::uint32_t v : from.starts) starts.push_back(offset + v);
+    for (const std::size_t v : from.starts) starts.push_back(offset + v);
     for (const std::size_t e : from.ends) ends.push_back(offset + e);
     lines.insert(lines.end(), from.lines.begin(), from.lines.end());
     from.clear();
@@ -309,8 +310,14 @@ class StepProcessor {
         for (std::size_t k = 3; k < 6; ++k) v[k] = factor[k] * number(b, i, s, position_[k]);
     } else {
       s.values.resize(number_cols.size());
-      // As FrameReader's sum of one row: 0.0 + v (a -0 read becomes +0).
-      for (std::size_t j = 0; j < number_cols.size(); ++j) s.values[j] = 0.0 + number(b, i, s, j);
+      // As FrameReader's sum of one row: 0.0 + v (a -0 read becomes +0);
+      // the first that is no number refused.
+      bool numbers = true;
+      for (std::size_t j = 0; j < number_cols.size(); ++j) {
+        s.values[j] = 0.0 + s.parsed[j];
+        numbers &= !std::isnan(s.parsed[j]);
+      }
+      for (std::size_t j = 0; !numbers; ++j) number(b, i, s, j);
       frames_.check_sum(line, s.values);
       for (std::size_t k = 0; k < channels; ++k) v[k] = factor[k] * s.values[position_[k]];
       f.block = magnetic_ ? with_b : without_b;
