@@ -123,66 +123,53 @@ std::vector<plumb::LogColumn> correct_columns() {
 
 constexpr plumb::FrameTextFormat kFormat{plumb::default_angle_digits, true, false};
 
-void set_counters(benchmark::State& state, std::size_t in_bytes, std::size_t out_bytes) {
+// Times run(in, out, threads), which reads the log `text` from `in`, writes
+// its output to `out` and returns the rows it wrote.
+template <class Run>
+void time_runs(benchmark::State& state, const std::string& text, Run&& run) {
+  const auto threads = static_cast<unsigned>(state.range(0));
+  std::size_t out_bytes = 0;
+  for (auto _ : state) {
+    bench::ViewBuf in_buf(text);
+    std::istream in(&in_buf);
+    bench::CountingBuf sink;
+    std::ostream out(&sink);
+    if (run(in, out, threads) != kFrames) state.SkipWithError("wrong row count");
+    out_bytes = sink.bytes;
+  }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kFrames));
-  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * in_bytes));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * text.size()));
   state.counters["out_bytes"] = double(out_bytes);
 }
 
+plumb::BlockWriter writing_to(std::ostream& out) {
+  return [&out](std::string_view t) { out.write(t.data(), static_cast<std::streamsize>(t.size())); };
+}
+
 void BM_CsvToCsv(benchmark::State& state) {
-  const std::string& text = inputs().csv;
   const plumb::Corrector& table = corrector();
   const plumb::FlagWords words("");
-  const auto threads = static_cast<unsigned>(state.range(0));
-  std::size_t out_bytes = 0;
-  for (auto _ : state) {
-    bench::ViewBuf in_buf(text);
-    std::istream in(&in_buf);
-    bench::CountingBuf sink;
-    std::ostream out(&sink);
+  time_runs(state, inputs().csv, [&](std::istream& in, std::ostream& out, unsigned threads) {
     plumb::csv::Reader reader(in, "log.csv");
     const plumb::FrameReader frames(reader, plumb::AxisMap{}, 1);
     const auto writer = plumb::make_log_writer(plumb::LogFormat::csv, out, reader, {}, correct_columns(), true);
-    writer->finish();
-    plumb::CsvBlockJob job;
-    job.reader = &reader;
-    job.frames = &frames;
-    job.corrector = &table;
-    job.format = kFormat;
-    job.words = &words;
-    job.stream.threads = threads;
-    const std::size_t n = plumb::correct_csv_blocks(
-        in, job, [&out](std::string_view t) { out.write(t.data(), static_cast<std::streamsize>(t.size())); });
-    if (n != kFrames) state.SkipWithError("wrong row count");
-    out_bytes = sink.bytes;
-  }
-  set_counters(state, text.size(), out_bytes);
+    writer->finish();  // the header; the rows go past the writer
+    const plumb::CsvBlockJob job{&reader, &frames, &table, kFormat, &words, nullptr, {threads}};
+    return plumb::correct_csv_blocks(in, job, writing_to(out));
+  });
 }
 
 void BM_LasToLas(benchmark::State& state) {
-  const std::string& text = inputs().las;
   const plumb::Corrector& table = corrector();
-  const auto threads = static_cast<unsigned>(state.range(0));
-  std::size_t out_bytes = 0;
-  for (auto _ : state) {
-    bench::ViewBuf in_buf(text);
-    std::istream in(&in_buf);
-    bench::CountingBuf sink;
-    std::ostream out(&sink);
+  time_runs(state, inputs().las, [&](std::istream& in, std::ostream& out, unsigned threads) {
     plumb::LasRows rows(plumb::LasReader(in, "log.las"));
     const plumb::AxisMap axes = plumb::resolve_las_curves(rows, plumb::AxisMap{});
     const plumb::LasRows::Units units = rows.set_triads(axes);
     const plumb::FrameReader frames(rows, axes, 1);
     const auto writer = plumb::make_log_writer(plumb::LogFormat::las, out, rows, {}, correct_columns(), true);
-    plumb::LasBlockJob job;
-    job.rows = &rows;
-    job.frames = &frames;
-    job.writer = writer.get();
-    job.corrector = &table;
-    job.format = kFormat;
-    job.stream.threads = threads;
-    job.sample_frames = 1000;
+    plumb::LasBlockJob job{&rows, &frames, writer.get(), &table, kFormat, nullptr, {threads}, 1000, {}};
     job.before_rows = [&](const std::vector<double>& g, const std::vector<double>& b) {
+      // The CLI's check of the first frames' median |G| and |B| against the units.
       std::vector<double> g_sample = g, b_sample;
       for (double v : b)
         if (!std::isnan(v)) b_sample.push_back(v);
@@ -190,29 +177,18 @@ void BM_LasToLas(benchmark::State& state) {
       if (const auto w = plumb::implausible_magnitudes(units, plumb::median(g_sample), b_median))
         writer->note("warning: " + *w);
     };
-    const std::size_t n = plumb::correct_las_blocks(
-        job, [&out](std::string_view t) { out.write(t.data(), static_cast<std::streamsize>(t.size())); });
+    const std::size_t n = plumb::correct_las_blocks(job, writing_to(out));
     writer->finish();
-    if (n != kFrames) state.SkipWithError("wrong row count");
-    out_bytes = sink.bytes;
-  }
-  set_counters(state, text.size(), out_bytes);
+    return n;
+  });
 }
 
-BENCHMARK(BM_CsvToCsv)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_LasToLas)
-    ->ArgName("threads")
-    ->Arg(1)
-    ->Arg(2)
-    ->MeasureProcessCPUTime()
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond);
+// 1 and 2 threads; wall time, and the CPU time of every thread.
+void on_threads(benchmark::internal::Benchmark* b) {
+  b->ArgName("threads")->Arg(1)->Arg(2)->MeasureProcessCPUTime()->UseRealTime()->Unit(benchmark::kMillisecond);
+}
+BENCHMARK(BM_CsvToCsv)->Apply(on_threads);
+BENCHMARK(BM_LasToLas)->Apply(on_threads);
 
 }  // namespace
 
