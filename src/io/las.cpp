@@ -290,7 +290,10 @@ const char* scan_data_line(const char* p, const char* end, std::vector<std::stri
 
 inline std::optional<double> parse_number(std::string_view s) {
   if (!decimal::drop_plus(s)) return std::nullopt;
-  if (double v; decimal::read_plain(s, v)) return v;
+  // A text longer than a sign, 15 digits and a point is no plain decimal
+  // read_plain takes (a 17-digit value a logger wrote in full goes straight
+  // to from_chars).
+  if (double v; s.size() <= 17 && decimal::read_plain(s, v)) return v;
   return parse_other_number(s);
 }
 
