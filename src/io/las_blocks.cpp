@@ -210,7 +210,7 @@ struct alignas(64) Scratch {
 };
 
 // The words of the flags, which a LAS row does not write (its flags column
-// is the number): write_frame_text's argument.
+// is the number, LasRowText::put_computed): for_each_frame_text's argument.
 const FlagWords& unused_flag_words() {
   static const FlagWords words("");
   return words;
