@@ -21,6 +21,9 @@
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <plumb/core/error.hpp>
 #include <plumb/io/csv.hpp>
@@ -101,9 +104,16 @@ void advise_huge_pages(const void* p, std::size_t bytes) {
 #endif
 }
 
-// Offset of the first byte >= 0x80 in s[from, size), or size (8 bytes at a time).
+// Offset of the first byte >= 0x80 in s[from, size), or size (64 bytes at a
+// time on SSE2, then 8).
 std::size_t first_non_ascii(std::string_view s, std::size_t from) {
   std::size_t i = from;
+#if defined(__SSE2__)
+  const auto load = [&s](std::size_t at) { return _mm_loadu_si128(reinterpret_cast<const __m128i*>(s.data() + at)); };
+  for (; i + 64 <= s.size(); i += 64)
+    if (_mm_movemask_epi8(_mm_or_si128(_mm_or_si128(load(i), load(i + 16)), _mm_or_si128(load(i + 32), load(i + 48)))))
+      break;
+#endif
   for (; i + 8 <= s.size(); i += 8) {
     std::uint64_t word;
     std::memcpy(&word, s.data() + i, 8);
@@ -147,17 +157,22 @@ bool is_utf16(std::string_view bytes) {
          ((bytes[0] == '\xFF' && bytes[1] == '\xFE') || (bytes[0] == '\xFE' && bytes[1] == '\xFF'));
 }
 
-// Appends `bytes` to `out` as UTF-8: as they are when they are valid UTF-8,
-// else each valid UTF-8 sequence as it is and every other byte taken as
-// CP1252. Byte by byte, so a file may be decoded in pieces cut at line ends.
-void append_decoded(std::string& out, std::string_view bytes) {
-  bool valid = true;  // valid UTF-8 is the text as it is
+// True when `bytes` are valid UTF-8 (then they are their text as they are).
+bool valid_utf8(std::string_view bytes) {
+  bool valid = true;
   for (std::size_t i = first_non_ascii(bytes, 0); i < bytes.size() && valid; i = first_non_ascii(bytes, i)) {
     const std::size_t n = utf8_sequence(bytes, i);
     valid = n > 0;
     i += n;
   }
-  if (valid) {
+  return valid;
+}
+
+// Appends `bytes` to `out` as UTF-8: as they are when they are valid UTF-8,
+// else each valid UTF-8 sequence as it is and every other byte taken as
+// CP1252. Byte by byte, so a file may be decoded in pieces cut at line ends.
+void append_decoded(std::string& out, std::string_view bytes) {
+  if (valid_utf8(bytes)) {
     out.append(bytes);
     return;
   }
@@ -200,6 +215,69 @@ constexpr std::array<unsigned char, 256> data_classes = [] {
 }();
 unsigned char data_class(char c) { return data_classes[static_cast<unsigned char>(c)]; }
 
+// The common data line of WRAP NO, scanned 16 bytes at a time: at p (a
+// line's start, p < end) exactly `n` values, the first not starting with
+// '#' or '~', and a line end before `end`. Their texts go into values[0, n)
+// and the result is the start of the next line (past CR, LF or CRLF); any
+// other line gives nullptr, for the byte-by-byte scan of LasReader::next
+// (which reads it as that scan reads every line: comments, blank lines,
+// errors, the last line without its line end). On SSE2 (every x86-64);
+// elsewhere every line takes the byte-by-byte scan.
+const char* scan_data_line(const char* p, const char* end, std::vector<std::string_view>& values, std::size_t n) {
+#if defined(__SSE2__)
+  // 64 bytes at a time, as four masks of 16 in one of 64 bits: a line of a
+  // log is one or two of them, and the loops over its values' starts and
+  // ends leave it (a mispredicted branch each) once a 64 bytes.
+  std::size_t starts = 0, ends = 0;  // the values begun and ended so far
+  bool in_value = false;             // the byte before the chunk is a value's
+  for (const char* chunk = p; chunk < end; chunk += 64) {
+    alignas(16) char tail[64];
+    const char* bytes = chunk;
+    if (const auto avail = static_cast<std::size_t>(end - chunk); avail < 64) {
+      std::memset(tail, ' ', sizeof tail);  // the text's last bytes, then blanks: no line end among them
+      std::memcpy(tail, chunk, avail);
+      bytes = tail;
+    }
+    std::uint64_t line_end = 0, blank = 0;
+    for (int q = 0; q < 4; ++q) {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(bytes + 16 * q));
+      const auto eq = [&v](char c) { return _mm_cmpeq_epi8(v, _mm_set1_epi8(c)); };
+      const auto e = static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_or_si128(eq('\n'), eq('\r'))));
+      const auto b = static_cast<std::uint32_t>(
+          _mm_movemask_epi8(_mm_or_si128(_mm_or_si128(eq(' '), eq('\t')), _mm_or_si128(eq('\v'), eq('\f')))));
+      line_end |= std::uint64_t(e) << (16 * q);
+      blank |= std::uint64_t(b) << (16 * q);
+    }
+    // The bytes of the line in this chunk: up to and including its end.
+    const std::uint64_t upto = line_end ? (line_end ^ (line_end - 1)) : ~std::uint64_t(0);
+    const std::uint64_t value = ~(blank | line_end) & upto;
+    const std::uint64_t before = (value << 1) | (in_value ? 1u : 0u);  // bit i: byte i - 1 is a value's
+    for (std::uint64_t begin = value & ~before; begin; begin &= begin - 1, ++starts) {
+      if (starts == n) return nullptr;  // a value too many
+      values[starts] = std::string_view(chunk + std::countr_zero(begin), 0);
+    }
+    for (std::uint64_t stop = ~value & before & upto; stop; stop &= stop - 1, ++ends) {
+      const char* const e = chunk + std::countr_zero(stop);
+      values[ends] = std::string_view(values[ends].data(), static_cast<std::size_t>(e - values[ends].data()));
+    }
+    in_value = (value >> 63) != 0;
+    if (!line_end) continue;
+    const char* eol = chunk + std::countr_zero(line_end);
+    if (eol >= end || starts != n || ends != n) return nullptr;  // no line end in the text, or not n values
+    const char first = values[0].front();
+    if (first == '#' || first == '~') return nullptr;  // a comment, a section
+    if (*eol == '\r' && eol + 1 < end && eol[1] == '\n') ++eol;
+    return eol + 1;
+  }
+#else
+  (void)p;
+  (void)end;
+  (void)values;
+  (void)n;
+#endif
+  return nullptr;
+}
+
 // The number a LAS value stands for: what std::from_chars reads (after an
 // optional '+' not followed by another sign), finite. The common case of a log, a plain decimal "-12.345"
 // of at most 15 digits, is read directly (decimal::read_plain).
@@ -212,7 +290,10 @@ unsigned char data_class(char c) { return data_classes[static_cast<unsigned char
 
 inline std::optional<double> parse_number(std::string_view s) {
   if (!decimal::drop_plus(s)) return std::nullopt;
-  if (double v; decimal::read_plain(s, v)) return v;
+  // A text longer than a sign, 15 digits and a point is no plain decimal
+  // read_plain takes (a 17-digit value a logger wrote in full goes straight
+  // to from_chars).
+  if (double v; s.size() <= 17 && decimal::read_plain(s, v)) return v;
   return parse_other_number(s);
 }
 
@@ -399,8 +480,17 @@ struct LasReader::Impl {
     for (;;) {
       const std::size_t split = input_end ? pending.size() : last_line_end(pending);
       if (split != std::string::npos && split > 0) {
-        append_decoded(text, std::string_view(pending).substr(0, split));
-        pending.erase(0, split);
+        const std::string_view bytes = std::string_view(pending).substr(0, split);
+        if (text.empty() && valid_utf8(bytes)) {
+          // The bytes are the text: the two change places (no copy of the
+          // block), and what follows the split (a line's start) goes back.
+          text.swap(pending);
+          pending.assign(text, split, std::string::npos);
+          text.resize(split);
+        } else {
+          append_decoded(text, bytes);
+          pending.erase(0, split);
+        }
         return true;
       }
       if (input_end) return false;
@@ -673,6 +763,13 @@ bool LasReader::next(std::vector<std::string_view>& values, std::size_t& row_lin
     const char* const base = s.text.data();
     const char* p = base + s.pos;
     const char* const end = base + s.text.size();
+    if (filled == 0 && !s.las.wrapped) {
+      if (const char* next = scan_data_line(p, end, values, ncurves)) {
+        row_start = s.line++;
+        s.pos = static_cast<std::size_t>(next - base);
+        break;
+      }
+    }
     auto skip_blanks = [&] {
       while (p < end && data_class(*p) == blank_char) ++p;
     };
