@@ -37,7 +37,6 @@
 #include <plumb/core/calibration_table.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/correction_flags.hpp>
-#include <plumb/core/median.hpp>
 #include <plumb/core/residual_fit.hpp>
 #include <plumb/io/csv.hpp>
 #include <plumb/io/frames.hpp>
@@ -46,6 +45,7 @@
 #include <plumb/sim/sensor.hpp>
 #include <plumb/sim/simulate.hpp>
 
+#include "core/median.hpp"
 #include "io/csv_blocks.hpp"
 #include "io/frame_text.hpp"
 #include "io/las_blocks.hpp"

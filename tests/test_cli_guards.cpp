@@ -651,7 +651,7 @@ const std::vector<Case> kCases = {
     {"average_negative",
      {"angles", "@survey.csv", "--average", "-1", "-o", "OUT"},
      2,
-     R"(plumb: usage: --average: expected a whole number .*got '-1')"},
+     R"(plumb: usage: --average: expected 'auto' or a whole number, got '-1')"},
     {"average_past_64_bits",
      {"noise", "@stat.csv", "--average", "18446744073709551616", "-o", "OUT"},
      2,

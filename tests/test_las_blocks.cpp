@@ -30,7 +30,6 @@
 #include <plumb/core/correction_flags.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/limits.hpp>
-#include <plumb/core/median.hpp>
 #include <plumb/core/residual_fit.hpp>
 #include <plumb/io/frames.hpp>
 #include <plumb/io/las.hpp>
@@ -38,6 +37,7 @@
 #include <plumb/sim/sensor.hpp>
 #include <plumb/sim/simulate.hpp>
 
+#include "core/median.hpp"
 #include "io/frame_text.hpp"
 #include "io/las_blocks.hpp"
 

@@ -21,6 +21,7 @@
 #include "core/text_escape.hpp"
 #include "io/csv_blocks.hpp"
 #include "io/input_file.hpp"
+#include "io/las_blocks.hpp"
 
 namespace plumb {
 
@@ -336,9 +337,22 @@ FrameQc resolve_qc(const LogJob& job, const LogInput& in, LogWriter& out) {
   return qc;
 }
 
-// Checks the magnitudes against the units (LAS only; implausible_magnitudes)
-// on the first `rows` frames (or all, when fewer), warns on stderr and in an
-// output note, then closes the output's header (at once for a CSV input).
+// A LAS log's median |G| and |B| (of the first frames) against its units
+// (implausible_magnitudes): a warning on stderr and in an output note when
+// they do not fit. `b` may hold NaN (a frame without |B|).
+void note_magnitudes(LogInput& in, LogWriter& out, std::vector<double> g, std::vector<double> b) {
+  std::erase_if(b, [](double v) { return std::isnan(v); });
+  if (in.format != LogFormat::las || g.empty()) return;
+  const std::optional<double> median_b = b.empty() ? std::nullopt : std::optional<double>(median(b));
+  if (const auto w = implausible_magnitudes(in.units, median(g), median_b)) {
+    in.messages.push_back("plumb: warning: " + in.rows->file() + ": " + *w);
+    out.note("warning: " + *w);
+  }
+}
+
+// Gathers the first `rows` frames' magnitudes for note_magnitudes (LAS
+// only), then closes the output's header (at once for a CSV input): the
+// frame path's header waits for them.
 class MagnitudeCheck {
  public:
   static constexpr std::size_t rows = 1000;
@@ -347,20 +361,13 @@ class MagnitudeCheck {
     if (done_) return;
     if (in.format != LogFormat::las) return finish(in, out);  // a CSV gives no unit: nothing to check
     g_.push_back(g_total);
-    if (!std::isnan(b_total)) b_.push_back(b_total);
+    b_.push_back(b_total);
     if (g_.size() == rows) finish(in, out);
   }
   void finish(LogInput& in, LogWriter& out) {
     if (done_) return;
     done_ = true;
-    if (in.format == LogFormat::las && !g_.empty()) {
-      const double g = median(g_);
-      const std::optional<double> b = b_.empty() ? std::nullopt : std::optional<double>(median(b_));
-      if (const auto w = implausible_magnitudes(in.units, g, b)) {
-        in.messages.push_back("plumb: warning: " + in.rows->file() + ": " + *w);
-        out.note("warning: " + *w);
-      }
-    }
+    note_magnitudes(in, out, std::move(g_), std::move(b_));
     out.close_header();
   }
 
@@ -395,8 +402,10 @@ class LogRun {
   }
 
   void run(std::ostream& messages) {
-    if (block_path())
+    if (block_path() && in_.format == LogFormat::csv)
       write_csv_blocks();
+    else if (block_path())
+      write_las_blocks();
     else
       write_frames();
     out_.commit();
@@ -421,10 +430,9 @@ class LogRun {
     in_.rows->fail(in_.rows->header_line(), "header only: the file has no data rows");
   }
 
-  // A CSV in and out, one row per frame, nothing smoothed.
+  // CSV in and out, or LAS in and out; one row per frame, nothing smoothed.
   bool block_path() const {
-    return in_.format == LogFormat::csv && output_format(job_, in_.format) == LogFormat::csv && job_.average &&
-           *job_.average == 1 && !selection_.smoothed;
+    return output_format(job_, in_.format) == in_.format && job_.average && *job_.average == 1 && !selection_.smoothed;
   }
 
   // The rows through correct_csv_blocks after the writer's header, each
@@ -445,6 +453,31 @@ class LogRun {
       out_.check_writes();
     });
     if (rows == 0) refuse_header_only();
+  }
+
+  // The depth steps through correct_las_blocks, the first frames'
+  // magnitudes noted before the header is closed (as the frame path notes
+  // them), each block's write checked; a log without depth steps is refused
+  // at its ~C line, as a CSV without data rows.
+  void write_las_blocks() {
+    LasBlockJob job;
+    job.rows = dynamic_cast<LasRows*>(in_.rows.get());
+    job.frames = &frames_;
+    job.writer = writer_.get();
+    job.corrector = job_.corrector;
+    job.format = format_;
+    job.qc = qc_.any() ? &qc_ : nullptr;
+    job.stream.threads = log_threads(job_.threads);
+    job.sample_frames = MagnitudeCheck::rows;
+    job.before_rows = [this](const std::vector<double>& g, const std::vector<double>& b) {
+      note_magnitudes(in_, *writer_, g, b);
+    };
+    const std::size_t rows = correct_las_blocks(job, [this](std::string_view text) {
+      out_.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+      out_.check_writes();
+    });
+    if (rows == 0) refuse_header_only();
+    writer_->finish();
   }
 
   // The angles of `frame` (with a corrector, its correction too) and its QC
