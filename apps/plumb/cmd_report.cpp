@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 
+#include <plumb/core/error.hpp>
 #include <plumb/report/calibration_report.hpp>
 
 #include "cli_options.hpp"

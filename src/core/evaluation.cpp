@@ -94,7 +94,11 @@ PositionSigma record_sigmas(const std::vector<CheckPosition>& checks, const Chec
                             const std::string& file) {
   PositionSigma out;
   const NoiseReport& rec = *noise.record;
-  const auto [row_samples, row_how] = row_samples_of(checks, noise, rec);
+  // (not a structured binding: the lambda below takes row_how, and Clang
+  // 14 captures no structured binding)
+  const RowSamples samples = row_samples_of(checks, noise, rec);
+  const std::size_t row_samples = samples.n;
+  const std::string& row_how = samples.how;
   // A position's mean of n raw samples whose sd falls outside the noise sd's
   // range (or n beyond 64 bits): the option's error when --row-samples set
   // row_samples, else the check file's (its rows' time step).

@@ -102,6 +102,13 @@ class LasRowText {
       start = blank + 1;
     }
   }
+  /// put_computed's put_text for a text already made.
+  static auto copy_of(std::string_view text) {
+    return [text](char* p) {
+      std::memcpy(p, text.data(), text.size());
+      return p + text.size();
+    };
+  }
   /// Appends each computed column (put_computed) of a row whose computed
   /// texts are `texts` (texts[k] converts to std::string_view), then the
   /// row's end.
@@ -115,13 +122,6 @@ class LasRowText {
     for (std::size_t k = 0; k < n_computed_; ++k) p = put_computed(p, k, flags, copy_of(texts[k]));
     *p++ = '\n';
     out.resize(static_cast<std::size_t>(p - out.data()));
-  }
-  /// put_computed's put_text for a text already made.
-  static auto copy_of(std::string_view text) {
-    return [text](char* p) {
-      std::memcpy(p, text.data(), text.size());
-      return p + text.size();
-    };
   }
 
  private:
