@@ -53,6 +53,16 @@ void write_vec(csv::RowWriter& w, const Vec3<double>& v) {
   w.number(v.z);
 }
 
+// A row's gx..bz, then its set_inc, set_tf, set_azi.
+template <class Reading, class Set>
+void write_reading_and_set(csv::RowWriter& w, const Reading& reading, const Set& set) {
+  write_vec(w, reading.g);
+  write_vec(w, reading.b);
+  w.number(set.inc_deg);
+  w.number(set.tf_deg);
+  w.number(set.azi_deg);
+}
+
 void provenance(csv::RowWriter& w, const char* what, const CommonOptions& c, const SensorModel& s) {
   w.comment(fmt::format("plumb simulate {} --seed {}{}", what, c.seed, c.ideal ? " --ideal" : ""));
   w.comment(fmt::format("sensor: {}", s.name));
@@ -90,11 +100,7 @@ void write_stand_rows(csv::RowWriter& w, const std::vector<StandRow>& rows, bool
     w.integer(r.tilt);
     w.integer(r.roll);
     w.number(r.t_s);
-    write_vec(w, r.reading.g);
-    write_vec(w, r.reading.b);
-    w.number(r.set.inc_deg);
-    w.number(r.set.tf_deg);
-    w.number(r.set.azi_deg);
+    write_reading_and_set(w, r.reading, r.set);
     if (clean) {
       if (!r.clean) throw DataError("-", 0, "internal: a check row without its clean reading");
       write_vec(w, r.clean->g);
@@ -289,11 +295,7 @@ void add_survey(CLI::App* sim, OutputScope& outputs) {
           for (const SurveyFrame& r : rows) {
             w.number(r.md_m);
             w.number(r.t_s);
-            write_vec(w, r.reading.g);
-            write_vec(w, r.reading.b);
-            w.number(r.set.inc_deg);
-            w.number(r.set.tf_deg);
-            w.number(r.set.azi_deg);
+            write_reading_and_set(w, r.reading, r.set);
             w.end_row();
           }
         });
