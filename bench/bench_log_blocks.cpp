@@ -121,7 +121,7 @@ std::vector<plumb::LogColumn> correct_columns() {
   return out;
 }
 
-constexpr plumb::FrameTextFormat kFormat{plumb::default_angle_digits, true, false};
+constexpr plumb::FrameTextFormat kFormat{plumb::default_angle_digits, {false, true, false, false}};
 
 // Times run(in, out, threads), which reads the log `text` from `in`, writes
 // its output to `out` and returns the rows it wrote.

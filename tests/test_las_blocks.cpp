@@ -88,16 +88,18 @@ const Corrector* corrector_of(Kind kind) {
   return kind == Kind::angles ? nullptr : kind == Kind::spline ? &spline : &model;
 }
 
-FrameTextFormat format_of(const Job& job) { return {job.digits, job.kind != Kind::angles, job.kind == Kind::model}; }
+FrameTextFormat format_of(const Job& job) {
+  return {job.digits, {false, job.kind != Kind::angles, job.kind == Kind::model, false}};
+}
 
 // The computed columns of `angles` / `correct`, in the frame text's order.
 std::vector<LogColumn> computed_columns(const FrameTextFormat& f) {
   std::vector<LogColumn> c;
   for (const char* m : {"INC", "TF", "AZI", "GTOT", "BTOT", "DIP"}) c.push_back({m, m, "", "", {}});
-  if (f.corrected)
+  if (f.columns.corrected)
     for (const char* m : {"TF_C", "AZI_C"}) c.push_back({m, m, "", "", {}});
   c.push_back({"flags", "FLAG", "", "the sum of the flag bits", [](unsigned f) { return correction_flag_words(f); }});
-  if (f.with_sd) c.push_back({"TF_C_SD", "TF_C_SD", "deg", "", {}});
+  if (f.columns.model) c.push_back({"TF_C_SD", "TF_C_SD", "deg", "", {}});
   return c;
 }
 

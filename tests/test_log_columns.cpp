@@ -116,7 +116,7 @@ TEST(LogColumns, FrameTextFollowsTheTable) {
   for (const bool corrected : {false, true})
     for (const bool sd : {false, true}) {
       if (sd && !corrected) continue;
-      const FrameTextFormat f{0, corrected, sd};
+      const FrameTextFormat f{0, {false, corrected, sd, false}};
       struct Sink {
         std::vector<std::string> text;
         std::string& field() { return text.emplace_back(); }

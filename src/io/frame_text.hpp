@@ -59,8 +59,7 @@ class FlagWords {
 /// What a frame's computed columns are.
 struct FrameTextFormat {
   int digits = default_angle_digits;  ///< decimals of the angles, 0 .. csv::max_fixed_decimals
-  bool corrected = false;             ///< the corrector's columns (ColumnWhen::corrected)
-  bool with_sd = false;               ///< the model's columns (ColumnWhen::model)
+  ColumnSelection columns;            ///< the run's columns (plumb/io/log_columns.hpp)
 
   /// Whether the kernel's text holds output_columns[k]: a column of the
   /// selection whose value the kernel computes (not the averaged frame's
@@ -68,7 +67,7 @@ struct FrameTextFormat {
   /// value the moving mean gives later).
   constexpr bool holds(const OutputColumn& c) const noexcept {
     if (c.kind == ColumnKind::count || c.smooths) return false;
-    return ColumnSelection{false, corrected, with_sd, false}.has(c.when);
+    return columns.has(c.when);
   }
 };
 

@@ -388,7 +388,7 @@ class LogRun {
         smoother_(job.smooth, smoothed_count()),  // ParameterError "smooth" unless odd >= 1
         selection_{!job.average || *job.average > 1, job.corrector != nullptr,
                    job.corrector && job.corrector->residual_model() != nullptr, job.smooth > 1},
-        format_{job.digits, selection_.corrected, selection_.model},
+        format_{job.digits, selection_},
         words_(job.no_flags_word),
         out_(job.output, outputs) {
     WriterColumns columns = writer_columns(job, selection_, in_.units);
