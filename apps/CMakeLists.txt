@@ -4,6 +4,7 @@ add_library(plumb_cli_commands STATIC
   plumb/commands.cpp
   plumb/cli_options.cpp
   plumb/cmd_angles.cpp
+  plumb/cmd_base.cpp
   plumb/cmd_calibrate.cpp
   plumb/cmd_correct.cpp
   plumb/cmd_demo.cpp

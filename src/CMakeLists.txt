@@ -14,6 +14,8 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in ${PROJECT_BINARY_DIR}/
 # plumb::plumb is the one target a program links: all four.
 add_library(plumb_core STATIC
   core/axes.cpp
+  core/base_calibration.cpp
+  core/base_fit.cpp
   core/calibration_table.cpp
   core/correction.cpp
   core/correction_flags.cpp
@@ -44,6 +46,7 @@ add_library(plumb_core STATIC
   core/triangulation.cpp
 )
 add_library(plumb_io STATIC
+  io/base_file.cpp
   io/block_stream.cpp
   io/check_file.cpp
   io/check_results_file.cpp
@@ -61,6 +64,7 @@ add_library(plumb_io STATIC
   io/noise_file.cpp
   io/output_file.cpp
   io/row_source.cpp
+  io/shots_file.cpp
   io/stand_file.cpp
   io/table_file.cpp
   io/well_log.cpp

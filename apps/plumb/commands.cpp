@@ -13,6 +13,7 @@ void add_commands(CLI::App& app, OutputScope& outputs) {
   app.require_subcommand(1);
   app.footer("Angles are degrees in every file and option. See `plumb COMMAND --help`.");
   add_angles(app, outputs);
+  add_base(app, outputs);
   add_calibrate(app, outputs);
   add_correct(app, outputs);
   add_demo(app, outputs);

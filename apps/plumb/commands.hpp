@@ -18,6 +18,7 @@ namespace plumb::cli {
 void add_commands(CLI::App& app, OutputScope& outputs);
 
 void add_angles(CLI::App& app, OutputScope& outputs);
+void add_base(CLI::App& app, OutputScope& outputs);
 void add_calibrate(CLI::App& app, OutputScope& outputs);
 void add_correct(CLI::App& app, OutputScope& outputs);
 void add_demo(CLI::App& app, OutputScope& outputs);
