@@ -309,3 +309,9 @@ target_compile_definitions(test_cli_parallel PRIVATE PLUMB_EXE="$<TARGET_FILE:pl
 # checker's own cases: a deliberate violation of each rule it must catch.
 add_test(NAME layering COMMAND ${plumb_python_numpy} ${CMAKE_CURRENT_SOURCE_DIR}/layering/test_layers.py
                                ${PROJECT_SOURCE_DIR})
+# The base calibration: its fit against a forward model, and on real
+# instruments (tests/data/real: a DistoX with PocketTopo's result, six SAP6
+# with mag_cal's; README.md there) through the command line.
+plumb_test(test_base_fit test_base_fit.cpp)
+plumb_test(test_base_real test_base_real.cpp)
+target_compile_definitions(test_base_real PRIVATE PLUMB_REAL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/real")

@@ -664,14 +664,26 @@ void check_shots(const std::vector<BaseShot>& shots, const std::string& source) 
   }
 }
 
-/// When the fit leaves large residuals, which single reversed axis would
-/// explain them (the dip's spread over the shots falls most when it is
-/// flipped); nullopt when none does.
+/// Whether a fit is one plumb can accept: both matrices proper (a reflection
+/// undoes a reversed axis, which the axis mapping must fix instead) and a
+/// misfit below ~6 deg rms (delta 10).
+bool acceptable(const Fit& F, std::size_t shots) {
+  return F.p.kg.determinant() > 0 && F.p.km.determinant() > 0 && 100.0 * std::sqrt(F.cost / double(shots)) <= 10.0;
+}
+
+/// Which reversed axis explains an unacceptable fit: for each triad, among
+/// the flips of one of its axes that give an acceptable fit, the one whose
+/// matrices are nearest the identity (flipping another axis of the triad
+/// fits as well, with the triad turned 180 deg about it: the mapping is taken
+/// to be right but for one sign). A tool and its mirror image calibrate
+/// alike, so a reversed accelerometer axis and the same magnetometer axis
+/// explain the shots equally: both are named ("gx or bx"). nullopt when no
+/// flip fits.
 std::optional<std::string> reversed_axis(const std::vector<BaseShot>& shots, const std::vector<std::size_t>& use,
-                                         BaseModel model, const std::string& source, double cost_now) {
+                                         BaseModel model, const std::string& source) {
   static constexpr std::array<const char*, 6> names{"gx", "gy", "gz", "bx", "by", "bz"};
-  std::optional<std::string> best;
-  double best_cost = cost_now / 25.0;  // flipping must explain at least 96 % of the misfit
+  std::array<std::optional<std::string>, 2> best;
+  std::array<double, 2> best_distance{1e300, 1e300};
   for (int axis = 0; axis < 6; ++axis) {
     std::vector<BaseShot> flipped = shots;
     for (auto& s : flipped) {
@@ -681,14 +693,19 @@ std::optional<std::string> reversed_axis(const std::vector<BaseShot>& shots, con
     try {
       const auto P = make_problem(flipped, use);
       const auto F = fit_problem(P, model, source);
-      if (F.cost < best_cost) {
-        best_cost = F.cost;
-        best = names[static_cast<std::size_t>(axis)];
+      if (!acceptable(F, P.g.size())) continue;
+      const double distance = (F.p.kg / std::cbrt(F.p.kg.determinant()) - Matrix3d::Identity()).norm() +
+                              (F.p.km / std::cbrt(F.p.km.determinant()) - Matrix3d::Identity()).norm();
+      const auto triad = static_cast<std::size_t>(axis / 3);
+      if (distance < best_distance[triad]) {
+        best_distance[triad] = distance;
+        best[triad] = names[static_cast<std::size_t>(axis)];
       }
     } catch (const DataError&) {
     }
   }
-  return best;
+  if (best[0] && best[1]) return *best[0] + " or " + *best[1];
+  return best[0] ? best[0] : best[1];
 }
 
 }  // namespace
@@ -737,15 +754,16 @@ BaseFitResult fit_base(const std::vector<BaseShot>& shots, const BaseFitOptions&
 
   const Fit F = fit_problem(P, model, source);
   const double delta = 100.0 * std::sqrt(F.cost / double(P.g.size()));
-  // A misfit of more than ~6 deg rms: no calibration of this model explains
-  // the shots. Name a reversed axis when flipping one explains them.
-  if (delta > 10.0) {
-    const auto axis = reversed_axis(shots, use, model, source, F.cost);
+  // A misfit of more than ~6 deg rms, or a matrix that reflects: name the
+  // reversed axis when flipping one explains the shots.
+  if (!acceptable(F, P.g.size())) {
+    const auto axis = reversed_axis(shots, use, model, source);
     if (axis)
       throw DataError(source, 0,
-                      fmt::format("the shots fit no calibration (delta {:.3g}) unless axis {} is reversed: check "
-                                  "--axes (the sign of {})",
-                                  delta, *axis, *axis));
+                      fmt::format("the shots fit a calibration only with one axis reversed, {} (a tool and "
+                                  "its mirror image calibrate alike, so the shots cannot tell which): check the "
+                                  "signs of the axis mapping (--axes)",
+                                  *axis));
     throw DataError(source, 0,
                     fmt::format("the shots fit no calibration (delta {:.3g}, rms misfit {:.3g} deg): check the "
                                 "axis mapping, the units and the group column",
