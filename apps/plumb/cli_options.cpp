@@ -174,6 +174,27 @@ void add_axes(CLI::App& cmd, std::string& axes) {
   cmd.add_option("--axes", axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");
 }
 
+void add_base_option(CLI::App& cmd, std::string& base) {
+  input_file(cmd.add_option("--base", base,
+                            "BASE.json of plumb base: the readings are base-calibrated first, every angle and |G|, |B| "
+                            "computed from the calibrated readings (give the --axes plumb base was given)"));
+}
+
+BaseFile load_base(const std::string& path, const AxisMap& axes) {
+  BaseFile base = read_base_file(path);
+  const std::string mapping = axes.to_string();
+  if (base.info.axes != mapping)
+    throw UsageError(fmt::format("--base: {} was fitted with the axis mapping {}, this command maps {}: give the "
+                                 "same --axes to plumb base and to every command that uses its file",
+                                 one_line(path), one_line(base.info.axes), mapping));
+  return base;
+}
+
+std::string base_note(const BaseFile& base) {
+  return fmt::format("base calibration {} (sha256 {}, model {}) applied to every reading first", one_line(base.file),
+                     base.sha256, base_model_name(base.calibration.model));
+}
+
 void add_noise_options(CLI::App& cmd, NoiseFlags& flags, const NoiseHelp& help) {
   input_file(cmd.add_option("--noise", flags.noise, help.noise));
   cmd.add_option("--sigma", flags.sigma, help.sigma);

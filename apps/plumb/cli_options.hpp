@@ -8,7 +8,9 @@
 #include <string>
 
 #include <plumb/core/angles.hpp>
+#include <plumb/core/axes.hpp>
 #include <plumb/core/calibration_table.hpp>
+#include <plumb/io/base_file.hpp>
 #include <plumb/io/table_file.hpp>
 
 namespace plumb::cli {
@@ -74,6 +76,15 @@ void add_noise_options(CLI::App& cmd, NoiseFlags& flags, const NoiseHelp& help);
 /// At most one of --noise and --sigma; --mag-sigma goes with --sigma,
 /// --row-samples with --noise. UsageError.
 void check_noise_pairs(const NoiseFlags& flags);
+
+/// Adds --base BASE.json (plumb base's file) to a command that reads readings.
+void add_base_option(CLI::App& cmd, std::string& base);
+/// Reads BASE.json for a command whose readings are mapped by `axes`:
+/// a UsageError when it was fitted under another mapping (the calibration is
+/// in the mapped tool frame: the same --axes must be given to both).
+BaseFile load_base(const std::string& path, const AxisMap& axes);
+/// The header line that says which base calibration was applied.
+std::string base_note(const BaseFile& base);
 
 /// The correction methods for a --method help text, from the method table:
 /// "spline (...), triangulation (...), linear (...) or model (...)".

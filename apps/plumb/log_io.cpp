@@ -38,6 +38,7 @@ void add_log_options(CLI::App& cmd, LogOptions& o) {
                  "which columns / LAS curves hold the triads, e.g. gx=ACCX,gy=ACCY,gz=ACCZ,bx=MAGX,by=MAGY,bz=MAGZ "
                  "(a sign allowed: gx=-ACCY); LAS default: GX..BZ or the common vendor mnemonics (docs/logging.md)");
   cmd.add_option("--axes", o.axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az (the same mapping as --curves)");
+  add_base_option(cmd, o.base);
   cmd.add_option("--digits", o.digits,
                  fmt::format("decimals of the angles written (resolution 10^-D deg), 0 to {}; |G| and |B| have {} "
                              "significant digits",
@@ -138,6 +139,11 @@ LogJob log_job(const LogOptions& o, const CalibrationTable* table, const std::st
   job.average = parse_average(o.average);
   job.qc = o.qc;
   job.tf_switch_deg = o.tf_switch_deg;
+  if (!o.base.empty()) {
+    const BaseFile base = load_base(o.base, job.axes);
+    job.base = base.calibration;
+    job.notes.push_back(base_note(base));
+  }
   set_g_total(o, table, table_file, job);
   return job;
 }

@@ -27,11 +27,12 @@ struct LogOptions {
   std::string g_total;                           ///< --g-total: a number, or "stand" (correct: the table's stand |G|)
   std::string average = "1";                     ///< --average: a whole number, or "auto" (AutoAverage)
   double tf_switch_deg = default_tf_switch_deg;  ///< --tf-switch: tf_ref's MTF / GTF switch, deg
+  std::string base;                              ///< --base BASE.json
 };
 
 /// Adds input, -o, --input-format, --format, --axes, --curves, --suffix,
 /// --digits, --threads, --average and the QC options --g-total, --b-total,
-/// --dip, --g-tol, --b-tol, --dip-tol.
+/// --dip, --g-tol, --b-tol, --dip-tol, --base.
 void add_log_options(CLI::App& cmd, LogOptions& o);
 
 /// The job the options ask for (UsageError for a bad combination or text);

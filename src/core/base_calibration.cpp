@@ -1,5 +1,7 @@
 #include <plumb/core/base_calibration.hpp>
 
+#include <plumb/core/frame_block.hpp>
+
 namespace plumb {
 
 namespace {
@@ -41,6 +43,20 @@ Vec3<double> TriadCalibration::apply(const Vec3<double>& v) const {
   Triple out{};
   for (std::size_t r = 0; r < 3; ++r) out[r] = matrix[r][0] * d[0] + matrix[r][1] * d[1] + matrix[r][2] * d[2];
   return {out[0], out[1], out[2]};
+}
+
+void apply_base_block(const BaseCalibration& base, TriadBlock& block) {
+  for (std::size_t i = 0; i < block.size(); ++i) {
+    const auto g = base.accelerometer.apply({block.gx[i], block.gy[i], block.gz[i]});
+    block.gx[i] = g.x;
+    block.gy[i] = g.y;
+    block.gz[i] = g.z;
+    if (!block.has_magnetic()) continue;
+    const auto b = base.magnetometer.apply({block.bx[i], block.by[i], block.bz[i]});
+    block.bx[i] = b.x;
+    block.by[i] = b.y;
+    block.bz[i] = b.z;
+  }
 }
 
 }  // namespace plumb

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <istream>
 
+#include <plumb/core/base_calibration.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/qc.hpp>
 #include <plumb/core/toolface_conventions.hpp>
@@ -38,6 +39,7 @@ struct CsvBlockJob {
   /// standard uncertainties (corrected_uncertainty_block); nullptr: none.
   const ReadingNoise* noise = nullptr;
   /// tf_ref's switch inclination, deg (plumb/core/toolface_conventions.hpp).
+  const BaseCalibration* base = nullptr;  ///< applied to every frame first (nullptr: none)
   double tf_switch_deg = default_tf_switch_deg;
 };
 

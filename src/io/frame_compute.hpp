@@ -1,10 +1,11 @@
 // src/io/frame_compute.hpp - what every path of the log pipeline (the frame
 // path, the CSV and the LAS block paths) computes for a block of frames, in
-// one place: the angles or the corrector's correction, the field's
+// one place: the base calibration, the angles or the corrector's correction, the field's
 // toolfaces (plumb/core/toolface_conventions.hpp) and, with the readings'
 // noise, the corrected angles' standard uncertainties.
 #pragma once
 
+#include <plumb/core/base_calibration.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/frame_block.hpp>
 #include <plumb/core/toolface_conventions.hpp>
@@ -12,10 +13,13 @@
 
 namespace plumb {
 
-/// `corrector` nullptr: the angles only (station_angles_block); `noise`
-/// nullptr: no uncertainties (only with a corrector).
-inline void compute_frames(const Corrector* corrector, const ReadingNoise* noise, double tf_switch_deg,
-                           const TriadBlock& in, AnglesBlock& out) {
+/// `base`: the base calibration, applied to the raw frames first (in place:
+/// `in` then holds the calibrated readings); nullptr: none. `corrector`
+/// nullptr: the angles only (station_angles_block); `noise` nullptr: no
+/// uncertainties (only with a corrector).
+inline void compute_frames(const BaseCalibration* base, const Corrector* corrector, const ReadingNoise* noise,
+                           double tf_switch_deg, TriadBlock& in, AnglesBlock& out) {
+  if (base) apply_base_block(*base, in);
   if (corrector) {
     corrector->correct_block(in, out);
     if (noise) corrected_uncertainty_block(*corrector, in, *noise, out);

@@ -448,6 +448,7 @@ class LogRun {
     if (selection_.uncertainty) row_noise_ = job_.noise(1);
     job.noise = selection_.uncertainty ? &row_noise_ : nullptr;
     job.tf_switch_deg = job_.tf_switch_deg;
+    job.base = job_.base ? &*job_.base : nullptr;
     job.qc = qc_.any() ? &qc_ : nullptr;
     job.format = format_;
     job.words = &words_;
@@ -472,6 +473,7 @@ class LogRun {
     if (selection_.uncertainty) row_noise_ = job_.noise(1);
     job.noise = selection_.uncertainty ? &row_noise_ : nullptr;
     job.tf_switch_deg = job_.tf_switch_deg;
+    job.base = job_.base ? &*job_.base : nullptr;
     job.format = format_;
     job.qc = qc_.any() ? &qc_ : nullptr;
     job.stream.threads = log_threads(job_.threads);
@@ -505,7 +507,7 @@ class LogRun {
       frame_noise_ = job_.noise(frame.count);
       noise_rows_ = frame.count;
     }
-    compute_frames(job_.corrector, selection_.uncertainty ? &frame_noise_ : nullptr, job_.tf_switch_deg, block_,
+    compute_frames(job_.base ? &*job_.base : nullptr, job_.corrector, selection_.uncertainty ? &frame_noise_ : nullptr, job_.tf_switch_deg, block_,
                    results_);
     apply_qc(qc_, results_);
     frames_.check_magnitudes(frame.line, block_, results_, 0);

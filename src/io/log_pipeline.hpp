@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/base_calibration.hpp>
 #include <plumb/core/axes.hpp>
 #include <plumb/core/calibration_table.hpp>
 #include <plumb/core/correction.hpp>
@@ -58,6 +59,7 @@ struct LogJob {
   FrameNoise noise;
   /// tf_ref's switch: the magnetic toolface below it, the gravity toolface
   /// at and above it, deg (plumb/core/toolface_conventions.hpp).
+  std::optional<BaseCalibration> base;  ///< applied to every frame first (plumb base, docs/base.md)
   double tf_switch_deg = default_tf_switch_deg;
   std::string no_flags_word;  ///< the CSV flags' text for a frame without flags
   /// The command's notes in the output, after the axis mapping's.

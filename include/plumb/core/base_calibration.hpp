@@ -75,4 +75,11 @@ struct BaseCalibration {
   Vec3<double> apply_magnetic(const Vec3<double>& b) const { return magnetometer.apply(b); }
 };
 
+struct TriadBlock;  // plumb/core/frame_block.hpp
+
+/// Calibrates a block of raw frames in place: each accelerometer reading by
+/// the accelerometer's model, each magnetometer reading (when the block has
+/// them) by the magnetometer's.
+void apply_base_block(const BaseCalibration& base, TriadBlock& block);
+
 }  // namespace plumb
