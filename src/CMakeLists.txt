@@ -47,6 +47,7 @@ add_library(plumb_core STATIC
 )
 add_library(plumb_io STATIC
   io/base_file.cpp
+  io/base_json.cpp
   io/block_stream.cpp
   io/check_file.cpp
   io/check_results_file.cpp

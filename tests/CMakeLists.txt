@@ -315,3 +315,7 @@ add_test(NAME layering COMMAND ${plumb_python_numpy} ${CMAKE_CURRENT_SOURCE_DIR}
 plumb_test(test_base_fit test_base_fit.cpp)
 plumb_test(test_base_real test_base_real.cpp)
 target_compile_definitions(test_base_real PRIVATE PLUMB_REAL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/real")
+# The whole chain on the virtual tool: tumble, plumb base, the stand on the
+# base-calibrated readings, check positions to 89 deg.
+plumb_test(test_base_chain test_base_chain.cpp)
+target_compile_definitions(test_base_chain PRIVATE PLUMB_SENSORS_DIR="${PROJECT_SOURCE_DIR}/examples/sensors")

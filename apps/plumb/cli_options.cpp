@@ -184,15 +184,36 @@ BaseFile load_base(const std::string& path, const AxisMap& axes) {
   BaseFile base = read_base_file(path);
   const std::string mapping = axes.to_string();
   if (base.info.axes != mapping)
-    throw UsageError(fmt::format("--base: {} was fitted with the axis mapping {}, this command maps {}: give the "
-                                 "same --axes to plumb base and to every command that uses its file",
-                                 one_line(path), one_line(base.info.axes), mapping));
+    throw UsageError(
+        fmt::format("--base: {} was fitted with the axis mapping {}, this command maps {}: give the "
+                    "same --axes to plumb base and to every command that uses its file",
+                    one_line(path), one_line(base.info.axes), mapping));
   return base;
 }
 
 std::string base_note(const BaseFile& base) {
   return fmt::format("base calibration {} (sha256 {}, model {}) applied to every reading first", one_line(base.file),
                      base.sha256, base_model_name(base.calibration.model));
+}
+
+void check_table_base(const TableBase& base, const std::string& table_file, const AxisMap& axes,
+                      const BaseFile* given) {
+  const std::string mapping = axes.to_string();
+  if (base.axes != mapping)
+    throw UsageError(
+        fmt::format("{} records the base calibration {}, fitted with the axis mapping {}; this command "
+                    "maps {}: give the same --axes",
+                    one_line(table_file), one_line(base.file), one_line(base.axes), mapping));
+  if (given && given->sha256 != base.sha256)
+    throw UsageError(
+        fmt::format("--base {} is not the base calibration {} records ({}, sha256 {}): leave --base "
+                    "out, the table applies its own",
+                    one_line(given->file), one_line(table_file), one_line(base.file), base.sha256));
+}
+
+std::string table_base_note(const TableBase& base, const std::string& table_file) {
+  return fmt::format("base calibration {} (sha256 {}, model {}, recorded in {}) applied to every reading first",
+                     one_line(base.file), base.sha256, base_model_name(base.calibration.model), one_line(table_file));
 }
 
 void add_noise_options(CLI::App& cmd, NoiseFlags& flags, const NoiseHelp& help) {

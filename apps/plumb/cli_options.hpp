@@ -85,6 +85,12 @@ void add_base_option(CLI::App& cmd, std::string& base);
 BaseFile load_base(const std::string& path, const AxisMap& axes);
 /// The header line that says which base calibration was applied.
 std::string base_note(const BaseFile& base);
+/// For a command that uses a table recording a base calibration: the
+/// command's axis mapping must be the base's, and a --base given beside it
+/// (`given`, nullptr: none) must be the same file content. UsageError.
+void check_table_base(const TableBase& base, const std::string& table_file, const AxisMap& axes, const BaseFile* given);
+/// The header line of a table's base calibration applied.
+std::string table_base_note(const TableBase& base, const std::string& table_file);
 
 /// The correction methods for a --method help text, from the method table:
 /// "spline (...), triangulation (...), linear (...) or model (...)".

@@ -35,7 +35,7 @@ struct CalibrateOptions {
   std::string input, output;
   std::size_t average = 0;
   double reference_inc_deg = paper::reference_inc_deg;
-  std::string sensor_id, axes, sigma, mu = "0,0,0", extrapolate = "inverse_sine";
+  std::string sensor_id, axes, sigma, mu = "0,0,0", extrapolate = "inverse_sine", base;
   std::optional<double> inc_accuracy_deg;
   bool json = false;
 };
@@ -53,12 +53,19 @@ Calibrated calibrated_table(const CalibrateOptions& o) {
   const AxisMap axes = AxisMap::parse(o.axes);
   const std::string bytes = read_whole(o.input, SIZE_MAX, max_line_bytes);
   std::istringstream in(bytes);
-  const auto positions = read_stand_positions(in, o.input, o.average, axes);
+  auto positions = read_stand_positions(in, o.input, o.average, axes);
+  std::optional<TableBase> base;
+  if (!o.base.empty()) {
+    const BaseFile file = load_base(o.base, axes);
+    base = TableBase{file.file, file.sha256, file.info.axes, file.calibration};
+    apply_base(base->calibration, positions);
+  }
   TableOptions t;
   t.reference_inc_deg = o.reference_inc_deg;
   t.average = o.average;
   t.sensor_id = o.sensor_id;
   CalibrationTable table = build_table(positions, t, o.input);
+  table.base = base;
   // A table every command can use: the interpolators correct, evaluate and
   // export build (a triangle folded by the stand's toolfaces, ...).
   check_interpolable(table, o.input);
@@ -153,6 +160,7 @@ void add_calibrate(CLI::App& app, OutputScope& outputs) {
       ->capture_default_str();
   cmd->add_option("--sensor-id", o->sensor_id, "identity of the tool, stored in the table");
   add_axes(*cmd, o->axes);
+  add_base_option(*cmd, o->base);
   cmd->add_option("--sigma", o->sigma, "noise sd per axis SX,SY,SZ (normalised) to store the limits too");
   cmd->add_option("--mu", o->mu, "noise mean per axis MX,MY,MZ")->capture_default_str();
   cmd->add_option("--inc-accuracy", o->inc_accuracy_deg, "permitted absolute inclination error of the tool, deg");

@@ -29,7 +29,7 @@ namespace plumb::cli {
 
 namespace {
 struct EvaluateOptions {
-  std::string table, input, axes, extrapolate = "inverse_sine", positions;
+  std::string table, input, axes, extrapolate = "inverse_sine", positions, base;
   std::vector<std::string> methods;  // empty: the table's recorded default
   NoiseFlags noise;
   bool json = false, accept_edited_table = false;
@@ -144,7 +144,17 @@ void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
   eval_options.table_file = o.table;
   const std::optional<CheckNoiseModel> noise = noise_model_of(o);
   Input in(o.input);
-  const auto checks = read_check_positions(in.stream(), in.name(), axes);
+  auto checks = read_check_positions(in.stream(), in.name(), axes);
+  {  // the table's base calibration, else --base: applied to every check reading first
+    const std::optional<BaseFile> given =
+        o.base.empty() ? std::nullopt : std::optional<BaseFile>(load_base(o.base, axes));
+    if (table.base) {
+      check_table_base(*table.base, o.table, axes, given ? &*given : nullptr);
+      apply_base(table.base->calibration, checks);
+    } else if (given) {
+      apply_base(given->calibration, checks);
+    }
+  }
   eval_options.check_file = in.name();
   eval_options.noise = noise;
   const Evaluation ev = evaluate_methods(table, methods, checks, eval_options).evaluation;
@@ -183,6 +193,7 @@ void add_evaluate(CLI::App& app, OutputScope& outputs) {
   cmd->add_option("--extrapolate", o->extrapolate, "rule below the lowest row: inverse_sine, linear_log, hold")
       ->capture_default_str();
   add_axes(*cmd, o->axes);
+  add_base_option(*cmd, o->base);
   add_noise_options(*cmd, o->noise,
                     {"NOISE.json (plumb noise): the noise limit from the noise model, with the sigma of each check "
                      "position's averaging from the record's sweep",

@@ -38,6 +38,7 @@
 
 #include "cli_options.hpp"
 #include "commands.hpp"
+#include "core/text_escape.hpp"
 #include "io/digest.hpp"
 #include "io/input_file.hpp"
 #include "io/output_file.hpp"
@@ -431,6 +432,11 @@ plumb_fw_table grid_table(const Grid& grid, const plumb_fw_options& options, con
 void run_export(const ExportOptions& o, OutputScope& outputs) {
   check_export_options(o);
   const CalibrationTable table = load_table(o.table, o.accept_edited_table);
+  if (table.base)
+    throw DataError(o.table, 0,
+                    fmt::format("the table records the base calibration {}, and the firmware corrector does not "
+                                "apply a base calibration: its corrections would be of uncalibrated readings",
+                                one_line(table.base->file)));
   check_firmware_size(table, o.table);
   // The library's own check first (a DataError naming the rows and nodes),
   // then the firmware's build of the same triangulation in float, with the

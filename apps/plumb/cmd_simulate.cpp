@@ -221,6 +221,62 @@ void add_check(CLI::App* sim, OutputScope& outputs) {
   });
 }
 
+// ----------------------------------------------------------------- tumble --
+void add_tumble(CLI::App* sim, OutputScope& outputs) {
+  struct Opts {
+    CommonOptions c;
+    TumblePlan plan;
+  };
+  auto o = std::make_shared<Opts>();
+  auto* cmd = sim->add_subcommand(
+      "tumble", "a base-calibration tumble: shots in many directions at several rolls each (plumb base's input)");
+  add_common(cmd, o->c, "shots CSV; - for stdout");
+  cmd->add_option("--directions", o->plan.directions,
+                  "directions (groups): 14 = the six axis directions and the eight cube diagonals, else a Fibonacci "
+                  "spiral over the sphere")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
+  cmd->add_option("--rolls", o->plan.rolls, "rolls per direction")->check(CLI::Range(2, 360))->capture_default_str();
+  cmd->add_option("--free", o->plan.free_shots, "free shots in random directions (no group)")
+      ->check(CLI::Range(0, 100000))
+      ->capture_default_str();
+  cmd->add_option("--bad-shots", o->plan.bad_shots, "shots taken off their group's direction (one per group)")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  cmd->add_option("--bad-shot-error", o->plan.bad_shot_deg, "how far a bad shot is off, deg")->capture_default_str();
+  cmd->add_option("--direction-error", o->plan.direction_error_deg, "sd of a direction's setting, deg")
+      ->capture_default_str();
+  cmd->add_option("--roll-jitter", o->plan.roll_jitter_deg, "sd of a roll about its even spacing, deg")
+      ->capture_default_str();
+  cmd->add_option("--frame-samples", o->plan.frame_samples, "raw samples averaged into each shot")
+      ->check(whole_number())
+      ->capture_default_str();
+  cmd->footer(
+      "Columns: shot,group,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi,bad: a shot's name, its group\n"
+      "(D<direction>; empty for a free shot), time, reading, true orientation, and 1 for a bad shot.");
+  cmd->callback([o, &outputs] {
+    simulate_to_csv(
+        o->c, outputs, "tumble", [&](const SensorModel& s) { return simulate_tumble(s, o->plan, o->c.seed); },
+        [&](csv::RowWriter& w, const auto& shots) {
+          const TumblePlan& p = o->plan;
+          w.comment(
+              fmt::format("plan: {} directions x {} rolls, {} free shots, {} bad shots ({} deg off); each shot "
+                          "the mean of {} raw samples; direction error sd {} deg, roll jitter sd {} deg",
+                          p.directions, p.rolls, p.free_shots, p.bad_shots, p.bad_shot_deg, p.frame_samples,
+                          p.direction_error_deg, p.roll_jitter_deg));
+          w.line("shot,group,t,gx,gy,gz,bx,by,bz,set_inc,set_tf,set_azi,bad");
+          for (const TumbleShot& t : shots) {
+            w.text(t.shot);
+            w.text(t.group);
+            w.number(t.t_s);
+            write_reading_and_set(w, t.reading, t.set);
+            w.integer(t.bad ? 1 : 0);
+            w.end_row();
+          }
+        });
+  });
+}
+
 // ------------------------------------------------------------- stationary --
 void add_stationary(CLI::App* sim, OutputScope& outputs) {
   struct Opts {
@@ -330,6 +386,7 @@ void add_simulate(CLI::App& app, OutputScope& outputs) {
       "Readings: gx,gy,gz in m/s^2, bx,by,bz in nT, tool axes (docs/conventions.md).");
   add_stand(sim, outputs);
   add_check(sim, outputs);
+  add_tumble(sim, outputs);
   add_stationary(sim, outputs);
   add_survey(sim, outputs);
   add_sensor(sim, outputs);

@@ -139,10 +139,15 @@ LogJob log_job(const LogOptions& o, const CalibrationTable* table, const std::st
   job.average = parse_average(o.average);
   job.qc = o.qc;
   job.tf_switch_deg = o.tf_switch_deg;
-  if (!o.base.empty()) {
-    const BaseFile base = load_base(o.base, job.axes);
-    job.base = base.calibration;
-    job.notes.push_back(base_note(base));
+  const std::optional<BaseFile> given =
+      o.base.empty() ? std::nullopt : std::optional<BaseFile>(load_base(o.base, job.axes));
+  if (table && table->base) {  // correct: the table's base calibration, applied without being told
+    check_table_base(*table->base, table_file, job.axes, given ? &*given : nullptr);
+    job.base = table->base->calibration;
+    job.notes.push_back(table_base_note(*table->base, table_file));
+  } else if (given) {
+    job.base = given->calibration;
+    job.notes.push_back(base_note(*given));
   }
   set_g_total(o, table, table_file, job);
   return job;

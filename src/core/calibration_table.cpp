@@ -193,4 +193,8 @@ CalibrationTable build_table(const std::vector<StandPosition>& positions, const 
   return table;
 }
 
+void apply_base(const BaseCalibration& base, std::vector<StandPosition>& positions) {
+  for (auto& p : positions) p.g_mean = base.apply_gravity(p.g_mean);
+}
+
 }  // namespace plumb

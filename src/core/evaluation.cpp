@@ -461,4 +461,13 @@ Evaluation evaluate_checks(const std::vector<CheckPosition>& checks, const std::
   return ev;
 }
 
+void apply_base(const BaseCalibration& base, std::vector<CheckPosition>& positions) {
+  for (auto& c : positions) {
+    c.G = base.apply_gravity(c.G);
+    c.B = base.apply_magnetic(c.B);
+    if (c.G_clean) c.G_clean = base.apply_gravity(*c.G_clean);
+    if (c.B_clean) c.B_clean = base.apply_magnetic(*c.B_clean);
+  }
+}
+
 }  // namespace plumb

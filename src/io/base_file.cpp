@@ -9,6 +9,7 @@
 #include <plumb/core/error.hpp>
 #include <plumb/io/base_file.hpp>
 
+#include "io/base_json.hpp"
 #include "io/digest.hpp"
 #include "io/input_file.hpp"
 #include "io/json_reader.hpp"
@@ -21,70 +22,18 @@ namespace {
 using ordered_json = nlohmann::ordered_json;
 constexpr const char* kSchema = "plumb.base";
 constexpr int kVersion = 1;
-constexpr double rad_to_deg_v = 180.0 / 3.14159265358979323846;
-/// The largest non-linear term a file may hold (a tenth of the reading at
-/// full scale would already be a broken sensor).
-constexpr double max_nonlinear = 0.5;
-
-ordered_json vec_json(const Triple& v) { return ordered_json::array({v[0], v[1], v[2]}); }
-ordered_json mat_json(const Matrix3& m) {
-  ordered_json j = ordered_json::array();
-  for (const auto& row : m) j.push_back(vec_json(row));
-  return j;
-}
-
-double determinant(const Matrix3& m) {
-  return m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-}
-
-double max_abs(const Triple& v) { return std::max({std::abs(v[0]), std::abs(v[1]), std::abs(v[2])}); }
-
-ordered_json triad_json(const TriadCalibration& t, const TriadUncertainty& sd) {
-  ordered_json j;
-  j["matrix"] = mat_json(t.matrix);
-  j["matrix_sd"] = mat_json(sd.matrix);
-  j["offset"] = vec_json(t.offset);
-  j["offset_sd"] = vec_json(sd.offset);
-  j["quadratic"] = vec_json(t.quadratic);
-  j["quadratic_sd"] = vec_json(sd.quadratic);
-  j["cubic"] = vec_json(t.cubic);
-  j["cubic_sd"] = vec_json(sd.cubic);
-  j["scale"] = t.scale;
-  j["magnitude"] = t.magnitude;
-  j["magnitude_sd"] = sd.magnitude;
-  return j;
-}
 
 ordered_json optional_json(const std::optional<double>& v) { return v ? ordered_json(*v) : ordered_json(nullptr); }
 
-Matrix3 mat_from(const detail::JsonField& f) {
-  f.array_size(3, 3);
-  Matrix3 m{};
-  for (std::size_t r = 0; r < 3; ++r) m[r] = f[r].triple();
-  return m;
-}
-
-TriadCalibration triad_from(const detail::JsonField& f, BaseModel model, bool magnetic) {
-  TriadCalibration t;
-  t.matrix = mat_from(f["matrix"]);
-  const double det = determinant(t.matrix);
-  if (!(std::abs(det - 1.0) <= 1e-9))
-    f["matrix"].fail(fmt::format("its determinant is {:.12g}: a base calibration's matrix has determinant 1", det));
-  t.offset = f["offset"].triple();
-  t.quadratic = f["quadratic"].triple();
-  t.cubic = f["cubic"].triple();
-  t.scale = f["scale"].number();
-  t.magnitude = f["magnitude"].number();
-  if (!(t.scale > 0.0)) f["scale"].fail("must be positive");
-  if (!(t.magnitude > 0.0)) f["magnitude"].fail("must be positive");
-  if (!base_model_has_quadratic(model, magnetic) && max_abs(t.quadratic) != 0.0)
-    f["quadratic"].fail(fmt::format("the {} model has no quadratic term here", base_model_name(model)));
-  if (!base_model_has_cubic(model, magnetic) && max_abs(t.cubic) != 0.0)
-    f["cubic"].fail(fmt::format("the {} model has no cubic term here", base_model_name(model)));
-  if (!(max_abs(t.quadratic) <= max_nonlinear)) f["quadratic"].fail(fmt::format("a term beyond {}", max_nonlinear));
-  if (!(max_abs(t.cubic) <= max_nonlinear)) f["cubic"].fail(fmt::format("a term beyond {}", max_nonlinear));
-  return t;
+/// A triad's calibration with the standard uncertainty of each parameter.
+ordered_json triad_json(const TriadCalibration& t, const TriadUncertainty& sd) {
+  ordered_json j = detail::triad_calibration_json<ordered_json>(t);
+  j["matrix_sd"] = detail::matrix_json<ordered_json>(sd.matrix);
+  j["offset_sd"] = detail::triple_json<ordered_json>(sd.offset);
+  j["quadratic_sd"] = detail::triple_json<ordered_json>(sd.quadratic);
+  j["cubic_sd"] = detail::triple_json<ordered_json>(sd.cubic);
+  j["magnitude_sd"] = sd.magnitude;
+  return j;
 }
 
 }  // namespace
@@ -102,8 +51,8 @@ void write_base_json(std::ostream& out, const BaseFitResult& fit, const BaseFile
   j["roll_zero"] = "the accelerometer matrix's x-y block is symmetric";
   j["accelerometer"] = triad_json(cal.accelerometer, fit.accelerometer_sd);
   j["magnetometer"] = triad_json(cal.magnetometer, fit.magnetometer_sd);
-  j["dip_deg"] = cal.dip_rad * rad_to_deg_v;
-  j["dip_sd_deg"] = fit.dip_sd_rad * rad_to_deg_v;
+  j["dip_deg"] = cal.dip_rad * detail::base_rad_to_deg;
+  j["dip_sd_deg"] = fit.dip_sd_rad * detail::base_rad_to_deg;
   ordered_json q;
   q["delta"] = fit.delta;
   q["held_out_direction_deg"] = optional_json(fit.held_out_direction_deg);
@@ -161,14 +110,7 @@ BaseFile base_from_json(const std::string& text, const std::string& file) {
   b.info.source = root["source"].text();
   b.info.source_sha256 = root["source_sha256"].text();
   b.info.axes = root["axes"].text();
-  const auto model_text = root["model"].text();
-  const auto model = parse_base_model(model_text);
-  if (!model)
-    root["model"].fail(fmt::format("'{}' is not a base model (linear, quadratic-g, quadratic, cubic)", model_text));
-  b.calibration.model = *model;
-  b.calibration.accelerometer = triad_from(root["accelerometer"], *model, false);
-  b.calibration.magnetometer = triad_from(root["magnetometer"], *model, true);
-  b.calibration.dip_rad = root["dip_deg"].number_in(-90, 90, "a magnetic dip") / rad_to_deg_v;
+  b.calibration = detail::base_calibration_from_json(root);
   return b;
 }
 

@@ -11,6 +11,7 @@
 #include <plumb/core/error.hpp>
 #include <plumb/core/noise_model.hpp>
 
+#include "io/base_json.hpp"
 #include "io/canonical_json.hpp"
 #include "io/digest.hpp"
 #include "io/input_file.hpp"
@@ -117,6 +118,11 @@ std::string table_to_json(const CalibrationTable& t) {
   if (t.limits) j["limits"] = limits_to_json(*t.limits);
   if (t.model) j["model"] = model_to_json(*t.model);
   if (t.default_method) j["default_method"] = default_method_to_json(*t.default_method);
+  if (t.base) {
+    json b{{"file", t.base->file}, {"sha256", t.base->sha256}, {"axes", t.base->axes}};
+    detail::add_base_calibration_json(b, t.base->calibration);
+    j["base"] = b;
+  }
   if (t.stand_g_total) j["made"]["stand_g_total"] = *t.stand_g_total;
   if (!t.accepted_edit.empty()) j["made"]["accepted_edit"] = t.accepted_edit;
   // The content digest over everything above (docs/formats.md, "Content
@@ -358,6 +364,9 @@ CalibrationTable fields_from_json(const json& doc, const std::string& file) {
   if (const auto limits = root.find("limits")) t.limits = limits_from_json(*limits);
   if (const auto model = root.find("model")) t.model = model_from_json(*model, t);
   if (const auto d = root.find("default_method")) t.default_method = default_method_from_json(*d);
+  if (const auto b = root.find("base"))
+    t.base = TableBase{(*b)["file"].text(), (*b)["sha256"].text(), (*b)["axes"].text(),
+                       detail::base_calibration_from_json(*b)};
   return t;
 }
 

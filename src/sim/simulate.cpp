@@ -334,6 +334,83 @@ std::vector<StandRow> simulate_check(const SensorModel& model, const CheckPlan& 
   return rows;
 }
 
+std::vector<TumbleShot> simulate_tumble(const SensorModel& model, const TumblePlan& plan, std::uint64_t seed) {
+  require(plan.directions >= 1, "directions", "the tumble needs at least one direction");
+  require(plan.rolls >= 2, "rolls", fmt::format("a group needs at least 2 rolls, got {}", plan.rolls));
+  require(plan.free_shots >= 0, "free_shots", "the number of free shots cannot be negative");
+  require(plan.bad_shots >= 0 && plan.bad_shots <= plan.directions, "bad_shots",
+          fmt::format("at most one bad shot per group ({} groups), got {}", plan.directions, plan.bad_shots));
+  for (const auto& [v, name] :
+       {std::pair{plan.bad_shot_deg, "bad_shot_deg"}, std::pair{plan.direction_error_deg, "direction_error_deg"},
+        std::pair{plan.roll_jitter_deg, "roll_jitter_deg"}})
+    require(std::isfinite(v) && v >= 0.0 && v <= 90.0, name, fmt::format("must be in [0, 90] deg, got {}", v));
+  check_common(1, plan.frame_samples, plan.settle_s, 0.0, 0.0, 0.0, "roll_jitter_deg", "the roll jitter");
+  check_size(static_cast<double>(plan.directions) * plan.rolls + plan.free_shots,
+             static_cast<double>(plan.frame_samples), "directions", "frame_samples");
+  // The directions (inclination, azimuth), deg.
+  std::vector<std::pair<double, double>> dirs;
+  if (plan.directions == 14) {
+    dirs = {{0, 0}, {180, 0}, {90, 0}, {90, 90}, {90, 180}, {90, 270}};
+    const double diag = std::acos(1.0 / std::sqrt(3.0)) * 180.0 / std::numbers::pi;
+    for (int k = 0; k < 4; ++k) {
+      dirs.push_back({diag, 45.0 + 90.0 * k});
+      dirs.push_back({180.0 - diag, 45.0 + 90.0 * k});
+    }
+  } else {
+    const double golden = 180.0 * (3.0 - std::sqrt(5.0));
+    for (int k = 0; k < plan.directions; ++k)
+      dirs.push_back({std::acos(1.0 - 2.0 * (k + 0.5) / plan.directions) * 180.0 / std::numbers::pi,
+                      std::fmod(golden * k, 360.0)});
+  }
+  VirtualSensor sensor(model, seed);
+  NormalSource setting(seed_stream(seed, plan_stream));
+  std::vector<TumbleShot> shots;
+  auto take = [&](const Orientation& o, std::string group, bool bad) {
+    if (!shots.empty()) sensor.wait(plan.settle_s);
+    std::vector<StandRow> rows;
+    record_position(sensor, o, "", 0, 0, 1, plan.frame_samples, rows);
+    TumbleShot t;
+    t.shot = std::to_string(shots.size() + 1);
+    t.group = std::move(group);
+    t.bad = bad;
+    t.t_s = rows.front().t_s;
+    t.reading = rows.front().reading;
+    t.set = o;
+    shots.push_back(std::move(t));
+  };
+  // A direction set with an error: the tool axis turned by an angle of sd
+  // direction_error_deg per component.
+  auto set_direction = [&](double inc, double azi) {
+    double i = inc + plan.direction_error_deg * setting.normal();
+    double a = azi + plan.direction_error_deg * setting.normal();
+    if (i < 0) {
+      i = -i;
+      a += 180.0;
+    }
+    if (i > 180) {
+      i = 360.0 - i;
+      a += 180.0;
+    }
+    return std::pair{i, wrap_360(a)};
+  };
+  for (std::size_t d = 0; d < dirs.size(); ++d) {
+    const auto [inc, azi] = set_direction(dirs[d].first, dirs[d].second);
+    const double start = 360.0 * setting.uniform();
+    for (int r = 0; r < plan.rolls; ++r) {
+      const double tf = wrap_360(start + 360.0 * r / plan.rolls + plan.roll_jitter_deg * setting.normal());
+      const bool bad = static_cast<int>(d) < plan.bad_shots && r == plan.rolls - 1;
+      Orientation o{inc, tf, azi};
+      if (bad) o.inc_deg = inc <= 90.0 ? inc + plan.bad_shot_deg : inc - plan.bad_shot_deg;
+      take(o, fmt::format("D{}", d + 1), bad);
+    }
+  }
+  for (int f = 0; f < plan.free_shots; ++f) {
+    const double inc = std::acos(1.0 - 2.0 * setting.uniform()) * 180.0 / std::numbers::pi;
+    take({inc, 360.0 * setting.uniform(), 360.0 * setting.uniform()}, "", false);
+  }
+  return shots;
+}
+
 void validate(const SensorModel& model, const StationaryPlan& plan) {
   const Orientation& o = plan.orientation;
   check_inc(o.inc_deg, "orientation.inc_deg", "the record's inclination");

@@ -60,6 +60,7 @@ struct TriadCalibration {
 
   /// v_cal = C (u(v) - b).
   Vec3<double> apply(const Vec3<double>& v) const;
+  bool operator==(const TriadCalibration&) const = default;
 };
 
 /// The base calibration of a tool: both triads, the field they were fitted
@@ -73,6 +74,7 @@ struct BaseCalibration {
   /// The calibrated readings of one raw frame (either may be absent).
   Vec3<double> apply_gravity(const Vec3<double>& g) const { return accelerometer.apply(g); }
   Vec3<double> apply_magnetic(const Vec3<double>& b) const { return magnetometer.apply(b); }
+  bool operator==(const BaseCalibration&) const = default;
 };
 
 struct TriadBlock;  // plumb/core/frame_block.hpp

@@ -23,6 +23,7 @@
 
 #include <plumb/core/angles.hpp>
 #include <plumb/core/axes.hpp>
+#include <plumb/core/base_calibration.hpp>
 #include <plumb/core/paper.hpp>
 #include <plumb/core/residual_model.hpp>
 
@@ -102,6 +103,16 @@ struct DefaultMethod {
   bool operator==(const DefaultMethod&) const = default;
 };
 
+/// The base calibration a table was built on (calibrate --base,
+/// docs/base.md): whatever uses the table applies it to every reading first.
+struct TableBase {
+  std::string file;    ///< BASE.json as given to calibrate
+  std::string sha256;  ///< the SHA-256 of its bytes
+  std::string axes;    ///< the axis mapping it was fitted in (AxisMap::to_string)
+  BaseCalibration calibration;
+  bool operator==(const TableBase&) const = default;
+};
+
 struct CalibrationTable {
   static constexpr const char* schema_name = "plumb.calibration_table";
   static constexpr int schema_version = 1;
@@ -129,10 +140,16 @@ struct CalibrationTable {
   std::optional<ResidualModel> model;
   /// The method to correct with unless told, once `calibrate` has chosen it.
   std::optional<DefaultMethod> default_method;
+  /// The base calibration the stand's readings were calibrated with, if any.
+  std::optional<TableBase> base;
 
   const TableRow& reference_row() const { return rows.back(); }
   bool operator==(const CalibrationTable&) const = default;
 };
+
+/// Base-calibrates the positions' mean readings in place (the stand's
+/// readings are averaged first: exact for the linear model).
+void apply_base(const BaseCalibration& base, std::vector<StandPosition>& positions);
 
 struct TableOptions {
   double reference_inc_deg = paper::reference_inc_deg;  ///< the reference row is the tilt nearest to this

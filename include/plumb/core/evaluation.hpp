@@ -40,6 +40,7 @@
 #include <vector>
 
 #include <plumb/core/axes.hpp>
+#include <plumb/core/base_calibration.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/noise.hpp>
 #include <plumb/core/paper.hpp>
@@ -57,6 +58,10 @@ struct CheckPosition {
   std::optional<double> row_step_s;              ///< the file's median time step between rows of a station (`t`)
   std::optional<Vec3<double>> G_clean, B_clean;  ///< noise-free reading, when the file has the *_clean columns
 };
+
+/// Base-calibrates the positions' readings in place, the noise-free ones
+/// too (the mean readings: exact for the linear model).
+void apply_base(const BaseCalibration& base, std::vector<CheckPosition>& positions);
 
 /// Where the noise of the check readings comes from for the model-based
 /// noise limit. Exactly one of `sigma` and `record`.

@@ -190,6 +190,38 @@ struct CheckPlan {
 /// plan it cannot run.
 std::vector<StandRow> simulate_check(const SensorModel& model, const CheckPlan& plan, std::uint64_t seed);
 
+/// A base-calibration tumble (docs/base.md): the tool pointed in
+/// `directions` directions over the sphere, each held at `rolls` rolls about
+/// its axis (one group per direction), and `free_shots` shots in random
+/// directions at random rolls (no group). Each shot is one frame, the mean of
+/// frame_samples raw samples. A direction is set with an error of sd
+/// direction_error_deg (the shots of a group share it: one direction), each
+/// roll with sd roll_jitter_deg about its even spacing. bad_shots shots (the
+/// last roll of the first groups) are taken bad_shot_deg off their group's
+/// direction, as a slipped hand would.
+struct TumblePlan {
+  int directions = 14;  ///< 14: the six axis directions and the eight cube diagonals; else a Fibonacci spiral
+  int rolls = 4;        ///< per direction, >= 2
+  int free_shots = 0;
+  int bad_shots = 0;  ///< at most one per group
+  double bad_shot_deg = 3.0;
+  double direction_error_deg = 1.0;
+  double roll_jitter_deg = 5.0;
+  std::size_t frame_samples = paper::samples_per_frame;
+  double settle_s = 5.0;  ///< between shots
+};
+struct TumbleShot {
+  std::string shot;   ///< "1", "2", ...
+  std::string group;  ///< "D<direction>", empty for a free shot
+  bool bad = false;   ///< one of the plan's bad shots
+  double t_s = 0.0;
+  RawSample reading;
+  Orientation set;  ///< the true orientation
+};
+/// Throws ParameterError on a plan it cannot run (fewer than 2 rolls, no
+/// direction, more bad shots than groups, a negative sd).
+std::vector<TumbleShot> simulate_tumble(const SensorModel& model, const TumblePlan& plan, std::uint64_t seed);
+
 /// A long record at one orientation (the paper, sec. "Results": no less than
 /// two hours per point).
 struct StationaryPlan {

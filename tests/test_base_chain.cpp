@@ -1,0 +1,98 @@
+// The whole chain on the virtual tool, as a calibration lab runs it: a
+// tumble (plumb simulate tumble) fitted by plumb base, a stand calibrated on
+// the base-calibrated readings (calibrate --base, recorded in the table),
+// then check positions from near vertical to 89 deg evaluated (evaluate
+// applies the table's base calibration): every angle within 1.25x of its
+// noise limit (the error the check readings' own noise leaves: their clean,
+// noise-free twins) in every band, for the default and the large_residual
+// sensor, two seeds each. The toolface is compared after the one constant
+// no tumble can observe, the roll zero (docs/base.md): the mean toolface
+// error of the positions from 16 deg up, which the stand's correction does
+// not reference, is taken out of them.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+#include "cli_runner.hpp"
+
+namespace plumb {
+namespace {
+
+using test::run_plumb;
+using test::TempDir;
+
+const std::string sensors_dir = PLUMB_SENSORS_DIR;
+
+struct Band {
+  double inc = 0, tf = 0, azi = 0, inc_lim = 0, tf_lim = 0, azi_lim = 0;
+  std::size_t n = 0;
+};
+
+void run_ok(const std::vector<std::string>& args) {
+  const auto r = run_plumb(args);
+  ASSERT_EQ(r.exit_code, 0) << args[0] << " " << args[1] << ": " << r.err;
+}
+
+/// Per nominal inclination, the mean |error| of the base + stand corrected
+/// angles and of the noise limit, from evaluate's positions file.
+std::map<long, Band> chain(const std::string& sensor, int seed, const TempDir& dir, bool with_base) {
+  const std::string s = sensors_dir + "/" + sensor + ".json";
+  const auto f = [&](const std::string& n) { return dir.file(fmt::format("{}{}{}", sensor, seed, n)); };
+  run_ok({"simulate", "tumble", "--sensor", s, "-o", f("shots.csv"), "--seed", std::to_string(seed * 10)});
+  run_ok({"base", f("shots.csv"), "-o", f("base.json")});
+  run_ok({"simulate", "stand", "--sensor", s, "-o", f("stand.csv"), "--seed", std::to_string(seed * 10 + 1)});
+  run_ok({"simulate", "check", "--sensor", s, "-o", f("check.csv"), "--seed", std::to_string(seed * 10 + 2), "--incs",
+          "0.1,0.3,1,3,7,12,16,30,60,89", "--azimuths", "15,45,75,105,135,165,195,225,255,285,315,345"});
+  std::vector<std::string> cal{"calibrate", f("stand.csv"), "-o", f("table.json")};
+  if (with_base) cal.insert(cal.end(), {"--base", f("base.json")});
+  run_ok(cal);
+  run_ok({"evaluate", f("table.json"), f("check.csv"), "-o", f("positions.csv")});
+  const auto t = test::parse_csv(test::read_file(f("positions.csv")));
+  // the roll zero: one constant of the toolface from 16 deg up
+  double c = 0;
+  std::size_t nc = 0;
+  for (std::size_t i = 0; i < t.rows.size(); ++i)
+    if (t.num(i, "set_inc") >= 15.0) {
+      c += t.num(i, "dtf_corr_deg");
+      ++nc;
+    }
+  c /= double(nc);
+  std::map<long, Band> bands;
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    Band& b = bands[std::lround(t.num(i, "set_inc"))];
+    const double roll_zero = t.num(i, "set_inc") >= 15.0 ? c : 0.0;
+    b.inc += std::abs(t.num(i, "dinc_corr_deg"));
+    b.tf += std::abs(t.num(i, "dtf_corr_deg") - roll_zero);
+    b.azi += std::abs(t.num(i, "dazi_corr_deg"));
+    b.inc_lim += std::abs(t.num(i, "dinc_clean_deg"));
+    b.tf_lim += std::abs(t.num(i, "dtf_clean_deg"));
+    b.azi_lim += std::abs(t.num(i, "dazi_clean_deg"));
+    ++b.n;
+  }
+  return bands;
+}
+
+TEST(BaseAndStandChain, EveryAngleWithinAQuarterOfItsNoiseLimit) {
+  TempDir dir;
+  for (const std::string sensor : {"default", "large_residual"})
+    for (int seed = 1; seed <= 2; ++seed) {
+      const auto with = chain(sensor, seed, dir, true);
+      const auto without = chain(sensor, seed, dir, false);
+      for (const auto& [inc, b] : with) {
+        const auto& w = without.at(inc);
+        const double ri = b.inc / b.inc_lim, rt = b.tf / b.tf_lim, ra = b.azi / b.azi_lim;
+        std::cout << fmt::format(
+            "{} seed {} inc {:>2}: base + stand {:.3f} {:.3f} {:.3f} x limit (stand alone "
+            "{:.3f} {:.3f} {:.3f})\n",
+            sensor, seed, inc, ri, rt, ra, w.inc / w.inc_lim, w.tf / w.tf_lim, w.azi / w.azi_lim);
+        EXPECT_LE(ri, 1.25) << sensor << " " << seed << " inc " << inc;
+        EXPECT_LE(rt, 1.25) << sensor << " " << seed << " inc " << inc;
+        EXPECT_LE(ra, 1.25) << sensor << " " << seed << " inc " << inc;
+      }
+    }
+}
+
+}  // namespace
+}  // namespace plumb
