@@ -14,6 +14,7 @@
 
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
 
@@ -92,6 +93,38 @@ TEST(BaseAndStandChain, EveryAngleWithinAQuarterOfItsNoiseLimit) {
         EXPECT_LE(ra, 1.25) << sensor << " " << seed << " inc " << inc;
       }
     }
+}
+
+}  // namespace
+}  // namespace plumb
+
+namespace plumb {
+namespace {
+
+// noise --base: the stationary record's samples base-calibrated first. The
+// calibration of a well-made tool is near the identity (scale 1 +- 5e-4), so
+// the normalized sigmas move by less than 1 %; a BASE.json fitted under
+// another axis mapping is refused (noise reads gx..bz as they stand).
+TEST(BaseAndStandChain, NoiseOfTheCalibratedReadings) {
+  TempDir dir;
+  run_ok({"simulate", "tumble", "-o", dir.file("shots.csv"), "--seed", "3"});
+  run_ok({"base", dir.file("shots.csv"), "-o", dir.file("base.json")});
+  run_ok({"simulate", "stationary", "-o", dir.file("rec.csv"), "--duration", "400", "--seed", "4"});
+  const auto raw = run_plumb({"noise", dir.file("rec.csv"), "--json"});
+  const auto cal = run_plumb({"noise", dir.file("rec.csv"), "--json", "--base", dir.file("base.json")});
+  ASSERT_EQ(raw.exit_code, 0) << raw.err;
+  ASSERT_EQ(cal.exit_code, 0) << cal.err;
+  const auto jr = nlohmann::json::parse(raw.out), jc = nlohmann::json::parse(cal.out);
+  for (int k = 0; k < 3; ++k) {
+    const double sr = jr["accelerometer"]["axes"][k]["sigma"].get<double>();
+    const double sc = jc["accelerometer"]["axes"][k]["sigma"].get<double>();
+    EXPECT_NEAR(sc / sr, 1.0, 0.01) << k;
+    EXPECT_NE(sc, sr) << k;  // the calibration was applied
+  }
+  run_ok({"base", dir.file("shots.csv"), "-o", dir.file("swapped.json"), "--axes", "gx=gy,gy=gx,gz=-gz,bx=by,by=bx,bz=-bz"});
+  const auto r = run_plumb({"noise", dir.file("rec.csv"), "--base", dir.file("swapped.json")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("axis mapping"), std::string::npos) << r.err;
 }
 
 }  // namespace

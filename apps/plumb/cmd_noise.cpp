@@ -25,7 +25,7 @@ namespace plumb::cli {
 
 namespace {
 struct NoiseCliOptions {
-  std::string input, output;
+  std::string input, output, base;
   std::size_t average = paper::samples_per_frame;
   std::optional<double> period_s;
   bool json = false;
@@ -77,7 +77,9 @@ void print_triad(std::ostream& out, const char* title, const TriadNoise& t, cons
 void run_noise(const NoiseCliOptions& o, OutputScope& outputs) {
   refuse_json_beside_stdout_output(o.json, o.output);
   Input in(o.input);
-  const StationaryRecord rec = read_stationary_csv(in.stream(), in.name());
+  StationaryRecord rec = read_stationary_csv(in.stream(), in.name());
+  // noise reads gx..bz as they stand: a base calibration fitted under another mapping does not apply
+  if (!o.base.empty()) apply_base(load_base(o.base, AxisMap{}).calibration, rec);
   NoiseOptions no;
   no.average = o.average;
   no.period_s = o.period_s;
@@ -106,6 +108,7 @@ void add_noise(CLI::App& app, OutputScope& outputs) {
   cmd->add_option("--average", o->average, "N samples per frame for the statistics")
       ->check(whole_number())
       ->capture_default_str();
+  add_base_option(*cmd, o->base);
   cmd->add_option("--period", o->period_s,
                   fmt::format("sample period, s (default: from the t column, else {})", paper::sample_period_s));
   cmd->add_flag("--json", o->json, "print NOISE.json on stdout instead of the text report");

@@ -330,7 +330,7 @@ std::optional<Ellipsoid> fit_ellipsoid(const std::vector<Vector3d>& v) {
 }
 
 /// The roll axis of a group's calibrated unit vectors: the normal n of the
-/// plane n . v = 1 through them, sign towards +z.
+/// plane n . v = 1 through them (either sign).
 std::optional<Vector3d> roll_axis(const std::vector<Vector3d>& v) {
   if (v.size() < 3) return std::nullopt;
   MatrixXd A(static_cast<Eigen::Index>(v.size()), 3);
@@ -338,9 +338,7 @@ std::optional<Vector3d> roll_axis(const std::vector<Vector3d>& v) {
   Eigen::JacobiSVD<MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
   Vector3d n = svd.solve(VectorXd::Ones(A.rows()));
   if (!(n.norm() > 0.0) || !n.allFinite()) return std::nullopt;
-  n.normalize();
-  if (n.z() < 0) n = -n;
-  return n;
+  return Vector3d(n.normalized());
 }
 
 /// The smallest rotation taking unit a onto unit b.
@@ -401,8 +399,11 @@ Globals initial_globals(const Problem& P, const std::string& source) {
     std::vector<double> phi;
     for (const auto& v : vg) phi.push_back(std::atan2(v.x() - ng->x() * ng->dot(v), v.y() - ng->y() * ng->dot(v)));
     if (arc_span_deg(phi) < min_roll_span_deg) continue;
-    ag += double(vg.size()) * *ng;
-    am += double(vm.size()) * *nm;
+    // one sign for every group: the tool axis is one direction in each triad's frame
+    const double sg = ag.norm() > 0 ? (ag.dot(*ng) < 0 ? -1.0 : 1.0) : (ng->z() < 0 ? -1.0 : 1.0);
+    const double sm = am.norm() > 0 ? (am.dot(*nm) < 0 ? -1.0 : 1.0) : (nm->dot(sg * *ng) < 0 ? -1.0 : 1.0);
+    ag += double(vg.size()) * sg * *ng;
+    am += double(vm.size()) * sm * *nm;
   }
   if (!(ag.norm() > 0.0) || !(am.norm() > 0.0)) {
     std::string names;
@@ -412,7 +413,21 @@ Globals initial_globals(const Problem& P, const std::string& source) {
                                 "tool axis cannot be found",
                                 min_roll_span_deg, names));
   }
-  p.kg = rotation_onto(ag.normalized(), Vector3d::UnitZ()) * p.kg;
+  // plumb's tool axis is the mapped frame's z, pointing down-hole: the roll
+  // axis must lie near it (else the mapping is not plumb's, and which way is
+  // down-hole is not known)
+  ag.normalize();
+  if (std::abs(ag.z()) < std::cos(std::numbers::pi / 4))
+    throw DataError(source, 0,
+                    fmt::format("the groups' roll axis is ({:.3f}, {:.3f}, {:.3f}) in the accelerometer's frame, {:.0f} "
+                                "deg from z: plumb's tool axis is z (docs/conventions.md): map the axes so that z is "
+                                "the tool axis (--axes)",
+                                ag.x(), ag.y(), ag.z(), std::acos(std::abs(ag.z())) * rad_to_deg_v));
+  if (ag.z() < 0) {
+    ag = -ag;
+    am = -am;
+  }
+  p.kg = rotation_onto(ag, Vector3d::UnitZ()) * p.kg;
   p.km = rotation_onto(am.normalized(), Vector3d::UnitZ()) * p.km;
   // The magnetometer's roll about z relative to the accelerometer: the one
   // that keeps g . m most constant (a scan, then the fit refines it).
@@ -801,6 +816,12 @@ BaseFitResult fit_base(const std::vector<BaseShot>& shots, const BaseFitOptions&
       t->magnitude = std::sqrt(std::max(0.0, var[k++]));
     }
     result.dip_sd_rad = std::sqrt(std::max(0.0, var[k++]));
+    // A parameter the shots leave undetermined shows as a singular normal
+    // matrix: a value or an uncertainty that is not finite.
+    if (!y0.allFinite() || !var.allFinite() || !std::isfinite(delta))
+      throw DataError(source, 0,
+                      "the shots do not determine every parameter of the calibration (an uncertainty is not finite): "
+                      "add shots in other directions or use a simpler --model");
   }
 
   // Per shot and per group.

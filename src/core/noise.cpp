@@ -275,4 +275,22 @@ NoiseSummary noise_summary(const NoiseReport& r) {
   return s;
 }
 
+void apply_base(const BaseCalibration& base, StationaryRecord& record) {
+  auto& g = record.g;
+  for (std::size_t i = 0; i < g[0].size(); ++i) {
+    const auto v = base.apply_gravity({g[0][i], g[1][i], g[2][i]});
+    g[0][i] = v.x;
+    g[1][i] = v.y;
+    g[2][i] = v.z;
+  }
+  if (!record.b) return;
+  auto& b = *record.b;
+  for (std::size_t i = 0; i < b[0].size(); ++i) {
+    const auto v = base.apply_magnetic({b[0][i], b[1][i], b[2][i]});
+    b[0][i] = v.x;
+    b[1][i] = v.y;
+    b[2][i] = v.z;
+  }
+}
+
 }  // namespace plumb

@@ -43,6 +43,7 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/base_calibration.hpp>
 #include <plumb/core/angles.hpp>
 #include <plumb/core/paper.hpp>
 
@@ -122,6 +123,10 @@ struct StationaryRecord {
   std::optional<std::array<std::vector<double>, 3>> b;
   std::optional<double> period_s;  ///< median step of the t column, when there is one
 };
+
+/// Base-calibrates every sample of the record in place (plumb base,
+/// docs/base.md): the noise of the calibrated readings.
+void apply_base(const BaseCalibration& base, StationaryRecord& record);
 
 /// Fewest frames analyze_noise takes (Stephens' case-3 table of the
 /// Anderson-Darling test holds for n >= 8).
