@@ -311,7 +311,7 @@ TEST(BaseCommand, RefusesBadInputInOneLine) {
   // a reversed axis: the DistoX's y (plumb's gx) with the wrong sign
   expect_error({"--axes", "gx=-gy,gy=gz,gz=gx,bx=my,by=mz,bz=mx"}, good, 1, "reversed, gx or bx");
   // the DistoX's own frame (x the laser): the tool axis is not z
-  expect_error({"--axes", "gx=gx"}, good, 1, "90 deg from z: plumb's tool axis is z");
+  expect_error({"--axes", "bx=mx,by=my,bz=mz"}, good, 1, "90 deg from z: plumb's tool axis is z");
 }
 
 TEST(BaseCommand, DropRefitsWithoutTheNamedShots) {
