@@ -5,7 +5,7 @@
 // applies the table's base calibration): every angle within 1.25x of its
 // noise limit (the error the check readings' own noise leaves: their clean,
 // noise-free twins) in every band, for the default and the large_residual
-// sensor, two seeds each. The toolface is compared after the one constant
+// sensor, two seeds each (the outside_model sensor within 1.4x). The toolface is compared after the one constant
 // no tumble can observe, the roll zero (docs/base.md): the mean toolface
 // error of the positions from 16 deg up, which the stand's correction does
 // not reference, is taken out of them.
@@ -77,7 +77,11 @@ std::map<long, Band> chain(const std::string& sensor, int seed, const TempDir& d
 
 TEST(BaseAndStandChain, EveryAngleWithinAQuarterOfItsNoiseLimit) {
   TempDir dir;
-  for (const std::string sensor : {"default", "large_residual"})
+  // outside_model's transverse nonlinearity (5 % at full scale) is fitted by
+  // the quadratic-cubic model the cross-validation chooses, but not wholly:
+  // its bound is 1.4 (measured: 1.33 at worst)
+  const std::map<std::string, double> bound{{"default", 1.25}, {"large_residual", 1.25}, {"outside_model", 1.4}};
+  for (const auto& [sensor, limit] : bound)
     for (int seed = 1; seed <= 2; ++seed) {
       const auto with = chain(sensor, seed, dir, true);
       const auto without = chain(sensor, seed, dir, false);
@@ -88,9 +92,9 @@ TEST(BaseAndStandChain, EveryAngleWithinAQuarterOfItsNoiseLimit) {
             "{} seed {} inc {:>2}: base + stand {:.3f} {:.3f} {:.3f} x limit (stand alone "
             "{:.3f} {:.3f} {:.3f})\n",
             sensor, seed, inc, ri, rt, ra, w.inc / w.inc_lim, w.tf / w.tf_lim, w.azi / w.azi_lim);
-        EXPECT_LE(ri, 1.25) << sensor << " " << seed << " inc " << inc;
-        EXPECT_LE(rt, 1.25) << sensor << " " << seed << " inc " << inc;
-        EXPECT_LE(ra, 1.25) << sensor << " " << seed << " inc " << inc;
+        EXPECT_LE(ri, limit) << sensor << " " << seed << " inc " << inc;
+        EXPECT_LE(rt, limit) << sensor << " " << seed << " inc " << inc;
+        EXPECT_LE(ra, limit) << sensor << " " << seed << " inc " << inc;
       }
     }
 }
@@ -121,7 +125,8 @@ TEST(BaseAndStandChain, NoiseOfTheCalibratedReadings) {
     EXPECT_NEAR(sc / sr, 1.0, 0.01) << k;
     EXPECT_NE(sc, sr) << k;  // the calibration was applied
   }
-  run_ok({"base", dir.file("shots.csv"), "-o", dir.file("swapped.json"), "--axes", "gx=gy,gy=gx,gz=-gz,bx=by,by=bx,bz=-bz"});
+  run_ok({"base", dir.file("shots.csv"), "-o", dir.file("swapped.json"), "--axes",
+          "gx=gy,gy=gx,gz=-gz,bx=by,by=bx,bz=-bz"});
   const auto r = run_plumb({"noise", dir.file("rec.csv"), "--base", dir.file("swapped.json")});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("axis mapping"), std::string::npos) << r.err;

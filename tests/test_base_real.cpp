@@ -190,7 +190,7 @@ TEST(BaseOnRealInstruments, DistoXAllGroups) {
   std::ifstream in(dir.file("base.json"));
   const auto j = nlohmann::json::parse(in);
   EXPECT_NEAR(j["quality"]["delta"].get<double>(), 0.76, 0.01);
-  EXPECT_EQ(j["quality"]["models"].size(), 4u);  // every model cross-validated
+  EXPECT_EQ(j["quality"]["models"].size(), 5u);  // every model cross-validated
   const double held_out = j["quality"]["held_out_direction_deg"].get<double>();
   EXPECT_GT(held_out, 0.3);
   EXPECT_LT(held_out, 0.8);

@@ -174,6 +174,17 @@ void add_axes(CLI::App& cmd, std::string& axes) {
   cmd.add_option("--axes", axes, "axis mapping, e.g. gx=-Ay,gy=Ax,gz=Az");
 }
 
+namespace {
+// Two mappings' texts name the same columns: ASCII case aside (a LAS file's
+// mnemonics are matched so; a CSV's columns of one name in two cases are
+// refused as ambiguous by no reader, and no shots file has them).
+bool same_mapping(const std::string& a, const std::string& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+}  // namespace
+
 void add_base_option(CLI::App& cmd, std::string& base) {
   input_file(cmd.add_option("--base", base,
                             "BASE.json of plumb base: the readings are base-calibrated first, every angle and |G|, |B| "
@@ -183,7 +194,7 @@ void add_base_option(CLI::App& cmd, std::string& base) {
 BaseFile load_base(const std::string& path, const AxisMap& axes) {
   BaseFile base = read_base_file(path);
   const std::string mapping = axes.to_string();
-  if (base.info.axes != mapping)
+  if (!same_mapping(base.info.axes, mapping))
     throw UsageError(
         fmt::format("--base: {} was fitted with the axis mapping {}, this command maps {}: give the "
                     "same --axes to plumb base and to every command that uses its file",
@@ -199,7 +210,7 @@ std::string base_note(const BaseFile& base) {
 void check_table_base(const TableBase& base, const std::string& table_file, const AxisMap& axes,
                       const BaseFile* given) {
   const std::string mapping = axes.to_string();
-  if (base.axes != mapping)
+  if (!same_mapping(base.axes, mapping))
     throw UsageError(
         fmt::format("{} records the base calibration {}, fitted with the axis mapping {}; this command "
                     "maps {}: give the same --axes",

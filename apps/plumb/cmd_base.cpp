@@ -52,19 +52,21 @@ std::string fixed_or_none(const std::optional<double>& v, int digits) {
 
 void print_text(const BaseOptions& o, const BaseFitResult& r, std::size_t dropped) {
   const auto& c = r.calibration;
-  std::cout << fmt::format("base calibration {}: {} shots ({} dropped), {} groups, model {} ({})\n", one_line(o.output),
-                           r.shots.size(), dropped, r.groups.size(), base_model_name(c.model),
+  std::cout << fmt::format("base calibration {}: {} shots ({} dropped), {} group{}, model {} ({})\n",
+                           one_line(o.output), r.shots.size(), dropped, r.groups.size(),
+                           r.groups.size() == 1 ? "" : "s", base_model_name(c.model),
                            r.model_chosen ? "chosen by leave-one-group-out cross-validation" : "as given or default");
   if (!r.models.empty()) {
-    std::cout << "  model         delta    held-out direction error, deg\n";
+    std::cout << "  model            delta    held-out direction error, deg\n";
     for (const auto& m : r.models)
-      std::cout << fmt::format("  {:<12}  {:>6.4f}  {:>8}\n", base_model_name(m.model), m.delta,
+      std::cout << fmt::format("  {:<15}  {:>6.4f}  {:>8}\n", base_model_name(m.model), m.delta,
                                fixed_or_none(m.held_out_direction_deg, 4));
   }
   std::cout << fmt::format("delta (PocketTopo's figure): {:.4f}\n", r.delta);
-  std::cout << fmt::format("held-out direction error (leave one group out, rms): {} deg\n",
-                           r.held_out_direction_deg ? fmt::format("{:.4f}", *r.held_out_direction_deg)
-                                                    : std::string("none (it needs two groups)"));
+  std::cout << fmt::format("held-out direction error (leave one group out, rms): {}\n",
+                           r.held_out_direction_deg
+                               ? fmt::format("{:.4f} deg", *r.held_out_direction_deg)
+                               : std::string("none (it needs two groups the others can do without)"));
   std::cout << fmt::format("|G| = {:.6g} +- {:.2g}, |B| = {:.6g} +- {:.2g} (input units), dip {:.4f} +- {:.4f} deg\n",
                            c.accelerometer.magnitude, r.accelerometer_sd.magnitude, c.magnetometer.magnitude,
                            r.magnetometer_sd.magnitude, c.dip_rad * rad_to_deg_v, r.dip_sd_rad * rad_to_deg_v);
@@ -87,7 +89,8 @@ void run_base(const BaseOptions& o, OutputScope& outputs) {
   if (o.model != "auto") {
     fit.model = parse_base_model(o.model);
     if (!fit.model)
-      throw UsageError(fmt::format("--model: '{}' is not one of auto, linear, quadratic-g, quadratic, cubic", o.model));
+      throw UsageError(fmt::format(
+          "--model: '{}' is not one of auto, linear, quadratic-g, quadratic, cubic, quadratic-cubic", o.model));
   }
   std::optional<LogFormat> format;
   if (!o.input_format.empty()) format = parse_log_format(o.input_format);
@@ -101,6 +104,7 @@ void run_base(const BaseOptions& o, OutputScope& outputs) {
   if (!o.drop.empty()) {
     const auto names = split_names(o.drop);
     std::set<std::string> wanted(names.begin(), names.end());
+    if (wanted.size() != names.size()) throw UsageError("--drop: a shot named twice");
     std::vector<BaseShot> kept;
     for (auto& s : shots)
       if (wanted.erase(s.name))
@@ -140,7 +144,8 @@ void add_base(CLI::App& app, OutputScope& outputs) {
   output_file(cmd->add_option("-o,--output", o->output, "BASE.json to write"))->required();
   add_axes(*cmd, o->axes);
   cmd->add_option("--model", o->model,
-                  "auto (chosen by leave-one-group-out cross-validation), linear, quadratic-g, quadratic or cubic")
+                  "auto (chosen by leave-one-group-out cross-validation), linear, quadratic-g, quadratic, cubic or "
+                  "quadratic-cubic")
       ->capture_default_str();
   cmd->add_option("--drop", o->drop,
                   "shots to leave out, by name: SHOT,SHOT,... (the shot column, else the row number)");

@@ -1,5 +1,4 @@
 #include <plumb/core/base_calibration.hpp>
-
 #include <plumb/core/frame_block.hpp>
 
 namespace plumb {
@@ -9,10 +8,11 @@ struct ModelName {
   BaseModel model;
   std::string_view name;
 };
-constexpr std::array<ModelName, 4> model_names{{{BaseModel::linear, "linear"},
+constexpr std::array<ModelName, 5> model_names{{{BaseModel::linear, "linear"},
                                                 {BaseModel::quadratic_g, "quadratic-g"},
                                                 {BaseModel::quadratic, "quadratic"},
-                                                {BaseModel::cubic, "cubic"}}};
+                                                {BaseModel::cubic, "cubic"},
+                                                {BaseModel::quadratic_cubic, "quadratic-cubic"}}};
 }  // namespace
 
 std::string_view base_model_name(BaseModel model) {
@@ -28,10 +28,13 @@ std::optional<BaseModel> parse_base_model(std::string_view name) {
 }
 
 bool base_model_has_quadratic(BaseModel model, bool magnetic) {
-  return model == BaseModel::quadratic || (model == BaseModel::quadratic_g && !magnetic);
+  return model == BaseModel::quadratic || model == BaseModel::quadratic_cubic ||
+         (model == BaseModel::quadratic_g && !magnetic);
 }
 
-bool base_model_has_cubic(BaseModel model, bool /*magnetic*/) { return model == BaseModel::cubic; }
+bool base_model_has_cubic(BaseModel model, bool /*magnetic*/) {
+  return model == BaseModel::cubic || model == BaseModel::quadratic_cubic;
+}
 
 Vec3<double> TriadCalibration::apply(const Vec3<double>& v) const {
   const Triple in{v.x, v.y, v.z};

@@ -22,6 +22,17 @@ using Eigen::VectorXd;
 
 constexpr double rad_to_deg_v = 180.0 / std::numbers::pi;
 constexpr std::size_t min_shots = 12;
+/// The most shots one fit takes: a calibration is tens to hundreds of shots
+/// (the fit of 10,000 takes seconds).
+constexpr std::size_t max_shots = 10000;
+/// The most folds of the cross-validation: beyond this many groups, fold k
+/// leaves out every group whose index is k modulo it.
+constexpr std::size_t max_folds = 20;
+/// A shot whose |G| is more than this factor from the median of the shots'
+/// is no reading of gravity (mixed units, a bad reading): an accelerometer's
+/// offset is a small fraction of g. (A magnetometer's raw |B| is not
+/// checked so: its hard-iron offset may be as large as the field itself.)
+constexpr double max_gravity_factor = 3.0;
 /// A group's rolls must cover at least this arc to find its roll axis.
 constexpr double min_roll_span_deg = 30.0;
 
@@ -285,10 +296,12 @@ void apply_step(const Problem& P, const Layout& L, const Reduced& R, const Vecto
 /// Attitude (tool to earth) from calibrated unit vectors: down = g,
 /// east = g x m, north = east x down.
 std::optional<Matrix3d> attitude(const Vector3d& g, const Vector3d& m) {
-  const double gn = g.norm();
+  const double gn = g.stableNorm();
   if (!(gn > 0.0)) return std::nullopt;
   const Vector3d d = g / gn;
-  Vector3d e = d.cross(m);
+  const double mn = m.stableNorm();
+  if (!(mn > 0.0)) return std::nullopt;
+  Vector3d e = d.cross(m / mn);
   if (!(e.norm() > 1e-12)) return std::nullopt;
   e.normalize();
   const Vector3d n = e.cross(d);
@@ -418,11 +431,12 @@ Globals initial_globals(const Problem& P, const std::string& source) {
   // down-hole is not known)
   ag.normalize();
   if (std::abs(ag.z()) < std::cos(std::numbers::pi / 4))
-    throw DataError(source, 0,
-                    fmt::format("the groups' roll axis is ({:.3f}, {:.3f}, {:.3f}) in the accelerometer's frame, {:.0f} "
-                                "deg from z: plumb's tool axis is z (docs/conventions.md): map the axes so that z is "
-                                "the tool axis (--axes)",
-                                ag.x(), ag.y(), ag.z(), std::acos(std::abs(ag.z())) * rad_to_deg_v));
+    throw DataError(
+        source, 0,
+        fmt::format("the groups' roll axis is ({:.3f}, {:.3f}, {:.3f}) in the accelerometer's frame, {:.0f} "
+                    "deg from z: plumb's tool axis is z (docs/conventions.md): map the axes so that z is "
+                    "the tool axis (--axes)",
+                    ag.x(), ag.y(), ag.z(), std::acos(std::abs(ag.z())) * rad_to_deg_v));
   if (ag.z() < 0) {
     ag = -ag;
     am = -am;
@@ -562,8 +576,8 @@ Problem make_problem(const std::vector<BaseShot>& shots, const std::vector<std::
   Problem P;
   std::vector<double> gn, mn;
   for (auto i : use) {
-    gn.push_back(eig(shots[i].gravity).norm());
-    mn.push_back(eig(shots[i].magnetic).norm());
+    gn.push_back(eig(shots[i].gravity).stableNorm());
+    mn.push_back(eig(shots[i].magnetic).stableNorm());
   }
   auto median = [](std::vector<double> v) {
     std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
@@ -602,6 +616,20 @@ Fit fit_problem(const Problem& P, BaseModel model, const std::string& source) {
   return levenberg_marquardt(P, L, p0, a0);
 }
 
+/// Whether a fit is one plumb can accept: both matrices proper (a reflection
+/// undoes a reversed axis, which the axis mapping must fix instead) and a
+/// misfit below ~6 deg rms (delta 10).
+bool acceptable(const Fit& F, std::size_t shots) {
+  // the fitted |G| and |B| (1/cbrt det K, in units of the shots' median
+  // magnitude) must be of the shots' field: a degenerate solution is not
+  const double dg = F.p.kg.determinant(), dm = F.p.km.determinant();
+  const auto of_the_field = [](double det) {
+    const double magnitude = 1.0 / std::cbrt(det);
+    return magnitude > 1.0 / 3.0 && magnitude < 3.0;
+  };
+  return dg > 0 && dm > 0 && of_the_field(dg) && of_the_field(dm) && 100.0 * std::sqrt(F.cost / double(shots)) <= 10.0;
+}
+
 /// The rms angle (deg) between each shot's tool axis and their mean.
 std::optional<double> direction_spread_deg(const std::vector<Vector3d>& axes) {
   if (axes.size() < 2) return std::nullopt;
@@ -630,10 +658,12 @@ HeldOut leave_one_group_out(const std::vector<BaseShot>& shots, const std::vecto
   if (P.groups.size() < 2) return h;
   double s = 0;
   std::size_t n = 0;
-  for (std::size_t k = 0; k < P.groups.size(); ++k) {
+  const std::size_t folds = std::min(P.groups.size(), max_folds);
+  for (std::size_t fold = 0; fold < folds; ++fold) {
     std::vector<std::size_t> rest;
     std::vector<bool> out(use.size(), false);
-    for (auto j : P.groups[k]) out[j] = true;
+    for (std::size_t k = fold; k < P.groups.size(); k += folds)
+      for (auto j : P.groups[k]) out[j] = true;
     for (std::size_t j = 0; j < use.size(); ++j)
       if (!out[j]) rest.push_back(use[j]);
     const Problem Pk = make_problem(shots, rest);
@@ -642,20 +672,23 @@ HeldOut leave_one_group_out(const std::vector<BaseShot>& shots, const std::vecto
     try {
       F = fit_problem(Pk, model, source);
     } catch (const DataError&) {
-      continue;  // the others alone determine no calibration: no figure for this group
+      continue;  // the others alone determine no calibration: no figure for these groups
     }
+    if (!acceptable(F, Pk.g.size())) continue;
     const auto cal = to_calibration(F.p, Pk, model);
-    std::vector<Vector3d> axes;
-    for (auto j : P.groups[k]) {
-      const auto& shot = shots[use[j]];
-      const auto t = tool_axis_ned(cal.apply_gravity(shot.gravity), cal.apply_magnetic(shot.magnetic));
-      if (t) axes.push_back(eig(*t));
-    }
-    const auto spread = direction_spread_deg(axes);
-    h.per_group[k] = spread;
-    if (spread) {
-      s += *spread * *spread * double(axes.size());
-      n += axes.size();
+    for (std::size_t k = fold; k < P.groups.size(); k += folds) {
+      std::vector<Vector3d> axes;
+      for (auto j : P.groups[k]) {
+        const auto& shot = shots[use[j]];
+        const auto t = tool_axis_ned(cal.apply_gravity(shot.gravity), cal.apply_magnetic(shot.magnetic));
+        if (t) axes.push_back(eig(*t));
+      }
+      const auto spread = direction_spread_deg(axes);
+      h.per_group[k] = spread;
+      if (spread) {
+        s += *spread * *spread * double(axes.size());
+        n += axes.size();
+      }
     }
   }
   if (n > 0) h.overall = std::sqrt(s / double(n));
@@ -671,19 +704,31 @@ void check_shots(const std::vector<BaseShot>& shots, const std::string& source) 
                     fmt::format("{} shots: a base calibration needs at least {} (24 parameters; 56 in 14 directions "
                                 "is the usual set)",
                                 shots.size(), min_shots));
+  if (shots.size() > max_shots)
+    throw DataError(
+        source, 0,
+        fmt::format("{} shots: one fit takes at most {} (a calibration is tens to hundreds)", shots.size(), max_shots));
+  std::vector<double> gn, mn;
   for (const auto& s : shots) {
     if (!eig(s.gravity).allFinite() || !eig(s.magnetic).allFinite())
       throw DataError(source, s.line, fmt::format("shot {}: a reading is not a finite number", shot_label(s)));
-    if (!(eig(s.gravity).norm() > 0.0) || !(eig(s.magnetic).norm() > 0.0))
-      throw DataError(source, s.line, fmt::format("shot {}: a triad reads zero", shot_label(s)));
+    gn.push_back(eig(s.gravity).stableNorm());
+    mn.push_back(eig(s.magnetic).stableNorm());
+    if (!(gn.back() > 0.0) || !(mn.back() > 0.0) || !std::isfinite(gn.back()) || !std::isfinite(mn.back()))
+      throw DataError(source, s.line,
+                      fmt::format("shot {}: a triad reads zero, or beyond a double's range", shot_label(s)));
   }
-}
-
-/// Whether a fit is one plumb can accept: both matrices proper (a reflection
-/// undoes a reversed axis, which the axis mapping must fix instead) and a
-/// misfit below ~6 deg rms (delta 10).
-bool acceptable(const Fit& F, std::size_t shots) {
-  return F.p.kg.determinant() > 0 && F.p.km.determinant() > 0 && 100.0 * std::sqrt(F.cost / double(shots)) <= 10.0;
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  const double g_med = median(gn);
+  for (std::size_t i = 0; i < shots.size(); ++i)
+    if (gn[i] > max_gravity_factor * g_med || gn[i] < g_med / max_gravity_factor)
+      throw DataError(source, shots[i].line,
+                      fmt::format("shot {}: its |G| is {:.3g} times the median of the shots': no reading of gravity "
+                                  "(mixed units, or a bad reading: --drop {})",
+                                  shot_label(shots[i]), gn[i] / g_med, shot_label(shots[i])));
 }
 
 /// Which reversed axis explains an unacceptable fit: for each triad, among
@@ -721,6 +766,35 @@ std::optional<std::string> reversed_axis(const std::vector<BaseShot>& shots, con
   }
   if (best[0] && best[1]) return *best[0] + " or " + *best[1];
   return best[0] ? best[0] : best[1];
+}
+
+/// The one shot whose removal lets the others fit an acceptable calibration,
+/// among the 12 the ellipsoids fit worst; nullptr when none does.
+const BaseShot* culprit(const std::vector<BaseShot>& shots, const std::vector<std::size_t>& use, BaseModel model,
+                        const std::string& source) {
+  const Problem P = make_problem(shots, use);
+  const auto eg = fit_ellipsoid(P.g), em = fit_ellipsoid(P.m);
+  std::vector<std::pair<double, std::size_t>> misfit;
+  for (std::size_t j = 0; j < use.size(); ++j) {
+    double e = 0;
+    if (eg) e += std::abs((eg->k * (P.g[j] - eg->centre)).norm() - 1.0);
+    if (em) e += std::abs((em->k * (P.m[j] - em->centre)).norm() - 1.0);
+    if (!eg || !em) e += std::abs(P.g[j].norm() - 1.0) + std::abs(P.m[j].norm() - 1.0);
+    misfit.push_back({-e, j});
+  }
+  std::sort(misfit.begin(), misfit.end());
+  for (std::size_t c = 0; c < std::min<std::size_t>(12, misfit.size()); ++c) {
+    std::vector<std::size_t> rest;
+    for (std::size_t j = 0; j < use.size(); ++j)
+      if (j != misfit[c].second) rest.push_back(use[j]);
+    try {
+      const Problem Pr = make_problem(shots, rest);
+      if (Pr.groups.empty()) continue;
+      if (acceptable(fit_problem(Pr, model, source), Pr.g.size())) return &shots[use[misfit[c].second]];
+    } catch (const DataError&) {
+    }
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -779,6 +853,11 @@ BaseFitResult fit_base(const std::vector<BaseShot>& shots, const BaseFitOptions&
                                   "its mirror image calibrate alike, so the shots cannot tell which): check the "
                                   "signs of the axis mapping (--axes)",
                                   *axis));
+    if (const auto bad = culprit(shots, use, model, source))
+      throw DataError(source, bad->line,
+                      fmt::format("the shots fit no calibration, but for shot {}: the others do without it (a bad "
+                                  "reading? --drop {})",
+                                  shot_label(*bad), shot_label(*bad)));
     throw DataError(source, 0,
                     fmt::format("the shots fit no calibration (delta {:.3g}, rms misfit {:.3g} deg): check the "
                                 "axis mapping, the units and the group column",
@@ -868,6 +947,15 @@ BaseFitResult fit_base(const std::vector<BaseShot>& shots, const BaseFitOptions&
                       "determines the tool axis little",
                       q.group, q.roll_span_deg));
     result.groups.push_back(q);
+  }
+  if (std::none_of(result.groups.begin(), result.groups.end(),
+                   [](const GroupQuality& g) { return g.roll_span_deg >= min_roll_span_deg; })) {
+    std::string names;
+    for (const auto& g : result.groups) names += (names.empty() ? "" : ", ") + g.group;
+    throw DataError(source, 0,
+                    fmt::format("no group's rolls turn the tool by {} deg or more about its axis (groups: {}): the "
+                                "tool axis cannot be found",
+                                min_roll_span_deg, names));
   }
   {
     std::map<std::string, std::vector<std::size_t>> members;

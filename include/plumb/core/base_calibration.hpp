@@ -26,19 +26,21 @@ namespace plumb {
 
 /// Which non-linear terms a triad's model has.
 enum class BaseModel {
-  linear,       ///< C and b only (12 + 12 parameters)
-  quadratic_g,  ///< + a per-axis quadratic term of the accelerometer (3): Heeb's non-linear term
-  quadratic,    ///< + a per-axis quadratic term of both triads (6)
-  cubic,        ///< + a per-axis cubic term of both triads (6)
+  linear,           ///< C and b only (12 + 12 parameters)
+  quadratic_g,      ///< + a per-axis quadratic term of the accelerometer (3): Heeb's non-linear term
+  quadratic,        ///< + a per-axis quadratic term of both triads (6)
+  cubic,            ///< + a per-axis cubic term of both triads (6)
+  quadratic_cubic,  ///< + both, for both triads (12): a strong quadratic sensor nonlinearity, whose inverse has a cubic
+                    ///< term
 };
 
-/// "linear", "quadratic-g", "quadratic", "cubic".
+/// "linear", "quadratic-g", "quadratic", "cubic", "quadratic-cubic".
 std::string_view base_model_name(BaseModel model);
 /// The inverse of base_model_name; nullopt for any other text.
 std::optional<BaseModel> parse_base_model(std::string_view name);
 /// Every model, simplest first (the order cross-validation tries them in).
-inline constexpr std::array<BaseModel, 4> base_models{BaseModel::linear, BaseModel::quadratic_g, BaseModel::quadratic,
-                                                      BaseModel::cubic};
+inline constexpr std::array<BaseModel, 5> base_models{BaseModel::linear, BaseModel::quadratic_g, BaseModel::quadratic,
+                                                      BaseModel::cubic, BaseModel::quadratic_cubic};
 /// Whether the model has a quadratic (or cubic) term for the accelerometer
 /// (magnetic false) or the magnetometer (true).
 bool base_model_has_quadratic(BaseModel model, bool magnetic);
