@@ -54,6 +54,11 @@ plumb_find_package(Eigen3 libeigen3-dev "the library" 3.3 NO_MODULE)
 plumb_find_package(Boost libboost-dev "the library" 1.74)
 plumb_find_package(nlohmann_json nlohmann-json3-dev "the library" 3.10)
 plumb_find_package(fmt libfmt-dev "the library" 9)
+include(cmake/GeographicLibTarget.cmake)
+if(NOT GeographicLib_FOUND)
+  message(FATAL_ERROR "the library needs GeographicLib, which was not found: "
+                      "install Debian's libgeographiclib-dev (scripts/setup.sh installs it)")
+endif()
 find_package(Threads REQUIRED)
 if(plumb_needs_cli)
   plumb_find_package(CLI11 libcli11-dev "the plumb tool" 2.1)
@@ -110,7 +115,7 @@ if(PLUMB_INSTALL)
   write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/plumbConfigVersion.cmake
     COMPATIBILITY SameMinorVersion)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/plumbConfig.cmake
-    ${CMAKE_CURRENT_BINARY_DIR}/plumbConfigVersion.cmake
+    ${CMAKE_CURRENT_BINARY_DIR}/plumbConfigVersion.cmake cmake/GeographicLibTarget.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/plumb)
   if(PLUMB_BUILD_APPS)  # not when the CLI is built only for the tests
     install(TARGETS plumb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -10,13 +10,16 @@ add_library(plumb_cli_commands STATIC
   plumb/cmd_demo.cpp
   plumb/cmd_evaluate.cpp
   plumb/cmd_export.cpp
+  plumb/cmd_field.cpp
   plumb/cmd_limits.cpp
   plumb/cmd_report.cpp
   plumb/cmd_model.cpp
   plumb/cmd_noise.cpp
   plumb/cmd_simulate.cpp
+  plumb/cmd_survey.cpp
   plumb/parameter_flags.cpp
   plumb/log_io.cpp
+  plumb/site_flags.cpp
 )
 add_executable(plumb_cli plumb/main.cpp)
 set_target_properties(plumb_cli PROPERTIES OUTPUT_NAME plumb RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

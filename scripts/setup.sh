@@ -15,7 +15,7 @@
 set -euo pipefail
 
 packages=(g++ cmake make pkg-config libeigen3-dev libboost-dev libcli11-dev nlohmann-json3-dev libfmt-dev
-          gnuplot-nox)
+          libgeographiclib-dev gnuplot-nox)
 if [[ "${1:-}" == "--tests" ]]; then
   packages+=(googletest libgtest-dev libbenchmark-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
              chromium fonts-liberation clang libclang-rt-14-dev llvm hyperfine time python3 python3-numpy)

@@ -23,6 +23,7 @@ add_library(plumb_core STATIC
   core/error.cpp
   core/evaluation.cpp
   core/frame_block.cpp
+  core/geomagnetic.cpp
   core/hermite.cpp
   core/limits.cpp
   core/linear_surface.cpp
@@ -37,6 +38,7 @@ add_library(plumb_core STATIC
   core/residual_fit.cpp
   core/residual_model.cpp
   core/stand_reach.cpp
+  core/survey.cpp
   core/toolface_conventions.cpp
   core/uncertainty.cpp
   core/row_locator.cpp
@@ -67,6 +69,7 @@ add_library(plumb_io STATIC
   io/row_source.cpp
   io/shots_file.cpp
   io/stand_file.cpp
+  io/survey_file.cpp
   io/table_file.cpp
   io/well_log.cpp
 )
@@ -81,6 +84,12 @@ add_library(plumb_report STATIC
   report/report_html.cpp
   report/report_svg.cpp
 )
+# The World Magnetic Model's coefficients, data/wmm/wmm-2025.json as it came,
+# compiled into core (src/core/geomagnetic.cpp includes the generated file):
+# nothing is read at run time (docs/survey.md).
+include(${PROJECT_SOURCE_DIR}/cmake/wmm_coefficients.cmake)
+plumb_wmm_coefficients(${PROJECT_SOURCE_DIR}/data/wmm/wmm-2025.json ${PROJECT_BINARY_DIR}/generated_src/wmm2025_coefficients.inc)
+target_include_directories(plumb_core PRIVATE ${PROJECT_BINARY_DIR}/generated_src)
 set(plumb_libraries plumb_core plumb_io plumb_sim plumb_report)
 foreach(lib IN LISTS plumb_libraries)
   target_include_directories(${lib} PUBLIC
@@ -107,10 +116,10 @@ set_source_files_properties(core/frame_block.cpp PROPERTIES
 # Eigen, Boost and nlohmann-json are header-only and used only inside src/: no
 # installed header includes them, so a consumer of the installed package does
 # not need them (BUILD_INTERFACE keeps them out of plumbTargets.cmake). fmt
-# and Threads are linked into every program using the static libraries:
+# Threads and GeographicLib are linked into every program using the static libraries:
 # plumbConfig.cmake finds them. The SHA-256 of io is the library's own
 # (src/io/digest.hpp), so no crypto library is asked of a consumer.
-target_link_libraries(plumb_core PRIVATE fmt::fmt Threads::Threads
+target_link_libraries(plumb_core PRIVATE fmt::fmt Threads::Threads GeographicLib::GeographicLib
   $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:Boost::headers>)
 target_link_libraries(plumb_io PUBLIC plumb_core PRIVATE fmt::fmt Threads::Threads
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)

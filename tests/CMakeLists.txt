@@ -253,6 +253,12 @@ if(PLUMB_BUILD_FIRMWARE_CROSS)  # the cross compiler is there; QEMU is not
                        -DPLUMB_BUILD_TESTS=ON -DPLUMB_BUILD_FIRMWARE_CROSS=ON -DPLUMB_QEMU_ARM=/nonexistent/qemu-system-arm)
 endif()
 plumb_test(test_evaluation test_evaluation.cpp)
+# The WMM2025 field against the model's official test values (tests/data/wmm).
+plumb_test(test_geomagnetic test_geomagnetic.cpp)
+target_compile_definitions(test_geomagnetic PRIVATE PLUMB_WMM_TEST_VALUES="${CMAKE_CURRENT_SOURCE_DIR}/data/wmm/values.csv")
+# Minimum curvature against the ISCWSA wells (tests/data/survey) and closed forms.
+plumb_test(test_survey test_survey.cpp)
+target_compile_definitions(test_survey PRIVATE PLUMB_SURVEY_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/survey")
 # The LAS reader and writer over real LAS files: tests/data/las (lasio's test
 # files, MIT, copied unchanged; tests/data/las/README.md).
 set(plumb_las_corpus "${CMAKE_CURRENT_SOURCE_DIR}/data/las")

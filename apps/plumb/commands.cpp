@@ -19,11 +19,13 @@ void add_commands(CLI::App& app, OutputScope& outputs) {
   add_demo(app, outputs);
   add_evaluate(app, outputs);
   add_export(app, outputs);
+  add_field(app, outputs);
   add_limits(app, outputs);
   add_report(app, outputs);
   add_model(app, outputs);
   add_noise(app, outputs);
   add_simulate(app, outputs);
+  add_survey(app, outputs);
   // Before any command runs: the checks across its file options, and of
   // every value given.
   app.parse_complete_callback([&app] {

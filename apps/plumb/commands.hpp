@@ -24,10 +24,12 @@ void add_correct(CLI::App& app, OutputScope& outputs);
 void add_demo(CLI::App& app, OutputScope& outputs);
 void add_evaluate(CLI::App& app, OutputScope& outputs);
 void add_export(CLI::App& app, OutputScope& outputs);
+void add_field(CLI::App& app, OutputScope& outputs);
 void add_limits(CLI::App& app, OutputScope& outputs);
 void add_report(CLI::App& app, OutputScope& outputs);
 void add_model(CLI::App& app, OutputScope& outputs);
 void add_noise(CLI::App& app, OutputScope& outputs);
 void add_simulate(CLI::App& app, OutputScope& outputs);
+void add_survey(CLI::App& app, OutputScope& outputs);
 
 }  // namespace plumb::cli

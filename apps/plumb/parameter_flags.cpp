@@ -74,6 +74,11 @@ constexpr std::pair<std::string_view, std::string_view> kParameterFlags[] = {
     {"azi_end_deg", "--azi-to"},
     {"tf_start_deg", "--tf-from"},
     {"tf_turns_per_100m", "--tf-turns"},
+    // plumb::magnetic_field, parse_calendar_date (field, angles, correct)
+    {"lat_deg", "--lat"},
+    {"lon_deg", "--lon"},
+    {"height_m", "--height"},
+    {"date", "--date"},
     // plumb::VirtualSensor (plumb simulate): the sensor model itself
     {"sensor", "--sensor"},
 };
