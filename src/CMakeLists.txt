@@ -40,6 +40,7 @@ add_library(plumb_core STATIC
   core/stand_reach.cpp
   core/survey.cpp
   core/toolface_conventions.cpp
+  core/true_north.cpp
   core/uncertainty.cpp
   core/row_locator.cpp
   core/smoothing.cpp

@@ -114,24 +114,27 @@ TEST(LogColumns, FrameTextFollowsTheTable) {
   b.flags.push_back(0);
   const FlagWords words("none");
   for (const bool corrected : {false, true})
-    for (const bool sd : {false, true}) {
-      if (sd && !corrected) continue;
-      const FrameTextFormat f{0, {false, corrected, sd, false}};
-      struct Sink {
-        std::vector<std::string> text;
-        std::string& field() { return text.emplace_back(); }
-      } sink;
-      write_frame_text(b, 0, f, words, sink);
-      std::vector<std::string> expected;
-      for (const OutputColumn& c : output_columns) {
-        if (c.kind == ColumnKind::count || c.smooths) continue;
-        if (c.when == ColumnWhen::corrected && !corrected) continue;
-        if (c.when == ColumnWhen::uncertainty && !sd) continue;
-        expected.push_back(c.kind == ColumnKind::flags ? "none" : std::to_string(int((b.*c.value)[0])));
+    for (const bool sd : {false, true})
+      for (const bool located : {false, true}) {
+        if (sd && !corrected) continue;
+        const FrameTextFormat f{0, {false, corrected, sd, false, located}};
+        struct Sink {
+          std::vector<std::string> text;
+          std::string& field() { return text.emplace_back(); }
+        } sink;
+        write_frame_text(b, 0, f, words, sink);
+        std::vector<std::string> expected;
+        for (const OutputColumn& c : output_columns) {
+          if (c.kind == ColumnKind::count || c.smooths) continue;
+          if (c.when == ColumnWhen::corrected && !corrected) continue;
+          if (c.when == ColumnWhen::uncertainty && !sd) continue;
+          if (c.when == ColumnWhen::located && !located) continue;
+          if (c.when == ColumnWhen::located_corrected && !(located && corrected)) continue;
+          expected.push_back(c.kind == ColumnKind::flags ? "none" : std::to_string(int((b.*c.value)[0])));
+        }
+        EXPECT_EQ(sink.text, expected) << corrected << sd << located;
+        EXPECT_EQ(frame_column_count(f), expected.size());
       }
-      EXPECT_EQ(sink.text, expected) << corrected << sd;
-      EXPECT_EQ(frame_column_count(f), expected.size());
-    }
 }
 
 std::vector<std::string> csv_header(const std::string& text) {
@@ -205,6 +208,10 @@ TEST_F(LogColumnsCli, CsvHeaderAndLasCurvesAreTheTablesSelection) {
        {true, true, false, true}},
       {{"correct", table, survey, "--method", "spline", "--sigma", "1e-4,1e-4,1e-4", "--mag-sigma", "1e-4,1e-4,1e-4"},
        {false, true, true, false}},
+      {{"angles", survey, "--lat", "10", "--lon", "20", "--date", "2026-03-01"}, {false, false, false, false, true}},
+      {{"correct", table, survey, "--method", "spline", "--sigma", "1e-4,1e-4,1e-4", "--mag-sigma", "1e-4,1e-4,1e-4",
+        "--lat", "10", "--lon", "20", "--date", "2026-03-01"},
+       {false, true, true, false, true}},
   };
   for (const Run& run : runs) {
     const auto expected = selected(run.selection);
@@ -241,7 +248,8 @@ TEST_F(LogColumnsCli, HelpListsEveryColumnOfTheCommand) {
     ASSERT_EQ(r.exit_code, 0);
     std::size_t at = 0;
     for (const OutputColumn& c : output_columns) {
-      const bool has = c.when == ColumnWhen::always || c.when == ColumnWhen::averaged || corrected;
+      const bool has =
+          c.when == ColumnWhen::always || c.when == ColumnWhen::averaged || c.when == ColumnWhen::located || corrected;
       const auto found = r.out.find("  " + std::string(c.csv_name) + " (LAS " + std::string(c.mnemonic), at);
       EXPECT_EQ(found != std::string::npos, has) << c.csv_name;
       if (found != std::string::npos) at = found;  // in the table's order

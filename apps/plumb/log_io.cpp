@@ -75,6 +75,7 @@ void add_log_options(CLI::App& cmd, LogOptions& o) {
                  "toolface at and above it, deg (docs/conventions.md)")
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
+  add_site_flags(cmd, o.site, false);
 }
 
 namespace {
@@ -150,13 +151,18 @@ LogJob log_job(const LogOptions& o, const CalibrationTable* table, const std::st
     job.notes.push_back(base_note(*given));
   }
   set_g_total(o, table, table_file, job);
+  if (o.site.given()) {
+    const SiteField s = site_field(o.site);
+    job.site = WellSite{s.where, s.year, s.field};
+  }
   return job;
 }
 
 std::string column_help(bool corrected) {
   std::string out = "Output: the input's columns, then";
   for (const OutputColumn& c : output_columns) {
-    if (!corrected && c.when != ColumnWhen::always && c.when != ColumnWhen::averaged) continue;
+    if (!corrected && c.when != ColumnWhen::always && c.when != ColumnWhen::averaged && c.when != ColumnWhen::located)
+      continue;
     std::string when;
     switch (c.when) {
       case ColumnWhen::always:
@@ -170,6 +176,10 @@ std::string column_help(bool corrected) {
         break;
       case ColumnWhen::smoothed:
         when = ", with --smooth M > 1";
+        break;
+      case ColumnWhen::located:
+      case ColumnWhen::located_corrected:
+        when = ", with --lat, --lon and --date";
         break;
     }
     const std::string unit = column_unit_text(c.unit, "accelerometer's unit", "magnetometer's unit");

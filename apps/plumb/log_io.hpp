@@ -14,6 +14,7 @@
 
 #include "io/frame_text.hpp"
 #include "io/log_pipeline.hpp"
+#include "site_flags.hpp"
 
 namespace plumb::cli {
 
@@ -28,11 +29,13 @@ struct LogOptions {
   std::string average = "1";                     ///< --average: a whole number, or "auto" (AutoAverage)
   double tf_switch_deg = default_tf_switch_deg;  ///< --tf-switch: tf_ref's MTF / GTF switch, deg
   std::string base;                              ///< --base BASE.json
+  SiteFlags site;                                ///< --lat, --lon, --height, --date: the field at the well
 };
 
 /// Adds input, -o, --input-format, --format, --axes, --curves, --suffix,
-/// --digits, --threads, --average and the QC options --g-total, --b-total,
-/// --dip, --g-tol, --b-tol, --dip-tol, --base.
+/// --digits, --threads, --average, the QC options --g-total, --b-total,
+/// --dip, --g-tol, --b-tol, --dip-tol, --base and the site's --lat, --lon,
+/// --height, --date, --allow-outside-model.
 void add_log_options(CLI::App& cmd, LogOptions& o);
 
 /// The job the options ask for (UsageError for a bad combination or text);

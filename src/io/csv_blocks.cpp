@@ -58,7 +58,8 @@ class BlockJob {
     Scratch& s = scratch_[worker];
     std::exception_ptr pending;  // a bad row: the rows before it still go through the kernel first
     read_rows(block, s, pending);
-    compute_frames(job_.base, job_.corrector, job_.noise, job_.tf_switch_deg, s.triads, s.results);
+    compute_frames(job_.base, job_.corrector, job_.noise, job_.tf_switch_deg, job_.declination_deg, s.triads,
+                   s.results);
     if (job_.qc) apply_qc(*job_.qc, s.results);
     for (std::size_t i = 0; i < s.rows.size(); ++i)
       job_.frames->check_magnitudes(s.rows[i].line, s.triads, s.results, i);

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <istream>
+#include <optional>
 
 #include <plumb/core/base_calibration.hpp>
 #include <plumb/core/correction.hpp>
@@ -33,7 +34,8 @@ struct CsvBlockJob {
   const Corrector* corrector = nullptr;  ///< nullptr: angles only (station_angles_block)
   FrameTextFormat format;
   const FlagWords* words = nullptr;
-  const FrameQc* qc = nullptr;  ///< nullptr: no QC flags (plumb/core/qc.hpp)
+  const FrameQc* qc = nullptr;            ///< nullptr: no QC flags (plumb/core/qc.hpp)
+  std::optional<double> declination_deg;  ///< the true azimuths' (nullopt: none)
   BlockStreamOptions stream;
   /// With the corrector: the noise of a row, for the corrected angles'
   /// standard uncertainties (corrected_uncertainty_block); nullptr: none.

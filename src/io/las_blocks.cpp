@@ -340,7 +340,8 @@ class StepProcessor {
   void compute(Scratch& s) const {
     for (std::size_t k = 0; k < 2; ++k) {
       if (s.triads[k].size() == 0) continue;
-      compute_frames(job_.base, job_.corrector, job_.noise, job_.tf_switch_deg, s.triads[k], s.results[k]);
+      compute_frames(job_.base, job_.corrector, job_.noise, job_.tf_switch_deg, job_.declination_deg, s.triads[k],
+                     s.results[k]);
       if (job_.qc) apply_qc(*job_.qc, s.results[k]);
     }
   }

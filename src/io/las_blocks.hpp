@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include <plumb/core/base_calibration.hpp>
@@ -46,9 +47,10 @@ struct LasBlockJob {
   /// closes its header before the first row and counts the rows it writes,
   /// so that the caller's finish() afterwards holds them to the input's.
   LogWriter* writer = nullptr;
-  const Corrector* corrector = nullptr;  ///< nullptr: angles only (station_angles_block)
-  FrameTextFormat format;                ///< the computed columns, the writer's in order (a flags column included)
-  const FrameQc* qc = nullptr;           ///< nullptr: no QC flags (plumb/core/qc.hpp)
+  const Corrector* corrector = nullptr;   ///< nullptr: angles only (station_angles_block)
+  FrameTextFormat format;                 ///< the computed columns, the writer's in order (a flags column included)
+  const FrameQc* qc = nullptr;            ///< nullptr: no QC flags (plumb/core/qc.hpp)
+  std::optional<double> declination_deg;  ///< the true azimuths' (nullopt: none)
   BlockStreamOptions stream;
   /// How many of the first frames with a gravity reading `before_rows` is
   /// given (MagnitudeCheck::rows in the CLI).

@@ -317,22 +317,54 @@ double stand_g_total(const StandGTotal& stand, const LogInput& in) {
   return g;
 }
 
+// The site's field, noted in the output; the dip and (in a LAS log's
+// magnetometer unit) |B| it expects, where the job's QC has none.
+void apply_site(const WellSite& site, const LogInput& in, FrameQc& qc, std::string& b_from, std::string& dip_from,
+                LogWriter& out, std::vector<std::string>& messages) {
+  const MagneticElements& f = site.field;
+  const std::string model = magnetic_model_info().name;
+  out.note(
+      fmt::format("site: lat {} deg, lon {} deg, {} m above the WGS84 ellipsoid, {:.4f}: {} declination {:.2f} "
+                  "deg, dip {:.2f} deg, |B| {:.1f} nT; AZI_T / azi_true_deg = AZI + declination; AZI, AZI_C "
+                  "are magnetic",
+                  site.where.lat_deg, site.where.lon_deg, site.where.height_m, site.year, model, f.declination_deg,
+                  f.dip_deg, f.total_nt));
+  if (!qc.dip_deg) {
+    qc.dip_deg = f.dip_deg;
+    dip_from = model;
+  }
+  if (qc.b_total) return;
+  if (in.units.magnetic) {
+    qc.b_total = f.total_nt * 1e-9 / in.units.magnetic->to_si;
+    b_from = fmt::format("{} in {}", model, in.units.magnetic_text);
+  } else {
+    messages.push_back(
+        fmt::format("plumb: note: {}: the magnetometer's unit is not stated (a LAS curve's unit states "
+                    "it): no |B| check from {}; give --b-total in the log's unit",
+                    in.rows->file(), model));
+  }
+}
+
 // The QC expectations (validated: ParameterError, named by its flag), noted
 // in the output when there are any.
-FrameQc resolve_qc(const LogJob& job, const LogInput& in, LogWriter& out) {
+FrameQc resolve_qc(const LogJob& job, LogInput& in, LogWriter& out) {
   FrameQc qc = job.qc;
-  std::string g_from = "--g-total";
+  std::string g_from = "--g-total", b_from, dip_from;  // |B| and dip: from the model when named
   if (job.g_total_stand) {
     qc.g_total = stand_g_total(*job.g_total_stand, in);
     g_from = fmt::format("the stand of {}", job.g_total_stand->table_file);
   }
+  if (job.site) apply_site(*job.site, in, qc, b_from, dip_from, out, in.messages);
   validate(qc);
   if (!qc.any()) return qc;
   std::string text = "QC:";
   if (qc.g_total)
     text += fmt::format(" |G| {:.9g} +- {:g} % ({}), else gtotal_off;", *qc.g_total, 100 * qc.g_tol, g_from);
-  if (qc.b_total) text += fmt::format(" |B| {:.9g} +- {:g} %, else btotal_off;", *qc.b_total, 100 * qc.b_tol);
-  if (qc.dip_deg) text += fmt::format(" dip {:g} +- {:g} deg, else dip_off;", *qc.dip_deg, qc.dip_tol_deg);
+  const auto from = [](const std::string& source) { return source.empty() ? "" : " (" + source + ")"; };
+  if (qc.b_total)
+    text += fmt::format(" |B| {:.9g} +- {:g} %{}, else btotal_off;", *qc.b_total, 100 * qc.b_tol, from(b_from));
+  if (qc.dip_deg)
+    text += fmt::format(" dip {:g} +- {:g} deg{}, else dip_off;", *qc.dip_deg, qc.dip_tol_deg, from(dip_from));
   text.pop_back();
   out.note(text);
   return qc;
@@ -388,7 +420,7 @@ class LogRun {
                             : FrameReader(*in_.rows, in_.axes, AutoAverage{})),
         smoother_(job.smooth, smoothed_count()),  // ParameterError "smooth" unless odd >= 1
         selection_{!job.average || *job.average > 1, job.corrector != nullptr, job.corrector && job.noise,
-                   job.smooth > 1},
+                   job.smooth > 1, job.site.has_value()},
         format_{job.digits, selection_},
         words_(job.no_flags_word),
         out_(job.output, outputs) {
@@ -414,6 +446,9 @@ class LogRun {
   }
 
  private:
+  std::optional<double> declination() const {
+    return job_.site ? std::optional<double>(job_.site->field.declination_deg) : std::nullopt;
+  }
   static std::size_t smoothed_count() {
     return static_cast<std::size_t>(std::count_if(output_columns.begin(), output_columns.end(),
                                                   [](const OutputColumn& c) { return c.smooths != nullptr; }));
@@ -450,6 +485,7 @@ class LogRun {
     job.tf_switch_deg = job_.tf_switch_deg;
     job.base = job_.base ? &*job_.base : nullptr;
     job.qc = qc_.any() ? &qc_ : nullptr;
+    job.declination_deg = declination();
     job.format = format_;
     job.words = &words_;
     job.stream.threads = log_threads(job_.threads);
@@ -476,6 +512,7 @@ class LogRun {
     job.base = job_.base ? &*job_.base : nullptr;
     job.format = format_;
     job.qc = qc_.any() ? &qc_ : nullptr;
+    job.declination_deg = declination();
     job.stream.threads = log_threads(job_.threads);
     job.sample_frames = MagnitudeCheck::rows;
     job.before_rows = [this](const std::vector<double>& g, const std::vector<double>& b) {
@@ -507,8 +544,8 @@ class LogRun {
       frame_noise_ = job_.noise(frame.count);
       noise_rows_ = frame.count;
     }
-    compute_frames(job_.base ? &*job_.base : nullptr, job_.corrector, selection_.uncertainty ? &frame_noise_ : nullptr, job_.tf_switch_deg, block_,
-                   results_);
+    compute_frames(job_.base ? &*job_.base : nullptr, job_.corrector, selection_.uncertainty ? &frame_noise_ : nullptr,
+                   job_.tf_switch_deg, declination(), block_, results_);
     apply_qc(qc_, results_);
     frames_.check_magnitudes(frame.line, block_, results_, 0);
   }

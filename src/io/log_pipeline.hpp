@@ -21,6 +21,7 @@
 #include <plumb/core/axes.hpp>
 #include <plumb/core/calibration_table.hpp>
 #include <plumb/core/correction.hpp>
+#include <plumb/core/geomagnetic.hpp>
 #include <plumb/core/qc.hpp>
 #include <plumb/core/toolface_conventions.hpp>
 #include <plumb/core/uncertainty.hpp>
@@ -38,6 +39,14 @@ struct StandGTotal {
   std::string table_file;  ///< names the table in the note and in an error
 };
 
+/// The well's place and date and the geomagnetic field expected there
+/// (plumb/core/geomagnetic.hpp).
+struct WellSite {
+  GeodeticPosition where;
+  double year = 0;  ///< decimal year
+  MagneticElements field;
+};
+
 /// One run: what to read and write, and how.
 struct LogJob {
   std::string input = "-";                   ///< a file, or "-": standard input
@@ -53,7 +62,11 @@ struct LogJob {
   std::size_t smooth = 1;                    ///< frames of the moving mean of the corrected angles (odd)
   FrameQc qc;                                ///< the expectations given as numbers (validated here)
   std::optional<StandGTotal> g_total_stand;  ///< |G| from a table's stand instead of qc.g_total
-  const Corrector* corrector = nullptr;      ///< nullptr: the angles only
+  /// The well's site: the QC's expected dip (and |B|, in a LAS log's
+  /// magnetometer unit) where qc gives none, and the true azimuths
+  /// (azi_true_deg, azi_corr_true_deg); nullopt: none.
+  std::optional<WellSite> site;
+  const Corrector* corrector = nullptr;  ///< nullptr: the angles only
   /// With a corrector: the readings' noise, for the corrected angles' total
   /// standard uncertainty (inc_corr_sd_deg, ...); empty: none.
   FrameNoise noise;

@@ -45,6 +45,9 @@ struct AnglesBlock {
   /// otherwise): the total standard uncertainty of inc_corr, tf_corr and
   /// azi_corr, NaN where the angle is undefined.
   std::vector<double> inc_corr_sd_deg, tf_corr_sd_deg, azi_corr_sd_deg;
+  /// true_azimuth_block only (plumb/core/true_north.hpp; empty otherwise):
+  /// azi and (after a correction) azi_corr referenced to true north.
+  std::vector<double> azi_true_deg, azi_corr_true_deg;
   std::vector<unsigned> flags;  ///< CorrectionFlag bits
   std::size_t size() const noexcept { return inc_deg.size(); }
 };

@@ -36,11 +36,13 @@ enum class ColumnKind {
 
 /// When a run writes the column.
 enum class ColumnWhen {
-  always,       ///< angles and correct
-  averaged,     ///< frames of more than one row (--average N > 1 or auto), right after the input's columns
-  corrected,    ///< correct
-  uncertainty,  ///< correct with the readings' noise (--noise or --sigma)
-  smoothed,     ///< correct with a moving mean of more than one frame (--smooth M > 1)
+  always,             ///< angles and correct
+  averaged,           ///< frames of more than one row (--average N > 1 or auto), right after the input's columns
+  corrected,          ///< correct
+  uncertainty,        ///< correct with the readings' noise (--noise or --sigma)
+  smoothed,           ///< correct with a moving mean of more than one frame (--smooth M > 1)
+  located,            ///< the well's place and date given (--lat, --lon, --date): the field there is known
+  located_corrected,  ///< correct, with the well's place and date
 };
 
 struct OutputColumn {
@@ -72,7 +74,10 @@ inline constexpr std::array output_columns{
     OutputColumn{"tf_deg", "TF", ColumnUnit::deg, ColumnKind::circular_angle, ColumnWhen::always,
                  "toolface, uncorrected (eq. 1)", "[0, 360)", &AnglesBlock::tf_deg},
     OutputColumn{"azi_deg", "AZI", ColumnUnit::deg, ColumnKind::circular_angle, ColumnWhen::always,
-                 "azimuth from the uncorrected toolface (eq. 3)", "[0, 360)", &AnglesBlock::azi_deg},
+                 "magnetic azimuth from the uncorrected toolface (eq. 3)", "[0, 360)", &AnglesBlock::azi_deg},
+    OutputColumn{"azi_true_deg", "AZI_T", ColumnUnit::deg, ColumnKind::circular_angle, ColumnWhen::located,
+                 "AZI referenced to true north: AZI + the declination (WMM2025)", "[0, 360)",
+                 &AnglesBlock::azi_true_deg},
     OutputColumn{"gtotal", "GTOT", ColumnUnit::gravity, ColumnKind::magnitude, ColumnWhen::always, "|G|, total gravity",
                  "> 0", &AnglesBlock::g_total},
     OutputColumn{"btotal", "BTOT", ColumnUnit::magnetic, ColumnKind::magnitude, ColumnWhen::always,
@@ -92,7 +97,11 @@ inline constexpr std::array output_columns{
     OutputColumn{"tf_corr_deg", "TF_C", ColumnUnit::deg, ColumnKind::circular_angle, ColumnWhen::corrected,
                  "toolface corrected by the calibration table", "[0, 360)", &AnglesBlock::tf_corr_deg},
     OutputColumn{"azi_corr_deg", "AZI_C", ColumnUnit::deg, ColumnKind::circular_angle, ColumnWhen::corrected,
-                 "azimuth from the corrected toolface and inclination (eq. 3)", "[0, 360)", &AnglesBlock::azi_corr_deg},
+                 "magnetic azimuth from the corrected toolface and inclination (eq. 3)", "[0, 360)",
+                 &AnglesBlock::azi_corr_deg},
+    OutputColumn{"azi_corr_true_deg", "AZI_C_T", ColumnUnit::deg, ColumnKind::circular_angle,
+                 ColumnWhen::located_corrected, "AZI_C referenced to true north: AZI_C + the declination (WMM2025)",
+                 "[0, 360)", &AnglesBlock::azi_corr_true_deg},
     OutputColumn{"gtf_corr_deg", "GTF_C", ColumnUnit::deg, ColumnKind::circular_angle, ColumnWhen::corrected,
                  "high-side gravity toolface of the corrected gravity vector (TF_C + 180)", "[0, 360)",
                  &AnglesBlock::gtf_corr_deg},
@@ -124,6 +133,7 @@ struct ColumnSelection {
   bool corrected = false;    ///< a corrector
   bool uncertainty = false;  ///< a corrector and the readings' noise
   bool smoothed = false;     ///< a moving mean of more than one frame
+  bool located = false;      ///< the field at the well's place and date
 
   constexpr bool has(ColumnWhen when) const noexcept {
     switch (when) {
@@ -137,6 +147,10 @@ struct ColumnSelection {
         return uncertainty;
       case ColumnWhen::smoothed:
         return smoothed;
+      case ColumnWhen::located:
+        return located;
+      case ColumnWhen::located_corrected:
+        return located && corrected;
     }
     return false;
   }
