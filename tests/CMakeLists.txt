@@ -256,6 +256,8 @@ plumb_test(test_evaluation test_evaluation.cpp)
 # The WMM2025 field against the model's official test values (tests/data/wmm).
 plumb_test(test_geomagnetic test_geomagnetic.cpp)
 target_compile_definitions(test_geomagnetic PRIVATE PLUMB_WMM_TEST_VALUES="${CMAKE_CURRENT_SOURCE_DIR}/data/wmm/values.csv")
+# The well's site in angles and correct: true azimuths, QC from the field.
+plumb_test(test_true_north test_true_north.cpp)
 # Minimum curvature against the ISCWSA wells (tests/data/survey) and closed forms.
 plumb_test(test_survey test_survey.cpp)
 target_compile_definitions(test_survey PRIVATE PLUMB_SURVEY_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data/survey")
