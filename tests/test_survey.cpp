@@ -253,3 +253,85 @@ TEST(CliSurvey, BadStationsAreOneLineAndNoOutput) {
 
 }  // namespace
 }  // namespace plumb
+
+namespace plumb {
+namespace {
+
+// A simulated well that builds from vertical to 60 deg (1500 m, azimuth 60
+// -> 120 deg), logged by the virtual tool, corrected by its stand's table and
+// surveyed from the raw and the corrected angles, against the path of the
+// set angles (the truth: the simulator's own inclination and azimuth at each
+// station). An ideal tool (calibrated on an ideal stand) reproduces the
+// truth; the default tool's raw and
+// corrected paths are both within 0.5 m of it at every station (measured:
+// 0.20 m raw, 0.21 m corrected horizontally, 0.11 m in TVD, all at TD;
+// docs/survey.md says why the correction moves the path so little).
+class SimulatedBuildWell : public testing::Test {
+ protected:
+  static std::string path_of(const TempDir& dir, const std::string& log, const std::vector<std::string>& extra,
+                             const std::string& name) {
+    std::vector<std::string> args{"survey", log, "-o", dir.file(name)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const auto r = run_plumb(args);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return dir.file(name);
+  }
+  static std::vector<std::string> well_args(bool ideal) {
+    std::vector<std::string> a{"simulate", "survey", "--seed",    "7",  "--inc-from", "0.1", "--inc-to", "60",
+                               "--length", "1500",   "--md-step", "10", "--azi-from", "60",  "--azi-to", "120"};
+    if (ideal) a.push_back("--ideal");
+    return a;
+  }
+  // The truth: the set angles as stations.
+  static std::string truth(const TempDir& dir, const CsvTable& log) {
+    std::string text = "md,inc_deg,azi_deg\n";
+    for (std::size_t r = 0; r < log.rows.size(); ++r)
+      text += log.rows[r][log.col("md")] + "," + log.rows[r][log.col("set_inc")] + "," +
+              log.rows[r][log.col("set_azi")] + "\n";
+    return dir.write("truth.csv", text);
+  }
+  // Largest horizontal and vertical distance between two paths over their stations.
+  static std::pair<double, double> worst(const CsvTable& a, const CsvTable& b) {
+    double h = 0, v = 0;
+    for (std::size_t r = 0; r < a.rows.size(); ++r) {
+      h = std::max(h, std::hypot(a.num(r, "north") - b.num(r, "north"), a.num(r, "east") - b.num(r, "east")));
+      v = std::max(v, std::abs(a.num(r, "tvd") - b.num(r, "tvd")));
+    }
+    return {h, v};
+  }
+};
+
+TEST_F(SimulatedBuildWell, RawAndCorrectedPathsAgainstTheTrueOne) {
+  TempDir dir;
+  for (const bool ideal : {true, false}) {
+    // the tool's own stand and table
+    std::vector<std::string> stand{"simulate", "stand", "--seed", "5", "-o", dir.file("stand.csv")};
+    if (ideal) stand.push_back("--ideal");
+    ASSERT_EQ(run_plumb(stand).exit_code, 0);
+    ASSERT_EQ(run_plumb({"calibrate", dir.file("stand.csv"), "-o", dir.file("table.json")}).exit_code, 0);
+    auto args = well_args(ideal);
+    args.insert(args.end(), {"-o", dir.file("well.csv")});
+    ASSERT_EQ(run_plumb(args).exit_code, 0);
+    const auto c = run_plumb({"correct", dir.file("table.json"), dir.file("well.csv"), "-o", dir.file("corr.csv")});
+    ASSERT_EQ(c.exit_code, 0) << c.err;
+    const CsvTable log = parse_csv(read_file(dir.file("corr.csv")));
+    ASSERT_EQ(log.rows.size(), 151u);
+    const CsvTable t = parse_csv(read_file(path_of(dir, truth(dir, log), {}, "true.csv")));
+    const CsvTable raw = parse_csv(read_file(path_of(dir, dir.file("corr.csv"), {"--use", "raw"}, "raw.csv")));
+    const CsvTable corr = parse_csv(read_file(path_of(dir, dir.file("corr.csv"), {}, "corr_path.csv")));
+    ASSERT_EQ(t.rows.size(), log.rows.size());
+    EXPECT_NEAR(t.num(150, "tvd"), 1211.2, 0.05);  // the truth's own TD: 1500 m built to 60 deg
+    const auto [raw_h, raw_v] = worst(raw, t);
+    const auto [corr_h, corr_v] = worst(corr, t);
+    std::cout << (ideal ? "ideal" : "default") << " tool: raw path within " << raw_h << " m horizontally, " << raw_v
+              << " m in TVD; corrected within " << corr_h << " m, " << corr_v << " m\n";
+    const double bound = ideal ? 0.01 : 0.5;
+    EXPECT_LT(raw_h, bound);
+    EXPECT_LT(raw_v, bound);
+    EXPECT_LT(corr_h, bound);
+    EXPECT_LT(corr_v, bound);
+  }
+}
+
+}  // namespace
+}  // namespace plumb
