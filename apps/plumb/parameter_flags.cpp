@@ -79,6 +79,10 @@ constexpr std::pair<std::string_view, std::string_view> kParameterFlags[] = {
     {"lon_deg", "--lon"},
     {"height_m", "--height"},
     {"date", "--date"},
+    // plumb::SurveyOptions (plumb survey)
+    {"start", "--start"},
+    {"vs_azimuth_deg", "--vs-azimuth"},
+    {"md_unit_m", "--md-unit"},
     // plumb::VirtualSensor (plumb simulate): the sensor model itself
     {"sensor", "--sensor"},
 };
