@@ -177,7 +177,7 @@ Outcome frame_path(const Job& job) {
         one.gy = {frame.G.y};
         one.gz = {frame.G.z};
         if (frame.B) one.bx = {frame.B->x}, one.by = {frame.B->y}, one.bz = {frame.B->z};
-        compute_frames(corrector, noise_of(job.kind), default_tf_switch_deg, std::nullopt, one, results);
+        compute_frames(nullptr, corrector, noise_of(job.kind), default_tf_switch_deg, std::nullopt, one, results);
         apply_qc(job.qc, results);
         frames.check_magnitudes(frame.line, one, results, 0);
         struct Sink {
