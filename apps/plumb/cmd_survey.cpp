@@ -96,12 +96,7 @@ void add_survey(CLI::App& app, OutputScope& outputs) {
       "closure_azi_deg (LAS TVD, NORTH, EAST, DLS, DLS_FT, VS, CLOS, CLOS_AZI); one row per station. Stations in "
       "increasing depth, inclination in [0, 180]; a vertical station (inclination 0) may have no azimuth. "
       "docs/survey.md.");
-  cmd->callback([f, &outputs] {
-    naming_input_on_bad_alloc(f->input, [&] {
-      const SurveyRunInfo info = run_survey(survey_job(*f), outputs);
-      (void)info;
-    });
-  });
+  cmd->callback([f, &outputs] { naming_input_on_bad_alloc(f->input, [&] { run_survey(survey_job(*f), outputs); }); });
 }
 
 }  // namespace plumb::cli

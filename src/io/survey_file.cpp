@@ -58,6 +58,12 @@ std::optional<double> las_depth_unit(std::string_view unit) {
 // Four decimals, and no "-0.0000" for a value that rounds to 0.
 std::string format_length(double v) { return fmt::format("{:.4f}", std::abs(v) < 5e-5 ? 0.0 : v); }
 
+// What the run used: the columns read, the depth unit.
+struct SurveyRunInfo {
+  std::string inc_column, azi_column, md_column;
+  double md_unit_m = 1;
+};
+
 struct OpenedLog {
   std::unique_ptr<std::istringstream> stream;
   std::unique_ptr<RowSource> rows;
@@ -81,7 +87,7 @@ OpenedLog open_survey_log(const SurveyJob& job) {
 
 }  // namespace
 
-SurveyRunInfo run_survey(const SurveyJob& job, OutputScope& outputs) {
+void run_survey(const SurveyJob& job, OutputScope& outputs) {
   OpenedLog log = open_survey_log(job);
   RowSource& rows = *log.rows;
   const auto* las = dynamic_cast<const LasRows*>(log.rows.get());
@@ -129,7 +135,6 @@ SurveyRunInfo run_survey(const SurveyJob& job, OutputScope& outputs) {
   }
   info.inc_column = rows.header()[inc_col];
   info.azi_column = rows.header()[azi_col];
-  info.declination_added = add_declination;
 
   // Every station, checked at its line.
   std::vector<SurveyStation> stations;
@@ -155,7 +160,6 @@ SurveyRunInfo run_survey(const SurveyJob& job, OutputScope& outputs) {
     kept.push_back(row);
   }
   if (stations.empty()) rows.fail(rows.header_line(), "no stations: the log has no data rows");
-  info.stations = stations.size();
 
   SurveyOptions options = job.options;
   options.md_unit_m = info.md_unit_m;
@@ -193,7 +197,6 @@ SurveyRunInfo run_survey(const SurveyJob& job, OutputScope& outputs) {
   }
   writer->finish();
   out.commit();
-  return info;
 }
 
 }  // namespace plumb

@@ -37,15 +37,6 @@ struct SurveyJob {
   SurveyOptions options;  ///< md_unit_m there is set from the above
 };
 
-/// What the run used, for the command's notes: the columns read, the depth
-/// unit, the stations.
-struct SurveyRunInfo {
-  std::string inc_column, azi_column, md_column;
-  double md_unit_m = 1;
-  std::size_t stations = 0;
-  bool declination_added = false;
-};
-
 /// Reads job.input (the format: input_format, else the name's extension, else
 /// the content), computes the path and writes job.output whole or not at all
 /// (the format: output_format, else the output name's extension, else the
@@ -55,6 +46,6 @@ struct SurveyRunInfo {
 /// at the line of a station that station_problem refuses, of a missing or
 /// NULL value, or of a missing column; UsageError when true north is asked
 /// of a log with no true azimuth and no declination is given.
-SurveyRunInfo run_survey(const SurveyJob& job, OutputScope& outputs);
+void run_survey(const SurveyJob& job, OutputScope& outputs);
 
 }  // namespace plumb
