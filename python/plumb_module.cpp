@@ -1,0 +1,438 @@
+// python/plumb_module.cpp - the Python module plumb (docs/python.md): NumPy
+// arrays of readings in, a dict of arrays keyed by the column names of
+// plumb angles / plumb correct out (plumb/io/log_columns.hpp), and the
+// project's files. Like the command line it is a thin layer: it turns
+// arguments into the library's quantities, runs the library and hands its
+// results back; the errors carry the library's messages.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <plumb/core/correction.hpp>
+#include <plumb/core/correction_flags.hpp>
+#include <plumb/core/cross_validation.hpp>
+#include <plumb/core/error.hpp>
+#include <plumb/core/evaluation.hpp>
+#include <plumb/core/frame_block.hpp>
+#include <plumb/core/method.hpp>
+#include <plumb/core/toolface_conventions.hpp>
+#include <plumb/core/uncertainty.hpp>
+#include <plumb/core/version.hpp>
+#include <plumb/io/log_columns.hpp>
+#include <plumb/io/noise_file.hpp>
+#include <plumb/io/table_file.hpp>
+
+#include "core/triad_overflow.hpp"
+#include "io/frame_compute.hpp"
+
+namespace py = pybind11;
+
+namespace plumb::python {
+
+namespace {
+
+// ------------------------------------------------------------------ errors
+
+// A file that cannot be opened for reading: the system's OSError (FileNotFoundError,
+// PermissionError, IsADirectoryError, ...) naming it, before the library reads it.
+void require_readable(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd >= 0) {
+    ::close(fd);
+    return;
+  }
+  PyErr_SetFromErrnoWithFilename(PyExc_OSError, path.c_str());
+  throw py::error_already_set();
+}
+
+// Writing a table or a noise record: what the library refuses there is the
+// file, not the data (a Table or Noise object is valid): an OSError with the
+// library's message.
+template <class F>
+void writing(F&& write) {
+  try {
+    write();
+  } catch (const DataError& e) {
+    PyErr_SetString(PyExc_OSError, e.what());
+    throw py::error_already_set();
+  }
+}
+
+// -------------------------------------------------------------- the arrays
+
+// An (N, 3) float64 array as the kernel's rows read it: in place when it is
+// float64 already (any strides: a C-contiguous array is not copied), else
+// converted once.
+struct Triads {
+  py::array_t<double> array;
+  std::size_t rows = 0;
+  const char* data = nullptr;
+  py::ssize_t row_stride = 0, col_stride = 0;  // bytes
+
+  double at(std::size_t i, std::size_t k) const {
+    return *reinterpret_cast<const double*>(data + static_cast<py::ssize_t>(i) * row_stride +
+                                            static_cast<py::ssize_t>(k) * col_stride);
+  }
+};
+
+Triads triads_of(const py::object& obj, const char* name) {
+  Triads t;
+  if (py::isinstance<py::array_t<double>>(obj) && py::array(obj).dtype().is(py::dtype::of<double>()))
+    t.array = py::reinterpret_borrow<py::array_t<double>>(obj);
+  else
+    t.array = py::array_t<double, py::array::forcecast>::ensure(obj);
+  if (!t.array) {
+    PyErr_Clear();
+    throw py::type_error(fmt::format("{}: expected an (N, 3) array of numbers", name));
+  }
+  if (t.array.ndim() != 2 || t.array.shape(1) != 3)
+    throw py::value_error(fmt::format("{}: expected an (N, 3) array, got shape ({})", name, [&] {
+      std::string s;
+      for (py::ssize_t d = 0; d < t.array.ndim(); ++d) s += fmt::format("{}{}", d ? ", " : "", t.array.shape(d));
+      return s;
+    }()));
+  t.rows = static_cast<std::size_t>(t.array.shape(0));
+  t.data = reinterpret_cast<const char*>(t.array.data());
+  t.row_stride = t.array.strides(0);
+  t.col_stride = t.array.strides(1);
+  return t;
+}
+
+// ---------------------------------------------------------------- the run
+
+// What one call of angles() or correct() computes.
+struct Run {
+  const Corrector* corrector = nullptr;
+  std::optional<ReadingNoise> noise;
+  double tf_switch_deg = default_tf_switch_deg;
+};
+
+// A row the kernel cannot take, found while the GIL was released.
+struct BadRow {
+  std::size_t row = 0;
+  bool magnetic = false;
+  std::string what;
+};
+
+std::string triad_text(const Triads& t, std::size_t i) {
+  return fmt::format("({:.17g}, {:.17g}, {:.17g})", t.at(i, 0), t.at(i, 1), t.at(i, 2));
+}
+
+// The first row of block rows [0, n) whose reading the command line would
+// refuse (not a number, zero length, a magnitude beyond double's range).
+std::optional<BadRow> refused_row(const Triads& g, const Triads* b, std::size_t first, const TriadBlock& in,
+                                  const AnglesBlock& out) {
+  for (std::size_t j = 0; j < in.size(); ++j) {
+    const std::size_t i = first + j;
+    if (!std::isfinite(in.gx[j]) || !std::isfinite(in.gy[j]) || !std::isfinite(in.gz[j]))
+      return BadRow{i, false, "gravity reading " + triad_text(g, i) + " is not finite"};
+    if (in.gx[j] == 0 && in.gy[j] == 0 && in.gz[j] == 0)
+      return BadRow{i, false, "gravity reading " + triad_text(g, i) + " has zero length: no direction"};
+    if (std::isnan(out.inc_deg[j]))
+      return BadRow{i, false, "gravity reading " + triad_text(g, i) + ": its magnitude overflows (more than 1.8e308)"};
+    if (!b) continue;
+    if (!std::isfinite(in.bx[j]) || !std::isfinite(in.by[j]) || !std::isfinite(in.bz[j]))
+      return BadRow{i, true, "magnetometer reading " + triad_text(*b, i) + " is not finite"};
+    if (std::isnan(out.b_total[j]) && detail::magnitude_overflows(in.bx[j], in.by[j], in.bz[j]))
+      return BadRow{i, true,
+                    "magnetometer reading " + triad_text(*b, i) + ": its magnitude overflows (more than 1.8e308)"};
+  }
+  return std::nullopt;
+}
+
+// The frames of g (and b) through the library's kernel (compute_frames, the
+// log pipeline's), a block at a time, into one array per column of
+// output_columns that the run writes; the flags as integers. The GIL is
+// released while the kernel runs.
+py::dict compute(const Run& run, const py::object& g_obj, const py::object& b_obj) {
+  const Triads g = triads_of(g_obj, "g");
+  std::optional<Triads> b;
+  if (!b_obj.is_none()) {
+    b = triads_of(b_obj, "b");
+    if (b->rows != g.rows)
+      throw py::value_error(fmt::format("b: {} rows, but g has {}: one magnetometer reading per gravity reading",
+                                        b->rows, g.rows));
+  }
+  ColumnSelection selection;
+  selection.corrected = run.corrector != nullptr;
+  selection.uncertainty = run.corrector != nullptr && run.noise.has_value();
+
+  py::dict result;
+  std::vector<std::pair<std::vector<double> AnglesBlock::*, double*>> columns;
+  unsigned* flags = nullptr;
+  const auto n = static_cast<py::ssize_t>(g.rows);
+  for (const OutputColumn& c : output_columns) {
+    if (!selection.has(c.when)) continue;
+    if (c.kind == ColumnKind::flags) {
+      py::array_t<unsigned> a(n);
+      flags = a.mutable_data();
+      result[py::str(std::string(c.csv_name))] = a;
+    } else if (c.value) {
+      py::array_t<double> a(n);
+      columns.emplace_back(c.value, a.mutable_data());
+      result[py::str(std::string(c.csv_name))] = a;
+    }
+  }
+
+  std::optional<BadRow> bad;
+  {
+    py::gil_scoped_release release;
+    constexpr std::size_t block_rows = 4096;
+    TriadBlock in;
+    AnglesBlock out;
+    const ReadingNoise* noise = selection.uncertainty ? &*run.noise : nullptr;
+    for (std::size_t first = 0; first < g.rows && !bad; first += block_rows) {
+      const std::size_t m = std::min(block_rows, g.rows - first);
+      in.clear();
+      for (std::size_t j = 0; j < m; ++j) {
+        in.gx.push_back(g.at(first + j, 0));
+        in.gy.push_back(g.at(first + j, 1));
+        in.gz.push_back(g.at(first + j, 2));
+      }
+      if (b)
+        for (std::size_t j = 0; j < m; ++j) {
+          in.bx.push_back(b->at(first + j, 0));
+          in.by.push_back(b->at(first + j, 1));
+          in.bz.push_back(b->at(first + j, 2));
+        }
+      compute_frames(run.corrector, noise, run.tf_switch_deg, in, out);
+      bad = refused_row(g, b ? &*b : nullptr, first, in, out);
+      for (auto& [field, to] : columns) std::copy((out.*field).begin(), (out.*field).end(), to + first);
+      std::copy(out.flags.begin(), out.flags.end(), flags + first);
+    }
+  }
+  if (bad) throw py::value_error(fmt::format("{}[{}]: {}", bad->magnetic ? "b" : "g", bad->row, bad->what));
+  return result;
+}
+
+// ------------------------------------------------------------- the values
+
+std::optional<ReadingNoise> reading_noise(const std::optional<NoiseReport>& noise,
+                                          const std::optional<std::size_t>& row_samples,
+                                          const std::optional<std::array<double, 3>>& sigma,
+                                          const std::optional<std::array<double, 3>>& mag_sigma) {
+  if (noise && sigma) throw py::value_error("noise, sigma: give one of them, not both");
+  if (mag_sigma && !sigma) throw py::value_error("mag_sigma goes with sigma");
+  if (row_samples && !noise) throw py::value_error("row_samples goes with noise");
+  std::optional<ReadingNoise> r;
+  if (sigma) {
+    r = ReadingNoise{{(*sigma)[0], (*sigma)[1], (*sigma)[2]}, std::nullopt};
+    if (mag_sigma) r->mag = Vec3<double>{(*mag_sigma)[0], (*mag_sigma)[1], (*mag_sigma)[2]};
+  } else if (noise) {
+    const std::size_t n = row_samples ? *row_samples : noise->average;
+    r = ReadingNoise{sigma_for_average(noise->accel, n, noise->source).sigma, std::nullopt};
+    if (noise->mag) r->mag = sigma_for_average(*noise->mag, n, noise->source).sigma;
+  }
+  if (r) validate(*r);
+  return r;
+}
+
+py::list flag_names(unsigned bits) {
+  unsigned known = 0;
+  py::list words;
+  for (const CorrectionFlagInfo& f : correction_flags) {
+    known |= unsigned(f.flag);
+    if (bits & unsigned(f.flag)) words.append(f.word);
+  }
+  if (bits & ~known) throw py::value_error(fmt::format("flag_names: bits {:#x} are no flag's", bits & ~known));
+  return words;
+}
+
+// A table as read, with the name its errors and the corrector's give it.
+struct Table {
+  CalibrationTable table;
+  std::string file;
+};
+
+// A NOISE.json as read.
+struct Noise {
+  NoiseReport report;
+  std::string file;
+};
+
+Table load_table(const std::string& path, bool accept_edited) {
+  require_readable(path);
+  TableFile f = read_table_file(path, TableReadOptions{accept_edited});
+  if (!f.warning.empty() && PyErr_WarnEx(PyExc_UserWarning, f.warning.c_str(), 1) != 0) throw py::error_already_set();
+  return {std::move(f.table), path};
+}
+
+Noise load_noise(const std::string& path) {
+  require_readable(path);
+  return {read_noise_file(path), path};
+}
+
+py::dict correct(const Table& table, const py::object& g, const py::object& b, const std::optional<std::string>& method,
+                 const std::string& below, const std::optional<double>& max_inc_deg, double tf_switch_deg,
+                 const std::optional<Noise>& noise, const std::optional<std::size_t>& row_samples,
+                 const std::optional<std::array<double, 3>>& sigma,
+                 const std::optional<std::array<double, 3>>& mag_sigma) {
+  const CorrectorOptions options{method ? parse_method(*method) : recorded_default_method(table.table),
+                                 parse_extrapolation(below), max_inc_deg};
+  const Corrector corrector(table.table, options, table.file);
+  Run run;
+  run.corrector = &corrector;
+  run.tf_switch_deg = tf_switch_deg;
+  run.noise = reading_noise(noise ? std::optional<NoiseReport>(noise->report) : std::nullopt, row_samples, sigma,
+                            mag_sigma);
+  if (run.noise && !corrector.offset_model())
+    throw py::value_error(fmt::format(
+        "noise, sigma: the calibration's part of the uncertainty is not known without the table's residual-error "
+        "model: {} ({})",
+        corrector.offset_note(), table.file));
+  return compute(run, g, b);
+}
+
+py::dict angles(const py::object& g, const py::object& b, double tf_switch_deg) {
+  Run run;
+  run.tf_switch_deg = tf_switch_deg;
+  return compute(run, g, b);
+}
+
+}  // namespace
+
+}  // namespace plumb::python
+
+using namespace plumb;
+using namespace plumb::python;
+
+PYBIND11_MODULE(plumb, m) {
+  m.doc() =
+      "plumb: inclination, toolface and azimuth of a borehole inclinometer, and the stand calibration that "
+      "corrects them (docs/python.md). Angles are degrees; readings are (N, 3) float64 arrays in the tool frame, "
+      "any units (the triads' own).";
+  m.attr("__version__") = version_string;
+
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const DataError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const ParameterError& e) {
+      PyErr_SetString(PyExc_ValueError, fmt::format("{}: {}", e.parameter(), e.what()).c_str());
+    } catch (const UsageError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<Table>(m, "Table", "A calibration table (plumb calibrate's TABLE.json; docs/formats.md).")
+      .def_property_readonly(
+          "file", [](const Table& t) { return t.file; }, "the file it was read from (names it in errors)")
+      .def_property_readonly(
+          "sensor_id", [](const Table& t) { return t.table.sensor_id; }, "identity of the tool")
+      .def_property_readonly(
+          "reference_inc_deg", [](const Table& t) { return t.table.reference_inc_deg; },
+          "inclination of the reference row, deg")
+      .def_property_readonly(
+          "row_inc_deg",
+          [](const Table& t) {
+            std::vector<double> v;
+            for (const TableRow& r : t.table.rows) v.push_back(r.inc_deg);
+            return v;
+          },
+          "the rows' inclinations, deg, ascending (the last is the reference row)")
+      .def_property_readonly(
+          "default_method", [](const Table& t) { return std::string(method_name(recorded_default_method(t.table))); },
+          "the method correct() uses unless told: the one calibrate recorded, spline for a table without one")
+      .def_property_readonly(
+          "has_model", [](const Table& t) { return t.table.model.has_value(); },
+          "whether the table holds the fitted residual-error model (docs/model.md)")
+      .def_property_readonly(
+          "stand_g_total", [](const Table& t) { return t.table.stand_g_total; },
+          "mean |G| of the stand positions, in the stand file's unit (None in tables of older plumb)")
+      .def(
+          "to_json", [](const Table& t) { return table_to_json(t.table); },
+          "the table's file text (schema plumb.calibration_table, docs/formats.md)")
+      .def("__repr__", [](const Table& t) {
+        return fmt::format("<plumb.Table '{}': {} rows, reference {:.4g} deg, sensor '{}'>", t.file,
+                           t.table.rows.size(), t.table.reference_inc_deg, t.table.sensor_id);
+      });
+
+  py::class_<Noise>(m, "Noise", "A noise record (plumb noise's NOISE.json; docs/formats.md).")
+      .def_property_readonly(
+          "file", [](const Noise& n) { return n.file; }, "the file it was read from")
+      .def_property_readonly(
+          "average", [](const Noise& n) { return n.report.average; }, "raw samples per frame of the record (N)")
+      .def_property_readonly(
+          "period_s", [](const Noise& n) { return n.report.period_s; }, "sample period, s")
+      .def_property_readonly(
+          "accel_sigma",
+          [](const Noise& n) {
+            std::vector<double> v;
+            for (const auto& a : n.report.accel.axes) v.push_back(a.sigma);
+            return v;
+          },
+          "accelerometer sd per axis of a frame of `average` samples, normalised (|G| = 1)")
+      .def_property_readonly(
+          "mag_sigma",
+          [](const Noise& n) -> std::optional<std::vector<double>> {
+            if (!n.report.mag) return std::nullopt;
+            std::vector<double> v;
+            for (const auto& a : n.report.mag->axes) v.push_back(a.sigma);
+            return v;
+          },
+          "magnetometer sd per axis, normalised (|B| = 1); None without a magnetometer")
+      .def("__repr__", [](const Noise& n) {
+        return fmt::format("<plumb.Noise '{}': N = {}, period {:g} s>", n.file, n.report.average, n.report.period_s);
+      });
+
+  m.def("load_table", &load_table, py::arg("path"), py::kw_only(), py::arg("accept_edited") = false,
+        "Reads a calibration table (TABLE.json) as plumb correct does: its fields checked, its content digest "
+        "too (an edited table is refused unless accept_edited; a table without a digest is read with a "
+        "UserWarning). ValueError with plumb's message for a bad table, OSError for a file that cannot be read.");
+  m.def(
+      "save_table", [](const Table& t, const std::string& path) { writing([&] { write_table_file(path, t.table); }); },
+      py::arg("table"), py::arg("path"),
+      "Writes the table to path, whole or not at all (the format plumb calibrate writes). OSError when it cannot.");
+  m.def("load_noise", &load_noise, py::arg("path"),
+        "Reads a noise record (NOISE.json, plumb noise -o). ValueError with plumb's message for a bad record, "
+        "OSError for a file that cannot be read.");
+  m.def(
+      "save_noise",
+      [](const Noise& n, const std::string& path) { writing([&] { write_noise_file(path, n.report); }); },
+      py::arg("noise"), py::arg("path"), "Writes the noise record to path, whole or not at all. OSError when it cannot.");
+
+  m.def("angles", &angles, py::arg("g"), py::arg("b") = py::none(), py::kw_only(),
+        py::arg("tf_switch_deg") = default_tf_switch_deg,
+        "The angles of every reading, as plumb angles computes them.\n\n"
+        "g: (N, 3) accelerometer readings, b: (N, 3) magnetometer readings or None; tool frame, any units. "
+        "float64 arrays are read in place (no copy, any strides); others are converted once. "
+        "tf_switch_deg: tf_ref_deg is the magnetic toolface below this inclination, the gravity toolface at and "
+        "above it, deg.\n\n"
+        "Returns a dict of (N,) arrays keyed by the columns plumb angles writes: inc_deg, tf_deg, azi_deg "
+        "(deg), gtotal (g's unit), btotal (b's unit), dip_deg, gtf_deg, mtf_deg, tf_ref_deg (deg), float64 with "
+        "NaN where the command line writes an empty field; flags, uint32 bits (flag_names). "
+        "ValueError naming the row of a reading that is not finite, has zero length or overflows.");
+  m.def("correct", &correct, py::arg("table"), py::arg("g"), py::arg("b") = py::none(), py::kw_only(),
+        py::arg("method") = py::none(), py::arg("below") = "inverse_sine", py::arg("max_inc_deg") = py::none(),
+        py::arg("tf_switch_deg") = default_tf_switch_deg, py::arg("noise") = py::none(),
+        py::arg("row_samples") = py::none(), py::arg("sigma") = py::none(), py::arg("mag_sigma") = py::none(),
+        "Every reading corrected by the table, as plumb correct computes it.\n\n"
+        "table: a Table (load_table); g, b as for angles(). method: spline, triangulation, linear or model "
+        "(None: the table's recorded default). below: the rule under the lowest row, inverse_sine, linear_log "
+        "or hold. max_inc_deg: pass every angle through above this inclination, deg (None: the table's "
+        "reference row and the stand's reach). tf_switch_deg as for angles(). With noise (a Noise, each row a "
+        "frame of row_samples raw samples, default the record's N) or sigma (accelerometer sd SX, SY, SZ of a "
+        "row, normalised; mag_sigma the magnetometer's) the corrected angles' standard uncertainties too.\n\n"
+        "Returns the angles() columns, then inc_corr_deg, tf_corr_deg, azi_corr_deg, gtf_corr_deg, "
+        "mtf_corr_deg, tf_ref_corr_deg (deg), flags, and with the noise inc_corr_sd_deg, tf_corr_sd_deg, "
+        "azi_corr_sd_deg (deg): (N,) arrays, NaN where the command line writes an empty field.");
+  m.def("flag_names", &flag_names, py::arg("bits"),
+        "The words of the flag bits set in bits (an int from a flags array), in bit order: the words the CSV "
+        "output's flags column joins by '|'. ValueError for a bit that is no flag's.");
+  py::dict bits;
+  for (const CorrectionFlagInfo& f : correction_flags) bits[f.word] = unsigned(f.flag);
+  m.attr("FLAGS") = bits;
+}
