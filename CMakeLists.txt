@@ -62,6 +62,24 @@ endif()
 if(PLUMB_BUILD_TESTS)
   plumb_find_package(GTest libgtest-dev PLUMB_BUILD_TESTS 1.12)
 endif()
+if(PLUMB_BUILD_PYTHON)
+  # The Python module (python/): the interpreter is Debian's, /usr/bin/python3,
+  # whose packages provide pybind11, NumPy and pytest (python3-dev,
+  # pybind11-dev, python3-numpy, python3-pytest), unless Python_EXECUTABLE
+  # names another.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python interpreter the module is built for")
+  endif()
+  # Development: the module's headers, and libpython for the tests' embedded interpreter.
+  plumb_find_package(Python python3-dev PLUMB_BUILD_PYTHON 3.9 COMPONENTS Interpreter Development)
+  set(PYBIND11_FINDPYTHON ON)
+  plumb_find_package(pybind11 pybind11-dev PLUMB_BUILD_PYTHON 2.10 CONFIG)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy" RESULT_VARIABLE plumb_numpy_rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT plumb_numpy_rc EQUAL 0)
+    message(FATAL_ERROR "PLUMB_BUILD_PYTHON needs NumPy for ${Python_EXECUTABLE}, which was not found: install Debian's "
+                        "python3-numpy (scripts/setup.sh --tests installs it)")
+  endif()
+endif()
 if(PLUMB_BUILD_BENCHMARKS)
   plumb_find_package(benchmark libbenchmark-dev PLUMB_BUILD_BENCHMARKS 1.7)
 endif()

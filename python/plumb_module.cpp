@@ -4,12 +4,12 @@
 // project's files. Like the command line it is a thin layer: it turns
 // arguments into the library's quantities, runs the library and hands its
 // results back; the errors carry the library's messages.
+#include <fcntl.h>
+#include <fmt/format.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
-
-#include <fcntl.h>
-#include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -50,8 +50,11 @@ namespace {
 void require_readable(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd >= 0) {
+    struct stat st {};
+    const bool directory = ::fstat(fd, &st) == 0 && S_ISDIR(st.st_mode);
     ::close(fd);
-    return;
+    if (!directory) return;
+    errno = EISDIR;
   }
   PyErr_SetFromErrnoWithFilename(PyExc_OSError, path.c_str());
   throw py::error_already_set();
@@ -127,7 +130,7 @@ struct BadRow {
 };
 
 std::string triad_text(const Triads& t, std::size_t i) {
-  return fmt::format("({:.17g}, {:.17g}, {:.17g})", t.at(i, 0), t.at(i, 1), t.at(i, 2));
+  return fmt::format("({}, {}, {})", t.at(i, 0), t.at(i, 1), t.at(i, 2));
 }
 
 // The first row of block rows [0, n) whose reading the command line would
@@ -162,8 +165,8 @@ py::dict compute(const Run& run, const py::object& g_obj, const py::object& b_ob
   if (!b_obj.is_none()) {
     b = triads_of(b_obj, "b");
     if (b->rows != g.rows)
-      throw py::value_error(fmt::format("b: {} rows, but g has {}: one magnetometer reading per gravity reading",
-                                        b->rows, g.rows));
+      throw py::value_error(
+          fmt::format("b: {} rows, but g has {}: one magnetometer reading per gravity reading", b->rows, g.rows));
   }
   ColumnSelection selection;
   selection.corrected = run.corrector != nullptr;
@@ -285,8 +288,8 @@ py::dict correct(const Table& table, const py::object& g, const py::object& b, c
   Run run;
   run.corrector = &corrector;
   run.tf_switch_deg = tf_switch_deg;
-  run.noise = reading_noise(noise ? std::optional<NoiseReport>(noise->report) : std::nullopt, row_samples, sigma,
-                            mag_sigma);
+  run.noise =
+      reading_noise(noise ? std::optional<NoiseReport>(noise->report) : std::nullopt, row_samples, sigma, mag_sigma);
   if (run.noise && !corrector.offset_model())
     throw py::value_error(fmt::format(
         "noise, sigma: the calibration's part of the uncertainty is not known without the table's residual-error "
@@ -400,9 +403,9 @@ PYBIND11_MODULE(plumb, m) {
         "Reads a noise record (NOISE.json, plumb noise -o). ValueError with plumb's message for a bad record, "
         "OSError for a file that cannot be read.");
   m.def(
-      "save_noise",
-      [](const Noise& n, const std::string& path) { writing([&] { write_noise_file(path, n.report); }); },
-      py::arg("noise"), py::arg("path"), "Writes the noise record to path, whole or not at all. OSError when it cannot.");
+      "save_noise", [](const Noise& n, const std::string& path) { writing([&] { write_noise_file(path, n.report); }); },
+      py::arg("noise"), py::arg("path"),
+      "Writes the noise record to path, whole or not at all. OSError when it cannot.");
 
   m.def("angles", &angles, py::arg("g"), py::arg("b") = py::none(), py::kw_only(),
         py::arg("tf_switch_deg") = default_tf_switch_deg,

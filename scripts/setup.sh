@@ -10,15 +10,18 @@
 #              its image (PLUMB_BUILD_FIRMWARE_CROSS), Chromium with fonts (the
 #              report's browser tests), Clang with libFuzzer and LLVM's
 #              symbolizer (the sanitizer build and the fuzzers,
-#              PLUMB_BUILD_FUZZERS, docs/testing.md); and for the benchmark
-#              scripts in bench/: hyperfine, /usr/bin/time, Python 3 with NumPy
+#              PLUMB_BUILD_FUZZERS, docs/testing.md); the Python module's
+#              headers, pybind11 and pytest (PLUMB_BUILD_PYTHON, docs/python.md);
+#              and for the benchmark scripts in bench/: hyperfine,
+#              /usr/bin/time, Python 3 with NumPy
 set -euo pipefail
 
 packages=(g++ cmake make pkg-config libeigen3-dev libboost-dev libcli11-dev nlohmann-json3-dev libfmt-dev
           gnuplot-nox)
 if [[ "${1:-}" == "--tests" ]]; then
   packages+=(googletest libgtest-dev libbenchmark-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
-             chromium fonts-liberation clang libclang-rt-14-dev llvm hyperfine time python3 python3-numpy)
+             chromium fonts-liberation clang libclang-rt-14-dev llvm hyperfine time python3 python3-numpy
+             python3-dev pybind11-dev python3-pytest)
 elif [[ -n "${1:-}" ]]; then
   echo "usage: scripts/setup.sh [--tests]" >&2
   exit 2

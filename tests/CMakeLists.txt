@@ -194,6 +194,8 @@ if(PLUMB_INSTALL)
       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_test
       -DGENERATOR=${CMAKE_GENERATOR}
       -DEXPECT_CLI=${PLUMB_BUILD_APPS}
+      -DPYTHON=$<$<BOOL:${PLUMB_BUILD_PYTHON}>:${Python_EXECUTABLE}>
+      -DPYTHON_INSTALL_DIR=${PLUMB_PYTHON_INSTALL_DIR}
       -P ${CMAKE_CURRENT_SOURCE_DIR}/install/run_install_test.cmake)
   set_tests_properties(install_find_package PROPERTIES COST 10)
 endif()
@@ -204,7 +206,7 @@ endif()
 # look for GoogleTest or Google Benchmark; an asked-for part whose dependency
 # is missing must stop the configure and name the Debian package.
 set(plumb_options PLUMB_BUILD_APPS PLUMB_BUILD_TESTS PLUMB_BUILD_BENCHMARKS PLUMB_BUILD_FIRMWARE
-                  PLUMB_BUILD_FIRMWARE_CROSS PLUMB_BUILD_EXAMPLES PLUMB_INSTALL)
+                  PLUMB_BUILD_FIRMWARE_CROSS PLUMB_BUILD_PYTHON PLUMB_BUILD_EXAMPLES PLUMB_INSTALL)
 set(no_test_packages -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON -DCMAKE_DISABLE_FIND_PACKAGE_benchmark=ON)
 # plumb_configure_test(NAME [SUBPROJECT] [EXPECT_ERROR REGEX] CMAKE_ARGS...):
 # SUBPROJECT configures a parent project that adds plumb with add_subdirectory.
@@ -246,6 +248,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")  # the fuzzers need Clang (cmake/saniti
   plumb_configure_test(fuzzers_without_clang EXPECT_ERROR "PLUMB_BUILD_FUZZERS needs Clang with libFuzzer.*libclang-rt-14-dev"
                        -DPLUMB_BUILD_FUZZERS=ON)
 endif()
+plumb_configure_test(python_without_pybind11 EXPECT_ERROR "PLUMB_BUILD_PYTHON needs pybind11.*pybind11-dev"
+                     -DPLUMB_BUILD_PYTHON=ON -DCMAKE_DISABLE_FIND_PACKAGE_pybind11=ON)
 plumb_configure_test(cross_without_compiler EXPECT_ERROR "PLUMB_BUILD_FIRMWARE_CROSS needs arm-none-eabi-gcc.*gcc-arm-none-eabi"
                      -DPLUMB_BUILD_FIRMWARE_CROSS=ON -DPLUMB_ARM_GCC=/nonexistent/arm-none-eabi-gcc)
 if(PLUMB_BUILD_FIRMWARE_CROSS)  # the cross compiler is there; QEMU is not
@@ -319,3 +323,25 @@ target_compile_definitions(test_base_real PRIVATE PLUMB_REAL_DATA_DIR="${CMAKE_C
 # base-calibrated readings, check positions to 89 deg.
 plumb_test(test_base_chain test_base_chain.cpp)
 target_compile_definitions(test_base_chain PRIVATE PLUMB_SENSORS_DIR="${PROJECT_SOURCE_DIR}/examples/sensors")
+
+# The Python module (python/, docs/python.md): its pytest suite against the
+# built plumb tool (tests/python/test_module.py: the columns of plumb angles and
+# plumb correct --digits 12, the messages, the flags, no copy, the GIL), and
+# the module against the library in one process, bit for bit, through an
+# embedded interpreter (test_python_module.cpp).
+if(PLUMB_BUILD_PYTHON)
+  execute_process(COMMAND ${Python_EXECUTABLE} -c "import pytest" RESULT_VARIABLE plumb_pytest_rc OUTPUT_QUIET ERROR_QUIET)
+  if(NOT plumb_pytest_rc EQUAL 0)
+    message(FATAL_ERROR "PLUMB_BUILD_PYTHON with PLUMB_BUILD_TESTS needs pytest for ${Python_EXECUTABLE}, which was not "
+                        "found: install Debian's python3-pytest (scripts/setup.sh --tests installs it)")
+  endif()
+  add_test(NAME python_module
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider --basetemp=${CMAKE_CURRENT_BINARY_DIR}/python_tmp
+            ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES COST 10
+    ENVIRONMENT "PYTHONPATH=${PLUMB_PYTHON_MODULE_DIR};PLUMB_EXE=$<TARGET_FILE:plumb_cli>")
+  plumb_test(test_python_module test_python_module.cpp SUITES PythonModule)
+  target_link_libraries(test_python_module PRIVATE pybind11::embed)
+  target_compile_definitions(test_python_module PRIVATE PLUMB_PYTHON_MODULE_DIR="${PLUMB_PYTHON_MODULE_DIR}")
+  add_dependencies(test_python_module plumb_python)
+endif()

@@ -7,6 +7,9 @@
 #  * the consumer configures with find_package of Eigen3, Boost,
 #    nlohmann_json and OpenSSL disabled, and compiles every installed header.
 # EXPECT_CLI: whether the plumb executable is installed (PLUMB_BUILD_APPS).
+# PYTHON: the interpreter of the Python module (PLUMB_BUILD_PYTHON; empty
+# without it): the module must be installed as one file in
+# PREFIX/PYTHON_INSTALL_DIR and import from there; without it, not at all.
 cmake_minimum_required(VERSION 3.25)
 foreach(v PLUMB_BINARY_DIR PLUMB_SOURCE_DIR WORK_DIR GENERATOR)
   if(NOT DEFINED ${v} OR "${${v}}" STREQUAL "")
@@ -71,5 +74,21 @@ if(EXPECT_CLI AND NOT EXISTS ${prefix}/bin/plumb)
   message(FATAL_ERROR "the plumb executable was not installed")
 elseif(NOT EXPECT_CLI AND EXISTS ${prefix}/bin/plumb)
   message(FATAL_ERROR "the plumb executable was installed with PLUMB_BUILD_APPS=OFF")
+endif()
+file(GLOB_RECURSE python_modules ${prefix}/plumb.cpython-*.so)
+if(PYTHON)
+  set(site ${prefix}/${PYTHON_INSTALL_DIR})
+  if(NOT python_modules MATCHES "^${site}/plumb\\.cpython-[^/;]*\\.so$")
+    message(FATAL_ERROR "the Python module is not installed as one file in ${site}: ${python_modules}")
+  endif()
+  execute_process(COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${site} ${PYTHON} -c
+                          "import plumb; print(plumb.__file__); print(plumb.flag_names(65))"
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE py_out ERROR_VARIABLE py_err)
+  if(rc OR NOT py_out MATCHES "^${site}/plumb\\.cpython-[^\n]*\\.so\n\\['corrected', 'no_magnetic'\\]")
+    message(FATAL_ERROR "the installed Python module does not import from ${site}: ${rc} ${py_out} ${py_err}")
+  endif()
+  message(STATUS "the installed Python module: ${py_out}")
+elseif(python_modules)
+  message(FATAL_ERROR "the Python module was installed with PLUMB_BUILD_PYTHON=OFF: ${python_modules}")
 endif()
 message(STATUS "consumer says: ${out}")
