@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include <plumb/core/calibration.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/correction_flags.hpp>
 #include <plumb/core/cross_validation.hpp>
@@ -27,15 +28,20 @@
 #include <plumb/core/evaluation.hpp>
 #include <plumb/core/frame_block.hpp>
 #include <plumb/core/method.hpp>
+#include <plumb/core/paper.hpp>
 #include <plumb/core/toolface_conventions.hpp>
 #include <plumb/core/uncertainty.hpp>
 #include <plumb/core/version.hpp>
+#include <plumb/io/check_file.hpp>
+#include <plumb/io/evaluation_file.hpp>
 #include <plumb/io/log_columns.hpp>
 #include <plumb/io/noise_file.hpp>
+#include <plumb/io/stand_file.hpp>
 #include <plumb/io/table_file.hpp>
 
 #include "core/triad_overflow.hpp"
 #include "io/frame_compute.hpp"
+#include "io/input_file.hpp"
 
 namespace py = pybind11;
 
@@ -298,6 +304,218 @@ py::dict correct(const Table& table, const py::object& g, const py::object& b, c
   return compute(run, g, b);
 }
 
+// A (N,) array of `rows` values, converted once; ValueError naming `name`.
+template <class T>
+py::array_t<T> column_of(const py::object& obj, const char* name, std::size_t rows) {
+  auto a = py::array_t<T, py::array::forcecast>::ensure(obj);
+  if (!a) {
+    PyErr_Clear();
+    throw py::type_error(fmt::format("{}: expected an (N,) array of numbers", name));
+  }
+  if (a.ndim() != 1 || static_cast<std::size_t>(a.shape(0)) != rows)
+    throw py::value_error(fmt::format("{}: expected {} values, one per row of g", name, rows));
+  return a;
+}
+
+Vec3<double> vec3(const std::array<double, 3>& v) { return {v[0], v[1], v[2]}; }
+
+// The labels of the positions: `station` as given, else "0", "1", ...
+std::vector<std::string> stations_of(const std::optional<std::vector<std::string>>& station, std::size_t rows) {
+  if (station && station->size() != rows)
+    throw py::value_error(fmt::format("station: {} labels, but g has {} rows", station->size(), rows));
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < rows; ++i) out.push_back(station ? (*station)[i] : std::to_string(i));
+  return out;
+}
+
+// The name errors give the positions handed over as arrays: "positions:K"
+// is the K-th (from 1, as a file's line).
+constexpr const char* positions_name = "positions";
+
+Table calibrate_arrays(const py::object& tilt_obj, const py::object& roll_obj, const py::object& g_obj,
+                       const std::optional<std::vector<std::string>>& station, const py::object& samples_obj,
+                       double reference_inc_deg, const std::string& sensor_id, const std::string& below,
+                       const std::optional<std::array<double, 3>>& sigma, const std::array<double, 3>& mu,
+                       const std::optional<double>& inc_accuracy_deg) {
+  const Triads g = triads_of(g_obj, "g");
+  const auto tilt = column_of<long long>(tilt_obj, "tilt", g.rows);
+  const auto roll = column_of<long long>(roll_obj, "roll", g.rows);
+  const std::optional<py::array_t<long long>> samples =
+      samples_obj.is_none() ? std::nullopt : std::optional(column_of<long long>(samples_obj, "samples", g.rows));
+  if (sigma.has_value() != inc_accuracy_deg.has_value())
+    throw py::value_error("sigma and inc_accuracy_deg go together: both are needed for the method's limits");
+  const std::vector<std::string> labels = stations_of(station, g.rows);
+  std::vector<StandPosition> positions;
+  for (std::size_t i = 0; i < g.rows; ++i) {
+    const long long n = samples ? samples->at(i) : 1;
+    if (n < 1) throw py::value_error(fmt::format("samples[{}]: {} rows averaged; at least 1", i, n));
+    positions.push_back(
+        {labels[i], tilt.at(i), roll.at(i), {g.at(i, 0), g.at(i, 1), g.at(i, 2)}, static_cast<std::size_t>(n), i + 1});
+  }
+  CalibrationOptions options;
+  options.table.reference_inc_deg = reference_inc_deg;
+  options.table.sensor_id = sensor_id;
+  options.below = parse_extrapolation(below);
+  if (sigma) options.limits = CalibrationNoise{vec3(*sigma), vec3(mu), *inc_accuracy_deg};
+  Calibration c;
+  {
+    py::gil_scoped_release release;
+    c = calibrate(positions, options, positions_name);
+  }
+  return {std::move(c.table), positions_name};
+}
+
+py::object evaluate_arrays(const Table& table, const py::object& g_obj, const py::object& b_obj,
+                           const py::object& set_inc, const py::object& set_tf, const py::object& set_azi,
+                           const std::optional<std::vector<std::string>>& methods, const std::string& below,
+                           const py::object& tilt_obj, const std::optional<std::vector<std::string>>& station,
+                           const py::object& rows_obj, const std::optional<double>& row_step_s,
+                           const py::object& g_clean_obj, const py::object& b_clean_obj,
+                           const std::optional<Noise>& noise, const std::optional<std::size_t>& row_samples,
+                           const std::optional<std::array<double, 3>>& sigma,
+                           const std::optional<std::array<double, 3>>& mag_sigma) {
+  const Triads g = triads_of(g_obj, "g");
+  const Triads b = triads_of(b_obj, "b");
+  if (b.rows != g.rows) throw py::value_error(fmt::format("b: {} rows, but g has {}", b.rows, g.rows));
+  const auto inc = column_of<double>(set_inc, "set_inc_deg", g.rows);
+  const auto tf = column_of<double>(set_tf, "set_tf_deg", g.rows);
+  const auto azi = column_of<double>(set_azi, "set_azi_deg", g.rows);
+  const std::optional<py::array_t<long long>> tilt =
+      tilt_obj.is_none() ? std::nullopt : std::optional(column_of<long long>(tilt_obj, "tilt", g.rows));
+  if (g_clean_obj.is_none() != b_clean_obj.is_none()) throw py::value_error("g_clean, b_clean: give both or neither");
+  std::optional<Triads> g_clean, b_clean;
+  if (!g_clean_obj.is_none()) {
+    g_clean = triads_of(g_clean_obj, "g_clean");
+    b_clean = triads_of(b_clean_obj, "b_clean");
+    if (g_clean->rows != g.rows || b_clean->rows != g.rows)
+      throw py::value_error(fmt::format("g_clean, b_clean: one noise-free reading per row of g ({})", g.rows));
+  }
+  const std::optional<py::array_t<long long>> rows =
+      rows_obj.is_none() ? std::nullopt : std::optional(column_of<long long>(rows_obj, "rows", g.rows));
+  if (noise && sigma) throw py::value_error("noise, sigma: give one of them, not both");
+  if (mag_sigma && !sigma) throw py::value_error("mag_sigma goes with sigma");
+  if (row_samples && !noise) throw py::value_error("row_samples goes with noise");
+  const std::vector<std::string> labels = stations_of(station, g.rows);
+  std::vector<CheckPosition> checks;
+  for (std::size_t i = 0; i < g.rows; ++i) {
+    CheckPosition c;
+    c.station = labels[i];
+    c.line = i + 1;
+    if (tilt) c.tilt = tilt->at(i);
+    c.G = {g.at(i, 0), g.at(i, 1), g.at(i, 2)};
+    c.B = {b.at(i, 0), b.at(i, 1), b.at(i, 2)};
+    c.set_inc_deg = inc.at(i);
+    c.set_tf_deg = tf.at(i);
+    c.set_azi_deg = azi.at(i);
+    const long long n = rows ? rows->at(i) : 1;
+    if (n < 1) throw py::value_error(fmt::format("rows[{}]: {} rows averaged; at least 1", i, n));
+    c.rows = static_cast<std::size_t>(n);
+    c.row_step_s = row_step_s;
+    if (g_clean) {
+      c.G_clean = Vec3<double>{g_clean->at(i, 0), g_clean->at(i, 1), g_clean->at(i, 2)};
+      c.B_clean = Vec3<double>{b_clean->at(i, 0), b_clean->at(i, 1), b_clean->at(i, 2)};
+    }
+    checks.push_back(std::move(c));
+  }
+  std::vector<InterpolationMethod> which;
+  for (const std::string& name : methods ? *methods : std::vector<std::string>{}) which.push_back(parse_method(name));
+  if (which.empty()) which.push_back(recorded_default_method(table.table));
+  MethodEvaluationOptions options;
+  options.below = parse_extrapolation(below);
+  options.table_file = table.file;
+  options.check_file = positions_name;
+  if (sigma) {
+    options.noise = CheckNoiseModel{};
+    options.noise->sigma = vec3(*sigma);
+    if (mag_sigma) options.noise->mag_sigma = vec3(*mag_sigma);
+  } else if (noise) {
+    options.noise = CheckNoiseModel{};
+    options.noise->record = noise->report;
+    options.noise->row_samples = row_samples;
+  }
+  std::string json;
+  {
+    py::gil_scoped_release release;
+    const Evaluation ev = evaluate_methods(table.table, which, checks, options).evaluation;
+    json = evaluation_to_json({table.file, positions_name, table.table.accepted_edit, ev});
+  }
+  return py::module_::import("json").attr("loads")(json);
+}
+
+py::array_t<double> triad_array(const std::vector<Vec3<double>>& v) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    m(i, 0) = v[i].x;
+    m(i, 1) = v[i].y;
+    m(i, 2) = v[i].z;
+  }
+  return a;
+}
+
+// A stand file's positions (read_stand_positions) as calibrate()'s arguments.
+py::dict load_stand(const std::string& path, std::size_t average) {
+  require_readable(path);
+  Input in(path);
+  const std::vector<StandPosition> positions = read_stand_positions(in.stream(), in.name(), average);
+  py::dict d;
+  std::vector<std::string> station;
+  std::vector<long long> tilt, roll, samples;
+  std::vector<Vec3<double>> g;
+  for (const StandPosition& p : positions) {
+    station.push_back(p.station);
+    tilt.push_back(p.tilt);
+    roll.push_back(p.roll);
+    samples.push_back(static_cast<long long>(p.samples));
+    g.push_back(p.g_mean);
+  }
+  d["station"] = station;
+  d["tilt"] = py::array(py::cast(tilt));
+  d["roll"] = py::array(py::cast(roll));
+  d["g"] = triad_array(g);
+  d["samples"] = py::array(py::cast(samples));
+  return d;
+}
+
+// A check file's positions (read_check_positions) as evaluate()'s arguments.
+py::dict load_check(const std::string& path) {
+  require_readable(path);
+  Input in(path);
+  const std::vector<CheckPosition> checks = read_check_positions(in.stream(), in.name());
+  std::vector<std::string> station;
+  std::vector<Vec3<double>> g, b, g_clean, b_clean;
+  std::vector<double> inc, tf, azi;
+  std::vector<long long> tilt, rows;
+  for (const CheckPosition& c : checks) {
+    rows.push_back(static_cast<long long>(c.rows));
+    station.push_back(c.station);
+    g.push_back(c.G);
+    b.push_back(c.B);
+    inc.push_back(c.set_inc_deg);
+    tf.push_back(c.set_tf_deg);
+    azi.push_back(c.set_azi_deg);
+    if (c.tilt) tilt.push_back(*c.tilt);
+    if (c.G_clean && c.B_clean) {
+      g_clean.push_back(*c.G_clean);
+      b_clean.push_back(*c.B_clean);
+    }
+  }
+  const bool clean = !checks.empty() && g_clean.size() == checks.size();
+  py::dict d;
+  d["station"] = station;
+  d["g"] = triad_array(g);
+  d["b"] = triad_array(b);
+  d["set_inc_deg"] = py::array(py::cast(inc));
+  d["set_tf_deg"] = py::array(py::cast(tf));
+  d["set_azi_deg"] = py::array(py::cast(azi));
+  d["tilt"] = tilt.size() == checks.size() && !checks.empty() ? py::object(py::array(py::cast(tilt))) : py::none();
+  d["rows"] = py::array(py::cast(rows));
+  d["g_clean"] = clean ? py::object(triad_array(g_clean)) : py::none();
+  d["b_clean"] = clean ? py::object(triad_array(b_clean)) : py::none();
+  d["row_step_s"] = checks.empty() ? std::nullopt : checks.front().row_step_s;
+  return d;
+}
+
 py::dict angles(const py::object& g, const py::object& b, double tf_switch_deg) {
   Run run;
   run.tf_switch_deg = tf_switch_deg;
@@ -432,6 +650,52 @@ PYBIND11_MODULE(plumb, m) {
         "Returns the angles() columns, then inc_corr_deg, tf_corr_deg, azi_corr_deg, gtf_corr_deg, "
         "mtf_corr_deg, tf_ref_corr_deg (deg), flags, and with the noise inc_corr_sd_deg, tf_corr_sd_deg, "
         "azi_corr_sd_deg (deg): (N,) arrays, NaN where the command line writes an empty field.");
+  m.def("load_stand", &load_stand, py::arg("path"), py::kw_only(), py::arg("average") = 0,
+        "Reads a stand file (station, tilt, roll, gx, gy, gz; docs/formats.md) into its positions, each the mean "
+        "of its station's rows (average > 0: of the first `average` rows), as plumb calibrate reads it: a dict of "
+        "calibrate()'s arguments, station (labels), tilt, roll (int64), g ((N, 3) mean readings, the file's "
+        "unit), samples (rows averaged). ValueError with plumb's message, OSError for a file that cannot be "
+        "read.");
+  m.def("load_check", &load_check, py::arg("path"),
+        "Reads a check file (station, gx..bz, set_inc, set_tf, set_azi[, tilt]; docs/formats.md) into its "
+        "positions, as plumb evaluate reads it: a dict of evaluate()'s arguments, station, g, b ((N, 3) mean "
+        "readings), set_inc_deg, set_tf_deg, set_azi_deg (deg), tilt (int64, or None without the column), rows "
+        "(rows averaged), row_step_s (the median time step between rows, s; None without a t column), g_clean, "
+        "b_clean (the noise-free readings, or None without those columns). "
+        "ValueError with plumb's message, OSError for a file that cannot be read.");
+  m.def("calibrate", &calibrate_arrays, py::arg("tilt"), py::arg("roll"), py::arg("g"), py::kw_only(),
+        py::arg("station") = py::none(), py::arg("samples") = py::none(),
+        py::arg("reference_inc_deg") = paper::reference_inc_deg, py::arg("sensor_id") = "",
+        py::arg("below") = "inverse_sine", py::arg("sigma") = py::none(),
+        py::arg("mu") = std::array<double, 3>{0, 0, 0}, py::arg("inc_accuracy_deg") = py::none(),
+        "The calibration table of stand positions, as plumb calibrate makes it from a stand file: the table of "
+        "toolface errors (eq. 5), the residual-error model, the default method from every method's "
+        "cross-validation and, with sigma and inc_accuracy_deg, the limits (eq. 7, 9).\n\n"
+        "tilt, roll: (N,) integer setting indices of each position; g: (N, 3) its mean accelerometer reading, "
+        "tool frame, any unit; station: (N,) labels (default '0', '1', ...); samples: (N,) rows averaged into "
+        "each (default 1). reference_inc_deg: the reference row is the tilt nearest to it, deg. below: the rule "
+        "under the lowest row for the cross-validation. sigma, mu: accelerometer noise sd and mean per axis, "
+        "normalised; inc_accuracy_deg: the permitted inclination error, deg.\n\n"
+        "Returns a Table (save_table writes it; it has no source digest: no stand file). ValueError with plumb's "
+        "message for positions that make no table, naming positions:K, the K-th position counted from 1.");
+  m.def("evaluate", &evaluate_arrays, py::arg("table"), py::arg("g"), py::arg("b"), py::arg("set_inc_deg"),
+        py::arg("set_tf_deg"), py::arg("set_azi_deg"), py::kw_only(), py::arg("methods") = py::none(),
+        py::arg("below") = "inverse_sine", py::arg("tilt") = py::none(), py::arg("station") = py::none(),
+        py::arg("rows") = py::none(), py::arg("row_step_s") = py::none(), py::arg("g_clean") = py::none(),
+        py::arg("b_clean") = py::none(), py::arg("noise") = py::none(), py::arg("row_samples") = py::none(),
+        py::arg("sigma") = py::none(), py::arg("mag_sigma") = py::none(),
+        "Raw against corrected errors on check positions with known settings, as plumb evaluate --json.\n\n"
+        "g, b: (N, 3) mean readings of each position; set_inc_deg, set_tf_deg, set_azi_deg: (N,) its set "
+        "inclination, toolface and azimuth, deg; methods: the methods to compare (the first is the main one; "
+        "default the table's recorded one); tilt: (N,) band indices (default: bands by inclination); station: "
+        "labels; rows: (N,) rows averaged into each position (default 1); row_step_s: the time between rows, s "
+        "(None: unknown); g_clean, b_clean: (N, 3) noise-free readings (a simulated check file's), for the "
+        "noise limit of the clean readings. noise (with row_samples: raw samples per position, default the record's N) "
+        "or sigma (with "
+        "mag_sigma): the noise model's noise limit and the uncertainties' coverage.\n\n"
+        "Returns the document of plumb evaluate --json as a dict (docs/formats.md, \"evaluate --json\"): per "
+        "inclination band the mean and max |error| of each angle in deg, raw and corrected, with the noise "
+        "limit.");
   m.def("flag_names", &flag_names, py::arg("bits"),
         "The words of the flag bits set in bits (an int from a flags array), in bit order: the words the CSV "
         "output's flags column joins by '|'. ValueError for a bit that is no flag's.");

@@ -16,6 +16,7 @@ add_library(plumb_core STATIC
   core/axes.cpp
   core/base_calibration.cpp
   core/base_fit.cpp
+  core/calibration.cpp
   core/calibration_table.cpp
   core/correction.cpp
   core/correction_flags.cpp

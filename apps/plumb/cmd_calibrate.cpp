@@ -10,13 +10,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include <plumb/core/calibration.hpp>
 #include <plumb/core/calibration_table.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/cross_validation.hpp>
 #include <plumb/core/error.hpp>
-#include <plumb/core/limits.hpp>
 #include <plumb/core/paper.hpp>
-#include <plumb/core/residual_fit.hpp>
 #include <plumb/io/csv.hpp>
 #include <plumb/io/stand_file.hpp>
 #include <plumb/io/table_file.hpp>
@@ -40,16 +39,11 @@ struct CalibrateOptions {
   bool json = false;
 };
 
-// The table of the stand file, checked for every interpolator, with its
-// source's digest, the residual-error model, the limits when asked and the
-// default method of every method's cross-validation (`cmp`).
-struct Calibrated {
-  CalibrationTable table;
-  MethodComparison cmp;
-};
-
-Calibrated calibrated_table(const CalibrateOptions& o) {
-  const Extrapolation below = parse_extrapolation(o.extrapolate);
+// The calibration of the stand file (plumb/core/calibration.hpp), with the
+// stand file's digest.
+Calibration calibrated_table(const CalibrateOptions& o) {
+  CalibrationOptions c;
+  c.below = parse_extrapolation(o.extrapolate);
   const AxisMap axes = AxisMap::parse(o.axes);
   const std::string bytes = read_whole(o.input, SIZE_MAX, max_line_bytes);
   std::istringstream in(bytes);
@@ -71,13 +65,15 @@ Calibrated calibrated_table(const CalibrateOptions& o) {
   check_interpolable(table, o.input);
   table.source_sha256 = sha256_hex(bytes);
   table.model = fit_residual_model(table);  // the residual-error model (docs/model.md); empty when undetermined
+  const auto positions = read_stand_positions(in, o.input, o.average, axes);
+  c.table.reference_inc_deg = o.reference_inc_deg;
+  c.table.average = o.average;
+  c.table.sensor_id = o.sensor_id;
   if (!o.sigma.empty())
-    table.limits =
-        noise_limits(table, parse_triple("--sigma", o.sigma), parse_triple("--mu", o.mu), *o.inc_accuracy_deg);
-  // Every method's leave-out cross-validation, and the default it gives (plumb/core/cross_validation.hpp).
-  MethodComparison cmp = compare_methods(table, below);
-  table.default_method = cmp.default_method;
-  return {std::move(table), std::move(cmp)};
+    c.limits = CalibrationNoise{parse_triple("--sigma", o.sigma), parse_triple("--mu", o.mu), *o.inc_accuracy_deg};
+  Calibration out = calibrate(positions, c, o.input);
+  out.table.source_sha256 = sha256_hex(bytes);
+  return out;
 }
 
 void print_json(const CalibrateOptions& o, const CalibrationTable& table, const MethodComparison& cmp) {
@@ -137,13 +133,13 @@ void run_calibrate(const CalibrateOptions& o, OutputScope& outputs) {
     throw UsageError("--sigma and --inc-accuracy go together: both are needed to store the method's limits");
   // The table is JSON: its strings are UTF-8 (a control character is escaped there).
   if (!is_valid_utf8(o.sensor_id)) throw UsageError("--sensor-id: not valid UTF-8 text");
-  const Calibrated c = calibrated_table(o);
+  const Calibration c = calibrated_table(o);
   write_table_file(o.output, c.table, outputs);
   if (o.output == "-") return;  // the table is all that standard output carries
   if (o.json)
-    print_json(o, c.table, c.cmp);
+    print_json(o, c.table, c.comparison);
   else
-    print_text(o, c.table, c.cmp);
+    print_text(o, c.table, c.comparison);
 }
 }  // namespace
 

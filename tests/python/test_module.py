@@ -306,3 +306,76 @@ def test_the_kernel_releases_the_gil(demo):
     inside = [x for x in ticks if start + 0.25 * (end - start) < x < end - 0.25 * (end - start)]
     assert end - start > 0.05, "too short a call to tell"
     assert len(inside) > 100, f"{len(inside)} ticks of the other thread in the middle half of the call"
+
+
+def without_source(doc):
+    """A table document less what names or digests its source."""
+    for key in ("source_file", "source_sha256", "content_sha256"):
+        doc["made"].pop(key)
+    return doc
+
+
+@pytest.mark.parametrize("limits", [False, True])
+def test_calibrate_equals_the_command_line(demo, tmp_path, limits):
+    options = ["--sigma", "1e-3,1.2e-3,0.9e-3", "--inc-accuracy", "0.15"] if limits else []
+    run_plumb("calibrate", demo / "stand.csv", "-o", tmp_path / "t.json", "--sensor-id", "S1", *options)
+    want = json.loads((tmp_path / "t.json").read_text())
+    kwargs = dict(sigma=(1e-3, 1.2e-3, 0.9e-3), inc_accuracy_deg=0.15) if limits else {}
+    table = plumb.calibrate(**plumb.load_stand(str(demo / "stand.csv")), sensor_id="S1", **kwargs)
+    got = json.loads(table.to_json())
+    assert ("limits" in got) == limits
+    assert without_source(got) == without_source(want)
+    assert table.file == "positions"
+
+
+def test_calibrate_refuses_with_plumbs_message(demo):
+    stand = plumb.load_stand(str(demo / "stand.csv"))
+    keep = stand["tilt"] == stand["tilt"].max()  # the reference tilt alone
+    with pytest.raises(ValueError, match=r"^positions: the stand file has 1 tilt\(s\)"):
+        plumb.calibrate(stand["tilt"][keep], stand["roll"][keep], stand["g"][keep])
+    stand["g"][3] = [0, 0, 9.81]
+    with pytest.raises(ValueError, match=r"^positions:4: station 'T0R03': the reading is exactly vertical"):
+        plumb.calibrate(**stand)
+    with pytest.raises(ValueError, match="sigma and inc_accuracy_deg go together"):
+        plumb.calibrate(**plumb.load_stand(str(demo / "stand.csv")), sigma=(1e-3, 1e-3, 1e-3))
+
+
+@pytest.mark.parametrize("options", [[], ["--method", "spline,model"], ["--noise", "noise.json"],
+                                     ["--sigma", "2e-4,2e-4,2e-4", "--mag-sigma", "1e-4,1e-4,1e-4"]])
+def test_evaluate_equals_the_command_line(demo, options):
+    options = [str(demo / o) if o == "noise.json" else o for o in options]
+    want = json.loads(run_plumb("evaluate", demo / "table.json", demo / "check.csv", "--json", *options).stdout)
+    kwargs = {}
+    if "--method" in options:
+        kwargs["methods"] = options[1].split(",")
+    if "--noise" in options:
+        kwargs["noise"] = plumb.load_noise(options[1])
+    if "--sigma" in options:
+        kwargs["sigma"], kwargs["mag_sigma"] = (2e-4,) * 3, (1e-4,) * 3
+    got = plumb.evaluate(plumb.load_table(str(demo / "table.json")), **plumb.load_check(str(demo / "check.csv")),
+                         **kwargs)
+    assert got.pop("check") == "positions" and want.pop("check") == str(demo / "check.csv")
+    assert got == want
+
+
+def test_load_stand_and_check_read_the_files(demo):
+    header, rows = read_csv(demo / "stand.csv")
+    stand = plumb.load_stand(str(demo / "stand.csv"))
+    col = {c: header.index(c) for c in ["station", "tilt", "roll", "gx", "gy", "gz"]}
+    first = [r for r in rows if r[col["station"]] == stand["station"][0]]
+    assert stand["samples"][0] == len(first)
+    mean = np.mean([[float(r[col[c]]) for c in ("gx", "gy", "gz")] for r in first], axis=0)
+    np.testing.assert_allclose(stand["g"][0], mean, rtol=1e-12)
+    assert stand["tilt"][0] == int(first[0][col["tilt"]]) and stand["roll"][0] == int(first[0][col["roll"]])
+    check = plumb.load_check(str(demo / "check.csv"))
+    header, rows = read_csv(demo / "check.csv")
+    stations = list(dict.fromkeys(r[header.index("station")] for r in rows))
+    assert check["station"] == stations
+    assert len(check["g"]) == len(stations) and check["b"].shape == (len(stations), 3)
+    assert check["row_step_s"] == pytest.approx(0.016)
+    assert check["g_clean"].shape == check["g"].shape  # a simulated check file has them
+    bad = demo / "stand_without_roll.csv"
+    bad.write_text("station,tilt,gx,gy,gz\nA,0,0.1,0.2,9.8\n")
+    with pytest.raises(ValueError) as e:
+        plumb.load_stand(str(bad))
+    assert str(e.value) == cli_error("calibrate", bad, "-o", demo / "never.json")
