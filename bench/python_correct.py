@@ -135,20 +135,22 @@ def main():
         f"{frames:,} frames (the input of `bench/run_speed.sh`: md and six triad columns, "
         f"{os.path.getsize(six) / 1e6:.1f} MB of CSV); the command reads the CSV and writes one, the module takes "
         f"the same numbers as two (N, 3) float64 arrays and returns a dict of arrays; {runs} rounds, medians. "
-        "\"x command\" = the command's median wall time over the module's.",
+        "\"x command\" = the command's median time over the module's (wall; CPU, the steadier figure on a shared "
+        "machine). The module's time includes building the table's corrector, as each call does.",
         "",
-        "| what | command `--threads 1`, wall s (CPU s) | module, wall s (CPU s) | module, frames/s | x command, wall |",
-        "|---|---|---|---|---|",
+        "| what | command `--threads 1`, wall s (CPU s) | module, wall s (CPU s) | module, frames/s (wall) | "
+        "x command, wall | x command, CPU |",
+        "|---|---|---|---|---|---|",
     ]
     for m in methods + ["angles"]:
         what = f"`correct --method {m}` / `plumb.correct(method='{m}')`" if m != "angles" else \
             "`angles` / `plumb.angles`"
         cw, cc, pw, pc = med(("cli", m), 0), med(("cli", m), 1), med(("py", m), 0), med(("py", m), 1)
         lines.append(f"| {what} | {cw:.3f} ({cc:.3f}) | {pw:.3f} ({pc:.3f}) | {frames / pw / 1e6:.2f} M | "
-                     f"{cw / pw:.1f}x |")
-    worst = min(med(("cli", m), 0) / med(("py", m), 0) for m in methods)
+                     f"{cw / pw:.1f}x | {cc / pc:.1f}x |")
+    worst = min(min(med(("cli", m), k) / med(("py", m), k) for m in methods) for k in (0, 1))
     lines += ["", f"Target: plumb.correct at least as fast as the command on one thread: the least ratio over the "
-              f"methods is {worst:.1f}x - {'met' if worst >= 1 else 'NOT met'}. The command's time includes reading "
+              f"methods, wall or CPU, is {worst:.1f}x - {'met' if worst >= 1 else 'NOT met'}. The command's time includes reading "
               "and writing the CSV, the module's does not; reading the same CSV into arrays with np.loadtxt is "
               "several seconds on its own."]
     section = "\n".join(lines)

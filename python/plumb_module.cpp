@@ -91,14 +91,16 @@ struct Triads {
   py::ssize_t row_stride = 0, col_stride = 0;  // bytes
 
   double at(std::size_t i, std::size_t k) const {
-    return *reinterpret_cast<const double*>(data + static_cast<py::ssize_t>(i) * row_stride +
-                                            static_cast<py::ssize_t>(k) * col_stride);
+    double v;  // (memcpy: a view of a packed structured array need not be aligned)
+    std::memcpy(&v, data + static_cast<py::ssize_t>(i) * row_stride + static_cast<py::ssize_t>(k) * col_stride,
+                sizeof v);
+    return v;
   }
 };
 
 Triads triads_of(const py::object& obj, const char* name) {
   Triads t;
-  if (py::isinstance<py::array_t<double>>(obj) && py::array(obj).dtype().is(py::dtype::of<double>()))
+  if (py::isinstance<py::array_t<double>>(obj))  // an array of native float64
     t.array = py::reinterpret_borrow<py::array_t<double>>(obj);
   else
     t.array = py::array_t<double, py::array::forcecast>::ensure(obj);

@@ -11,6 +11,7 @@ import json
 import math
 import os
 import subprocess
+import sys
 import threading
 import time
 import tracemalloc
@@ -379,3 +380,17 @@ def test_load_stand_and_check_read_the_files(demo):
     with pytest.raises(ValueError) as e:
         plumb.load_stand(str(bad))
     assert str(e.value) == cli_error("calibrate", bad, "-o", demo / "never.json")
+
+
+def test_the_example_corrects_a_log(demo, tmp_path):
+    example = os.path.join(os.path.dirname(__file__), "..", "..", "examples", "python", "correct_log.py")
+    p = subprocess.run([sys.executable, example, str(demo / "table.json"), str(demo / "check.csv"),
+                        str(tmp_path / "plot.png")], capture_output=True, text=True, env=os.environ)
+    assert p.returncode == 0, p.stderr
+    _, rows = read_csv(demo / "check.csv")
+    assert f"{len(rows)} rows corrected" in p.stdout
+    try:
+        import matplotlib  # noqa: F401
+        assert (tmp_path / "plot.png").stat().st_size > 0
+    except ImportError:
+        assert "matplotlib is not installed" in p.stdout and not (tmp_path / "plot.png").exists()
