@@ -17,9 +17,12 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include <plumb/core/base_calibration.hpp>
+#include <plumb/core/base_fit.hpp>
 #include <plumb/core/calibration.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/correction_flags.hpp>
@@ -32,16 +35,19 @@
 #include <plumb/core/toolface_conventions.hpp>
 #include <plumb/core/uncertainty.hpp>
 #include <plumb/core/version.hpp>
+#include <plumb/io/base_file.hpp>
 #include <plumb/io/check_file.hpp>
 #include <plumb/io/evaluation_file.hpp>
 #include <plumb/io/log_columns.hpp>
 #include <plumb/io/noise_file.hpp>
+#include <plumb/io/shots_file.hpp>
 #include <plumb/io/stand_file.hpp>
 #include <plumb/io/table_file.hpp>
 
 #include "core/triad_overflow.hpp"
 #include "io/frame_compute.hpp"
 #include "io/input_file.hpp"
+#include "io/output_file.hpp"
 
 namespace py = pybind11;
 
@@ -125,6 +131,7 @@ Triads triads_of(const py::object& obj, const char* name) {
 
 // What one call of angles() or correct() computes.
 struct Run {
+  const BaseCalibration* base = nullptr;  ///< applied to the readings first
   const Corrector* corrector = nullptr;
   std::optional<ReadingNoise> noise;
   double tf_switch_deg = default_tf_switch_deg;
@@ -141,22 +148,32 @@ std::string triad_text(const Triads& t, std::size_t i) {
   return fmt::format("({}, {}, {})", t.at(i, 0), t.at(i, 1), t.at(i, 2));
 }
 
-// The first row of block rows [0, n) whose reading the command line would
-// refuse (not a number, zero length, a magnitude beyond double's range).
-std::optional<BadRow> refused_row(const Triads& g, const Triads* b, std::size_t first, const TriadBlock& in,
-                                  const AnglesBlock& out) {
+// The first row of the block (rows first, first + 1, ...) whose raw reading
+// the command line refuses as it reads it: not a finite number, or a
+// gravity reading of zero length.
+std::optional<BadRow> refused_input(const Triads& g, const Triads* b, std::size_t first, const TriadBlock& in) {
   for (std::size_t j = 0; j < in.size(); ++j) {
     const std::size_t i = first + j;
     if (!std::isfinite(in.gx[j]) || !std::isfinite(in.gy[j]) || !std::isfinite(in.gz[j]))
       return BadRow{i, false, "gravity reading " + triad_text(g, i) + " is not finite"};
     if (in.gx[j] == 0 && in.gy[j] == 0 && in.gz[j] == 0)
       return BadRow{i, false, "gravity reading " + triad_text(g, i) + " has zero length: no direction"};
+    if (b && (!std::isfinite(in.bx[j]) || !std::isfinite(in.by[j]) || !std::isfinite(in.bz[j])))
+      return BadRow{i, true, "magnetometer reading " + triad_text(*b, i) + " is not finite"};
+  }
+  return std::nullopt;
+}
+
+// The first row the kernel could not take, as the log pipeline refuses it
+// after computing (FrameReader::check_magnitudes): a magnitude beyond
+// double's range. `in` holds the readings the kernel used.
+std::optional<BadRow> refused_result(const Triads& g, const Triads* b, std::size_t first, const TriadBlock& in,
+                                     const AnglesBlock& out) {
+  for (std::size_t j = 0; j < in.size(); ++j) {
+    const std::size_t i = first + j;
     if (std::isnan(out.inc_deg[j]))
       return BadRow{i, false, "gravity reading " + triad_text(g, i) + ": its magnitude overflows (more than 1.8e308)"};
-    if (!b) continue;
-    if (!std::isfinite(in.bx[j]) || !std::isfinite(in.by[j]) || !std::isfinite(in.bz[j]))
-      return BadRow{i, true, "magnetometer reading " + triad_text(*b, i) + " is not finite"};
-    if (std::isnan(out.b_total[j]) && detail::magnitude_overflows(in.bx[j], in.by[j], in.bz[j]))
+    if (b && std::isnan(out.b_total[j]) && detail::magnitude_overflows(in.bx[j], in.by[j], in.bz[j]))
       return BadRow{i, true,
                     "magnetometer reading " + triad_text(*b, i) + ": its magnitude overflows (more than 1.8e308)"};
   }
@@ -218,8 +235,10 @@ py::dict compute(const Run& run, const py::object& g_obj, const py::object& b_ob
           in.by.push_back(b->at(first + j, 1));
           in.bz.push_back(b->at(first + j, 2));
         }
-      compute_frames(run.corrector, noise, run.tf_switch_deg, in, out);
-      bad = refused_row(g, b ? &*b : nullptr, first, in, out);
+      bad = refused_input(g, b ? &*b : nullptr, first, in);
+      if (bad) break;
+      compute_frames(run.base, run.corrector, noise, run.tf_switch_deg, in, out);
+      bad = refused_result(g, b ? &*b : nullptr, first, in, out);
       for (auto& [field, to] : columns) std::copy((out.*field).begin(), (out.*field).end(), to + first);
       std::copy(out.flags.begin(), out.flags.end(), flags + first);
     }
@@ -273,10 +292,114 @@ struct Noise {
   std::string file;
 };
 
+py::array_t<double> triad_array(const std::vector<Vec3<double>>& v) {
+  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    m(i, 0) = v[i].x;
+    m(i, 1) = v[i].y;
+    m(i, 2) = v[i].z;
+  }
+  return a;
+}
+
+// The names errors give the positions and the shots handed over as arrays:
+// "positions:K" is the K-th (from 1, as a file's line).
+constexpr const char* positions_name = "positions";
+constexpr const char* shots_name = "shots";
+
+// A base calibration (BASE.json, plumb base), read or fitted here; `fit`
+// when fitted here (what save_base writes).
+struct Base {
+  BaseCalibration calibration;
+  BaseFileInfo info;
+  std::string file;  ///< the file read, "" when fitted here
+  std::optional<BaseFitResult> fit;
+};
+
+void warn(const std::string& text) {
+  if (PyErr_WarnEx(PyExc_UserWarning, text.c_str(), 1) != 0) throw py::error_already_set();
+}
+
+Base load_base(const std::string& path) {
+  require_readable(path);
+  BaseFile f = read_base_file(path);
+  return {f.calibration, std::move(f.info), path, std::nullopt};
+}
+
+// A shots file (read_base_shots) as base()'s arguments.
+py::dict load_shots(const std::string& path, const std::string& axes) {
+  require_readable(path);
+  const std::string bytes = read_whole(path, SIZE_MAX, max_line_bytes);
+  const std::vector<BaseShot> shots = read_base_shots(bytes, path, AxisMap::parse(axes), std::nullopt);
+  std::vector<Vec3<double>> g, b;
+  std::vector<std::string> group, name;
+  for (const BaseShot& s : shots) {
+    g.push_back(s.gravity);
+    b.push_back(s.magnetic);
+    group.push_back(s.group);
+    name.push_back(s.name);
+  }
+  py::dict d;
+  d["g"] = triad_array(g);
+  d["b"] = triad_array(b);
+  d["group"] = group;
+  d["name"] = name;
+  d["axes"] = AxisMap::parse(axes).to_string();
+  return d;
+}
+
+Base fit_base_arrays(const py::object& g_obj, const py::object& b_obj,
+                     const std::optional<std::vector<std::string>>& group,
+                     const std::optional<std::vector<std::string>>& name, const std::string& model,
+                     double bad_shot_factor, const std::string& axes) {
+  const Triads g = triads_of(g_obj, "g");
+  const Triads b = triads_of(b_obj, "b");
+  if (b.rows != g.rows) throw py::value_error(fmt::format("b: {} rows, but g has {}", b.rows, g.rows));
+  for (const auto* labels : {&group, &name})
+    if (*labels && (*labels)->size() != g.rows)
+      throw py::value_error(fmt::format("{}: {} labels, but g has {} rows", labels == &group ? "group" : "name",
+                                        (*labels)->size(), g.rows));
+  BaseFitOptions options;
+  if (model != "auto") {
+    options.model = parse_base_model(model);
+    if (!options.model)
+      throw py::value_error(
+          fmt::format("model: '{}' is not one of auto, linear, quadratic-g, quadratic, cubic", model));
+  }
+  options.bad_shot_factor = bad_shot_factor;
+  options.source = shots_name;
+  std::vector<BaseShot> shots;
+  for (std::size_t i = 0; i < g.rows; ++i)
+    shots.push_back({{g.at(i, 0), g.at(i, 1), g.at(i, 2)},
+                     {b.at(i, 0), b.at(i, 1), b.at(i, 2)},
+                     group ? (*group)[i] : std::string(),
+                     name ? (*name)[i] : std::to_string(i + 1),
+                     i + 1});
+  Base out;
+  out.info.source = shots_name;
+  out.info.axes = AxisMap::parse(axes).to_string();
+  {
+    py::gil_scoped_release release;
+    out.fit = fit_base(shots, options);
+  }
+  out.calibration = out.fit->calibration;
+  for (const std::string& w : out.fit->warnings) warn(w);
+  return out;
+}
+
+std::string base_json(const Base& base) {
+  if (!base.fit)
+    throw py::value_error(fmt::format("{}: a base read from a file has no fit to write: copy the file", base.file));
+  std::ostringstream text;
+  write_base_json(text, *base.fit, base.info);
+  return text.str();
+}
+
 Table load_table(const std::string& path, bool accept_edited) {
   require_readable(path);
   TableFile f = read_table_file(path, TableReadOptions{accept_edited});
-  if (!f.warning.empty() && PyErr_WarnEx(PyExc_UserWarning, f.warning.c_str(), 1) != 0) throw py::error_already_set();
+  if (!f.warning.empty()) warn(f.warning);
   return {std::move(f.table), path};
 }
 
@@ -289,11 +412,12 @@ py::dict correct(const Table& table, const py::object& g, const py::object& b, c
                  const std::string& below, const std::optional<double>& max_inc_deg, double tf_switch_deg,
                  const std::optional<Noise>& noise, const std::optional<std::size_t>& row_samples,
                  const std::optional<std::array<double, 3>>& sigma,
-                 const std::optional<std::array<double, 3>>& mag_sigma) {
+                 const std::optional<std::array<double, 3>>& mag_sigma, const std::optional<Base>& base) {
   const CorrectorOptions options{method ? parse_method(*method) : recorded_default_method(table.table),
                                  parse_extrapolation(below), max_inc_deg};
   const Corrector corrector(table.table, options, table.file);
   Run run;
+  run.base = base ? &base->calibration : nullptr;
   run.corrector = &corrector;
   run.tf_switch_deg = tf_switch_deg;
   run.noise =
@@ -329,10 +453,6 @@ std::vector<std::string> stations_of(const std::optional<std::vector<std::string
   for (std::size_t i = 0; i < rows; ++i) out.push_back(station ? (*station)[i] : std::to_string(i));
   return out;
 }
-
-// The name errors give the positions handed over as arrays: "positions:K"
-// is the K-th (from 1, as a file's line).
-constexpr const char* positions_name = "positions";
 
 Table calibrate_arrays(const py::object& tilt_obj, const py::object& roll_obj, const py::object& g_obj,
                        const std::optional<std::vector<std::string>>& station, const py::object& samples_obj,
@@ -444,17 +564,6 @@ py::object evaluate_arrays(const Table& table, const py::object& g_obj, const py
   return py::module_::import("json").attr("loads")(json);
 }
 
-py::array_t<double> triad_array(const std::vector<Vec3<double>>& v) {
-  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}});
-  auto m = a.mutable_unchecked<2>();
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    m(i, 0) = v[i].x;
-    m(i, 1) = v[i].y;
-    m(i, 2) = v[i].z;
-  }
-  return a;
-}
-
 // A stand file's positions (read_stand_positions) as calibrate()'s arguments.
 py::dict load_stand(const std::string& path, std::size_t average) {
   require_readable(path);
@@ -518,8 +627,9 @@ py::dict load_check(const std::string& path) {
   return d;
 }
 
-py::dict angles(const py::object& g, const py::object& b, double tf_switch_deg) {
+py::dict angles(const py::object& g, const py::object& b, double tf_switch_deg, const std::optional<Base>& base) {
   Run run;
+  run.base = base ? &base->calibration : nullptr;
   run.tf_switch_deg = tf_switch_deg;
   return compute(run, g, b);
 }
@@ -627,13 +737,85 @@ PYBIND11_MODULE(plumb, m) {
       py::arg("noise"), py::arg("path"),
       "Writes the noise record to path, whole or not at all. OSError when it cannot.");
 
+  py::class_<Base>(m, "Base",
+                   "A base calibration of both triads (plumb base's BASE.json; docs/formats.md), read by "
+                   "load_base or fitted by base().")
+      .def_property_readonly(
+          "file", [](const Base& b) { return b.file; }, "the file it was read from ('' when fitted here)")
+      .def_property_readonly(
+          "model", [](const Base& b) { return std::string(base_model_name(b.calibration.model)); },
+          "linear, quadratic-g, quadratic or cubic")
+      .def_property_readonly(
+          "axes", [](const Base& b) { return b.info.axes; },
+          "the axis mapping the shots were read with (the arrays given to angles/correct must be in that frame)")
+      .def_property_readonly(
+          "dip_deg", [](const Base& b) { return rad_to_deg(b.calibration.dip_rad); },
+          "magnetic dip of the calibration site, deg")
+      .def_property_readonly(
+          "g_magnitude", [](const Base& b) { return b.calibration.accelerometer.magnitude; },
+          "the fitted |G|, the shots' unit")
+      .def_property_readonly(
+          "b_magnitude", [](const Base& b) { return b.calibration.magnetometer.magnitude; },
+          "the fitted |B|, the shots' unit")
+      .def_property_readonly(
+          "delta",
+          [](const Base& b) -> std::optional<double> { return b.fit ? std::optional(b.fit->delta) : std::nullopt; },
+          "PocketTopo's delta (100 x rms unit-vector residual of both triads); None for a base read from a file")
+      .def_property_readonly(
+          "held_out_direction_deg", [](const Base& b) { return b.fit ? b.fit->held_out_direction_deg : std::nullopt; },
+          "leave-one-group-out direction error of the tool axis, deg (None with fewer than two groups or for a "
+          "base read from a file)")
+      .def_property_readonly(
+          "bad_shots",
+          [](const Base& b) {
+            std::vector<std::string> v;
+            if (b.fit)
+              for (const ShotResidual& r : b.fit->shots)
+                if (r.bad) v.push_back(r.name);
+            return v;
+          },
+          "the names of the shots the fit calls bad (outliers)")
+      .def("to_json", &base_json, "BASE.json's text, as plumb base writes it (a fitted base only)")
+      .def("__repr__", [](const Base& b) {
+        return fmt::format("<plumb.Base '{}': model {}>", b.file, base_model_name(b.calibration.model));
+      });
+  m.def("load_base", &load_base, py::arg("path"),
+        "Reads a base calibration (BASE.json, plumb base -o). ValueError with plumb's message for a bad file, "
+        "OSError for one that cannot be read.");
+  m.def("load_shots", &load_shots, py::arg("path"), py::kw_only(), py::arg("axes") = "",
+        "Reads a shots file (CSV or LAS: shot, group, gx..gz, bx..bz or mx..mz; docs/formats.md) as plumb base "
+        "reads it, the columns mapped by axes (plumb's --axes text, e.g. 'gx=gy,gy=gz,gz=gx,bx=my,by=mz,bz=mx'; "
+        "'' none): a dict of base()'s arguments, g, b ((N, 3), the file's units), group, name (labels), axes "
+        "(the mapping as recorded).");
+  m.def("base", &fit_base_arrays, py::arg("g"), py::arg("b"), py::kw_only(), py::arg("group") = py::none(),
+        py::arg("name") = py::none(), py::arg("model") = "auto", py::arg("bad_shot_factor") = 3.0, py::arg("axes") = "",
+        "The base calibration of both triads from calibration shots, as plumb base fits it.\n\n"
+        "g, b: (N, 3) raw readings of each shot, tool frame, any units; group: (N,) labels, shots with the same "
+        "non-empty group share one tool-axis direction ('' a free shot); name: (N,) labels for messages "
+        "(default '1', '2', ...); model: auto (chosen by leave-one-group-out cross-validation), linear, "
+        "quadratic-g, quadratic or cubic; bad_shot_factor: a shot is bad beyond this many times the others' rms "
+        "residual; axes: the mapping the arrays were read with, recorded in BASE.json.\n\n"
+        "Returns a Base (save_base writes it); what the data cannot determine is a UserWarning. ValueError with "
+        "plumb's message when nothing can be determined, naming shots:K, the K-th shot counted from 1.");
+  m.def(
+      "save_base",
+      [](const Base& b, const std::string& path) {
+        const std::string text = base_json(b);
+        writing([&] {
+          AtomicOutput out(path);
+          out.stream() << text;
+          out.commit();
+        });
+      },
+      py::arg("base"), py::arg("path"), "Writes a fitted base to path, whole or not at all. OSError when it cannot.");
+
   m.def("angles", &angles, py::arg("g"), py::arg("b") = py::none(), py::kw_only(),
-        py::arg("tf_switch_deg") = default_tf_switch_deg,
+        py::arg("tf_switch_deg") = default_tf_switch_deg, py::arg("base") = py::none(),
         "The angles of every reading, as plumb angles computes them.\n\n"
         "g: (N, 3) accelerometer readings, b: (N, 3) magnetometer readings or None; tool frame, any units. "
         "float64 arrays are read in place (no copy, any strides); others are converted once. "
         "tf_switch_deg: tf_ref_deg is the magnetic toolface below this inclination, the gravity toolface at and "
-        "above it, deg.\n\n"
+        "above it, deg. base: a Base, applied to every reading first (as --base).\n\n"
         "Returns a dict of (N,) arrays keyed by the columns plumb angles writes: inc_deg, tf_deg, azi_deg "
         "(deg), gtotal (g's unit), btotal (b's unit), dip_deg, gtf_deg, mtf_deg, tf_ref_deg (deg), float64 with "
         "NaN where the command line writes an empty field; flags, uint32 bits (flag_names). "
@@ -642,13 +824,15 @@ PYBIND11_MODULE(plumb, m) {
         py::arg("method") = py::none(), py::arg("below") = "inverse_sine", py::arg("max_inc_deg") = py::none(),
         py::arg("tf_switch_deg") = default_tf_switch_deg, py::arg("noise") = py::none(),
         py::arg("row_samples") = py::none(), py::arg("sigma") = py::none(), py::arg("mag_sigma") = py::none(),
+        py::arg("base") = py::none(),
         "Every reading corrected by the table, as plumb correct computes it.\n\n"
         "table: a Table (load_table); g, b as for angles(). method: spline, triangulation, linear or model "
         "(None: the table's recorded default). below: the rule under the lowest row, inverse_sine, linear_log "
         "or hold. max_inc_deg: pass every angle through above this inclination, deg (None: the table's "
         "reference row and the stand's reach). tf_switch_deg as for angles(). With noise (a Noise, each row a "
         "frame of row_samples raw samples, default the record's N) or sigma (accelerometer sd SX, SY, SZ of a "
-        "row, normalised; mag_sigma the magnetometer's) the corrected angles' standard uncertainties too.\n\n"
+        "row, normalised; mag_sigma the magnetometer's) the corrected angles' standard uncertainties too. base: a "
+        "Base, applied to every reading first (as --base).\n\n"
         "Returns the angles() columns, then inc_corr_deg, tf_corr_deg, azi_corr_deg, gtf_corr_deg, "
         "mtf_corr_deg, tf_ref_corr_deg (deg), flags, and with the noise inc_corr_sd_deg, tf_corr_sd_deg, "
         "azi_corr_sd_deg (deg): (N,) arrays, NaN where the command line writes an empty field.");

@@ -394,3 +394,44 @@ def test_the_example_corrects_a_log(demo, tmp_path):
         assert (tmp_path / "plot.png").stat().st_size > 0
     except ImportError:
         assert "matplotlib is not installed" in p.stdout and not (tmp_path / "plot.png").exists()
+
+
+DISTOX = os.path.join(os.path.dirname(__file__), "..", "data", "real", "distox", "sexytopo_set1.csv")
+DISTOX_AXES = "gx=gy,gy=gz,gz=gx,bx=my,by=mz,bz=mx"
+
+
+def test_base_equals_the_command_line(tmp_path):
+    run_plumb("base", DISTOX, "-o", tmp_path / "base.json", "--axes", DISTOX_AXES, "--model", "linear")
+    want = json.loads((tmp_path / "base.json").read_text())
+    shots = plumb.load_shots(DISTOX, axes=DISTOX_AXES)
+    fitted = plumb.base(**shots, model="linear")
+    got = json.loads(fitted.to_json())
+    for doc in (want, got):  # all but what names the source: the file and its digest, the shots' lines in it
+        doc.pop("source"), doc.pop("source_sha256")
+        for shot in doc["quality"]["shots"]:
+            shot.pop("line")
+    assert got == want
+    plumb.save_base(fitted, str(tmp_path / "mine.json"))
+    loaded = plumb.load_base(str(tmp_path / "mine.json"))
+    assert loaded.model == "linear" and loaded.axes == shots["axes"] and loaded.dip_deg == fitted.dip_deg
+    with pytest.raises(ValueError, match="has no fit to write"):
+        loaded.to_json()
+    with pytest.raises(ValueError, match=r"^model: 'bogus' is not one of"):
+        plumb.base(**shots, model="bogus")
+    with pytest.raises(ValueError, match=r"^shots: "):
+        plumb.base(shots["g"][:5], shots["b"][:5])
+
+
+def test_angles_and_correct_with_a_base_equal_the_command_line(demo, tmp_path):
+    run_plumb("base", DISTOX, "-o", tmp_path / "base.json", "--axes", DISTOX_AXES)
+    base = plumb.load_base(str(tmp_path / "base.json"))
+    shots = plumb.load_shots(DISTOX, axes=DISTOX_AXES)  # the shots as a log, in the base's frame
+    raw = tmp_path / "raw.csv"
+    raw.write_text(open(DISTOX).read())
+    added, cli = cli_columns(None, raw, "--base", tmp_path / "base.json", "--axes", DISTOX_AXES, command="angles")
+    assert_same_columns(plumb.angles(shots["g"], shots["b"], base=base), added, cli, "ok")
+    table = plumb.load_table(str(demo / "table.json"))
+    added, cli = cli_columns(demo / "table.json", raw, "--base", tmp_path / "base.json", "--axes", DISTOX_AXES)
+    assert_same_columns(plumb.correct(table, shots["g"], shots["b"], base=base), added, cli, "")
+    assert not np.array_equal(plumb.angles(shots["g"], shots["b"])["inc_deg"],
+                              plumb.angles(shots["g"], shots["b"], base=base)["inc_deg"])
