@@ -342,6 +342,7 @@ if(PLUMB_BUILD_PYTHON)
     ENVIRONMENT "PYTHONPATH=${PLUMB_PYTHON_MODULE_DIR};PLUMB_EXE=$<TARGET_FILE:plumb_cli>")
   plumb_test(test_python_module test_python_module.cpp SUITES PythonModule)
   target_link_libraries(test_python_module PRIVATE pybind11::embed)
-  target_compile_definitions(test_python_module PRIVATE PLUMB_PYTHON_MODULE_DIR="${PLUMB_PYTHON_MODULE_DIR}")
+  target_compile_definitions(test_python_module PRIVATE PLUMB_PYTHON_MODULE_DIR="${PLUMB_PYTHON_MODULE_DIR}"
+                                                       PLUMB_REAL_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/real")
   add_dependencies(test_python_module plumb_python)
 endif()

@@ -3,7 +3,8 @@
 // the library's own values bit for bit, every column, with the flags; the
 // table, the readings and the expected values are made here with the
 // library's calls (Corrector::correct_block, toolface_conventions_block,
-// corrected_uncertainty_block), not through the module's code.
+// corrected_uncertainty_block, apply_base_block), not through the module's
+// code.
 #include <gtest/gtest.h>
 #include <pybind11/embed.h>
 #include <pybind11/numpy.h>
@@ -11,17 +12,23 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <plumb/core/angles.hpp>
+#include <plumb/core/axes.hpp>
+#include <plumb/core/base_calibration.hpp>
+#include <plumb/core/base_fit.hpp>
 #include <plumb/core/calibration_table.hpp>
 #include <plumb/core/correction.hpp>
 #include <plumb/core/residual_fit.hpp>
 #include <plumb/core/toolface_conventions.hpp>
 #include <plumb/core/uncertainty.hpp>
+#include <plumb/io/base_file.hpp>
 #include <plumb/io/log_columns.hpp>
+#include <plumb/io/shots_file.hpp>
 #include <plumb/io/table_file.hpp>
 #include <plumb/sim/sensor.hpp>
 #include <plumb/sim/simulate.hpp>
@@ -155,6 +162,44 @@ TEST_F(PythonModule, CorrectIsTheLibrarysCorrectionBitForBit) {
                                                    py::arg("mag_sigma") = std::vector<double>{1e-4, 1e-4, 2e-4});
     expect_same(with_sd, want, ColumnSelection{false, true, true, false});
   }
+}
+
+TEST_F(PythonModule, TheBaseCalibrationIsTheLibrarysBitForBit) {
+  // A real DistoX's shots (tests/data/real/distox), the base fitted to them and written as BASE.json.
+  const std::string shots_file = std::string(PLUMB_REAL_DATA_DIR) + "/distox/sexytopo_set1.csv";
+  const AxisMap axes = AxisMap::parse("gx=gy,gy=gz,gz=gx,bx=my,by=mz,bz=mx");
+  const std::vector<BaseShot> shots = read_base_shots(plumb::test::read_file(shots_file), shots_file, axes, {});
+  const BaseFitResult fit = fit_base(shots, BaseFitOptions{});
+  {
+    std::ofstream out(dir_->file("base.json"));
+    write_base_json(out, fit, BaseFileInfo{shots_file, "", axes.to_string(), {}});
+  }
+  const BaseCalibration base = read_base_file(dir_->file("base.json")).calibration;
+  TriadBlock in;
+  for (const BaseShot& s : shots) {
+    for (auto [v, x] : {std::pair{&in.gx, s.gravity.x},
+                        {&in.gy, s.gravity.y},
+                        {&in.gz, s.gravity.z},
+                        {&in.bx, s.magnetic.x},
+                        {&in.by, s.magnetic.y},
+                        {&in.bz, s.magnetic.z}})
+      v->push_back(x);
+  }
+  py::module_& plumb = plumb_module();
+  const py::array_t<double> g = rows(in.gx, in.gy, in.gz), b = rows(in.bx, in.by, in.bz);
+  const py::object py_base = plumb.attr("load_base")(dir_->file("base.json"));
+  TriadBlock calibrated = in;
+  apply_base_block(base, calibrated);
+  const Corrector corrector(*table_, CorrectorOptions{}, path_);
+  AnglesBlock want;
+  corrector.correct_block(calibrated, want);
+  toolface_conventions_block(calibrated, default_tf_switch_deg, want);
+  expect_same(plumb.attr("correct")(plumb.attr("load_table")(path_), g, b, py::arg("method") = "spline",
+                                    py::arg("base") = py_base),
+              want, ColumnSelection{false, true, false, false});
+  station_angles_block(calibrated, want);
+  toolface_conventions_block(calibrated, default_tf_switch_deg, want);
+  expect_same(plumb.attr("angles")(g, b, py::arg("base") = py_base), want, ColumnSelection{});
 }
 
 TEST_F(PythonModule, AnglesAreTheLibrarysAnglesBitForBit) {
