@@ -45,6 +45,7 @@
 #include <plumb/io/table_file.hpp>
 
 #include "core/triad_overflow.hpp"
+#include "io/digest.hpp"
 #include "io/frame_compute.hpp"
 #include "io/input_file.hpp"
 #include "io/output_file.hpp"
@@ -313,7 +314,8 @@ constexpr const char* shots_name = "shots";
 struct Base {
   BaseCalibration calibration;
   BaseFileInfo info;
-  std::string file;  ///< the file read, "" when fitted here
+  std::string file;    ///< the file read, "" when fitted here
+  std::string sha256;  ///< of the file's bytes (read), of its text as save_base writes it (fitted)
   std::optional<BaseFitResult> fit;
 };
 
@@ -324,7 +326,7 @@ void warn(const std::string& text) {
 Base load_base(const std::string& path) {
   require_readable(path);
   BaseFile f = read_base_file(path);
-  return {f.calibration, std::move(f.info), path, std::nullopt};
+  return {f.calibration, std::move(f.info), path, f.sha256, std::nullopt};
 }
 
 // A shots file (read_base_shots) as base()'s arguments.
@@ -384,6 +386,9 @@ Base fit_base_arrays(const py::object& g_obj, const py::object& b_obj,
     out.fit = fit_base(shots, options);
   }
   out.calibration = out.fit->calibration;
+  std::ostringstream text;
+  write_base_json(text, *out.fit, out.info);
+  out.sha256 = sha256_hex(text.str());
   for (const std::string& w : out.fit->warnings) warn(w);
   return out;
 }
@@ -408,6 +413,22 @@ Noise load_noise(const std::string& path) {
   return {read_noise_file(path), path};
 }
 
+// The base calibration a run with `table` applies: the table's own (the
+// stand was calibrated on it; `given` must then be the same file), else
+// `given`; nullptr for none.
+const BaseCalibration* base_of(const Table* table, const std::optional<Base>& given) {
+  if (table && table->table.base) {
+    const TableBase& own = *table->table.base;
+    if (given && given->sha256 != own.sha256)
+      throw py::value_error(
+          fmt::format("base: {} was built on the base calibration {} (sha256 {}), not on this one "
+                      "(sha256 {}): give the same base or none (the table's is applied)",
+                      table->file, own.file, own.sha256, given->sha256));
+    return &own.calibration;
+  }
+  return given ? &given->calibration : nullptr;
+}
+
 py::dict correct(const Table& table, const py::object& g, const py::object& b, const std::optional<std::string>& method,
                  const std::string& below, const std::optional<double>& max_inc_deg, double tf_switch_deg,
                  const std::optional<Noise>& noise, const std::optional<std::size_t>& row_samples,
@@ -417,7 +438,7 @@ py::dict correct(const Table& table, const py::object& g, const py::object& b, c
                                  parse_extrapolation(below), max_inc_deg};
   const Corrector corrector(table.table, options, table.file);
   Run run;
-  run.base = base ? &base->calibration : nullptr;
+  run.base = base_of(&table, base);
   run.corrector = &corrector;
   run.tf_switch_deg = tf_switch_deg;
   run.noise =
@@ -458,7 +479,7 @@ Table calibrate_arrays(const py::object& tilt_obj, const py::object& roll_obj, c
                        const std::optional<std::vector<std::string>>& station, const py::object& samples_obj,
                        double reference_inc_deg, const std::string& sensor_id, const std::string& below,
                        const std::optional<std::array<double, 3>>& sigma, const std::array<double, 3>& mu,
-                       const std::optional<double>& inc_accuracy_deg) {
+                       const std::optional<double>& inc_accuracy_deg, const std::optional<Base>& base) {
   const Triads g = triads_of(g_obj, "g");
   const auto tilt = column_of<long long>(tilt_obj, "tilt", g.rows);
   const auto roll = column_of<long long>(roll_obj, "roll", g.rows);
@@ -479,6 +500,7 @@ Table calibrate_arrays(const py::object& tilt_obj, const py::object& roll_obj, c
   options.table.sensor_id = sensor_id;
   options.below = parse_extrapolation(below);
   if (sigma) options.limits = CalibrationNoise{vec3(*sigma), vec3(mu), *inc_accuracy_deg};
+  if (base) options.base = TableBase{base->file, base->sha256, base->info.axes, base->calibration};
   Calibration c;
   {
     py::gil_scoped_release release;
@@ -495,7 +517,7 @@ py::object evaluate_arrays(const Table& table, const py::object& g_obj, const py
                            const py::object& g_clean_obj, const py::object& b_clean_obj,
                            const std::optional<Noise>& noise, const std::optional<std::size_t>& row_samples,
                            const std::optional<std::array<double, 3>>& sigma,
-                           const std::optional<std::array<double, 3>>& mag_sigma) {
+                           const std::optional<std::array<double, 3>>& mag_sigma, const std::optional<Base>& base) {
   const Triads g = triads_of(g_obj, "g");
   const Triads b = triads_of(b_obj, "b");
   if (b.rows != g.rows) throw py::value_error(fmt::format("b: {} rows, but g has {}", b.rows, g.rows));
@@ -539,6 +561,7 @@ py::object evaluate_arrays(const Table& table, const py::object& g_obj, const py
     }
     checks.push_back(std::move(c));
   }
+  if (const BaseCalibration* applied = base_of(&table, base)) apply_base(*applied, checks);
   std::vector<InterpolationMethod> which;
   for (const std::string& name : methods ? *methods : std::vector<std::string>{}) which.push_back(parse_method(name));
   if (which.empty()) which.push_back(recorded_default_method(table.table));
@@ -629,7 +652,7 @@ py::dict load_check(const std::string& path) {
 
 py::dict angles(const py::object& g, const py::object& b, double tf_switch_deg, const std::optional<Base>& base) {
   Run run;
-  run.base = base ? &base->calibration : nullptr;
+  run.base = base_of(nullptr, base);
   run.tf_switch_deg = tf_switch_deg;
   return compute(run, g, b);
 }
@@ -831,8 +854,9 @@ PYBIND11_MODULE(plumb, m) {
         "or hold. max_inc_deg: pass every angle through above this inclination, deg (None: the table's "
         "reference row and the stand's reach). tf_switch_deg as for angles(). With noise (a Noise, each row a "
         "frame of row_samples raw samples, default the record's N) or sigma (accelerometer sd SX, SY, SZ of a "
-        "row, normalised; mag_sigma the magnetometer's) the corrected angles' standard uncertainties too. base: a "
-        "Base, applied to every reading first (as --base).\n\n"
+        "row, normalised; mag_sigma the magnetometer's) the corrected angles' standard uncertainties too. The "
+        "table's own base calibration (calibrate with base) is applied to every reading first, as plumb correct "
+        "applies it; else base, a Base, when given (as --base).\n\n"
         "Returns the angles() columns, then inc_corr_deg, tf_corr_deg, azi_corr_deg, gtf_corr_deg, "
         "mtf_corr_deg, tf_ref_corr_deg (deg), flags, and with the noise inc_corr_sd_deg, tf_corr_sd_deg, "
         "azi_corr_sd_deg (deg): (N,) arrays, NaN where the command line writes an empty field.");
@@ -854,6 +878,7 @@ PYBIND11_MODULE(plumb, m) {
         py::arg("reference_inc_deg") = paper::reference_inc_deg, py::arg("sensor_id") = "",
         py::arg("below") = "inverse_sine", py::arg("sigma") = py::none(),
         py::arg("mu") = std::array<double, 3>{0, 0, 0}, py::arg("inc_accuracy_deg") = py::none(),
+        py::arg("base") = py::none(),
         "The calibration table of stand positions, as plumb calibrate makes it from a stand file: the table of "
         "toolface errors (eq. 5), the residual-error model, the default method from every method's "
         "cross-validation and, with sigma and inc_accuracy_deg, the limits (eq. 7, 9).\n\n"
@@ -861,7 +886,9 @@ PYBIND11_MODULE(plumb, m) {
         "tool frame, any unit; station: (N,) labels (default '0', '1', ...); samples: (N,) rows averaged into "
         "each (default 1). reference_inc_deg: the reference row is the tilt nearest to it, deg. below: the rule "
         "under the lowest row for the cross-validation. sigma, mu: accelerometer noise sd and mean per axis, "
-        "normalised; inc_accuracy_deg: the permitted inclination error, deg.\n\n"
+        "normalised; inc_accuracy_deg: the permitted inclination error, deg. base: a Base, applied to the "
+        "positions first and recorded in the table (as calibrate --base): correct and evaluate then apply it "
+        "to every reading.\n\n"
         "Returns a Table (save_table writes it; it has no source digest: no stand file). ValueError with plumb's "
         "message for positions that make no table, naming positions:K, the K-th position counted from 1.");
   m.def("evaluate", &evaluate_arrays, py::arg("table"), py::arg("g"), py::arg("b"), py::arg("set_inc_deg"),
@@ -869,7 +896,7 @@ PYBIND11_MODULE(plumb, m) {
         py::arg("below") = "inverse_sine", py::arg("tilt") = py::none(), py::arg("station") = py::none(),
         py::arg("rows") = py::none(), py::arg("row_step_s") = py::none(), py::arg("g_clean") = py::none(),
         py::arg("b_clean") = py::none(), py::arg("noise") = py::none(), py::arg("row_samples") = py::none(),
-        py::arg("sigma") = py::none(), py::arg("mag_sigma") = py::none(),
+        py::arg("sigma") = py::none(), py::arg("mag_sigma") = py::none(), py::arg("base") = py::none(),
         "Raw against corrected errors on check positions with known settings, as plumb evaluate --json.\n\n"
         "g, b: (N, 3) mean readings of each position; set_inc_deg, set_tf_deg, set_azi_deg: (N,) its set "
         "inclination, toolface and azimuth, deg; methods: the methods to compare (the first is the main one; "
@@ -878,7 +905,8 @@ PYBIND11_MODULE(plumb, m) {
         "(None: unknown); g_clean, b_clean: (N, 3) noise-free readings (a simulated check file's), for the "
         "noise limit of the clean readings. noise (with row_samples: raw samples per position, default the record's N) "
         "or sigma (with "
-        "mag_sigma): the noise model's noise limit and the uncertainties' coverage.\n\n"
+        "mag_sigma): the noise model's noise limit and the uncertainties' coverage. The table's base calibration "
+        "(calibrate with base) is applied to every reading first, else base (a Base) when given.\n\n"
         "Returns the document of plumb evaluate --json as a dict (docs/formats.md, \"evaluate --json\"): per "
         "inclination band the mean and max |error| of each angle in deg, raw and corrected, with the noise "
         "limit.");

@@ -39,33 +39,20 @@ struct CalibrateOptions {
   bool json = false;
 };
 
-// The calibration of the stand file (plumb/core/calibration.hpp), with the
-// stand file's digest.
+// The calibration of the stand file (plumb/core/calibration.hpp), with
+// --base the base calibration applied to its positions first and recorded,
+// and the stand file's digest.
 Calibration calibrated_table(const CalibrateOptions& o) {
   CalibrationOptions c;
   c.below = parse_extrapolation(o.extrapolate);
   const AxisMap axes = AxisMap::parse(o.axes);
   const std::string bytes = read_whole(o.input, SIZE_MAX, max_line_bytes);
   std::istringstream in(bytes);
-  auto positions = read_stand_positions(in, o.input, o.average, axes);
-  std::optional<TableBase> base;
+  const auto positions = read_stand_positions(in, o.input, o.average, axes);
   if (!o.base.empty()) {
     const BaseFile file = load_base(o.base, axes);
-    base = TableBase{file.file, file.sha256, file.info.axes, file.calibration};
-    apply_base(base->calibration, positions);
+    c.base = TableBase{file.file, file.sha256, file.info.axes, file.calibration};
   }
-  TableOptions t;
-  t.reference_inc_deg = o.reference_inc_deg;
-  t.average = o.average;
-  t.sensor_id = o.sensor_id;
-  CalibrationTable table = build_table(positions, t, o.input);
-  table.base = base;
-  // A table every command can use: the interpolators correct, evaluate and
-  // export build (a triangle folded by the stand's toolfaces, ...).
-  check_interpolable(table, o.input);
-  table.source_sha256 = sha256_hex(bytes);
-  table.model = fit_residual_model(table);  // the residual-error model (docs/model.md); empty when undetermined
-  const auto positions = read_stand_positions(in, o.input, o.average, axes);
   c.table.reference_inc_deg = o.reference_inc_deg;
   c.table.average = o.average;
   c.table.sensor_id = o.sensor_id;

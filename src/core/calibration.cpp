@@ -7,7 +7,13 @@ namespace plumb {
 
 Calibration calibrate(const std::vector<StandPosition>& positions, const CalibrationOptions& options,
                       const std::string& file) {
-  CalibrationTable table = build_table(positions, options.table, file);
+  std::vector<StandPosition> calibrated;
+  if (options.base) {
+    calibrated = positions;
+    apply_base(options.base->calibration, calibrated);
+  }
+  CalibrationTable table = build_table(options.base ? calibrated : positions, options.table, file);
+  table.base = options.base;
   // A table every command can use: the interpolators correct, evaluate and
   // export build (a triangle folded by the stand's toolfaces, ...).
   check_interpolable(table, file);

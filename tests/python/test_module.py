@@ -435,3 +435,29 @@ def test_angles_and_correct_with_a_base_equal_the_command_line(demo, tmp_path):
     assert_same_columns(plumb.correct(table, shots["g"], shots["b"], base=base), added, cli, "")
     assert not np.array_equal(plumb.angles(shots["g"], shots["b"])["inc_deg"],
                               plumb.angles(shots["g"], shots["b"], base=base)["inc_deg"])
+
+
+def test_a_table_built_on_a_base_equals_the_command_line(demo, tmp_path):
+    """calibrate(base=) as plumb calibrate --base; correct and evaluate apply the table's base untold."""
+    for args in (["simulate", "tumble", "--seed", "1", "-o", tmp_path / "shots.csv"],
+                 ["base", tmp_path / "shots.csv", "-o", tmp_path / "base.json"],
+                 ["calibrate", demo / "stand.csv", "--base", tmp_path / "base.json", "-o", tmp_path / "t.json"]):
+        run_plumb(*args)
+    base = plumb.load_base(str(tmp_path / "base.json"))
+    table = plumb.calibrate(**plumb.load_stand(str(demo / "stand.csv")), base=base)
+    want = json.loads((tmp_path / "t.json").read_text())
+    assert "base" in want
+    assert without_source(json.loads(table.to_json())) == without_source(want)
+    table = plumb.load_table(str(tmp_path / "t.json"))
+    g, b = triads(demo / "check.csv")
+    added, cli = cli_columns(tmp_path / "t.json", demo / "check.csv")
+    assert_same_columns(plumb.correct(table, g, b), added, cli, "")
+    assert_same_columns(plumb.correct(table, g, b, base=base), added, cli, "")  # the same base: allowed
+    run_plumb("simulate", "tumble", "--seed", "2", "-o", tmp_path / "other.csv")
+    run_plumb("base", tmp_path / "other.csv", "-o", tmp_path / "other.json")
+    with pytest.raises(ValueError, match="was built on the base calibration"):
+        plumb.correct(table, g, b, base=plumb.load_base(str(tmp_path / "other.json")))
+    want = json.loads(run_plumb("evaluate", tmp_path / "t.json", demo / "check.csv", "--json").stdout)
+    got = plumb.evaluate(table, **plumb.load_check(str(demo / "check.csv")))
+    got.pop("check"), want.pop("check")
+    assert got == want

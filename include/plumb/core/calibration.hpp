@@ -28,6 +28,10 @@ struct CalibrationOptions {
   /// The rule below the lowest row for the cross-validation.
   Extrapolation below = Extrapolation::inverse_sine;
   std::optional<CalibrationNoise> limits;  ///< none: the table has no limits
+  /// The base calibration of the tool (docs/base.md): applied to the
+  /// positions first (apply_base) and recorded in the table, whose users
+  /// apply it to every reading; none: the positions as given.
+  std::optional<TableBase> base;
 };
 
 struct Calibration {
@@ -35,7 +39,7 @@ struct Calibration {
   MethodComparison comparison;
 };
 
-/// The calibration of `positions`: build_table, check_interpolable,
+/// The calibration of `positions` (with options.base, base-calibrated first): build_table, check_interpolable,
 /// fit_residual_model, noise_limits (with options.limits) and
 /// compare_methods. DataError naming `file` for a set of positions that
 /// makes no table every method can use; ParameterError for bad options.
