@@ -110,7 +110,8 @@ add_custom_command(OUTPUT ${fw_table_dir}/plumb_table.h ${fw_table_dir}/plumb_mo
   COMMAND plumb_cli simulate stand --seed 11 -o ${fw_table_dir}/stand.csv
   COMMAND plumb_cli calibrate ${fw_table_dir}/stand.csv -o ${fw_table_dir}/table.json
     --sensor-id "fw \"test\" */ 1??=" --sigma 1.274e-4,1.223e-4,1.211e-4 --inc-accuracy 0.15
-  COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header -o ${fw_table_dir}/plumb_table.h
+  COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header --grid-method spline
+    -o ${fw_table_dir}/plumb_table.h
   COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header --grid-method model --prefix plumb_model
     -o ${fw_table_dir}/plumb_model.h
   COMMAND plumb_cli simulate stand --sensor ${PROJECT_SOURCE_DIR}/examples/sensors/outside_model.json --seed 3

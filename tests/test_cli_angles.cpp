@@ -244,6 +244,36 @@ TEST(CliAngles, AverageAutoTakesManyRowsNearVertical) {
   EXPECT_NE(r.out.find("# --average auto: 100 raw rows per frame"), std::string::npos);
 }
 
+// --average auto on rows that are frames already (their t 1.6 s apart, a
+// hundred raw sample periods of 0.016 s): averaged again, with a warning that
+// says so; raw rows (0.016 s apart) get none.
+TEST(CliAngles, AverageAutoWarnsOfAnInputInFramesAlready) {
+  TempDir dir;
+  auto log = [](double step) {
+    std::string csv = "t,gx,gy,gz\n";
+    for (int i = 0; i < 301; ++i) csv += fmt::format("{},{},0,{}\n", i * step, std::sin(deg_to_rad(0.5)), std::cos(deg_to_rad(0.5)));
+    return csv;
+  };
+  const std::string frames = dir.write("frames.csv", log(1.6));
+  const auto r = run_plumb({"angles", frames, "--average", "auto", "-o", "-"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(parse(r.out).rows.size(), 4u);  // 100, 100, 100, 1
+  EXPECT_NE(r.err.find("plumb: warning: " + frames +
+                       ": --average auto: the rows are 1.6 s apart (column t), 100 times the raw sample period of "
+                       "0.016 s the rule averages: the input looks averaged into frames already, and was averaged "
+                       "again (100 rows per frame, 4 frames written); give --average 1 to keep its rows\n"),
+            std::string::npos)
+      << r.err;
+  const auto raw = run_plumb({"angles", dir.write("raw.csv", log(0.016)), "--average", "auto", "-o", "-"});
+  ASSERT_EQ(raw.exit_code, 0) << raw.err;
+  EXPECT_EQ(raw.err.find("plumb: warning:"), std::string::npos) << raw.err;
+  // --average 1 keeps the rows, without a warning.
+  const auto kept = run_plumb({"angles", frames, "--average", "1", "-o", "-"});
+  ASSERT_EQ(kept.exit_code, 0) << kept.err;
+  EXPECT_EQ(parse(kept.out).rows.size(), 301u);
+  EXPECT_EQ(kept.err.find("plumb: warning:"), std::string::npos) << kept.err;
+}
+
 // Standard input is told LAS from CSV by its first line of text: a
 // byte-order mark on a blank or comment line before it is no text (a file of
 // the same bytes is LAS too).

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -211,10 +212,14 @@ TEST(CliQcFlags, AnglesFlagsTheSameRowsOnBothPaths) {
   ASSERT_EQ(las.exit_code, 0) << las.err;
   EXPECT_EQ(las_flags(las.out), expected);
   EXPECT_NE(las.out.find("1024 dip_off: the magnetic dip outside the tolerance"), std::string::npos);
-  // Without expectations: no QC note, no QC flag.
+  // Without expectations: no QC flag, and the header says so once.
   const auto plain = run_plumb({"angles", in, "-o", "-"});
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  EXPECT_EQ(plain.out.find("# QC"), std::string::npos);
+  EXPECT_EQ(plain.out.find("# QC:"), std::string::npos);
+  const std::string not_applied = "# QC not applied (no expected field given: --g-total, --b-total, --dip)\n";
+  const auto once = plain.out.find(not_applied);
+  EXPECT_NE(once, std::string::npos) << plain.out.substr(0, 300);
+  EXPECT_EQ(plain.out.find(not_applied, once + 1), std::string::npos);
   EXPECT_EQ(flag_bits(plain.out), std::vector<unsigned>(expected.size(), 0u));
   // A tolerance out of range is a usage error naming its flag.
   const auto bad = run_plumb(args({"angles", in, "-o", "-", "--dip-tol", "0"}));
@@ -257,7 +262,8 @@ TEST(CliQcFlags, CorrectHoldsGravityToTheTablesStand) {
   // Without --g-total nothing is expected: the readings' unit is free (a log in g, a stand in m/s^2).
   const auto plain = run_plumb({"correct", table, in, "-o", "-"});
   ASSERT_EQ(plain.exit_code, 0) << plain.err;
-  EXPECT_EQ(plain.out.find("# QC"), std::string::npos);
+  EXPECT_EQ(plain.out.find("# QC:"), std::string::npos);
+  EXPECT_NE(plain.out.find("# QC not applied (no expected field given"), std::string::npos);
   for (unsigned f : flag_bits(plain.out)) EXPECT_EQ(f & kG_off, 0u);
   // `stand` needs a table, and a table that records the stand's |G|.
   const auto angles = run_plumb({"angles", in, "-o", "-", "--g-total", "stand"});
@@ -270,6 +276,85 @@ TEST(CliQcFlags, CorrectHoldsGravityToTheTablesStand) {
   EXPECT_EQ(older.exit_code, 1);
   EXPECT_NE(older.err.find("plumb: error: " + old_table + ": the table records no stand |G|"), std::string::npos)
       << older.err;
+}
+
+// The summary line on stderr ("plumb: note: IN: N rows: ..."): the counts
+// the forward model's perturbations give, on the CSV block path, the frame
+// path (CSV in, LAS out) and the LAS block path (LAS in and out).
+TEST(CliQcFlags, TheSummaryLineCountsTheFlaggedRows) {
+  TempDir dir;
+  std::vector<unsigned> expected;
+  const std::string in = dir.write("in.csv", forward_csv(&expected));
+  const auto flagged = static_cast<std::size_t>(std::count_if(expected.begin(), expected.end(), [](unsigned f) { return f != 0; }));
+  ASSERT_EQ(expected.size(), 200u);
+  ASSERT_EQ(flagged, 140u);  // 7 of the 10 cases, 20 orientations each
+  const std::vector<std::string> qc{"--g-total", fmt::format("{}", kG), "--b-total", fmt::format("{}", kB), "--dip",
+                                    fmt::format("{}", kDip)};
+  auto args = [&](std::vector<std::string> a) {
+    a.insert(a.end(), qc.begin(), qc.end());
+    return a;
+  };
+  const std::string line = fmt::format(
+      "plumb: note: {{}}: 200 rows: 0 without a toolface (vertical), 0 without an azimuth (no magnetometer), {} "
+      "flagged by QC\n",
+      flagged);
+  const auto blocks = run_plumb(args({"angles", in, "-o", "-", "--threads", "2"}));
+  ASSERT_EQ(blocks.exit_code, 0) << blocks.err;
+  EXPECT_NE(blocks.err.find(fmt::format(fmt::runtime(line), in)), std::string::npos) << blocks.err;
+  const std::string las = dir.file("out.las");
+  const auto frames = run_plumb(args({"angles", in, "-o", las}));
+  ASSERT_EQ(frames.exit_code, 0) << frames.err;
+  EXPECT_NE(frames.err.find(fmt::format(fmt::runtime(line), in)), std::string::npos) << frames.err;
+  const auto las_blocks = run_plumb(args({"angles", las, "-o", "-", "--suffix", "_2", "--threads", "2"}));
+  ASSERT_EQ(las_blocks.exit_code, 0) << las_blocks.err;
+  EXPECT_NE(las_blocks.err.find(fmt::format(fmt::runtime(line), las)), std::string::npos) << las_blocks.err;
+  // Without expectations the line says QC was not applied.
+  const auto plain = run_plumb({"angles", in, "-o", "-"});
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_NE(plain.err.find(": 200 rows: 0 without a toolface (vertical), 0 without an azimuth (no magnetometer), "
+                           "QC not applied (no expected field given)\n"),
+            std::string::npos)
+      << plain.err;
+}
+
+// correct's summary: each count is the number of rows whose flags column
+// holds that word.
+TEST(CliQcFlags, CorrectsSummaryLineCountsItsFlagsColumn) {
+  TempDir dir;
+  const std::string stand = dir.file("stand.csv"), table = dir.file("table.json"), survey = dir.file("survey.csv");
+  ASSERT_EQ(run_plumb({"simulate", "stand", "-o", stand}).exit_code, 0);
+  ASSERT_EQ(run_plumb({"calibrate", stand, "-o", table, "--sigma", "1.274e-4,1.223e-4,1.211e-4", "--inc-accuracy",
+                       "0.15"})
+                .exit_code,
+            0);
+  // Inclinations from the dead zone to far above the stand.
+  std::string text = "gx,gy,gz,bx,by,bz\n";
+  for (const double inc : {0.05, 0.1, 0.3, 1.0, 2.0, 3.0, 5.0, 10.0, 30.0, 60.0})
+    for (const double tf : {10.0, 130.0, 250.0}) {
+      const auto g = test::gravity_reading({inc, tf, 10.0}, kG * (inc == 2.0 ? 1.02 : 1.0));
+      const auto m = test::magnetic_reading({inc, tf, 10.0}, kDip, kB);
+      text += fmt::format("{},{},{},{},{},{}\n", g.x(), g.y(), g.z(), m.x(), m.y(), m.z());
+    }
+  const std::string in = dir.write("in.csv", text);
+  const auto r = run_plumb({"correct", table, in, "-o", "-", "--g-total", fmt::format("{}", kG)});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::vector<unsigned> bits = flag_bits(r.out);
+  ASSERT_EQ(bits.size(), 30u);
+  const auto with = [&](CorrectionFlag f) {
+    return std::count_if(bits.begin(), bits.end(), [&](unsigned b) { return (b & unsigned(f)) != 0; });
+  };
+  const std::string line =
+      fmt::format("plumb: note: {}: 30 rows: {} corrected, {} extrapolated below the lowest row, {} passed through, {} "
+                  "in the dead zone, {} beyond the stand, {} flagged by QC\n",
+                  in, with(CorrectionFlag::corrected), with(CorrectionFlag::extrapolated),
+                  with(CorrectionFlag::passed_through), with(CorrectionFlag::dead_zone),
+                  with(CorrectionFlag::beyond_stand), with(CorrectionFlag::gtotal_off));
+  EXPECT_NE(r.err.find(line), std::string::npos) << r.err << "\nexpected: " << line;
+  // Every kind is there: the counts are not all zero by accident.
+  EXPECT_EQ(with(CorrectionFlag::gtotal_off), 3);
+  EXPECT_GT(with(CorrectionFlag::corrected), 0);
+  EXPECT_GT(with(CorrectionFlag::dead_zone), 0);
+  EXPECT_GT(with(CorrectionFlag::beyond_stand), 0);
 }
 
 }  // namespace

@@ -325,5 +325,64 @@ TEST_F(TableIntegrity, TheStandFileIsCheckedAgainstTheTable) {
   EXPECT_FALSE(std::filesystem::exists(dir_->file("never.html")));
 }
 
+// evaluate on the table's own stand file: the errors are of the calibration
+// data itself; a warning says so (the file's SHA-256 is made.source_sha256).
+TEST_F(TableIntegrity, EvaluateOnTheTablesOwnStandFileWarns) {
+  const auto own = run_plumb({"evaluate", table_, stand_});
+  ASSERT_EQ(own.exit_code, 0) << own.err;
+  EXPECT_NE(own.err.find("plumb: warning: " + stand_ +
+                         ": this is the stand file the table was made from (its SHA-256 is the table's "
+                         "made.source_sha256)"),
+            std::string::npos)
+      << own.err;
+  const std::string check = dir_->file("check.csv");
+  ASSERT_EQ(run_plumb({"simulate", "check", "-o", check}).exit_code, 0);
+  const auto other = run_plumb({"evaluate", table_, check});
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_EQ(other.err.find("plumb: warning:"), std::string::npos) << other.err;
+}
+
+// export without --grid-method exports the table's recorded default method,
+// as correct, evaluate and report use it; a default the firmware lacks is
+// refused, naming it. --format defaults to c-header, its only format.
+TEST_F(TableIntegrity, ExportFollowsTheRecordedDefaultMethod) {
+  const std::string recorded = doc()["default_method"]["method"];
+  const std::string grid = recorded == "model" ? "model" : "spline";
+  const auto by_default = run_plumb({"export", table_, "-o", "-"});
+  ASSERT_EQ(by_default.exit_code, 0) << by_default.err;
+  const auto given = run_plumb({"export", table_, "--format", "c-header", "--grid-method", grid, "-o", "-"});
+  ASSERT_EQ(given.exit_code, 0) << given.err;
+  // The same header but for the line that says where the method came from.
+  const auto without_method_line = [](std::string h) {
+    const auto at = h.find(" * the table's recorded default method");
+    const auto given_at = h.find(" * plumb_table_grid by --grid-method");
+    const auto from = at != std::string::npos ? at : given_at;
+    if (from == std::string::npos) return h;
+    return h.erase(from, h.find('\n', from) + 1 - from);
+  };
+  EXPECT_NE(by_default.out.find(" * the table's recorded default method, " + recorded + ": plumb_table_"),
+            std::string::npos)
+      << by_default.out.substr(0, 1200);
+  EXPECT_NE(given.out.find(" * plumb_table_grid by --grid-method " + grid +
+                           "; the table's recorded default method is " + recorded),
+            std::string::npos);
+  EXPECT_EQ(without_method_line(by_default.out), without_method_line(given.out));
+  // A table whose recorded default is linear (edited, its digest dropped: read with a warning).
+  nlohmann::json linear = doc();
+  linear["made"].erase("content_sha256");
+  linear["default_method"]["method"] = "linear";
+  const std::string path = dir_->write("linear.json", linear.dump(2));
+  const auto refused = run_plumb({"export", path, "-o", dir_->file("never.h")});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_NE(refused.err.find("plumb: error: " + path +
+                             ": the table's recorded default method is linear, which the firmware corrector does "
+                             "not have: give --grid-method spline or model"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(dir_->file("never.h")));
+  const auto spline = run_plumb({"export", path, "--grid-method", "spline", "-o", "-"});
+  EXPECT_EQ(spline.exit_code, 0) << spline.err;
+}
+
 }  // namespace
 }  // namespace plumb

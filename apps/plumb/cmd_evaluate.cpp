@@ -7,8 +7,10 @@
 // docs/method.md, "7. Validation").
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include <plumb/core/cross_validation.hpp>
 #include <plumb/core/error.hpp>
@@ -22,6 +24,7 @@
 #include "cli_options.hpp"
 #include "commands.hpp"
 #include "core/text_escape.hpp"
+#include "io/digest.hpp"
 #include "io/input_file.hpp"
 #include "io/output_file.hpp"
 
@@ -143,8 +146,16 @@ void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
   eval_options.below = parse_extrapolation(o.extrapolate);
   eval_options.table_file = o.table;
   const std::optional<CheckNoiseModel> noise = noise_model_of(o);
-  Input in(o.input);
-  auto checks = read_check_positions(in.stream(), in.name(), axes);
+  // The check file read whole: its SHA-256 against the stand file's the table was made from.
+  const std::string bytes = read_whole(o.input, SIZE_MAX, max_line_bytes);
+  const std::string& check_name = o.input;
+  std::istringstream check_text(bytes);
+  auto checks = read_check_positions(check_text, check_name, axes);
+  if (sha256_hex(bytes) == table.source_sha256)
+    std::cerr << fmt::format(
+        "plumb: warning: {}: this is the stand file the table was made from (its SHA-256 is the table's "
+        "made.source_sha256): the errors below are of the calibration data itself, not an independent check\n",
+        one_line(check_name));
   {  // the table's base calibration, else --base: applied to every check reading first
     const std::optional<BaseFile> given =
         o.base.empty() ? std::nullopt : std::optional<BaseFile>(load_base(o.base, axes));
@@ -155,14 +166,14 @@ void run_evaluate(const EvaluateOptions& o, OutputScope& outputs) {
       apply_base(given->calibration, checks);
     }
   }
-  eval_options.check_file = in.name();
+  eval_options.check_file = check_name;
   eval_options.noise = noise;
   const Evaluation ev = evaluate_methods(table, methods, checks, eval_options).evaluation;
   if (noise && noise->record && !o.noise.row_samples && !checks.empty() && !checks.front().row_step_s)
     std::cerr << fmt::format(
         "plumb: note: {} has no t column: each check row is taken as a frame of the noise record's N = {} raw "
         "samples for the model's noise limit (--row-samples to say otherwise)\n",
-        one_line(in.name()), noise->record->average);
+        one_line(check_name), noise->record->average);
   if (!o.positions.empty()) {
     AtomicOutput out(o.positions, outputs);
     write_check_results(out.stream(), ev.positions, table.accepted_edit);

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include <fmt/format.h>
+
 namespace plumb {
 
 const std::array<CorrectionFlagInfo, 12> correction_flags{{
@@ -46,6 +48,46 @@ std::optional<unsigned> parse_correction_flag_words(std::string_view words) {
     if (end == words.size()) return flags;
     start = end + 1;
   }
+}
+
+namespace {
+constexpr unsigned qc_bits =
+    unsigned(CorrectionFlag::gtotal_off) | unsigned(CorrectionFlag::btotal_off) | unsigned(CorrectionFlag::dip_off);
+}  // namespace
+
+void FlagCounts::add(unsigned flags) noexcept {
+  ++rows;
+  for (std::size_t k = 0; k < n_flags; ++k) set[k] += (flags & unsigned(correction_flags[k].flag)) ? 1u : 0u;
+  qc_flagged += (flags & qc_bits) ? 1u : 0u;
+}
+
+FlagCounts& FlagCounts::operator+=(const FlagCounts& other) noexcept {
+  rows += other.rows;
+  for (std::size_t k = 0; k < n_flags; ++k) set[k] += other.set[k];
+  qc_flagged += other.qc_flagged;
+  return *this;
+}
+
+std::size_t FlagCounts::count(CorrectionFlag flag) const noexcept {
+  for (std::size_t k = 0; k < n_flags; ++k)
+    if (correction_flags[k].flag == flag) return set[k];
+  return 0;  // unreachable: every flag has its entry
+}
+
+std::string flag_summary(const FlagCounts& c, bool corrected, bool qc) {
+  std::string out = fmt::format("{} rows", c.rows);
+  if (corrected)
+    out += fmt::format(": {} corrected, {} extrapolated below the lowest row, {} passed through, {} in the dead zone, "
+                       "{} beyond the stand",
+                       c.count(CorrectionFlag::corrected), c.count(CorrectionFlag::extrapolated),
+                       c.count(CorrectionFlag::passed_through), c.count(CorrectionFlag::dead_zone),
+                       c.count(CorrectionFlag::beyond_stand));
+  else
+    out += fmt::format(": {} without a toolface (vertical), {} without an azimuth (no magnetometer)",
+                       c.count(CorrectionFlag::vertical), c.count(CorrectionFlag::no_magnetic));
+  out += qc ? fmt::format(", {} flagged by QC", c.qc_flagged) : std::string(", QC not applied (no expected field given)");
+  if (const std::size_t nulls = c.count(CorrectionFlag::null_input)) out += fmt::format(", {} with a NULL input", nulls);
+  return out;
 }
 
 }  // namespace plumb

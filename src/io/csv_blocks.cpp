@@ -41,6 +41,7 @@ struct alignas(64) Scratch {
   std::vector<std::string> owned;   // the fields of a line with quotes
   std::string line;                 // the output fields of a line that is not copied as it is
   std::vector<double> values;       // the number columns of a row
+  FlagCounts counts;                // the flags of the rows this worker wrote
 };
 
 class BlockJob {
@@ -64,10 +65,17 @@ class BlockJob {
       job_.frames->check_magnitudes(s.rows[i].line, s.triads, s.results, i);
     if (pending) std::rethrow_exception(pending);
     write_rows(block, s, out);
+    for (std::size_t i = 0; i < s.rows.size(); ++i) s.counts.add(s.results.flags[i]);
     rows_ += s.rows.size();
   }
 
   std::size_t rows() const noexcept { return rows_; }
+  // Every worker's flag counts.
+  FlagCounts counts() const noexcept {
+    FlagCounts all;
+    for (const Scratch& s : scratch_) all += s.counts;
+    return all;
+  }
 
  private:
   // The fields of `line` into s.fields, in one pass: split at the commas,
@@ -202,6 +210,7 @@ std::size_t correct_csv_blocks(std::istream& in, const CsvBlockJob& job, const B
     processor(block, worker, out);
   };
   process_blocks(in, job.reader->file(), job.reader->header_line() + 1, job.stream, process, write);
+  if (job.counts) *job.counts += processor.counts();
   return processor.rows();
 }
 

@@ -16,6 +16,7 @@
 
 #include <plumb/core/base_calibration.hpp>
 #include <plumb/core/correction.hpp>
+#include <plumb/core/correction_flags.hpp>
 #include <plumb/core/qc.hpp>
 #include <plumb/core/toolface_conventions.hpp>
 #include <plumb/core/uncertainty.hpp>
@@ -41,6 +42,8 @@ struct CsvBlockJob {
   /// tf_ref's switch inclination, deg (plumb/core/toolface_conventions.hpp).
   const BaseCalibration* base = nullptr;  ///< applied to every frame first (nullptr: none)
   double tf_switch_deg = default_tf_switch_deg;
+  /// When set: the rows' flags counted into it (the run's summary line).
+  FlagCounts* counts = nullptr;
 };
 
 /// Reads the data rows from `in` (the stream after the reader's header),

@@ -209,6 +209,7 @@ struct alignas(64) Scratch {
   std::vector<StepFrame> frames;
   TriadBlock triads[2];
   AnglesBlock results[2];
+  FlagCounts counts;  // the flags of the steps this worker wrote
 };
 
 // The words of the flags, which a LAS row does not write (its flags column
@@ -254,8 +255,16 @@ class StepProcessor {
         write_held(b, s, i, out, *head);
       else
         write_row(b, s, i, out);
+      s.counts.add(row_flags(s, i));
     }
     if (pending) std::rethrow_exception(pending);
+  }
+
+  // Every worker's flag counts.
+  FlagCounts counts() const noexcept {
+    FlagCounts all;
+    for (const Scratch& s : scratch_) all += s.counts;
+    return all;
   }
 
  private:
@@ -358,17 +367,23 @@ class StepProcessor {
     frames_.check_magnitudes(b.lines[i], t, s.results[f.block], j);
   }
 
+  // The flags of step i: null_input, and the kernel's when it computed the step.
+  static unsigned row_flags(const Scratch& s, std::size_t i) {
+    const StepFrame& f = s.frames[i];
+    const unsigned null_bit = f.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
+    return f.block == not_computed ? null_bit : null_bit | s.results[f.block].flags[f.index];
+  }
+
   void write_row(const StepBlock& b, const Scratch& s, std::size_t i, BlockText& out) const {
     const StepFrame& f = s.frames[i];
     text_.append_step(out, b.step(i), b.lines[i]);
     const std::size_t columns = text_.columns();
     char* p = out.room(columns * text_.computed_room(frame_value_room) + 1);
-    const unsigned null_bit = f.null_input ? unsigned(CorrectionFlag::null_input) : 0u;
+    const unsigned flags = row_flags(s, i);
     if (f.block == not_computed) {  // every value undefined
-      for (std::size_t k = 0; k < columns; ++k) p = text_.put_computed(p, k, null_bit, [](char* q) { return q; });
+      for (std::size_t k = 0; k < columns; ++k) p = text_.put_computed(p, k, flags, [](char* q) { return q; });
     } else {
       const AnglesBlock& r = s.results[f.block];
-      const unsigned flags = null_bit | r.flags[f.index];
       std::size_t k = 0;
       for_each_frame_text(r, f.index, job_.format, unused_flag_words(),
                           [&](auto&& put) { p = text_.put_computed(p, k++, flags, put); });
@@ -437,6 +452,7 @@ std::size_t correct_las_blocks(const LasBlockJob& job, const BlockWriter& write)
         source, job.stream.threads,
         [&processor](const StepBlock& b, unsigned worker, BlockText& o) { processor(b, worker, o, nullptr); }, write);
   count_streamed_las_rows(*job.writer, source.steps());
+  if (job.counts) *job.counts += processor.counts();
   return source.steps();
 }
 

@@ -22,6 +22,7 @@
 
 #include <plumb/core/base_calibration.hpp>
 #include <plumb/core/correction.hpp>
+#include <plumb/core/correction_flags.hpp>
 #include <plumb/core/qc.hpp>
 #include <plumb/core/toolface_conventions.hpp>
 #include <plumb/core/uncertainty.hpp>
@@ -66,6 +67,8 @@ struct LasBlockJob {
   /// tf_ref's switch inclination, deg (plumb/core/toolface_conventions.hpp).
   const BaseCalibration* base = nullptr;  ///< applied to every frame first (nullptr: none)
   double tf_switch_deg = default_tf_switch_deg;
+  /// When set: the depth steps' flags counted into it (the run's summary line).
+  FlagCounts* counts = nullptr;
 };
 
 /// Reads the depth steps of `job.rows` to the end, computes each as a frame

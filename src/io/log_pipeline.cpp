@@ -327,7 +327,10 @@ FrameQc resolve_qc(const LogJob& job, const LogInput& in, LogWriter& out) {
     g_from = fmt::format("the stand of {}", job.g_total_stand->table_file);
   }
   validate(qc);
-  if (!qc.any()) return qc;
+  if (!qc.any()) {
+    out.note("QC not applied (no expected field given: --g-total, --b-total, --dip)");
+    return qc;
+  }
   std::string text = "QC:";
   if (qc.g_total)
     text += fmt::format(" |G| {:.9g} +- {:g} % ({}), else gtotal_off;", *qc.g_total, 100 * qc.g_tol, g_from);
@@ -375,6 +378,70 @@ class MagnitudeCheck {
  private:
   std::vector<double> g_, b_;
   bool done_ = false;
+};
+
+// --average auto on a log already averaged into frames: the raw time step of
+// its rows (the column t, in seconds) from its first two frames of one
+// station, far above the raw sample period the rule is made for
+// (paper::sample_period_s), is warned of once the run is done.
+class AveragedInputCheck {
+ public:
+  /// Rows more than this many raw sample periods apart are frames already.
+  static constexpr double frames_at = 10.0;
+
+  void add(const Frame& frame, const RowSource& rows) {
+    if (done_) return;
+    if (!t_col_) {
+      t_col_ = rows.find("t");
+      if (!t_col_) return finish();
+      const auto& means = rows.mean_columns();
+      t_averaged_ = std::find(means.begin(), means.end(), *t_col_) != means.end();
+    }
+    const auto station = rows.find("station");
+    csv::Row row{frame.fields, frame.line};
+    if (rows.is_null(row, *t_col_)) return finish();
+    double t = 0;
+    try {
+      t = rows.number(row, *t_col_);
+    } catch (const DataError&) {  // a t that is no number (a LAS curve not averaged): no step known, not an error
+      return finish();
+    }
+    if (!have_first_) {
+      first_ = {t, frame.count, station ? frame.fields[*station] : std::string()};
+      have_first_ = true;
+      return;
+    }
+    if (station && frame.fields[*station] != first_.station) return finish();  // a new station: no step known
+    // Two frames' first rows are count_1 raw steps apart; their means (count_1 + count_2) / 2.
+    const double rows_apart = t_averaged_ ? 0.5 * double(first_.count + frame.count) : double(first_.count);
+    const double step = (t - first_.t) / rows_apart;
+    averaged_per_frame_ = first_.count;
+    if (std::isfinite(step) && step > frames_at * paper::sample_period_s) step_ = step;
+    finish();
+  }
+
+  /// The warning, when the rows were frames already; `frames` the frames written.
+  std::optional<std::string> warning(std::size_t frames) const {
+    if (!step_) return std::nullopt;
+    return fmt::format(
+        "--average auto: the rows are {:.4g} s apart (column t), {:.0f} times the raw sample period of {} s the rule "
+        "averages: the input looks averaged into frames already, and was averaged again ({} rows per frame, {} "
+        "frames written); give --average 1 to keep its rows",
+        *step_, *step_ / paper::sample_period_s, paper::sample_period_s, averaged_per_frame_, frames);
+  }
+
+ private:
+  void finish() { done_ = true; }
+  struct First {
+    double t = 0;
+    std::size_t count = 0;
+    std::string station;
+  };
+  bool done_ = false, have_first_ = false, t_averaged_ = false;
+  std::optional<std::size_t> t_col_;
+  First first_;
+  std::size_t averaged_per_frame_ = 0;
+  std::optional<double> step_;
 };
 
 // ------------------------------------------------------------------- the run
@@ -450,6 +517,7 @@ class LogRun {
     job.tf_switch_deg = job_.tf_switch_deg;
     job.base = job_.base ? &*job_.base : nullptr;
     job.qc = qc_.any() ? &qc_ : nullptr;
+    job.counts = &counts_;
     job.format = format_;
     job.words = &words_;
     job.stream.threads = log_threads(job_.threads);
@@ -476,6 +544,7 @@ class LogRun {
     job.base = job_.base ? &*job_.base : nullptr;
     job.format = format_;
     job.qc = qc_.any() ? &qc_ : nullptr;
+    job.counts = &counts_;
     job.stream.threads = log_threads(job_.threads);
     job.sample_frames = MagnitudeCheck::rows;
     job.before_rows = [this](const std::vector<double>& g, const std::vector<double>& b) {
@@ -555,6 +624,8 @@ class LogRun {
         magnitudes.add(results_.g_total[0], results_.b_total[0], in_, *writer_);
       }
       values.text.resize(n_computed_);  // a NULL gravity reading: nothing computed
+      counts_.add(values.flags);
+      if (!job_.average) averaged_input_.add(frame, *in_.rows);
       if (selection_.averaged) frame.fields.push_back(std::to_string(frame.count));
       if (selection_.smoothed) {
         const bool new_station = station_col && (n_frames == 0 || frame.fields[*station_col] != last_station);
@@ -594,6 +665,10 @@ class LogRun {
     if (const auto* las = in_.las())
       for (const std::string& w : las->warnings()) messages << "plumb: warning: " << one_line(w) << '\n';
     for (const std::string& m : in_.messages) messages << one_line(m) << '\n';  // a file name may hold a newline
+    if (const auto w = averaged_input_.warning(counts_.rows))
+      messages << "plumb: warning: " << one_line(in_.rows->file() + ": " + *w) << '\n';
+    messages << "plumb: note: " << one_line(in_.rows->file()) << ": "
+             << flag_summary(counts_, job_.corrector != nullptr, qc_.any()) << '\n';
   }
 
   // An output row waiting for its smoothed values.
@@ -621,6 +696,8 @@ class LogRun {
   std::size_t noise_rows_ = 0;
   std::deque<Pending> pending_;
   std::vector<std::optional<double>> smoothed_;
+  FlagCounts counts_;                    // the flags of the rows written
+  AveragedInputCheck averaged_input_;  // --average auto: whether the input is in frames already
 };
 
 }  // namespace

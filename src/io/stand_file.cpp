@@ -1,6 +1,9 @@
 // The stand file's reader; see plumb/io/stand_file.hpp.
 #include "plumb/io/stand_file.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <sstream>
 
 #include <plumb/io/csv.hpp>
@@ -18,6 +21,14 @@ std::vector<StandStation> read_stations(std::istream& in, const std::string& fil
   csv::Reader reader(in, file);
   auto means = read_station_means(reader, axes, false, average, {"tilt", "roll"}, keep_readings);
   const std::size_t c_tilt = reader.require("tilt"), c_roll = reader.require("roll");
+  // tilt and roll are the position's indices in the stand's sequences, not its angles.
+  const auto index = [&](const csv::Row& row, std::size_t col, const char* what) {
+    if (const auto v = csv::parse_number(row.fields[col]); v && *v != std::floor(*v))
+      reader.fail(row.line, fmt::format("column '{}': '{}' is not an integer: {} is the position's index in the "
+                                        "stand's {} sequence (0, 1, 2, ...), not its angle in degrees",
+                                        reader.header()[col], row.fields[col], reader.header()[col], what));
+    return reader.integer(row, col);
+  };
   std::vector<StandStation> stations;
   for (auto& m : means) {
     csv::Row first;  // the station's first row, for integer parsing with its line
@@ -26,7 +37,7 @@ std::vector<StandStation> read_stations(std::istream& in, const std::string& fil
     first.fields[c_tilt] = m.constants[0];
     first.fields[c_roll] = m.constants[1];
     stations.push_back(
-        {{m.station, reader.integer(first, c_tilt), reader.integer(first, c_roll), m.G, m.samples, m.line},
+        {{m.station, index(first, c_tilt, "tilt"), index(first, c_roll, "roll"), m.G, m.samples, m.line},
          std::move(m.readings),
          std::move(m.reading_lines)});
   }

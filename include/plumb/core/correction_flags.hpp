@@ -4,9 +4,12 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <tuple>
+#include <type_traits>
 
 namespace plumb {
 
@@ -40,5 +43,26 @@ std::string correction_flag_words(unsigned flags);
 /// The bits of words as correction_flag_words writes them ("" is none);
 /// empty for a word that is not a flag's, an empty word or a word given twice.
 std::optional<unsigned> parse_correction_flag_words(std::string_view words);
+
+/// How many rows (frames) of a run carry each flag: the run's summary line
+/// (plumb correct, plumb angles).
+struct FlagCounts {
+  static constexpr std::size_t n_flags = std::tuple_size_v<std::remove_cv_t<decltype(correction_flags)>>;
+  std::size_t rows = 0;                 ///< rows counted
+  std::array<std::size_t, n_flags> set{};  ///< per entry of correction_flags: rows with its bit
+  std::size_t qc_flagged = 0;           ///< rows with any QC bit (gtotal_off, btotal_off, dip_off)
+
+  /// Counts one row with `flags`.
+  void add(unsigned flags) noexcept;
+  FlagCounts& operator+=(const FlagCounts& other) noexcept;
+  /// Rows with `flag`.
+  std::size_t count(CorrectionFlag flag) const noexcept;
+};
+
+/// One line of what `counts` found: with a corrector (`corrected` true) the
+/// rows corrected, extrapolated, passed through, in the dead zone, beyond the
+/// stand; for the angles alone the rows without a toolface or an azimuth;
+/// then the rows QC flagged, or "QC not applied" when `qc` is false.
+std::string flag_summary(const FlagCounts& counts, bool corrected, bool qc);
 
 }  // namespace plumb
