@@ -165,6 +165,27 @@ TEST(CalibrationTableRefuses, StationThatMovesBetweenRows) {
   }
 }
 
+// A tilt written as the stand's angle in degrees: refused, saying the column
+// is the position's index; a roll likewise; an integer written 2.0 is 2.
+TEST(CalibrationTableRefuses, TiltInDegreesIsNamedAnIndex) {
+  const auto message = [](const std::string& text) {
+    std::istringstream in(text);
+    try {
+      (void)read_stand_positions(in, "stand.csv", 0);
+    } catch (const DataError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message("station,tilt,roll,gx,gy,gz\nA,0.25,0,0.01,0,1\n"),
+            "stand.csv:2: column 'tilt': '0.25' is not an integer: tilt is the position's index in the stand's tilt "
+            "sequence (0, 1, 2, ...), not its angle in degrees");
+  EXPECT_EQ(message("station,tilt,roll,gx,gy,gz\nA,0,30.5,0.01,0,1\n"),
+            "stand.csv:2: column 'roll': '30.5' is not an integer: roll is the position's index in the stand's roll "
+            "sequence (0, 1, 2, ...), not its angle in degrees");
+  EXPECT_EQ(message("station,tilt,roll,gx,gy,gz\nA,x,0,0.01,0,1\n"), "stand.csv:2: column 'tilt': 'x' is not an integer");
+}
+
 TEST(CalibrationTableJson, RoundTripsEveryField) {
   auto t = build_table(stand({3e-4, -2e-4, 0}), {paper::reference_inc_deg, 0, 3, "SN-42"}, "stand.csv");
   t.source_sha256 = std::string(64, 'a');

@@ -162,10 +162,24 @@ TEST_F(CliNoiseOnSimulatedRecord, NoiseJsonFeedsModelLikeTheSameSigmas) {
   auto b = std::vector<std::string>{"model", "--sigma", sigma};
   a.insert(a.end(), common.begin(), common.end());
   b.insert(b.end(), common.begin(), common.end());
-  const auto ra = run_plumb(a), rb = run_plumb(b);
+  // The record has a magnetometer: its sigmas are the model's --mag-sigma.
+  ASSERT_TRUE(json_->contains("magnetometer"));
+  const auto& mg = (*json_)["magnetometer"]["sigma"];
+  char mag_sigma[200];
+  std::snprintf(mag_sigma, sizeof mag_sigma, "%.17g,%.17g,%.17g", mg[0].get<double>(), mg[1].get<double>(),
+                mg[2].get<double>());
+  auto c = b;  // --sigma alone: a noise-free magnetometer
+  b.insert(b.end(), {"--mag-sigma", mag_sigma});
+  const auto ra = run_plumb(a), rb = run_plumb(b), rc = run_plumb(c);
   ASSERT_EQ(ra.exit_code, 0) << ra.err;
   ASSERT_EQ(rb.exit_code, 0) << rb.err;
+  ASSERT_EQ(rc.exit_code, 0) << rc.err;
   EXPECT_EQ(nlohmann::json::parse(ra.out)["rows"], nlohmann::json::parse(rb.out)["rows"]);
+  // The magnetometer's noise adds to the azimuth's (the same draws of the
+  // accelerometer's, seed 1): above the noise-free one's, the other angles the same.
+  const auto with_mag = nlohmann::json::parse(ra.out)["rows"][0], without = nlohmann::json::parse(rc.out)["rows"][0];
+  EXPECT_GT(with_mag["sigma_azi_deg"].get<double>(), without["sigma_azi_deg"].get<double>());
+  EXPECT_EQ(with_mag["sigma_tf_deg"], without["sigma_tf_deg"]);
 }
 
 TEST_F(CliNoiseOnSimulatedRecord, ABadNoiseFileIsADataErrorNamingTheFileAndTheField) {
