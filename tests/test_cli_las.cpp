@@ -572,6 +572,24 @@ TEST_F(CliLas, UnitsAreReadCaseInsensitively) {
   if (!out.curves.empty()) expect_correct_curves(out, 1e-9, g, 1.0);
 }
 
+// A curve in another unit than its triad's first (ACCX.G, read as g, among
+// m/s2 curves) is converted, and a warning names it: a G may be a slip.
+TEST_F(CliLas, ACurveInAnotherUnitThanItsTriadsIsWarnedOf) {
+  const double g = kStandardGravity;
+  CliResult r;
+  const auto out =
+      correct_las(in_units(*spec_, {{"m/s2", 1}, {"G", g}, {"m/s2", 1}, {"nT", 1}, {"nT", 1}, {"nT", 1}}), "slip", {}, &r);
+  if (!out.curves.empty()) expect_correct_curves(out, 1e-9, 1.0, 1.0);
+  EXPECT_NE(r.err.find("plumb: warning: " + dir_->file("slip.las") +
+                       ": curve ACCY is in 'G' (g) while ACCX is in 'm/s2' (m/s2): its values are converted to m/s2 "
+                       "(x 9.80665); check the units in ~C if the curves of one sensor should share one\n"),
+            std::string::npos)
+      << r.err;
+  CliResult same;
+  (void)correct_las(in_units(*spec_, {{"g", g}, {"g", g}, {"g", g}, {"nT", 1}, {"nT", 1}, {"nT", 1}}), "same", {}, &same);
+  EXPECT_EQ(same.err.find("plumb: warning:"), std::string::npos) << same.err;
+}
+
 TEST_F(CliLas, AnUnknownUnitIsAnErrorAtItsCurveLine) {
   LasSpec s = *spec_;
   curve(s, "ACCX")->unit = "V";

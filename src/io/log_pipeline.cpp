@@ -175,6 +175,7 @@ void open_las(const LogJob& job, LogInput& in) {
   in.rows = std::move(rows);
   const std::string& file = in.rows->file();
   in.messages.push_back("plumb: note: " + file + ": " + channel_note(in));
+  for (const std::string& c : in.units.converted) in.messages.push_back("plumb: warning: " + file + ": " + c);
   if (!in.units.gravity)
     in.messages.push_back("plumb: note: " + file +
                           ": the accelerometer curves have no unit: GTOT is written in their unknown unit, unchecked");

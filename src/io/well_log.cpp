@@ -239,7 +239,15 @@ LasRows::Units LasRows::set_triads(const AxisMap& axes) {
     (magnetic ? units.magnetic_text : units.gravity_text) = las().curves[*col[0]].unit;
     if (empty == 3) continue;
     (magnetic ? units.magnetic : units.gravity) = unit[0];
-    for (std::size_t i = 0; i < 3; ++i) factor_[*col[i]] = unit[i]->to_si / unit[0]->to_si;
+    for (std::size_t i = 0; i < 3; ++i) {
+      factor_[*col[i]] = unit[i]->to_si / unit[0]->to_si;
+      if (unit[i]->name != unit[0]->name)
+        units.converted.push_back(fmt::format(
+            "curve {} is in '{}' ({}) while {} is in '{}' ({}): its values are converted to {} (x {:.6g}); check "
+            "the units in ~C if the curves of one sensor should share one",
+            las().curves[*col[i]].mnemonic, las().curves[*col[i]].unit, unit[i]->name, las().curves[*col[0]].mnemonic,
+            las().curves[*col[0]].unit, unit[0]->name, unit[0]->name, factor_[*col[i]]));
+    }
   }
   return units;
 }

@@ -95,6 +95,10 @@ class LasRows final : public RowSource {
   struct Units {
     std::string gravity_text, magnetic_text;     ///< the first channel's unit as written
     std::optional<TriadUnit> gravity, magnetic;  ///< nullopt: not given (or no magnetometer)
+    /// One line per curve in another unit than its triad's first curve, which
+    /// is converted to that unit ("curve ACCX is in g, converted to m/s2 ..."):
+    /// a unit that may be a mistake, for a warning.
+    std::vector<std::string> converted;
   };
   Units set_triads(const AxisMap& axes);
 
