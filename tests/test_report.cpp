@@ -669,6 +669,18 @@ plumb::CalibrationReport* CalibrationReportOfAStand::report_ = nullptr;
 plumb::CalibrationReport* CalibrationReportOfAStand::old_ = nullptr;
 std::string* CalibrationReportOfAStand::html_ = nullptr;
 
+// Every number of the page's text (the figures' SVG aside) is written for
+// its precision: no float noise such as "period 0.016000000000076398 s".
+TEST_F(CalibrationReportOfAStand, NumbersInTheTextAreWrittenForTheirPrecision) {
+  std::string text = *html_;
+  for (std::size_t a; (a = text.find("<svg")) != std::string::npos;) text.erase(a, text.find("</svg>", a) + 6 - a);
+  const std::regex noisy("[0-9]\\.[0-9]*(0000000|9999999)[0-9]");
+  std::smatch m;
+  EXPECT_FALSE(std::regex_search(text, m, noisy)) << m.str() << " in ..." << m.prefix().str().substr(
+                                                      m.prefix().str().size() > 200 ? m.prefix().str().size() - 200 : 0);
+  EXPECT_NE(paragraphs(report_->report).find("period 0.016 s"), std::string::npos);
+}
+
 TEST_F(CalibrationReportOfAStand, TheTableHasAModelAndARecordedDefault) {
   ASSERT_TRUE(json_->contains("model"));
   ASSERT_TRUE(json_->contains("default_method"));

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cstring>
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
@@ -19,6 +20,41 @@
 #include "core/text_escape.hpp"
 
 namespace plumb::cli {
+
+namespace {
+std::string& recorded_command_line() {
+  static std::string text = "plumb";
+  return text;
+}
+
+// `arg` as a POSIX shell reads it back: bare when it holds only safe
+// characters, else in single quotes ('\'' for a quote inside).
+std::string shell_word(std::string_view arg) {
+  const auto safe = [](unsigned char c) {
+    return std::isalnum(c) || std::strchr("_./:=,@%+-", c) != nullptr;
+  };
+  if (!arg.empty() && std::all_of(arg.begin(), arg.end(), [&](char c) { return safe(static_cast<unsigned char>(c)); }))
+    return std::string(arg);
+  std::string out = "'";
+  for (const char c : arg) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += (u < 0x20 || u == 0x7f) ? '?' : c;
+  }
+  return out + "'";
+}
+}  // namespace
+
+void set_command_line(int argc, const char* const* argv) {
+  std::string text = "plumb";
+  for (int i = 1; i < argc; ++i) text += " " + shell_word(argv[i]);
+  recorded_command_line() = std::move(text);
+}
+
+const std::string& command_line() { return recorded_command_line(); }
+
 
 std::string method_help() {
   std::string out;

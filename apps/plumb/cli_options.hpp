@@ -15,6 +15,14 @@
 
 namespace plumb::cli {
 
+/// Records the command line as given (main() calls it before parsing), for
+/// the outputs' provenance.
+void set_command_line(int argc, const char* const* argv);
+/// The command line as given, "plumb ARG ...", each argument quoted for a
+/// POSIX shell where it needs it (a control character shown as '?', so that
+/// the text is one line); "plumb" when none was recorded.
+const std::string& command_line();
+
 /// "A,B,C" -> three finite numbers; UsageError naming `option` otherwise.
 Vec3<double> parse_triple(const std::string& option, const std::string& text);
 

@@ -92,6 +92,7 @@ void run_model_command(const ModelCliOptions& o, OutputScope& outputs) {
 
   if (!o.output.empty()) {
     AtomicOutput out(o.output, outputs);
+    out.stream() << "# command: " << command_line() << "\n";
     out.stream() << fmt::format("# plumb model --method {} --samples {} --seed {} --tf-step {} --azi {} --dip {}\n",
                                 o.method, m.samples, m.seed, m.tf_step_deg, m.azi_deg, m.dip_deg);
     out.stream() << fmt::format("# sigma {},{},{} from {}; mu {},{},{}; magnetometer {}\n", m.sigma.x, m.sigma.y,

@@ -33,6 +33,7 @@ void run_report(ReportOptions& o, OutputScope& outputs) {
   o.report.below = parse_extrapolation(o.extrapolate);
   const CalibrationReportData data = load_calibration_report_data(o.files);
   if (!data.table_warning.empty()) defer_message("plumb: warning: " + data.table_warning);
+  o.report.made_by = command_line();
   const auto rep = build_calibration_report(data, o.report);
   report::render_html(rep.report, o.output, {}, outputs);
   std::cerr << "plumb: wrote " << one_line(o.output) << "\n";

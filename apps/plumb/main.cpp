@@ -28,6 +28,7 @@ namespace {
 int run(int argc, char** argv, plumb::OutputScope& outputs) {
   CLI::App app{"plumb - accurate toolface and azimuth of a borehole inclinometer near vertical"};
   plumb::cli::add_commands(app, outputs);
+  plumb::cli::set_command_line(argc, argv);
   try {
     app.parse(argc, argv);
     plumb::cli::print_deferred_messages();

@@ -1027,7 +1027,7 @@ report::Section noise_section(const CalibrationReportData& data, const NoiseCurv
   report::Section sec;
   sec.heading = "Noise of the primary converters and its propagation";
   sec.blocks.push_back(report::Paragraph{
-      fmt::format("Stationary record {} ({} samples, period {} s), frames of N = {} samples. Noise model: {}.",
+      fmt::format("Stationary record {} ({} samples, period {:.6g} s), frames of N = {} samples. Noise model: {}.",
                   noise.source, noise.samples, noise.period_s, noise.average, curves.source)});
   sec.blocks.push_back(toolface_noise_figure(curves));
   sec.blocks.push_back(inclination_noise_figure(curves));
