@@ -183,7 +183,8 @@ TEST(CalibrationTableRefuses, TiltInDegreesIsNamedAnIndex) {
   EXPECT_EQ(message("station,tilt,roll,gx,gy,gz\nA,0,30.5,0.01,0,1\n"),
             "stand.csv:2: column 'roll': '30.5' is not an integer: roll is the position's index in the stand's roll "
             "sequence (0, 1, 2, ...), not its angle in degrees");
-  EXPECT_EQ(message("station,tilt,roll,gx,gy,gz\nA,x,0,0.01,0,1\n"), "stand.csv:2: column 'tilt': 'x' is not an integer");
+  EXPECT_EQ(message("station,tilt,roll,gx,gy,gz\nA,x,0,0.01,0,1\n"),
+            "stand.csv:2: column 'tilt': 'x' is not an integer");
 }
 
 TEST(CalibrationTableJson, RoundTripsEveryField) {

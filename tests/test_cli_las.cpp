@@ -445,7 +445,7 @@ TEST_F(CliLas, CorrectGivesTheCsvNumbersAndKeepsEveryInputCurve) {
   }
   // ... and the run's notes, as the CSV's '#' preamble gives them.
   for (const auto& l : lines_of(ref_correct_text_))
-    if (l.rfind("# dead zone below", 0) == 0 || l.rfind("# plumb correct:", 0) == 0) {
+    if (l.rfind("# below ", 0) == 0 || l.rfind("# plumb correct:", 0) == 0) {
       const std::string note = l.substr(2);
       const bool found =
           std::any_of(o.begin(), o.end(), [&](const std::string& x) { return x.find(note) != std::string::npos; });
@@ -577,8 +577,8 @@ TEST_F(CliLas, UnitsAreReadCaseInsensitively) {
 TEST_F(CliLas, ACurveInAnotherUnitThanItsTriadsIsWarnedOf) {
   const double g = kStandardGravity;
   CliResult r;
-  const auto out =
-      correct_las(in_units(*spec_, {{"m/s2", 1}, {"G", g}, {"m/s2", 1}, {"nT", 1}, {"nT", 1}, {"nT", 1}}), "slip", {}, &r);
+  const auto out = correct_las(in_units(*spec_, {{"m/s2", 1}, {"G", g}, {"m/s2", 1}, {"nT", 1}, {"nT", 1}, {"nT", 1}}),
+                               "slip", {}, &r);
   if (!out.curves.empty()) expect_correct_curves(out, 1e-9, 1.0, 1.0);
   EXPECT_NE(r.err.find("plumb: warning: " + dir_->file("slip.las") +
                        ": curve ACCY is in 'G' (g) while ACCX is in 'm/s2' (m/s2): its values are converted to m/s2 "
@@ -586,7 +586,8 @@ TEST_F(CliLas, ACurveInAnotherUnitThanItsTriadsIsWarnedOf) {
             std::string::npos)
       << r.err;
   CliResult same;
-  (void)correct_las(in_units(*spec_, {{"g", g}, {"g", g}, {"g", g}, {"nT", 1}, {"nT", 1}, {"nT", 1}}), "same", {}, &same);
+  (void)correct_las(in_units(*spec_, {{"g", g}, {"g", g}, {"g", g}, {"nT", 1}, {"nT", 1}, {"nT", 1}}), "same", {},
+                    &same);
   EXPECT_EQ(same.err.find("plumb: warning:"), std::string::npos) << same.err;
 }
 

@@ -676,8 +676,9 @@ TEST_F(CalibrationReportOfAStand, NumbersInTheTextAreWrittenForTheirPrecision) {
   for (std::size_t a; (a = text.find("<svg")) != std::string::npos;) text.erase(a, text.find("</svg>", a) + 6 - a);
   const std::regex noisy("[0-9]\\.[0-9]*(0000000|9999999)[0-9]");
   std::smatch m;
-  EXPECT_FALSE(std::regex_search(text, m, noisy)) << m.str() << " in ..." << m.prefix().str().substr(
-                                                      m.prefix().str().size() > 200 ? m.prefix().str().size() - 200 : 0);
+  EXPECT_FALSE(std::regex_search(text, m, noisy))
+      << m.str() << " in ..."
+      << m.prefix().str().substr(m.prefix().str().size() > 200 ? m.prefix().str().size() - 200 : 0);
   EXPECT_NE(paragraphs(report_->report).find("period 0.016 s"), std::string::npos);
 }
 

@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
-#include <cstring>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <vector>
@@ -30,9 +30,7 @@ std::string& recorded_command_line() {
 // `arg` as a POSIX shell reads it back: bare when it holds only safe
 // characters, else in single quotes ('\'' for a quote inside).
 std::string shell_word(std::string_view arg) {
-  const auto safe = [](unsigned char c) {
-    return std::isalnum(c) || std::strchr("_./:=,@%+-", c) != nullptr;
-  };
+  const auto safe = [](unsigned char c) { return std::isalnum(c) || std::strchr("_./:=,@%+-", c) != nullptr; };
   if (!arg.empty() && std::all_of(arg.begin(), arg.end(), [&](char c) { return safe(static_cast<unsigned char>(c)); }))
     return std::string(arg);
   std::string out = "'";
@@ -54,7 +52,6 @@ void set_command_line(int argc, const char* const* argv) {
 }
 
 const std::string& command_line() { return recorded_command_line(); }
-
 
 std::string method_help() {
   std::string out;

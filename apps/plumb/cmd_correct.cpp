@@ -17,6 +17,7 @@
 #include <plumb/core/cross_validation.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/evaluation.hpp>
+#include <plumb/core/limits.hpp>
 #include <plumb/core/method.hpp>
 #include <plumb/core/uncertainty.hpp>
 #include <plumb/io/noise_file.hpp>
@@ -117,10 +118,8 @@ std::vector<std::string> table_notes(const CorrectOptions& o, const Corrector& c
   else
     notes.push_back(corrector.offset_note());
   if (table.limits)
-    notes.push_back(fmt::format("dead zone below {:.4f} deg (eq. 7); correction meaningful from {} (eq. 9)",
-                                table.limits->inc_lim_deg,
-                                table.limits->inc_min_deg ? fmt::format("{:.4f} deg", *table.limits->inc_min_deg)
-                                                          : std::string("- (") + table.limits->inc_min_note + ")"));
+    for (const InclinationVerdict& v : limit_verdicts(*table.limits, table.reference_inc_deg))
+      notes.push_back(fmt::format("{}: {} ({})", verdict_range_text(v), verdict_label(v.verdict), v.meaning));
   else
     notes.push_back(
         "no dead-zone bound is known: the table has no limits (run plumb limits); no row is flagged dead_zone");
@@ -138,7 +137,7 @@ void run_correct(const CorrectOptions& o, OutputScope& outputs) {
   LogJob job = log_job(o.log, &corrector.table(), o.table);
   job.corrector = &corrector;
   job.smooth = o.smooth;
-  job.notes = table_notes(o, corrector, method);
+  for (std::string& n : table_notes(o, corrector, method)) job.notes.push_back(std::move(n));
   if (o.noise.any() && !corrector.offset_model())
     throw UsageError(
         fmt::format("--noise, --sigma: the calibration's part of the uncertainty is not known without "

@@ -49,31 +49,31 @@ void print_json(const CalibrationTable& table, const MethodLimits& l) {
 
 // The residual-error model's limits (docs/model.md).
 void print_model_limits(const ModelLimits& m) {
-  std::cout << fmt::format("model: applicability (eq. 9 with the model's correction): theta_min = {}\n",
+  std::cout << fmt::format("  model: P_max = 4 sigma_tf with the model's correction (eq. 9) at theta_min = {}\n",
                            m.inc_min_deg ? fmt::format("{:.4f} deg", *m.inc_min_deg) : std::string("none"));
   std::cout << fmt::format(
-      "model: extrapolation below the lowest row holds down to {}\n",
+      "  model: extrapolation below the lowest row holds down to {}\n",
       m.inc_extrap_deg ? fmt::format("{:.4f} deg", *m.inc_extrap_deg) : std::string("the bottom of the search"));
-  std::cout << fmt::format("model: largest residual after the model = {:.2f} x 4 sigma_tf\n", m.residual_ratio_max);
-  std::cout << "model: " << m.note << "\n";
+  std::cout << fmt::format("  model: largest residual after the model = {:.2f} x 4 sigma_tf\n", m.residual_ratio_max);
+  std::cout << "  model: " << m.note << "\n";
 }
 
 void print_text(const CalibrationTable& table, const MethodLimits& l) {
   if (!table.accepted_edit.empty()) std::cout << "warning: " << one_line(table.accepted_edit) << "\n";
-  std::cout << fmt::format("dead zone (eq. 7): theta_lim = |{}| + 2 x {:.5f} = {:.4f} deg\n", l.inc_accuracy_deg,
+  std::cout << "verdict by inclination:\n";
+  for (const InclinationVerdict& v : limit_verdicts(l, table.reference_inc_deg))
+    std::cout << fmt::format("  {:<20} {}: {}\n", verdict_range_text(v), verdict_label(v.verdict), v.meaning);
+  std::cout << "how (docs/method.md, the paper's eq. 7-9):\n";
+  std::cout << fmt::format("  dead zone: theta_lim = |{}| + 2 x {:.5f} = {:.4f} deg (eq. 7)\n", l.inc_accuracy_deg,
                            l.sigma_inc_deg, l.inc_lim_deg);
   if (l.inc_min_deg)
-    std::cout << fmt::format("applicability (eq. 9): theta_min = {:.4f} deg\n", *l.inc_min_deg);
+    std::cout << fmt::format("  P_max = 4 sigma_tf at theta_min = {:.4f} deg (eq. 9){}\n", *l.inc_min_deg,
+                             *l.inc_min_deg < l.inc_lim_deg ? ", inside the dead zone" : "");
   else
-    std::cout << "applicability (eq. 9): no theta_min\n";
+    std::cout << "  no theta_min (eq. 9)\n";
   if (l.inc_upper_deg)
-    std::cout << fmt::format(
-        "above {:.3f} deg P_max < 4 sigma_tf again: eq. (8) fails, the table's largest error is "
-        "within the frame noise there\n",
-        *l.inc_upper_deg);
-  std::cout << l.inc_min_note << "\n";
-  const double from = l.inc_min_deg ? std::max(*l.inc_min_deg, l.inc_lim_deg) : l.inc_lim_deg;
-  std::cout << fmt::format("the correction is trustworthy from {:.4f} deg up\n", from);
+    std::cout << fmt::format("  P_max < 4 sigma_tf again above {:.4f} deg (eq. 8)\n", *l.inc_upper_deg);
+  std::cout << "  " << l.inc_min_note << "\n";
   if (l.model) print_model_limits(*l.model);
 }
 
@@ -111,7 +111,7 @@ void add_limits(CLI::App& app, OutputScope& outputs) {
   input_file(cmd->add_option("--noise", o->noise, "noise figures from plumb noise -o NOISE.json"));
   cmd->add_option("--mu", o->mu, "noise mean per axis (with --sigma)")->capture_default_str();
   cmd->add_option("--inc-accuracy", o->inc_accuracy_deg,
-                  "permitted absolute inclination error of the tool (passport), deg")
+                  "permitted absolute inclination error of the tool (its spec sheet), deg")
       ->required();
   output_file(cmd->add_option("-o,--output", o->output, "write the table with the limits stored in it"));
   cmd->add_flag("--json", o->json, "print {\"inc_lim_deg\",\"inc_min_deg\",...} as JSON");

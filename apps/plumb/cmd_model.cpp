@@ -80,7 +80,7 @@ void run_model_command(const ModelCliOptions& o, OutputScope& outputs) {
     m.sigma = parse_triple("--sigma", o.sigma);
   } else {
     const NoiseSummary n = read_noise_json(o.noise);
-    m.sigma = n.sigma;  // the noise mean of a stationary record is 0 by construction
+    m.sigma = n.sigma;          // the noise mean of a stationary record is 0 by construction
     m.mag_sigma = n.mag_sigma;  // the record's magnetometer, when it had one (--mag-sigma overrides it)
     source = fmt::format("{} (average {})", o.noise, n.average);
   }
@@ -97,9 +97,9 @@ void run_model_command(const ModelCliOptions& o, OutputScope& outputs) {
                                 o.method, m.samples, m.seed, m.tf_step_deg, m.azi_deg, m.dip_deg);
     out.stream() << fmt::format("# sigma {},{},{} from {}; mu {},{},{}; magnetometer {}\n", m.sigma.x, m.sigma.y,
                                 m.sigma.z, one_line(source), m.mu.x, m.mu.y, m.mu.z,
-                                m.mag_sigma ? fmt::format("sigma {},{},{}", m.mag_sigma->x, m.mag_sigma->y,
-                                                          m.mag_sigma->z)
-                                            : std::string("noise-free"));
+                                m.mag_sigma
+                                    ? fmt::format("sigma {},{},{}", m.mag_sigma->x, m.mag_sigma->y, m.mag_sigma->z)
+                                    : std::string("noise-free"));
     std::vector<std::string> header{"inc_deg"};
     for (const ModelColumn& c : columns) header.push_back(c.name);
     csv::write_row(out.stream(), header);
@@ -157,13 +157,16 @@ void add_model(CLI::App& app, OutputScope& outputs) {
       ->capture_default_str();
   cmd->add_option("--azi", o->model.azi_deg, "tool azimuth for sigma_azi, deg")->capture_default_str();
   cmd->add_option("--dip", o->model.dip_deg, "magnetic dip for sigma_azi, deg")->capture_default_str();
-  cmd->add_option("--mag-sigma", o->mag_sigma, "magnetometer noise SX,SY,SZ (normalised); default: the NOISE.json's magnetometer with --noise, else noise-free");
+  cmd->add_option(
+      "--mag-sigma", o->mag_sigma,
+      "magnetometer noise SX,SY,SZ (normalised); default: the NOISE.json's magnetometer with --noise, else noise-free");
   cmd->add_flag("--json", o->json, "print the result as JSON on stdout");
   output_file(cmd->add_option("-o,--output", o->output, "also write the rows as CSV (- for stdout)"));
   cmd->footer(
       "sigma_tf is the RMS of the wrapped toolface deviation from its circular mean (the paper's SKO),\n"
       "circ_sd_tf is sqrt(-2 ln R); sigma_inc the sd of inclination; sigma_azi as sigma_tf for the azimuth\n"
-      "with a noise-free magnetometer (unless --mag-sigma, or --noise of a record with one). Every value is the mean over the toolface grid.\n"
+      "with a noise-free magnetometer (unless --mag-sigma, or --noise of a record with one). Every value is the mean "
+      "over the toolface grid.\n"
       "--method analytic: exact projected-normal toolface, first-order inclination and azimuth (docs/noise.md).");
   // --noise, when given, is the one input.
   cmd->callback([o, &outputs] { naming_input_on_bad_alloc(o->noise, [&] { run_model_command(*o, outputs); }); });

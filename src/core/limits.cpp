@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 #include <vector>
 
 #include <plumb/core/error.hpp>
@@ -14,6 +15,10 @@
 namespace plumb {
 
 namespace {
+// The start of the note of a table whose P_max never reaches 4 sigma_tf
+// (limit_verdicts tells that case from P_max above it everywhere by it).
+constexpr std::string_view never_meaningful_note = "P_max never reaches 4 sigma_tf";
+
 std::vector<double> row_log_inc(const CalibrationTable& t) {
   std::vector<double> u;
   for (const auto& r : t.rows) u.push_back(std::log(r.inc_deg));
@@ -109,9 +114,9 @@ LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_de
   const bool any_ok = c.any_ok, ok_at_floor = c.ok_at_floor;
   if (!any_ok) {
     out.note = fmt::format(
-        "P_max never reaches 4 sigma_tf between {} and {:.3g} deg: the table's errors are below the noise, "
+        "{} between {} and {:.3g} deg: the table's errors are below the noise, "
         "the correction is not meaningful anywhere",
-        search_from_deg, top);
+        never_meaningful_note, search_from_deg, top);
   } else if (ok_at_floor) {
     out.note =
         fmt::format("P_max stays above 4 sigma_tf down to {} deg, the bottom of the search: theta_min is below it",
@@ -249,6 +254,58 @@ MethodLimits noise_limits(const CalibrationTable& table, const Vec3<double>& sig
   m.sigma_xyz = {sigma.x, sigma.y, sigma.z};
   if (table.model) m.model = model_limits(table, *table.model, sigma_tf_deg, search_from_deg);
   return m;
+}
+
+const char* verdict_label(Verdict v) {
+  switch (v) {
+    case Verdict::dead_zone:
+      return "dead zone";
+    case Verdict::below_noise:
+      return "correction within the noise";
+    case Verdict::helps:
+      return "correction helps";
+    case Verdict::beyond_stand:
+      return "beyond the stand";
+  }
+  return "";  // unreachable
+}
+
+std::vector<InclinationVerdict> limit_verdicts(const MethodLimits& l, double reference_inc_deg) {
+  const double lim = l.inc_lim_deg, top = std::max(reference_inc_deg, lim);
+  std::vector<InclinationVerdict> out;
+  const auto add = [&](double from, std::optional<double> to, Verdict v, std::string meaning) {
+    if (to && !(*to > from)) return;  // an empty range
+    out.push_back({from, to, v, std::move(meaning)});
+  };
+  const std::string dead =
+      "the inclination is within its own error: toolface and azimuth are not to be trusted, corrected or not";
+  const std::string helps = "the stand's error is larger than a frame's noise: use the corrected angles";
+  const std::string small =
+      "the stand's error is smaller than a frame's noise: the correction still removes it, but one frame's scatter "
+      "is larger than what it removes";
+  const std::string beyond =
+      "above the stand's top row: the stand measured nothing there, the angles are as calibrated "
+      "as the tool's own sensors";
+  add(0.0, lim, Verdict::dead_zone, dead);
+  const bool never = !l.inc_min_deg && l.inc_min_note.rfind(never_meaningful_note, 0) == 0;
+  if (never) {
+    add(lim, top, Verdict::below_noise, small);
+  } else {
+    // P_max >= 4 sigma_phi from theta_min (or from the bottom of the search) up to inc_upper (or the top).
+    const double from = l.inc_min_deg ? std::max(*l.inc_min_deg, lim) : lim;
+    const double to = l.inc_upper_deg ? std::clamp(*l.inc_upper_deg, from, top) : top;
+    add(lim, from, Verdict::below_noise, small);
+    add(from, to, Verdict::helps, helps);
+    add(to, top, Verdict::below_noise, small);
+  }
+  add(top, std::nullopt, Verdict::beyond_stand, beyond);
+  return out;
+}
+
+std::string verdict_range_text(const InclinationVerdict& v) {
+  if (v.from_deg == 0 && v.to_deg) return fmt::format("below {:.4g} deg", *v.to_deg);
+  if (!v.to_deg) return fmt::format("above {:.4g} deg", v.from_deg);
+  return fmt::format("{:.4g} to {:.4g} deg", v.from_deg, *v.to_deg);
 }
 
 }  // namespace plumb

@@ -697,7 +697,7 @@ class LogRun {
   std::size_t noise_rows_ = 0;
   std::deque<Pending> pending_;
   std::vector<std::optional<double>> smoothed_;
-  FlagCounts counts_;                    // the flags of the rows written
+  FlagCounts counts_;                  // the flags of the rows written
   AveragedInputCheck averaged_input_;  // --average auto: whether the input is in frames already
 };
 

@@ -29,6 +29,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <plumb/core/calibration_table.hpp>
 #include <plumb/core/hermite.hpp>
@@ -88,5 +89,34 @@ LimitsResult method_limits(const CalibrationTable& table, double inc_accuracy_de
 /// in the table, its limits too (model_limits, the same sigma_phi).
 MethodLimits noise_limits(const CalibrationTable& table, const Vec3<double>& sigma, const Vec3<double>& mu,
                           double inc_accuracy_deg, double search_from_deg = 0.01);
+
+/// What the correction does over a range of inclination, in plain words.
+enum class Verdict {
+  dead_zone,     ///< below theta_lim: the inclination is within its own error; no angle to trust
+  below_noise,   ///< the table's largest error is below a frame's noise: the correction changes little
+  helps,         ///< the table's error is above a frame's noise: the correction removes it
+  beyond_stand,  ///< above the stand's top row: the stand measured nothing there
+};
+/// "dead zone", "correction within the noise", "correction helps", "beyond the stand".
+const char* verdict_label(Verdict v);
+
+/// One range of inclination and its verdict.
+struct InclinationVerdict {
+  double from_deg = 0;           ///< lower end (0 for the first range)
+  std::optional<double> to_deg;  ///< upper end; none for the last range (up to horizontal)
+  Verdict verdict = Verdict::dead_zone;
+  std::string meaning;  ///< one plain sentence: what a user does with the angles there
+};
+
+/// The limits as one verdict per inclination range, in increasing
+/// inclination, ranges that touch and do not overlap: below theta_lim the
+/// dead zone; above it the correction helps where P_max >= 4 sigma_phi
+/// (from theta_min when that lies above theta_lim, up to where eq. (8)
+/// fails again, else to the stand's top row `reference_inc_deg`), is within
+/// the noise where P_max < 4 sigma_phi, and above `reference_inc_deg` the
+/// range is beyond the stand.
+std::vector<InclinationVerdict> limit_verdicts(const MethodLimits& limits, double reference_inc_deg);
+/// A verdict's range: "below 0.1643 deg", "0.1643 to 5.121 deg", "above 15.98 deg" (4 significant digits).
+std::string verdict_range_text(const InclinationVerdict& v);
 
 }  // namespace plumb
