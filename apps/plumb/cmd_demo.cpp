@@ -139,7 +139,7 @@ void run_steps(Steps& steps, const DemoOptions& o, const std::function<std::stri
   steps.run(fmt::format("stationary record ({:g} h at {:g} ms)", o.duration_s / 3600, paper::sample_period_s * 1e3),
             {"simulate", "stationary", "--seed", s0, "--duration", csv::format_number(o.duration_s), "-o",
              f("stationary.csv")});
-  steps.run("noise of the primary converters", {"noise", f("stationary.csv"), "--average",
+  steps.run("noise of the sensors", {"noise", f("stationary.csv"), "--average",
                                                 std::to_string(paper::samples_per_frame), "-o", f("noise.json")});
   steps.run("noise model (paper Fig. 1 sweep)", {"model", "--noise", f("noise.json"), "--seed", s0, "--json"},
             f("model.json"));

@@ -145,7 +145,7 @@ std::vector<Outcome> leave_out(const CalibrationTable& table, const std::vector<
 }
 
 std::string scores_text(const std::string& name, const CrossValidation& cv) {
-  return fmt::format("{} {:.4f} deg (roll out {:.4f}, row out {:.4f} deg rms)", name, cv.score_deg(),
+  return fmt::format("{} {:.4f} deg (each roll left out {:.4f}, each row left out {:.4f} deg rms)", name, cv.score_deg(),
                      cv.roll_out.rms_deg, cv.row_out.rms_deg);
 }
 

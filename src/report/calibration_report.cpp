@@ -407,7 +407,7 @@ report::Table limits_table(const std::optional<MethodLimits>& lim) {
   t.title = "Limits of the method";
   t.header = {"quantity", "value", "how"};
   if (lim) {
-    t.rows.push_back({"permitted inclination error", fmt::format("{} deg", lim->inc_accuracy_deg), "tool passport"});
+    t.rows.push_back({"permitted inclination error", fmt::format("{} deg", lim->inc_accuracy_deg), "the tool's spec sheet"});
     t.rows.push_back({"sigma_inc", fmt::format("{:.4e} deg", lim->sigma_inc_deg), "noise model, first order"});
     t.rows.push_back({"theta_lim", fmt::format("{:.4f} deg", lim->inc_lim_deg), "eq. (7)"});
     t.rows.push_back(
@@ -442,7 +442,7 @@ report::Table cross_validation_table(const MethodComparison& cmp, const std::str
   report::Table t;
   t.id = "tab-cv";
   t.title = "Leave-out cross-validation of every method (deg)";
-  t.header = {"method", "roll out rms", "roll out max", "row out rms", "row out max", "score", "default"};
+  t.header = {"method", "each roll left out: rms", "max", "each row left out: rms", "max", "score", "default"};
   const auto row = [&](const std::string& name, const CrossValidation& cv, bool is_default) {
     t.rows.push_back({name, num(cv.roll_out.rms_deg), num(cv.roll_out.max_abs_deg), num(cv.row_out.rms_deg),
                       num(cv.row_out.max_abs_deg), num(cv.score_deg()), is_default ? "yes" : ""});
@@ -552,8 +552,8 @@ report::Table model_rows_table(const CalibrationTable& table, const ResidualMode
   report::Table t;
   t.id = "tab-model-rows";
   t.title = "The model row by row (deg)";
-  t.header = {"tilt", "inc (deg)", "dphi rms", "residual rms after the model", "roll out rms", "row out rms",
-              "gate", "fit rms",   "sigma"};
+  t.header = {"tilt", "inc (deg)", "dphi rms", "residual rms after the model", "roll left out rms", "row left out rms",
+              "residual added", "fit rms",   "sigma"};
   for (std::size_t i = 0; i < table.rows.size() && i < model.rows.size(); ++i) {
     const TableRow& row = table.rows[i];
     const ResidualModelRow& m = model.rows[i];
@@ -565,8 +565,8 @@ report::Table model_rows_table(const CalibrationTable& table, const ResidualMode
                       m.gate > 0 ? fmt::format("{:g} (added)", m.gate) : "0", num(m.fit_rms_deg), num(m.sigma_deg)});
   }
   t.note =
-      "dphi rms: the table's own; residual: dphi minus the model's prediction, what the model misses; roll out / "
-      "row out: the residual minus its prediction with the roll or the row left out; gate: whether `correct "
+      "dphi rms: the table's own; residual: dphi minus the model's prediction, what the model misses; roll / "
+      "row left out: the residual minus its prediction with the roll or the row left out; residual added: whether `correct "
       "--method model` adds the interpolated residual in the row (only where it has structure); fit rms: of the "
       "fit's toolface residuals; sigma: the toolface sd the fit's weights assume (both over all of the row's nodes, "
       "the reference row's included).";
@@ -630,10 +630,10 @@ report::Table model_fit_table(const CalibrationTable& table, const ResidualModel
   t.rows.push_back(
       {"tilt mu",
        model.tilt_fitted
-           ? fmt::format("kept (Wald statistic {:.3g}; mu = 0 rejected at 5 %, or the fit was told to keep it)",
+           ? fmt::format("kept (test statistic {:.3g}; mu = 0 rejected at 5 %, or the fit was told to keep it)",
                          model.tilt_wald)
            : (model.tilt_wald > 0
-                  ? fmt::format("not kept: its Wald test does not reject mu = 0 at 5 % (statistic {:.3g}; fitted mu "
+                  ? fmt::format("not kept: its test does not reject mu = 0 at 5 % (statistic {:.3g}; fitted mu "
                                 "= {:.3e} +- {:.2e}, {:.3e} +- {:.2e} rad)",
                                 model.tilt_wald, model.mu_full[0], model.mu_full_sd[0], model.mu_full[1],
                                 model.mu_full_sd[1])
@@ -998,13 +998,12 @@ void add_facts(report::Report& r, const CalibrationReportData& data, const Calib
   const CalibrationTable& table = data.table;
   const Vec3<double> sigma = accel_sigma(data.noise);
   const auto& lim = table.limits;
-  r.facts.push_back({"dead zone theta_lim (eq. 7)", lim ? fmt::format("{:.4f} deg", lim->inc_lim_deg) : "not known"});
-  r.facts.push_back({"applicability theta_min (eq. 9)",
+  r.facts.push_back({"dead zone theta_lim", lim ? fmt::format("{:.4f} deg", lim->inc_lim_deg) : "not known"});
+  r.facts.push_back({"correction above the noise from theta_min",
                      lim && lim->inc_min_deg ? fmt::format("{:.4f} deg", *lim->inc_min_deg) : "none"});
   r.facts.push_back({"noise sigma x, y, z (N = " + std::to_string(data.noise.average) + ")",
                      fmt::format("{:.4g}, {:.4g}, {:.4g}", sigma.x, sigma.y, sigma.z)});
-  r.facts.push_back({"model <sigma_inc>", fmt::format("{:.3e} deg (paper: {})", curves.mean_sigma_inc_deg,
-                                                      paper_notation(paper::mean_sigma_inc_deg))});
+  r.facts.push_back({"model <sigma_inc>", fmt::format("{:.3e} deg", curves.mean_sigma_inc_deg)});
   r.facts.push_back({"correction method (figures)",
                      fmt::format("{}{}", method_text,
                                  options.method ? ""
@@ -1025,7 +1024,7 @@ void add_facts(report::Report& r, const CalibrationReportData& data, const Calib
 report::Section noise_section(const CalibrationReportData& data, const NoiseCurves& curves, const ModelOptions& mo) {
   const NoiseReport& noise = data.noise;
   report::Section sec;
-  sec.heading = "Noise of the primary converters and its propagation";
+  sec.heading = "Noise of the sensors and its propagation";
   sec.blocks.push_back(report::Paragraph{
       fmt::format("Stationary record {} ({} samples, period {:.6g} s), frames of N = {} samples. Noise model: {}.",
                   noise.source, noise.samples, noise.period_s, noise.average, curves.source)});
