@@ -25,6 +25,7 @@ add_library(plumb_core STATIC
   core/frame_block.cpp
   core/hermite.cpp
   core/limits.cpp
+  core/specification.cpp
   core/linear_surface.cpp
   core/median.cpp
   core/method.cpp
@@ -76,6 +77,7 @@ add_library(plumb_sim STATIC
 )
 add_library(plumb_report STATIC
   report/calibration_report.cpp
+  report/certificate.cpp
   report/process.cpp
   report/report_gnuplot.cpp
   report/report_html.cpp

@@ -53,6 +53,37 @@ void set_command_line(int argc, const char* const* argv) {
 
 const std::string& command_line() { return recorded_command_line(); }
 
+void add_lab_options(CLI::App& cmd, LabOptions& o) {
+  cmd.add_option("--lab", o.flags.laboratory, "certificate: the calibration laboratory");
+  cmd.add_option("--operator", o.flags.operator_name, "certificate: who calibrated");
+  cmd.add_option("--instrument", o.flags.instrument, "certificate: the instrument (make and model)");
+  cmd.add_option("--serial", o.flags.serial, "certificate: its serial number (default: the table's sensor id)");
+  cmd.add_option("--customer", o.flags.customer, "certificate: for whom");
+  cmd.add_option("--date", o.flags.date, "certificate: the date of calibration, e.g. 2026-12-25");
+  cmd.add_option("--temperature", o.temperature_c, "certificate: the stand's temperature, deg C");
+  input_file(cmd.add_option("--lab-file", o.file,
+                            "certificate: a JSON object of laboratory, operator, instrument, serial, customer, date, "
+                            "temperature_c (the flags above override it)"));
+}
+
+LabFacts lab_facts(const LabOptions& o) {
+  LabFacts l = o.file.empty() ? LabFacts{} : read_lab_facts_file(o.file);
+  for (const auto& [to, from] : {std::pair<std::string*, const std::string*>{&l.laboratory, &o.flags.laboratory},
+                                 {&l.operator_name, &o.flags.operator_name},
+                                 {&l.instrument, &o.flags.instrument},
+                                 {&l.serial, &o.flags.serial},
+                                 {&l.customer, &o.flags.customer},
+                                 {&l.date, &o.flags.date}})
+    if (!from->empty()) *to = *from;
+  if (o.temperature_c) {
+    if (!(*o.temperature_c >= -273.15 && *o.temperature_c <= 1000))
+      throw UsageError(fmt::format("--temperature: {} is not a temperature in deg C in [-273.15, 1000]",
+                                   *o.temperature_c));
+    l.temperature_c = o.temperature_c;
+  }
+  return l;
+}
+
 std::string method_help() {
   std::string out;
   for (std::size_t k = 0; k < methods.size(); ++k) {

@@ -23,6 +23,19 @@ void set_command_line(int argc, const char* const* argv);
 /// the text is one line); "plumb" when none was recorded.
 const std::string& command_line();
 
+/// The lab's facts for the certificate (calibrate, report): --lab,
+/// --operator, --instrument, --serial, --customer, --date, --temperature,
+/// or --lab-file FACTS.json (read_lab_facts_file) with the flags over it.
+struct LabOptions {
+  LabFacts flags;
+  std::optional<double> temperature_c;
+  std::string file;
+};
+void add_lab_options(CLI::App& cmd, LabOptions& o);
+/// The file's facts, each flag given over it. UsageError on a temperature
+/// below absolute zero or above 1000 deg C.
+LabFacts lab_facts(const LabOptions& o);
+
 /// "A,B,C" -> three finite numbers; UsageError naming `option` otherwise.
 Vec3<double> parse_triple(const std::string& option, const std::string& text);
 

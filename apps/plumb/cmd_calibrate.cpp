@@ -37,6 +37,7 @@ struct CalibrateOptions {
   double reference_inc_deg = paper::reference_inc_deg;
   std::string sensor_id, axes, sigma, mu = "0,0,0", extrapolate = "inverse_sine", base;
   std::optional<double> inc_accuracy_deg;
+  LabOptions lab;
   bool json = false;
 };
 
@@ -66,6 +67,7 @@ Calibrated calibrated_table(const CalibrateOptions& o) {
   t.sensor_id = o.sensor_id;
   CalibrationTable table = build_table(positions, t, o.input);
   table.base = base;
+  table.lab = lab_facts(o.lab);
   // A table every command can use: the interpolators correct, evaluate and
   // export build (a triangle folded by the stand's toolfaces, ...).
   check_interpolable(table, o.input);
@@ -161,6 +163,7 @@ void add_calibrate(CLI::App& app, OutputScope& outputs) {
   cmd->add_option("--sensor-id", o->sensor_id, "identity of the tool, stored in the table");
   add_axes(*cmd, o->axes);
   add_base_option(*cmd, o->base);
+  add_lab_options(*cmd, o->lab);
   cmd->add_option("--sigma", o->sigma, "noise sd per axis SX,SY,SZ (normalised) to store the limits too");
   cmd->add_option("--mu", o->mu, "noise mean per axis MX,MY,MZ")->capture_default_str();
   cmd->add_option("--inc-accuracy", o->inc_accuracy_deg, "permitted absolute inclination error of the tool, deg");

@@ -22,6 +22,8 @@ struct ReportOptions {
   CalibrationReportFiles files;
   CalibrationReportOptions report;
   std::string axes, method, extrapolate = "inverse_sine", output = "report.html";
+  std::vector<std::string> spec;
+  LabOptions lab;
 };
 
 void run_report(ReportOptions& o, OutputScope& outputs) {
@@ -34,6 +36,11 @@ void run_report(ReportOptions& o, OutputScope& outputs) {
   const CalibrationReportData data = load_calibration_report_data(o.files);
   if (!data.table_warning.empty()) defer_message("plumb: warning: " + data.table_warning);
   o.report.made_by = command_line();
+  o.report.lab = lab_facts(o.lab);
+  for (const std::string& item : o.spec) {
+    const auto items = parse_spec(item);
+    o.report.spec.insert(o.report.spec.end(), items.begin(), items.end());
+  }
   const auto rep = build_calibration_report(data, o.report);
   report::render_html(rep.report, o.output, {}, outputs);
   std::cerr << "plumb: wrote " << one_line(o.output) << "\n";
@@ -60,6 +67,12 @@ void add_report(CLI::App& app, OutputScope& outputs) {
                              "plumb evaluate -o output on the check file by the report's method (Figs. 6-7); with "
                              "--evaluation"));
   add_axes(*cmd, o->axes);
+  add_lab_options(*cmd, o->lab);
+  cmd->add_option("--spec", o->spec,
+                  "certificate: the accuracy to hold, ANGLE=DEG[@FROM:TO] per inclination range FROM to TO deg "
+                  "(ANGLE inc, tf or azi; either end may be left out), e.g. --spec tf=0.5@1:,tf=2@0.25:1,inc=0.1; "
+                  "PASS when every check position in the range is within it")
+      ->delimiter(';');
   cmd->add_option("--method", o->method,
                   "correction method of Figs. 5-7 (every method is compared beside it): " + method_help() +
                       "; default: the table's recorded default, spline for a table without one");

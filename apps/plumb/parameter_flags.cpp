@@ -15,6 +15,7 @@ constexpr std::pair<std::string_view, std::string_view> kParameterFlags[] = {
     {"axes", "--axes"},
     // plumb::CorrectorOptions, parse_method, parse_extrapolation (correct, evaluate, calibrate, report)
     {"method", "--method"},
+    {"spec", "--spec"},  // plumb::parse_spec (report)
     {"below", "--extrapolate"},
     {"max_inc_deg", "--max-inc"},
     {"g_total", "--g-total"},  // plumb::FrameQc (angles, correct)

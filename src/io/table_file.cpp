@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -79,6 +80,20 @@ json model_to_json(const ResidualModel& m) {
               {"condition_b_mu", m.condition_b_mu},
               {"rows", rows}};
 }
+// The lab's facts: the keys given, each a string (temperature_c a number).
+json lab_to_json(const LabFacts& l) {
+  json j = json::object();
+  for (const auto& [key, value] : {std::pair<const char*, const std::string*>{"laboratory", &l.laboratory},
+                                   {"operator", &l.operator_name},
+                                   {"instrument", &l.instrument},
+                                   {"serial", &l.serial},
+                                   {"customer", &l.customer},
+                                   {"date", &l.date}})
+    if (!value->empty()) j[key] = *value;
+  if (l.temperature_c) j["temperature_c"] = *l.temperature_c;
+  return j;
+}
+
 json default_method_to_json(const DefaultMethod& d) {
   json scores = json::array();
   for (const auto& m : d.scores)
@@ -123,6 +138,7 @@ std::string table_to_json(const CalibrationTable& t) {
     detail::add_base_calibration_json(b, t.base->calibration);
     j["base"] = b;
   }
+  if (!t.lab.empty()) j["lab"] = lab_to_json(t.lab);
   if (t.stand_g_total) j["made"]["stand_g_total"] = *t.stand_g_total;
   if (!t.accepted_edit.empty()) j["made"]["accepted_edit"] = t.accepted_edit;
   // The content digest over everything above (docs/formats.md, "Content
@@ -174,6 +190,24 @@ MethodLimits limits_from_json(const detail::JsonField& f) {
     m.note = (*mf)["note"].text();
     l.model = m;
   }
+  return l;
+}
+
+// The keys of a lab's facts, as the table's `lab` and a --lab-file hold them.
+constexpr std::array<const char*, 7> lab_keys{"laboratory", "operator", "instrument", "serial",
+                                              "customer",   "date",     "temperature_c"};
+
+LabFacts lab_facts_from_json(const detail::JsonField& f) {
+  LabFacts l;
+  for (const auto& [key, value] : {std::pair<const char*, std::string*>{"laboratory", &l.laboratory},
+                                   {"operator", &l.operator_name},
+                                   {"instrument", &l.instrument},
+                                   {"serial", &l.serial},
+                                   {"customer", &l.customer},
+                                   {"date", &l.date}})
+    if (const auto v = f.find(key)) *value = v->text();
+  if (const auto t = f.find("temperature_c"))
+    l.temperature_c = t->number_in(-273.15, 1000, "a temperature in deg C, at least absolute zero");
   return l;
 }
 
@@ -367,6 +401,7 @@ CalibrationTable fields_from_json(const json& doc, const std::string& file) {
   if (const auto b = root.find("base"))
     t.base = TableBase{(*b)["file"].text(), (*b)["sha256"].text(), (*b)["axes"].text(),
                        detail::base_calibration_from_json(*b)};
+  if (const auto lab = root.find("lab")) t.lab = lab_facts_from_json(*lab);
   return t;
 }
 
@@ -422,6 +457,21 @@ void check_table_source(const CalibrationTable& table, const std::string& table_
                   fmt::format("not the stand file table {} was built from: its SHA-256 is {}, the table's "
                               "made.source_sha256 is {} (made.source_file '{}')",
                               table_file, digest, table.source_sha256, table.source_file));
+}
+
+LabFacts read_lab_facts_file(const std::string& path) {
+  const std::string text = read_whole(path);
+  const nlohmann::json doc = detail::parse_json(text, path);
+  const detail::JsonField root(doc, path);
+  if (!doc.is_object()) throw DataError(path, 0, "expected a JSON object of the lab's facts");
+  for (const auto& item : doc.items())
+    if (std::find_if(lab_keys.begin(), lab_keys.end(), [&](const char* k) { return item.key() == k; }) ==
+        lab_keys.end())
+      throw DataError(path, 0,
+                      fmt::format("unknown key '{}': the lab's facts are laboratory, operator, instrument, serial, "
+                                  "customer, date and temperature_c",
+                                  item.key()));
+  return lab_facts_from_json(root);
 }
 
 }  // namespace plumb

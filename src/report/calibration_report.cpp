@@ -21,8 +21,10 @@
 #include <plumb/io/noise_file.hpp>
 #include <plumb/io/stand_file.hpp>
 #include <plumb/io/table_file.hpp>
+#include <plumb/report/certificate.hpp>
 
 #include "core/circular.hpp"
+#include "io/digest.hpp"
 #include "io/input_file.hpp"
 
 namespace plumb {
@@ -1147,6 +1149,15 @@ CalibrationReport build_calibration_report(const CalibrationReportData& data, co
   r.title = "plumb calibration report";
   r.subtitle = fmt::format("sensor '{}' - table {} - made by {}", table.sensor_id, data.table_file,
                            options.made_by.empty() ? fmt::format("plumb {}", version_string) : options.made_by);
+  CertificateFacts cert;
+  cert.table = &table;
+  cert.table_file = data.table_file;
+  cert.table_sha256 = sha256_hex(table_to_json(table));
+  cert.lab = merged_lab_facts(table.lab, options.lab);
+  cert.method = method_name(method);
+  cert.check_file = data.check_file;
+  cert.spec = check_spec(shown.evaluation, options.spec);
+  r.certificate = certificate_section(cert);
   add_facts(r, data, options, curves, method_name(method), shown.evaluation);
   r.sections.push_back(noise_section(data, curves, mo));
   r.sections.push_back(table_section(data, options, method, corrector, curves));

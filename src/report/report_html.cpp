@@ -78,9 +78,23 @@ th { background: #f1f1f1; text-align: left; }
 td.num { text-align: right; white-space: nowrap; }
 p.note { font-size: .85rem; color: #444; margin: .2rem 0 1.2rem; }
 pre { background: #f6f6f6; border: 1px solid #ddd; padding: .6rem .8rem; overflow-x: auto; font-size: .85rem; }
+section.certificate { border: 2px solid #1a1a1a; padding: 1rem 1.25rem; margin-bottom: 2rem; }
+section.certificate h1 { font-size: 1.5rem; }
+section.certificate .verdict { font-size: 1.2rem; font-weight: 700; }
+table.signature { width: 100%; }
+table.signature td { height: 3.2rem; }
 footer { margin-top: 3rem; padding-top: .5rem; border-top: 1px solid #ccc; font-size: .8rem; color: #555; }
 @media print {
+  @page { size: A4; margin: 15mm; }
   body { max-width: none; padding: 0; font-size: 11pt; }
+  section.certificate { break-after: page; border: none; padding: 0; margin: 0; font-size: 8.5pt; }
+  section.certificate h1 { margin-top: 0; }
+  section.certificate .table-wrap { margin: .6rem 0 .2rem; }
+  section.certificate table { width: 100%; font-size: 8pt; }
+  section.certificate p.note { font-size: 7.5pt; margin: .1rem 0 .4rem; }
+  section.certificate h1 { font-size: 16pt; }
+  section.certificate td:first-child { white-space: nowrap; }
+  table.signature td { height: 2.4rem; }
   nav.toc { break-after: page; }
   nav.toc a { color: inherit; }
   h2 { break-after: avoid; }
@@ -170,10 +184,12 @@ void check_table(const Table& t, const std::string& who) {
                                   t.header.size()));
 }
 
+// A table; number 0: not numbered (the certificate's).
 void write_table(std::string& out, const Table& t, int number) {
-  out += fmt::format(
-      "<div class=\"table-wrap\">\n<table id=\"{}\">\n<caption><span class=\"label\">Table {}.</span> {}</caption>\n",
-      t.id, number, escape_html(t.title));
+  out += fmt::format("<div class=\"table-wrap\">\n<table id=\"{}\"{}>\n<caption>{}{}</caption>\n", t.id,
+                     t.style.empty() ? "" : " class=\"" + escape_html(t.style) + "\"",
+                     number ? fmt::format("<span class=\"label\">Table {}.</span> ", number) : std::string(),
+                     escape_html(t.title));
   out += "<thead><tr>";
   for (const auto& h : t.header) out += "<th scope=\"col\">" + escape_html(h) + "</th>";
   out += "</tr></thead>\n<tbody>\n";
@@ -187,6 +203,23 @@ void write_table(std::string& out, const Table& t, int number) {
   }
   out += "</tbody>\n</table>\n</div>\n";
   if (!t.note.empty()) out += "<p class=\"note\">" + escape_html(t.note) + "</p>\n";
+}
+
+// The certificate: its heading, paragraphs (a paragraph starting "Result:"
+// set as the verdict) and unnumbered tables.
+void write_certificate(std::string& out, const Section& c) {
+  out += "<section class=\"certificate\" id=\"certificate\">\n<h1>" + escape_html(c.heading) + "</h1>\n";
+  for (const Block& b : c.blocks) {
+    if (const auto* p = std::get_if<Paragraph>(&b)) {
+      if (p->text.rfind("Result:", 0) == 0)
+        out += "<p class=\"verdict\">" + escape_html(p->text) + "</p>\n";
+      else
+        write_paragraphs(out, p->text);
+    } else if (const auto* t = std::get_if<Table>(&b)) {
+      write_table(out, *t, 0);
+    }
+  }
+  out += "</section>\n";
 }
 
 void write_figure(std::string& out, const std::string& id, const std::string& svg, int number, const std::string& title,
@@ -219,6 +252,7 @@ std::string html_document(const Report& report, const RenderOptions& options) {
   out += "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n";
   out += fmt::format("<meta name=\"generator\" content=\"plumb {}\">\n", version_string);
   out += "<title>" + escape_html(report.title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
+  if (report.certificate) write_certificate(out, *report.certificate);
   out += "<header>\n<h1>" + escape_html(report.title) + "</h1>\n";
   if (!report.subtitle.empty()) out += "<p class=\"subtitle\">" + escape_html(report.subtitle) + "</p>\n";
   out += "</header>\n";

@@ -113,6 +113,17 @@ struct TableBase {
   bool operator==(const TableBase&) const = default;
 };
 
+/// Who calibrated what, when: the facts a calibration certificate states
+/// (calibrate and report --lab ...; docs/report.md, "The certificate").
+/// Every field may be empty (not given).
+struct LabFacts {
+  std::string laboratory, operator_name, instrument, serial, customer;
+  std::string date;                     ///< the calibration's date as the lab writes it (e.g. 2026-12-25)
+  std::optional<double> temperature_c;  ///< the stand's temperature, deg C
+  bool empty() const { return *this == LabFacts{}; }
+  bool operator==(const LabFacts&) const = default;
+};
+
 struct CalibrationTable {
   static constexpr const char* schema_name = "plumb.calibration_table";
   static constexpr int schema_version = 1;
@@ -142,6 +153,8 @@ struct CalibrationTable {
   std::optional<DefaultMethod> default_method;
   /// The base calibration the stand's readings were calibrated with, if any.
   std::optional<TableBase> base;
+  /// The lab's facts given to `calibrate` (`lab` in the JSON); empty: none given.
+  LabFacts lab;
 
   const TableRow& reference_row() const { return rows.back(); }
   bool operator==(const CalibrationTable&) const = default;

@@ -62,6 +62,12 @@ TableFile read_table_file(const std::string& path, const TableReadOptions& optio
 /// naming the stand file and `table_file` otherwise.
 void check_table_source(const CalibrationTable& table, const std::string& table_file, const std::string& stand_path,
                         std::string_view bytes);
+/// Reads a file of the lab's facts (calibrate and report --lab-file): a JSON
+/// object of the keys laboratory, operator, instrument, serial, customer,
+/// date (strings) and temperature_c (a number, deg C), each optional, as the
+/// table's `lab` holds them. DataError naming the file (and the field) on a
+/// syntax error, a key not among them, or a value of the wrong kind.
+LabFacts read_lab_facts_file(const std::string& path);
 /// Writes table_to_json(table) to `path` whole or not at all ("-" = standard output).
 void write_table_file(const std::string& path, const CalibrationTable& table);
 /// The same, the output held by `outputs` (the plumb tool's: src/io/output_file.hpp).

@@ -30,6 +30,7 @@
 #include <plumb/core/model_run.hpp>
 #include <plumb/core/noise.hpp>
 #include <plumb/core/paper.hpp>
+#include <plumb/core/specification.hpp>
 #include <plumb/io/table_file.hpp>
 #include <plumb/report/report.hpp>
 
@@ -113,6 +114,10 @@ struct CalibrationReportOptions {
   std::uint64_t seed = 1;                       ///< Monte Carlo seed of the noise model figures
   std::size_t mc_samples = paper::model_draws;  ///< draws per (inc, tf) point
   std::string made_by;                          ///< the command line that made the artifacts, shown in the report
+  /// The lab's facts for the certificate, each given one over the table's own (CalibrationTable::lab).
+  LabFacts lab;
+  /// The specification the certificate checks the check positions against (empty: none).
+  std::vector<SpecItem> spec;
 };
 
 struct CalibrationReport {

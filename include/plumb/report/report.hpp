@@ -121,6 +121,9 @@ struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;  ///< each as long as header
   std::string note;                            ///< printed under the table; may be empty
+  /// A class of the page's style sheet for the table: "signature" gives
+  /// tall empty cells to sign in; empty: the plain table.
+  std::string style;
 };
 
 struct Paragraph {
@@ -145,6 +148,11 @@ struct Fact {
 };
 
 struct Report {
+  /// Printed first, on a page of its own (the calibration certificate): its
+  /// heading, then its paragraphs and tables (not numbered, not in the
+  /// contents); figures are not drawn there. None: the report starts with
+  /// its title.
+  std::optional<Section> certificate;
   std::string title;
   std::string subtitle;           ///< may be empty
   std::vector<Fact> facts;        ///< shown at the top; may be empty
