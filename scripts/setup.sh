@@ -18,7 +18,7 @@ packages=(g++ cmake make pkg-config libeigen3-dev libboost-dev libcli11-dev nloh
           gnuplot-nox)
 if [[ "${1:-}" == "--tests" ]]; then
   packages+=(googletest libgtest-dev libbenchmark-dev gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm
-             chromium fonts-liberation clang libclang-rt-14-dev llvm hyperfine time python3 python3-numpy)
+             chromium fonts-liberation poppler-utils clang libclang-rt-14-dev llvm hyperfine time python3 python3-numpy)
 elif [[ -n "${1:-}" ]]; then
   echo "usage: scripts/setup.sh [--tests]" >&2
   exit 2

@@ -77,8 +77,8 @@ LabFacts lab_facts(const LabOptions& o) {
     if (!from->empty()) *to = *from;
   if (o.temperature_c) {
     if (!(*o.temperature_c >= -273.15 && *o.temperature_c <= 1000))
-      throw UsageError(fmt::format("--temperature: {} is not a temperature in deg C in [-273.15, 1000]",
-                                   *o.temperature_c));
+      throw UsageError(
+          fmt::format("--temperature: {} is not a temperature in deg C in [-273.15, 1000]", *o.temperature_c));
     l.temperature_c = o.temperature_c;
   }
   return l;

@@ -117,7 +117,8 @@ void print_text(const CalibrateOptions& o, const CalibrationTable& table, const 
   std::cout << "  tilt   inc_deg   P_max_deg\n";
   for (const auto& r : table.rows)
     std::cout << fmt::format("  {:>4}  {:>8.4f}  {:>10.4f}\n", r.tilt, r.inc_deg, r.p_max_deg);
-  std::cout << "leave-out cross-validation of dphi (deg): each roll left out (rms / max)   each row left out (rms / max)   score\n";
+  std::cout << "leave-out cross-validation of dphi (deg): each roll left out (rms / max)   each row left out (rms / "
+               "max)   score\n";
   auto cv_line = [](const std::string& name, const CrossValidation& cv) {
     return fmt::format("  {:<14}  {:>7.4f} / {:<7.4f}     {:>7.4f} / {:<7.4f}    {:>7.4f}\n", name, cv.roll_out.rms_deg,
                        cv.roll_out.max_abs_deg, cv.row_out.rms_deg, cv.row_out.max_abs_deg, cv.score_deg());

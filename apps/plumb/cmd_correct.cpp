@@ -103,7 +103,8 @@ std::vector<std::string> table_notes(const CorrectOptions& o, const Corrector& c
         m->d0[0], m->d0[1], m->sd(0), m->sd(1),
         m->tilt_fitted
             ? fmt::format("mu = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}) rad", m->mu[0], m->mu[1], m->sd(2), m->sd(3))
-            : fmt::format("mu not fitted (its test statistic {:.2f} < 5.99, chi-square of 2 degrees of freedom at 5 %)", m->tilt_wald),
+            : fmt::format("mu not fitted (its test statistic {:.2f} < 5.99, chi-square of 2 degrees of freedom at 5 %)",
+                          m->tilt_wald),
         std::count_if(m->rows.begin(), m->rows.end(), [](const ResidualModelRow& r) { return r.gate > 0; }),
         m->rows.size()));
   if (const StandReach* reach = corrector.stand_reach())

@@ -140,7 +140,7 @@ void run_steps(Steps& steps, const DemoOptions& o, const std::function<std::stri
             {"simulate", "stationary", "--seed", s0, "--duration", csv::format_number(o.duration_s), "-o",
              f("stationary.csv")});
   steps.run("noise of the sensors", {"noise", f("stationary.csv"), "--average",
-                                                std::to_string(paper::samples_per_frame), "-o", f("noise.json")});
+                                     std::to_string(paper::samples_per_frame), "-o", f("noise.json")});
   steps.run("noise model (paper Fig. 1 sweep)", {"model", "--noise", f("noise.json"), "--seed", s0, "--json"},
             f("model.json"));
   steps.run("calibration stand", {"simulate", "stand", "--seed", s1, "-o", f("stand.csv")});

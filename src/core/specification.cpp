@@ -55,7 +55,8 @@ SpecItem parse_item(std::string_view item) {
     const auto from = degrees(item, range.substr(0, colon), "FROM");
     out.to_deg = degrees(item, range.substr(colon + 1), "TO");
     out.from_deg = from.value_or(0.0);
-    if (!(out.from_deg >= 0 && out.from_deg <= 180) || (out.to_deg && !(*out.to_deg > out.from_deg && *out.to_deg <= 180)))
+    if (!(out.from_deg >= 0 && out.from_deg <= 180) ||
+        (out.to_deg && !(*out.to_deg > out.from_deg && *out.to_deg <= 180)))
       refuse(item, "the inclination range must lie in [0, 180] deg, FROM below TO");
   }
   return out;

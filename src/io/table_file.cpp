@@ -194,7 +194,7 @@ MethodLimits limits_from_json(const detail::JsonField& f) {
 }
 
 // The keys of a lab's facts, as the table's `lab` and a --lab-file hold them.
-constexpr std::array<const char*, 7> lab_keys{"laboratory", "operator", "instrument", "serial",
+constexpr std::array<const char*, 7> lab_keys{"laboratory", "operator", "instrument",   "serial",
                                               "customer",   "date",     "temperature_c"};
 
 LabFacts lab_facts_from_json(const detail::JsonField& f) {

@@ -409,7 +409,8 @@ report::Table limits_table(const std::optional<MethodLimits>& lim) {
   t.title = "Limits of the method";
   t.header = {"quantity", "value", "how"};
   if (lim) {
-    t.rows.push_back({"permitted inclination error", fmt::format("{} deg", lim->inc_accuracy_deg), "the tool's spec sheet"});
+    t.rows.push_back(
+        {"permitted inclination error", fmt::format("{} deg", lim->inc_accuracy_deg), "the tool's spec sheet"});
     t.rows.push_back({"sigma_inc", fmt::format("{:.4e} deg", lim->sigma_inc_deg), "noise model, first order"});
     t.rows.push_back({"theta_lim", fmt::format("{:.4f} deg", lim->inc_lim_deg), "eq. (7)"});
     t.rows.push_back(
@@ -554,8 +555,15 @@ report::Table model_rows_table(const CalibrationTable& table, const ResidualMode
   report::Table t;
   t.id = "tab-model-rows";
   t.title = "The model row by row (deg)";
-  t.header = {"tilt", "inc (deg)", "dphi rms", "residual rms after the model", "roll left out rms", "row left out rms",
-              "residual added", "fit rms",   "sigma"};
+  t.header = {"tilt",
+              "inc (deg)",
+              "dphi rms",
+              "residual rms after the model",
+              "roll left out rms",
+              "row left out rms",
+              "residual added",
+              "fit rms",
+              "sigma"};
   for (std::size_t i = 0; i < table.rows.size() && i < model.rows.size(); ++i) {
     const TableRow& row = table.rows[i];
     const ResidualModelRow& m = model.rows[i];
@@ -568,7 +576,8 @@ report::Table model_rows_table(const CalibrationTable& table, const ResidualMode
   }
   t.note =
       "dphi rms: the table's own; residual: dphi minus the model's prediction, what the model misses; roll / "
-      "row left out: the residual minus its prediction with the roll or the row left out; residual added: whether `correct "
+      "row left out: the residual minus its prediction with the roll or the row left out; residual added: whether "
+      "`correct "
       "--method model` adds the interpolated residual in the row (only where it has structure); fit rms: of the "
       "fit's toolface residuals; sigma: the toolface sd the fit's weights assume (both over all of the row's nodes, "
       "the reference row's included).";

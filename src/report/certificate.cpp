@@ -53,11 +53,11 @@ report::Table identity_table(const CertificateFacts& f) {
   w.id = "cert-identity";
   w.title = "The files, by their SHA-256";
   w.header = {"", "file", "SHA-256"};
-  w.rows = {{"stand", t.source_file, t.source_sha256},
-            {fmt::format("table ({} rows, {:.4g} to {:.4g} deg)", t.rows.size(), t.rows.front().inc_deg,
-                         t.reference_inc_deg),
-             f.table_file, f.table_sha256},
-            {"check", f.check_file, "-"}};
+  w.rows = {
+      {"stand", t.source_file, t.source_sha256},
+      {fmt::format("table ({} rows, {:.4g} to {:.4g} deg)", t.rows.size(), t.rows.front().inc_deg, t.reference_inc_deg),
+       f.table_file, f.table_sha256},
+      {"check", f.check_file, "-"}};
   w.note = fmt::format("Made by {}; the command that made this report is under the report's title.", t.created_by);
   return w;
 }
@@ -66,13 +66,16 @@ report::Table spec_table(const std::vector<SpecResult>& spec) {
   report::Table s;
   s.id = "cert-spec";
   s.title = "Specification against the check positions (corrected angle - set angle)";
-  s.header = {"angle", "inclination range", "accuracy (deg)", "positions", "mean |error| (deg)",
-              "largest |error| (deg)", "result"};
+  s.header = {"angle",     "inclination range",  "accuracy (deg)",
+              "positions", "mean |error| (deg)", "largest |error| (deg)",
+              "result"};
   for (const SpecResult& r : spec)
     s.rows.push_back({angle_name(r.item.angle), range_text(r.item), fmt::format("{:g}", r.item.accuracy_deg),
                       std::to_string(r.positions), r.positions ? fmt::format("{:.3g}", r.mean_deg) : "-",
                       r.positions ? fmt::format("{:.3g}", r.max_deg) : "-",
-                      r.positions == 0 ? "FAIL (no check position)" : r.pass ? "PASS" : "FAIL"});
+                      r.positions == 0 ? "FAIL (no check position)"
+                      : r.pass         ? "PASS"
+                                       : "FAIL"});
   s.note = "PASS: every check position in the range within the accuracy (its largest error at most the accuracy).";
   return s;
 }
@@ -84,9 +87,10 @@ report::Table limits_verdict_table(const CalibrationTable& t) {
   v.header = {"inclination", "verdict"};
   for (const InclinationVerdict& r : limit_verdicts(*t.limits, t.reference_inc_deg))
     v.rows.push_back({verdict_range_text(r), verdict_label(r.verdict)});
-  v.note = "dead zone: the inclination is within its own error, no angle to trust; correction helps: the stand's "
-           "error is above a frame's noise; within the noise: below it, the correction removes it but gains less "
-           "than a frame's scatter; beyond the stand: not calibrated there.";
+  v.note =
+      "dead zone: the inclination is within its own error, no angle to trust; correction helps: the stand's "
+      "error is above a frame's noise; within the noise: below it, the correction removes it but gains less "
+      "than a frame's scatter; beyond the stand: not calibrated there.";
   return v;
 }
 
@@ -119,13 +123,13 @@ report::Section certificate_section(const CertificateFacts& f) {
   report::Section c;
   c.heading = "Calibration certificate";
   const LabFacts& l = f.lab;
-  c.blocks.push_back(report::Paragraph{fmt::format(
-      "{} {} was calibrated on the stand {}{}; the pages after this one are the evidence.",
-      l.instrument.empty() ? "The inclinometer" : l.instrument,
-      l.serial.empty() ? (f.table->sensor_id.empty() ? std::string() : "serial " + f.table->sensor_id)
-                       : "serial " + l.serial,
-      l.laboratory.empty() ? std::string("of the laboratory") : "of " + l.laboratory,
-      l.date.empty() ? std::string() : " on " + l.date)});
+  c.blocks.push_back(report::Paragraph{
+      fmt::format("{} {} was calibrated on the stand {}{}; the pages after this one are the evidence.",
+                  l.instrument.empty() ? "The inclinometer" : l.instrument,
+                  l.serial.empty() ? (f.table->sensor_id.empty() ? std::string() : "serial " + f.table->sensor_id)
+                                   : "serial " + l.serial,
+                  l.laboratory.empty() ? std::string("of the laboratory") : "of " + l.laboratory,
+                  l.date.empty() ? std::string() : " on " + l.date)});
   c.blocks.push_back(who_table(f));
   c.blocks.push_back(identity_table(f));
   if (f.spec.empty()) {

@@ -85,16 +85,16 @@ table.signature { width: 100%; }
 table.signature td { height: 3.2rem; }
 footer { margin-top: 3rem; padding-top: .5rem; border-top: 1px solid #ccc; font-size: .8rem; color: #555; }
 @media print {
-  @page { size: A4; margin: 15mm; }
+  @page { size: A4; margin: 12mm; }
   body { max-width: none; padding: 0; font-size: 11pt; }
   section.certificate { break-after: page; border: none; padding: 0; margin: 0; font-size: 8.5pt; }
   section.certificate h1 { margin-top: 0; }
   section.certificate .table-wrap { margin: .6rem 0 .2rem; }
-  section.certificate table { width: 100%; font-size: 8pt; }
+  section.certificate table { width: 100%; font-size: 7.5pt; }
+  section.certificate th, section.certificate td { padding: .1rem .3rem; overflow-wrap: anywhere; }
   section.certificate p.note { font-size: 7.5pt; margin: .1rem 0 .4rem; }
   section.certificate h1 { font-size: 16pt; }
-  section.certificate td:first-child { white-space: nowrap; }
-  table.signature td { height: 2.4rem; }
+  table.signature td { height: 2rem; }
   nav.toc { break-after: page; }
   nav.toc a { color: inherit; }
   h2 { break-after: avoid; }
