@@ -3,6 +3,8 @@
 // figures' SVG from report_svg.cpp; every text HTML-escaped.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include <set>
 #include <sstream>
 
@@ -81,6 +83,7 @@ pre { background: #f6f6f6; border: 1px solid #ddd; padding: .6rem .8rem; overflo
 section.certificate { border: 2px solid #1a1a1a; padding: 1rem 1.25rem; margin-bottom: 2rem; }
 section.certificate h1 { font-size: 1.5rem; }
 section.certificate .verdict { font-size: 1.2rem; font-weight: 700; }
+section.certificate td { overflow-wrap: anywhere; }
 table.signature { width: 100%; }
 table.signature td { height: 3.2rem; }
 footer { margin-top: 3rem; padding-top: .5rem; border-top: 1px solid #ccc; font-size: .8rem; color: #555; }
@@ -190,9 +193,12 @@ void write_table(std::string& out, const Table& t, int number) {
                      t.style.empty() ? "" : " class=\"" + escape_html(t.style) + "\"",
                      number ? fmt::format("<span class=\"label\">Table {}.</span> ", number) : std::string(),
                      escape_html(t.title));
-  out += "<thead><tr>";
-  for (const auto& h : t.header) out += "<th scope=\"col\">" + escape_html(h) + "</th>";
-  out += "</tr></thead>\n<tbody>\n";
+  if (std::any_of(t.header.begin(), t.header.end(), [](const std::string& h) { return !h.empty(); })) {
+    out += "<thead><tr>";
+    for (const auto& h : t.header) out += "<th scope=\"col\">" + escape_html(h) + "</th>";
+    out += "</tr></thead>\n";
+  }
+  out += "<tbody>\n";
   for (const auto& row : t.rows) {
     out += "<tr>";
     for (const auto& cell : row) {
