@@ -205,9 +205,13 @@ LabFacts lab_facts_from_json(const detail::JsonField& f) {
                                    {"serial", &l.serial},
                                    {"customer", &l.customer},
                                    {"date", &l.date}})
-    if (const auto v = f.find(key)) *value = v->text();
+    if (const auto v = f.find(key)) {
+      *value = v->text();
+      if (value->empty()) v->fail("an empty fact: leave the key out");  // so that the table reads back as written
+    }
   if (const auto t = f.find("temperature_c"))
     l.temperature_c = t->number_in(-273.15, 1000, "a temperature in deg C, at least absolute zero");
+  if (l.empty()) f.fail("no fact of the lab: leave the key out");
   return l;
 }
 
