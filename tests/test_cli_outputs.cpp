@@ -425,21 +425,7 @@ TEST_F(CliOutputs, MetadataWithLineBreaksKeepsEveryOutputReadable) {
 // reads it back; a control character is shown as '?', so it stays one line.
 TEST_F(CliOutputs, EveryHeaderRecordsTheWholeCommandAsGiven) {
   TempDir d;
-  const std::string out = d.file("corrected.csv");
-  CliResult r = run_plumb_io(
-      {"correct", f("table.json"), f("check.csv"), "-o", out, "--method", "spline", "--smooth", "3", "--digits", "5"},
-      "");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(read_file(out).find("\n# command: plumb correct " + f("table.json") + " " + f("check.csv") + " -o " + out +
-                                " --method spline --smooth 3 --digits 5\n"),
-            std::string::npos)
-      << read_file(out).substr(0, 600);
-  const std::string las = d.file("angles.las");
-  r = run_plumb_io({"angles", f("check.csv"), "-o", las, "--average", "auto", "--tf-switch", "2.5"}, "");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(
-      read_file(las).find("command: plumb angles " + f("check.csv") + " -o " + las + " --average auto --tf-switch 2.5"),
-      std::string::npos);
+  CliResult r;
   const std::string header = d.file("t.h");
   r = run_plumb_io({"export", f("table.json"), "--grid-method", "model", "--grid-cols", "90", "-o", header}, "");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -447,11 +433,6 @@ TEST_F(CliOutputs, EveryHeaderRecordsTheWholeCommandAsGiven) {
                                    " --grid-method model --grid-cols 90 -o " + header + ". Do not edit.\n"),
             std::string::npos)
       << read_file(header).substr(0, 300);
-  const std::string check = d.file("check.csv");
-  r = run_plumb_io({"simulate", "check", "--samples", "3", "--seed", "5", "-o", check}, "");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(read_file(check).find("\n# command: plumb simulate check --samples 3 --seed 5 -o " + check + "\n"),
-            std::string::npos);
   const std::string model = d.file("model.csv");
   r = run_plumb_io({"model", "--sigma", "1e-4,1e-4,1e-4", "--inc", "1:2:1", "--samples", "50", "-o", model}, "");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -460,10 +441,11 @@ TEST_F(CliOutputs, EveryHeaderRecordsTheWholeCommandAsGiven) {
             0u);
   // A quote and a line feed in an argument.
   const std::string odd = d.file("it's\nodd.csv");
-  r = run_plumb_io({"simulate", "check", "--samples", "3", "-o", odd}, "");
+  r = run_plumb_io({"model", "--sigma", "1e-4,1e-4,1e-4", "--inc", "1", "--samples", "50", "-o", odd}, "");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string quoted = "'" + d.path().string() + "/it'\\''s?odd.csv'";
-  EXPECT_NE(read_file(odd).find("# command: plumb simulate check --samples 3 -o " + quoted + "\n"), std::string::npos)
+  EXPECT_NE(read_file(odd).find("# command: plumb model --sigma 1e-4,1e-4,1e-4 --inc 1 --samples 50 -o " + quoted + "\n"),
+            std::string::npos)
       << read_file(odd).substr(0, 400);
 }
 

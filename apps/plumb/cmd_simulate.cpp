@@ -65,7 +65,6 @@ void write_reading_and_set(csv::RowWriter& w, const Reading& reading, const Set&
 
 void provenance(csv::RowWriter& w, const char* what, const CommonOptions& c, const SensorModel& s) {
   w.comment(fmt::format("plumb simulate {} --seed {}{}", what, c.seed, c.ideal ? " --ideal" : ""));
-  w.comment("command: " + command_line());
   w.comment(fmt::format("sensor: {}", s.name));
   w.comment(fmt::format("site: gravity {} m/s^2, field {} nT, dip {} deg; sample period {} s", s.site.gravity_mps2,
                         s.site.field_nT, s.site.dip_deg, s.sample_period_s));

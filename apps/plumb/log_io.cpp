@@ -126,7 +126,6 @@ void set_g_total(const LogOptions& o, const CalibrationTable* table, const std::
 
 LogJob log_job(const LogOptions& o, const CalibrationTable* table, const std::string& table_file) {
   LogJob job;
-  job.notes.push_back("command: " + command_line());
   job.axes = axis_map(o);
   job.axes_option = o.curves.empty() ? "--axes" : "--curves";
   job.input = o.input;
