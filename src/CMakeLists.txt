@@ -27,6 +27,7 @@ add_library(plumb_core STATIC
   core/geomagnetic.cpp
   core/hermite.cpp
   core/limits.cpp
+  core/specification.cpp
   core/linear_surface.cpp
   core/median.cpp
   core/method.cpp
@@ -81,6 +82,7 @@ add_library(plumb_sim STATIC
 )
 add_library(plumb_report STATIC
   report/calibration_report.cpp
+  report/certificate.cpp
   report/process.cpp
   report/report_gnuplot.cpp
   report/report_html.cpp

@@ -74,6 +74,8 @@ plumb_test(test_calibration_table test_calibration_table.cpp)
 plumb_test(test_formats test_formats.cpp)
 plumb_test(test_table_integrity test_table_integrity.cpp)
 plumb_test(test_qc_flags test_qc_flags.cpp)
+plumb_test(test_limit_verdicts test_limit_verdicts.cpp)
+plumb_test(test_certificate test_certificate.cpp SUITES CertificateOfAStand)
 plumb_test(test_process test_process.cpp)
 plumb_test(test_correction test_correction.cpp)
 plumb_suite_test(test_method_end_to_end test_method_end_to_end.cpp)
@@ -110,7 +112,8 @@ add_custom_command(OUTPUT ${fw_table_dir}/plumb_table.h ${fw_table_dir}/plumb_mo
   COMMAND plumb_cli simulate stand --seed 11 -o ${fw_table_dir}/stand.csv
   COMMAND plumb_cli calibrate ${fw_table_dir}/stand.csv -o ${fw_table_dir}/table.json
     --sensor-id "fw \"test\" */ 1??=" --sigma 1.274e-4,1.223e-4,1.211e-4 --inc-accuracy 0.15
-  COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header -o ${fw_table_dir}/plumb_table.h
+  COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header --grid-method spline
+    -o ${fw_table_dir}/plumb_table.h
   COMMAND plumb_cli export ${fw_table_dir}/table.json --format c-header --grid-method model --prefix plumb_model
     -o ${fw_table_dir}/plumb_model.h
   COMMAND plumb_cli simulate stand --sensor ${PROJECT_SOURCE_DIR}/examples/sensors/outside_model.json --seed 3

@@ -7,6 +7,7 @@
 #include <cctype>
 #include <charconv>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <vector>
@@ -19,6 +20,69 @@
 #include "core/text_escape.hpp"
 
 namespace plumb::cli {
+
+namespace {
+std::string& recorded_command_line() {
+  static std::string text = "plumb";
+  return text;
+}
+
+// `arg` as a POSIX shell reads it back: bare when it holds only safe
+// characters, else in single quotes ('\'' for a quote inside).
+std::string shell_word(std::string_view arg) {
+  const auto safe = [](unsigned char c) { return std::isalnum(c) || std::strchr("_./:=,@%+-", c) != nullptr; };
+  if (!arg.empty() && std::all_of(arg.begin(), arg.end(), [&](char c) { return safe(static_cast<unsigned char>(c)); }))
+    return std::string(arg);
+  std::string out = "'";
+  for (const char c : arg) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += (u < 0x20 || u == 0x7f) ? '?' : c;
+  }
+  return out + "'";
+}
+}  // namespace
+
+void set_command_line(int argc, const char* const* argv) {
+  std::string text = "plumb";
+  for (int i = 1; i < argc; ++i) text += " " + shell_word(argv[i]);
+  recorded_command_line() = std::move(text);
+}
+
+const std::string& command_line() { return recorded_command_line(); }
+
+void add_lab_options(CLI::App& cmd, LabOptions& o) {
+  cmd.add_option("--lab", o.flags.laboratory, "certificate: the calibration laboratory");
+  cmd.add_option("--operator", o.flags.operator_name, "certificate: who calibrated");
+  cmd.add_option("--instrument", o.flags.instrument, "certificate: the instrument (make and model)");
+  cmd.add_option("--serial", o.flags.serial, "certificate: its serial number (default: the table's sensor id)");
+  cmd.add_option("--customer", o.flags.customer, "certificate: for whom");
+  cmd.add_option("--date", o.flags.date, "certificate: the date of calibration, e.g. 2026-12-25");
+  cmd.add_option("--temperature", o.temperature_c, "certificate: the stand's temperature, deg C");
+  input_file(cmd.add_option("--lab-file", o.file,
+                            "certificate: a JSON object of laboratory, operator, instrument, serial, customer, date, "
+                            "temperature_c (the flags above override it)"));
+}
+
+LabFacts lab_facts(const LabOptions& o) {
+  LabFacts l = o.file.empty() ? LabFacts{} : read_lab_facts_file(o.file);
+  for (const auto& [to, from] : {std::pair<std::string*, const std::string*>{&l.laboratory, &o.flags.laboratory},
+                                 {&l.operator_name, &o.flags.operator_name},
+                                 {&l.instrument, &o.flags.instrument},
+                                 {&l.serial, &o.flags.serial},
+                                 {&l.customer, &o.flags.customer},
+                                 {&l.date, &o.flags.date}})
+    if (!from->empty()) *to = *from;
+  if (o.temperature_c) {
+    if (!(*o.temperature_c >= -273.15 && *o.temperature_c <= 1000))
+      throw UsageError(
+          fmt::format("--temperature: {} is not a temperature in deg C in [-273.15, 1000]", *o.temperature_c));
+    l.temperature_c = o.temperature_c;
+  }
+  return l;
+}
 
 std::string method_help() {
   std::string out;

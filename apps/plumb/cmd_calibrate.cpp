@@ -36,6 +36,7 @@ struct CalibrateOptions {
   double reference_inc_deg = paper::reference_inc_deg;
   std::string sensor_id, axes, sigma, mu = "0,0,0", extrapolate = "inverse_sine", base;
   std::optional<double> inc_accuracy_deg;
+  LabOptions lab;
   bool json = false;
 };
 
@@ -60,6 +61,7 @@ Calibration calibrated_table(const CalibrateOptions& o) {
     c.limits = CalibrationNoise{parse_triple("--sigma", o.sigma), parse_triple("--mu", o.mu), *o.inc_accuracy_deg};
   Calibration out = calibrate(positions, c, o.input);
   out.table.source_sha256 = sha256_hex(bytes);
+  out.table.lab = lab_facts(o.lab);
   return out;
 }
 
@@ -98,7 +100,8 @@ void print_text(const CalibrateOptions& o, const CalibrationTable& table, const 
   std::cout << "  tilt   inc_deg   P_max_deg\n";
   for (const auto& r : table.rows)
     std::cout << fmt::format("  {:>4}  {:>8.4f}  {:>10.4f}\n", r.tilt, r.inc_deg, r.p_max_deg);
-  std::cout << "leave-out cross-validation of dphi (deg): roll out (rms / max)   row out (rms / max)   score\n";
+  std::cout << "leave-out cross-validation of dphi (deg): each roll left out (rms / max)   each row left out (rms / "
+               "max)   score\n";
   auto cv_line = [](const std::string& name, const CrossValidation& cv) {
     return fmt::format("  {:<14}  {:>7.4f} / {:<7.4f}     {:>7.4f} / {:<7.4f}    {:>7.4f}\n", name, cv.roll_out.rms_deg,
                        cv.roll_out.max_abs_deg, cv.row_out.rms_deg, cv.row_out.max_abs_deg, cv.score_deg());
@@ -144,6 +147,7 @@ void add_calibrate(CLI::App& app, OutputScope& outputs) {
   cmd->add_option("--sensor-id", o->sensor_id, "identity of the tool, stored in the table");
   add_axes(*cmd, o->axes);
   add_base_option(*cmd, o->base);
+  add_lab_options(*cmd, o->lab);
   cmd->add_option("--sigma", o->sigma, "noise sd per axis SX,SY,SZ (normalised) to store the limits too");
   cmd->add_option("--mu", o->mu, "noise mean per axis MX,MY,MZ")->capture_default_str();
   cmd->add_option("--inc-accuracy", o->inc_accuracy_deg, "permitted absolute inclination error of the tool, deg");

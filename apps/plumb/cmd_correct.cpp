@@ -17,6 +17,7 @@
 #include <plumb/core/cross_validation.hpp>
 #include <plumb/core/error.hpp>
 #include <plumb/core/evaluation.hpp>
+#include <plumb/core/limits.hpp>
 #include <plumb/core/method.hpp>
 #include <plumb/core/uncertainty.hpp>
 #include <plumb/io/noise_file.hpp>
@@ -102,7 +103,8 @@ std::vector<std::string> table_notes(const CorrectOptions& o, const Corrector& c
         m->d0[0], m->d0[1], m->sd(0), m->sd(1),
         m->tilt_fitted
             ? fmt::format("mu = ({:.4e}, {:.4e}) +- ({:.1e}, {:.1e}) rad", m->mu[0], m->mu[1], m->sd(2), m->sd(3))
-            : fmt::format("mu not fitted (Wald statistic {:.2f} < 5.99)", m->tilt_wald),
+            : fmt::format("mu not fitted (its test statistic {:.2f} < 5.99, chi-square of 2 degrees of freedom at 5 %)",
+                          m->tilt_wald),
         std::count_if(m->rows.begin(), m->rows.end(), [](const ResidualModelRow& r) { return r.gate > 0; }),
         m->rows.size()));
   if (const StandReach* reach = corrector.stand_reach())
@@ -117,10 +119,8 @@ std::vector<std::string> table_notes(const CorrectOptions& o, const Corrector& c
   else
     notes.push_back(corrector.offset_note());
   if (table.limits)
-    notes.push_back(fmt::format("dead zone below {:.4f} deg (eq. 7); correction meaningful from {} (eq. 9)",
-                                table.limits->inc_lim_deg,
-                                table.limits->inc_min_deg ? fmt::format("{:.4f} deg", *table.limits->inc_min_deg)
-                                                          : std::string("- (") + table.limits->inc_min_note + ")"));
+    for (const InclinationVerdict& v : limit_verdicts(*table.limits, table.reference_inc_deg))
+      notes.push_back(fmt::format("{}: {} ({})", verdict_range_text(v), verdict_label(v.verdict), v.meaning));
   else
     notes.push_back(
         "no dead-zone bound is known: the table has no limits (run plumb limits); no row is flagged dead_zone");
@@ -138,7 +138,7 @@ void run_correct(const CorrectOptions& o, OutputScope& outputs) {
   LogJob job = log_job(o.log, &corrector.table(), o.table);
   job.corrector = &corrector;
   job.smooth = o.smooth;
-  job.notes = table_notes(o, corrector, method);
+  for (std::string& n : table_notes(o, corrector, method)) job.notes.push_back(std::move(n));
   if (o.noise.any() && !corrector.offset_model())
     throw UsageError(
         fmt::format("--noise, --sigma: the calibration's part of the uncertainty is not known without "
