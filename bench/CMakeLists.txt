@@ -15,3 +15,9 @@ plumb_benchmark(bench_log_blocks bench_log_blocks.cpp)
 # (run by bench/interpolation_sweep.sh).
 add_executable(interpolation_variants interpolation_variants.cpp)
 target_link_libraries(interpolation_variants PRIVATE plumb::plumb plumb_private_headers)
+# The live feed's latency and a pipe's throughput through the executable.
+if(TARGET plumb_cli)
+  plumb_benchmark(bench_live bench_live.cpp)
+  target_compile_definitions(bench_live PRIVATE PLUMB_EXE="$<TARGET_FILE:plumb_cli>")
+  add_dependencies(bench_live plumb_cli)
+endif()

@@ -269,6 +269,7 @@ plumb_test(test_cli_outputs test_cli_outputs.cpp)
 # the exported C header includes firmware/plumb_fw.h
 target_compile_definitions(test_cli_outputs PRIVATE PLUMB_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware")
 plumb_test(test_las_stream test_las_stream.cpp)
+plumb_test(test_cli_live test_cli_live.cpp SUITES CliLive)
 # plumb correct --method linear against the NumPy script of the speed comparison
 # (bench/numpy_correct.py), run by a python3 that imports NumPy: the cache
 # variable PLUMB_PYTHON_NUMPY, else the first of python3 on PATH, /usr/bin/python3,

@@ -75,6 +75,12 @@ void add_log_options(CLI::App& cmd, LogOptions& o) {
                  "toolface at and above it, deg (docs/conventions.md)")
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
+  cmd.add_flag("--follow", o.follow,
+               "the input is a file still being written (a live log): at its end wait for more, until SIGINT, "
+               "SIGTERM or SIGHUP, or --until-idle; each row is written as soon as it is complete (docs/logging.md)");
+  cmd.add_option("--until-idle", o.until_idle_s,
+                 "with --follow: end the input once no byte has come for this many seconds")
+      ->check(CLI::PositiveNumber);
 }
 
 namespace {
@@ -129,6 +135,9 @@ LogJob log_job(const LogOptions& o, const CalibrationTable* table, const std::st
   job.axes = axis_map(o);
   job.axes_option = o.curves.empty() ? "--axes" : "--curves";
   job.input = o.input;
+  if (o.until_idle_s && !o.follow) throw UsageError("--until-idle: only with --follow (the input a file still being written)");
+  if (o.until_idle_s && !(*o.until_idle_s <= 1e9)) throw UsageError("--until-idle: at most 1e9 seconds");
+  job.follow = {o.follow, o.until_idle_s};
   job.input_format = format_option(o.input_format);
   job.output = o.output;
   job.output_format = format_option(o.format);

@@ -28,11 +28,13 @@ struct LogOptions {
   std::string average = "1";                     ///< --average: a whole number, or "auto" (AutoAverage)
   double tf_switch_deg = default_tf_switch_deg;  ///< --tf-switch: tf_ref's MTF / GTF switch, deg
   std::string base;                              ///< --base BASE.json
+  bool follow = false;                           ///< --follow: the input is a file still being written
+  std::optional<double> until_idle_s;            ///< --until-idle: seconds without new bytes that end it
 };
 
 /// Adds input, -o, --input-format, --format, --axes, --curves, --suffix,
-/// --digits, --threads, --average and the QC options --g-total, --b-total,
-/// --dip, --g-tol, --b-tol, --dip-tol, --base.
+/// --digits, --threads, --average, --follow, --until-idle and the QC options
+/// --g-total, --b-total, --dip, --g-tol, --b-tol, --dip-tol, --base.
 void add_log_options(CLI::App& cmd, LogOptions& o);
 
 /// The job the options ask for (UsageError for a bad combination or text);

@@ -38,8 +38,12 @@ struct LineBlock {
 // last line end of the previous read.
 class BlockCutter final : public BlockSource<LineBlock> {
  public:
-  BlockCutter(std::istream& in, const std::string& file, std::size_t first_line, std::size_t block_bytes)
-      : in_(in), file_(file), next_line_(first_line), block_bytes_(std::max<std::size_t>(block_bytes, 1)) {}
+  BlockCutter(std::istream& in, const std::string& file, std::size_t first_line, std::size_t block_bytes, bool live)
+      : in_(in),
+        file_(file),
+        next_line_(first_line),
+        block_bytes_(std::max<std::size_t>(block_bytes, 1)),
+        live_(live) {}
 
   /// The next block, false at the end.
   bool next(LineBlock& block) override {
@@ -52,10 +56,9 @@ class BlockCutter final : public BlockSource<LineBlock> {
     while (!eof_) {
       if (buf.size() < used + block_bytes_) buf.resize(2 * buf.size());  // a line longer than a block reads on
       const std::size_t want = buf.size() - used;
-      in_.read(buf.data() + used, static_cast<std::streamsize>(want));
-      const auto got = static_cast<std::size_t>(in_.gcount());
+      const std::size_t got = read(buf.data() + used, want);
       if (in_.bad()) throw DataError(file_, next_line_, "read error");
-      if (got < want) eof_ = true;
+      if (live_ ? got == 0 : got < want) eof_ = true;
       const std::size_t old = used;
       used += got;
       // The carried text holds no line end: the last one is in what was just
@@ -80,10 +83,21 @@ class BlockCutter final : public BlockSource<LineBlock> {
   std::size_t lines_read() const noexcept { return next_line_; }
 
  private:
+  // Up to `want` bytes into `to`: as many as there are (a full block but at
+  // the end); live, what has come, waiting only while nothing has (0: the end).
+  std::size_t read(char* to, std::size_t want) {
+    if (!live_) {
+      in_.read(to, static_cast<std::streamsize>(want));
+      return static_cast<std::size_t>(in_.gcount());
+    }
+    if (std::istream::traits_type::eq_int_type(in_.peek(), std::istream::traits_type::eof())) return 0;
+    return static_cast<std::size_t>(in_.readsome(to, static_cast<std::streamsize>(want)));
+  }
   std::istream& in_;
   const std::string& file_;
   std::size_t next_line_;
   std::size_t block_bytes_;
+  bool live_;
   std::string carry_;
   bool eof_ = false;
 };
@@ -198,7 +212,7 @@ void run_block_pipeline(unsigned threads, const std::function<bool(unsigned work
 
 std::size_t process_blocks(std::istream& in, const std::string& file, std::size_t first_line,
                            const BlockStreamOptions& options, const BlockProcessor& process, const BlockWriter& write) {
-  BlockCutter cutter(in, file, first_line, options.block_bytes);
+  BlockCutter cutter(in, file, first_line, options.block_bytes, options.live);
   process_blocks<LineBlock>(
       cutter, options.threads,
       [&process](const LineBlock& b, unsigned worker, BlockText& out) {

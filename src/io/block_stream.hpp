@@ -36,6 +36,10 @@ struct BlockStreamOptions {
   /// stay in one core's cache (1 MiB took a tenth more CPU,
   /// docs/performance.md).
   std::size_t block_bytes = std::size_t(1) << 18;
+  /// A live input (a pipe, a followed file): a block ends at the last line
+  /// end of what has come, so that a line goes through as soon as it is
+  /// there (a fast feed still fills blocks of block_bytes).
+  bool live = false;
 };
 
 /// One block of the input: whole lines, each ended by '\n' except perhaps

@@ -124,7 +124,7 @@ bool FrameReader::next(Frame& frame) {
       frame.B = Vec3<double>{value(3), value(4), value(5)};
     else
       frame.B.reset();
-    read_row();
+    have_pending_ = false;  // the next row is read when the next frame is asked for (a live feed's frame goes now)
     return true;
   }
   std::vector<double> sum(mean_cols_.size(), 0.0);
@@ -145,9 +145,11 @@ bool FrameReader::next(Frame& frame) {
       const Vec3<double> g{sign_[0] * sum[0], sign_[1] * sum[1], sign_[2] * sum[2]};
       if (rad_to_deg(inclination_rad(g)) < auto_->switch_inc_deg) target = auto_->near_vertical;
     }
-    if (!read_row()) break;
-  } while (frame.count < target && (!station || pending_.fields[*station_col_] == *station) &&
-           null_mask(pending_) == 0);
+    have_pending_ = false;
+    // A full frame is complete without the next row (a live feed's frame goes
+    // now); a shorter one ends at the row that does not belong to it.
+    if (frame.count >= target || !read_row()) break;
+  } while ((!station || pending_.fields[*station_col_] == *station) && null_mask(pending_) == 0);
 
   const double n = static_cast<double>(frame.count);
   for (std::size_t i = 0; i < mean_cols_.size(); ++i) {

@@ -1,32 +1,90 @@
 // src/io/input_file.hpp - an input file by name: "-" is standard input; a
 // directory, an empty name or a file that cannot be opened is a DataError
-// naming it. Also the bounds every reader holds to (the longest line, the
+// naming it. It is opened once and read once, through read(2), so that a
+// pipe, a FIFO, a terminal or a socket is read as it arrives (a line is
+// there as soon as its bytes are); a file still being written can be
+// followed. Also the bounds every reader holds to (the longest line, the
 // largest file read whole) and the bounded line and whole-file readers.
 #pragma once
+
+#include <signal.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <istream>
 #include <memory>
 #include <new>
+#include <optional>
+#include <streambuf>
 #include <string>
 #include <utility>
 
 namespace plumb {
 
+/// How an input that reaches its end goes on: `follow` waits for more bytes
+/// (a file still being written) until SIGINT, SIGTERM or SIGHUP arrives or,
+/// with `until_idle_s`, until no byte came for that long; either is then the
+/// input's end (the command finishes its output as at a real end).
+struct FollowOptions {
+  bool follow = false;
+  std::optional<double> until_idle_s;  ///< seconds, > 0
+};
+
+/// A read-only stream buffer over a file descriptor: read(2) as the bytes
+/// come (a line of a pipe is there as soon as it is written), retried on
+/// EINTR; a read error throws (the istream then sets badbit). With
+/// FollowOptions::follow, the end of the file waits for more (inotify, or a
+/// poll of the descriptor that is not a file) until a signal or the idle
+/// time ends it.
+class FdInputBuffer final : public std::streambuf {
+ public:
+  /// `own`: close `fd` at destruction. `regular`: `fd` is a regular file.
+  FdInputBuffer(int fd, bool own, bool regular, const std::string& path, const FollowOptions& follow);
+  FdInputBuffer(const FdInputBuffer&) = delete;
+  FdInputBuffer& operator=(const FdInputBuffer&) = delete;
+  ~FdInputBuffer() override;  ///< closes what it owns, gives the signals back their mask
+
+ protected:
+  int_type underflow() override;
+  std::streamsize xsgetn(char* s, std::streamsize n) override;
+  std::streamsize showmanyc() override;
+
+ private:
+  /// One read(2) into `to` (at most `n`), waiting as FollowOptions says;
+  /// 0 at the end.
+  std::size_t read_some(char* to, std::size_t n);
+  /// Waits for more bytes of a followed input; false when the wait ends the
+  /// input (a signal, the idle time).
+  bool wait_for_more();
+  int fd_;
+  bool own_;
+  bool regular_;
+  FollowOptions follow_;
+  bool ended_ = false;  ///< a signal or the idle time ended a followed input
+  int watch_fd_ = -1;   ///< inotify on a followed regular file
+  int signal_fd_ = -1;  ///< SIGINT, SIGTERM, SIGHUP while following
+  sigset_t old_mask_{};
+  std::unique_ptr<char[]> buf_;
+};
+
 /// Opens `path` for reading ("-" = standard input) and keeps the stream.
 class Input {
  public:
-  explicit Input(const std::string& path);
+  explicit Input(const std::string& path, const FollowOptions& follow = {});
   Input(const Input&) = delete;
   Input& operator=(const Input&) = delete;
+  ~Input();
   std::istream& stream() noexcept { return *in_; }
   const std::string& name() const noexcept { return name_; }
+  /// True when the input is a regular file (not a pipe, FIFO, terminal,
+  /// socket or device): one that is there whole before it is read.
+  bool regular() const noexcept { return regular_; }
 
  private:
   std::string name_;
-  std::unique_ptr<std::istream> owned_;
-  std::istream* in_ = nullptr;
+  bool regular_ = false;
+  std::unique_ptr<FdInputBuffer> buf_;
+  std::unique_ptr<std::istream> in_;
 };
 
 /// Memory ran out while `file()` was read or worked on: a std::bad_alloc

@@ -35,8 +35,9 @@ namespace {
 
 // ------------------------------------------------------------------ the input
 
-// A stream of `prefix` then what `rest` holds: standard input after the
-// lines read from it to tell its format.
+// A stream of `prefix` then what `rest` holds: the input after the lines
+// read from it to tell its format (the input is read once: a pipe cannot be
+// read again).
 class PrefixedBuffer final : public std::streambuf {
  public:
   PrefixedBuffer(std::string prefix, std::streambuf& rest) : prefix_(std::move(prefix)), rest_(rest) {
@@ -45,12 +46,28 @@ class PrefixedBuffer final : public std::streambuf {
 
  private:
   int_type underflow() override {
-    const std::streamsize n = rest_.sgetn(block_.data(), static_cast<std::streamsize>(block_.size()));
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    // What the input holds now, at least one byte (a live feed's line is
+    // passed on as it comes); the end of the input when there is none.
+    if (traits_type::eq_int_type(rest_.sgetc(), traits_type::eof())) return traits_type::eof();
+    const std::streamsize held = std::max<std::streamsize>(rest_.in_avail(), 1);
+    const std::streamsize n =
+        rest_.sgetn(block_.data(), std::min(held, static_cast<std::streamsize>(block_.size())));
     // (block_ is on the heap: a PrefixedBuffer is a local of the commands,
     // and plumb runs in a 100 KiB stack, docs/cli.md.)
     if (n <= 0) return traits_type::eof();
     setg(block_.data(), block_.data(), block_.data() + n);
     return traits_type::to_int_type(block_[0]);
+  }
+  std::streamsize showmanyc() override { return rest_.in_avail(); }
+  std::streamsize xsgetn(char* s, std::streamsize n) override {
+    // The prefix, then the rest straight from the input (the blocks of the
+    // threaded path are not copied twice).
+    std::streamsize done = std::min<std::streamsize>(n, egptr() - gptr());
+    std::memcpy(s, gptr(), static_cast<std::size_t>(std::max<std::streamsize>(done, 0)));
+    gbump(static_cast<int>(done));
+    if (done < n) done += rest_.sgetn(s + done, n - done);
+    return done;
   }
   std::string prefix_;
   std::streambuf& rest_;
@@ -60,67 +77,59 @@ class PrefixedBuffer final : public std::streambuf {
 // An opened input log: its rows (a csv::Reader or a LasRows), the triads'
 // columns and their units.
 struct LogInput {
-  std::unique_ptr<Input> file;  // the file the reader reads (CSV or LAS)
+  std::unique_ptr<Input> file;  // the file the reader reads (CSV or LAS), opened once
   std::unique_ptr<RowSource> rows;
   LogFormat format = LogFormat::csv;
   AxisMap axes;
   LasRows::Units units;  // LAS: the triads' units; CSV: none given
   // stderr lines written once the output is in place: an error stays one line.
   std::vector<std::string> messages;
-  std::unique_ptr<std::streambuf> sniffed_buf;  // standard input looked into
+  std::unique_ptr<std::streambuf> sniffed_buf;  // the input looked into
   std::unique_ptr<std::istream> sniffed;
   std::istream* stream = nullptr;  // what the rows are read from
 
   const LasRows* las() const noexcept { return dynamic_cast<const LasRows*>(rows.get()); }
 };
 
-LogFormat file_format(const LogJob& job) {
-  if (job.input_format) return *job.input_format;
-  if (const auto by_name = log_format_of_name(job.input)) return *by_name;
-  Input f(job.input);
-  std::string head(4096, '\0');
-  f.stream().read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<std::size_t>(f.stream().gcount()));
-  return log_format_of_text(head);
-}
-
-// Standard input up to its first line that is not blank or a comment, into
+// The input up to its first line that is not blank or a comment, into
 // in.sniffed (whichever reader reads it then reads those lines again); the
-// format those lines tell.
-LogFormat sniff_standard_input(LogInput& in) {
+// format those lines tell. Each line is looked at as soon as it has come:
+// a live feed's format is known from its header line, without waiting for
+// more.
+LogFormat sniff_input(LogInput& in) {
+  std::istream& from = in.file->stream();
+  const std::string& name = in.file->name();
   std::string head, line;
   std::size_t line_no = 0;
-  while (read_line_bounded(std::cin, line)) {
-    if (++line_no, line.size() > max_line_bytes) throw DataError("-", line_no, line_too_long());
+  while (read_line_bounded(from, line)) {
+    if (++line_no, line.size() > max_line_bytes) throw DataError(name, line_no, line_too_long());
     head += line;
-    head += '\n';
+    if (!from.eof()) head += '\n';  // the line end that was read (none after the input's last line)
     // a byte-order mark before the first line's text is not text (log_format_of_text skips it too)
     const std::size_t bom = line_no == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
+    // UTF-16 (a LAS file): its first bytes tell it, the rest is LAS's reader's
+    if (line_no == 1 && (line.rfind("\xFF\xFE", 0) == 0 || line.rfind("\xFE\xFF", 0) == 0)) break;
     const auto first = line.find_first_not_of(" \t\r", bom);
     if (first != std::string::npos && line[first] != '#') break;
   }
-  if (std::cin.bad()) throw DataError("-", 0, "read error");
+  if (from.bad()) throw DataError(name, line_no, "read error");
+  from.clear(from.rdstate() & ~(std::ios::eofbit | std::ios::failbit));
   const LogFormat format = log_format_of_text(head);
-  in.sniffed_buf = std::make_unique<PrefixedBuffer>(std::move(head), *std::cin.rdbuf());
+  in.sniffed_buf = std::make_unique<PrefixedBuffer>(std::move(head), *from.rdbuf());
   in.sniffed = std::make_unique<std::istream>(in.sniffed_buf.get());
   return format;
 }
 
-// The stream the reader reads: standard input as sniffed, else the file.
-std::istream& input_stream(const LogJob& job, LogInput& in) {
-  if (in.sniffed) {
-    in.stream = in.sniffed.get();
-  } else {
-    in.file = std::make_unique<Input>(job.input);
-    in.stream = &in.file->stream();
-  }
+// The stream the reader reads: the input as sniffed, else the file.
+std::istream& input_stream(LogInput& in) {
+  in.stream = in.sniffed ? in.sniffed.get() : &in.file->stream();
   return *in.stream;
 }
 
-std::string input_name(const LogInput& in) { return in.file ? in.file->name() : std::string("-"); }
+std::string input_name(const LogInput& in) { return in.file->name(); }
 
 void open_csv(const LogJob& job, LogInput& in) {
-  std::istream& stream = input_stream(job, in);
+  std::istream& stream = input_stream(in);
   auto reader = std::make_unique<csv::Reader>(stream, input_name(in));
   if (reader->header().size() == 1 && !reader->header()[0].empty() && reader->header()[0][0] == '~')
     reader->fail(reader->header_line(), "this is a LAS file, not a CSV: give --input-format las");
@@ -167,7 +176,7 @@ void require_las_curves(const LogJob& job, const LasRows& rows, const AxisMap& a
 // The depth steps are read as the frames need them: the reader's warnings
 // are known at the end (write_messages).
 void open_las(const LogJob& job, LogInput& in) {
-  std::istream& stream = input_stream(job, in);
+  std::istream& stream = input_stream(in);
   auto rows = std::make_unique<LasRows>(LasReader(stream, input_name(in)));
   in.axes = resolve_las_curves(*rows, in.axes);
   require_las_curves(job, *rows, in.axes);
@@ -185,15 +194,19 @@ void open_las(const LogJob& job, LogInput& in) {
                           ": the magnetometer curves have no unit: BTOT is written in their unknown unit, unchecked");
 }
 
-// Opens job.input. Standard input is LAS when its first line that is not
-// blank or a comment starts with '~'.
+// Opens job.input, once. Its format: --input-format, else its name's
+// extension, else LAS when its first line that is not blank or a comment
+// starts with '~'.
 LogInput open_input(const LogJob& job) {
   LogInput in;
   in.axes = job.axes;
-  if (job.input == "-")
-    in.format = job.input_format ? *job.input_format : sniff_standard_input(in);
+  in.file = std::make_unique<Input>(job.input, job.follow);
+  if (job.input_format)
+    in.format = *job.input_format;
+  else if (const auto by_name = job.input == "-" ? std::nullopt : log_format_of_name(job.input))
+    in.format = *by_name;
   else
-    in.format = file_format(job);
+    in.format = sniff_input(in);
   if (in.format == LogFormat::csv)
     open_csv(job, in);
   else
@@ -391,7 +404,8 @@ class LogRun {
                    job.smooth > 1},
         format_{job.digits, selection_},
         words_(job.no_flags_word),
-        out_(job.output, outputs) {
+        live_(job.follow.follow || !in_.file->regular()),
+        out_(job.output, outputs, live_) {
     WriterColumns columns = writer_columns(job, selection_, in_.units);
     n_computed_ = columns.computed.size();
     for (std::size_t k = 0; k < columns.computed.size(); ++k)
@@ -432,8 +446,26 @@ class LogRun {
   }
 
   // CSV in and out, or LAS in and out; one row per frame, nothing smoothed.
+  // A live LAS log goes frame by frame: its blocks are cut by size, the
+  // CSV's at every line end that has come.
   bool block_path() const {
-    return output_format(job_, in_.format) == in_.format && job_.average && *job_.average == 1 && !selection_.smoothed;
+    return output_format(job_, in_.format) == in_.format && job_.average && *job_.average == 1 &&
+           !selection_.smoothed && !(live_ && in_.format == LogFormat::las);
+  }
+
+  // A block's text written, its write checked, and in a live run passed on.
+  void write_block(std::string_view text) {
+    out_.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
+    out_.check_writes();
+    out_.flush();
+  }
+
+  // A live run's rows so far passed on (a streamed output: standard
+  // output, a pipe, a FIFO); nothing for any other.
+  void flush_rows() {
+    if (!out_.streamed()) return;
+    writer_->flush();
+    out_.flush();
   }
 
   // The rows through correct_csv_blocks after the writer's header, each
@@ -453,10 +485,9 @@ class LogRun {
     job.format = format_;
     job.words = &words_;
     job.stream.threads = log_threads(job_.threads);
-    const std::size_t rows = correct_csv_blocks(*in_.stream, job, [this](std::string_view text) {
-      out_.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
-      out_.check_writes();
-    });
+    job.stream.live = live_;
+    out_.flush();  // a live feed's reader has the header before the first row
+    const std::size_t rows = correct_csv_blocks(*in_.stream, job, [this](std::string_view text) { write_block(text); });
     if (rows == 0) refuse_header_only();
   }
 
@@ -481,10 +512,7 @@ class LogRun {
     job.before_rows = [this](const std::vector<double>& g, const std::vector<double>& b) {
       note_magnitudes(in_, *writer_, g, b);
     };
-    const std::size_t rows = correct_las_blocks(job, [this](std::string_view text) {
-      out_.stream().write(text.data(), static_cast<std::streamsize>(text.size()));
-      out_.check_writes();
-    });
+    const std::size_t rows = correct_las_blocks(job, [this](std::string_view text) { write_block(text); });
     if (rows == 0) refuse_header_only();
     writer_->finish();
   }
@@ -567,6 +595,7 @@ class LogRun {
       } else {
         writer_->row(frame.fields, values);
       }
+      flush_rows();
       ++n_frames;
     }
     smoother_.finish();
@@ -609,6 +638,7 @@ class LogRun {
   ColumnSelection selection_;
   FrameTextFormat format_;
   FlagWords words_;
+  bool live_;  // the input comes as it is written: the output goes out row by row (when it can)
   AtomicOutput out_;
   std::unique_ptr<LogWriter> writer_;
   std::size_t n_computed_ = 0;

@@ -27,6 +27,7 @@
 #include <plumb/io/well_log.hpp>
 
 #include "io/frame_text.hpp"
+#include "io/input_file.hpp"
 #include "io/output_file.hpp"
 
 namespace plumb {
@@ -41,6 +42,7 @@ struct StandGTotal {
 /// One run: what to read and write, and how.
 struct LogJob {
   std::string input = "-";                   ///< a file, or "-": standard input
+  FollowOptions follow;                      ///< follow a file still being written (src/io/input_file.hpp)
   std::optional<LogFormat> input_format;     ///< nullopt: by the file's extension, else its content
   std::string output = "-";                  ///< a file, or "-": standard output
   std::optional<LogFormat> output_format;    ///< nullopt: by the output's extension, else the input's
@@ -71,7 +73,10 @@ struct LogJob {
 /// Runs `job`: the output held by `outputs` and committed when complete (no
 /// partial output on an error: DataError, ParameterError, UsageError), then
 /// the notes and warnings written to `messages` ("plumb: note: ...",
-/// "plumb: warning: ...", one line each).
+/// "plumb: warning: ...", one line each). A live run - an input that is not
+/// a regular file, or one followed - writes an output that is not a regular
+/// file (standard output, a pipe, a FIFO) as it goes: each output row as
+/// soon as it is complete, flushed; the rows before an error are then out.
 void run_log(const LogJob& job, OutputScope& outputs, std::ostream& messages);
 
 /// The number of threads `threads` asks for (the machine's for 0), 1 to 64.

@@ -251,14 +251,23 @@ std::streamsize FdBuffer::xsputn(const char* s, std::streamsize n) {
 
 // ------------------------------------------------ AtomicOutput
 
-AtomicOutput::AtomicOutput(std::string path) : AtomicOutput(std::move(path), nullptr) {}
+AtomicOutput::AtomicOutput(std::string path) : AtomicOutput(std::move(path), nullptr, false) {}
 
-AtomicOutput::AtomicOutput(std::string path, OutputScope& scope) : AtomicOutput(std::move(path), &scope) {}
+AtomicOutput::AtomicOutput(std::string path, OutputScope& scope, bool live)
+    : AtomicOutput(std::move(path), &scope, live) {}
 
-AtomicOutput::AtomicOutput(std::string path, OutputScope* scope) : path_(std::move(path)), scope_(scope) {
+AtomicOutput::AtomicOutput(std::string path, OutputScope* scope, bool live) : path_(std::move(path)), scope_(scope) {
   if (path_.empty()) throw DataError("''", 0, "an empty file name: name the output, or give - for standard output");
   int fd = -1;
-  if (path_ == "-") {
+  if (path_ == "-" && live) {
+    // What was printed before goes first; then the rows, on a descriptor
+    // of their own (closing it leaves standard output open).
+    std::cout.flush();
+    std::fflush(stdout);
+    fd = ::fcntl(STDOUT_FILENO, F_DUPFD_CLOEXEC, 0);
+    if (fd < 0) throw DataError(path_, 0, fmt::format("cannot write to standard output: {}", reason(errno)));
+    streamed_ = true;
+  } else if (path_ == "-") {
     spooled_ = true;
     fd = make_spool(path_, scope_);
   } else {
@@ -272,8 +281,15 @@ AtomicOutput::AtomicOutput(std::string path, OutputScope* scope) : path_(std::mo
       // that cannot be written fails before the work.
       if (::access(path_.c_str(), W_OK) != 0)
         throw DataError(path_, 0, fmt::format("cannot open for writing: {}", reason(errno)));
-      spooled_ = true;
-      fd = make_spool(path_, scope_);
+      if (live) {
+        do fd = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+        while (fd < 0 && errno == EINTR);
+        if (fd < 0) throw DataError(path_, 0, fmt::format("cannot open for writing: {}", reason(errno)));
+        streamed_ = true;
+      } else {
+        spooled_ = true;
+        fd = make_spool(path_, scope_);
+      }
     } else {
       final_path_ = follow_links(path_);
       std::random_device rd;
@@ -325,6 +341,12 @@ void AtomicOutput::check_writes() const {
   if (buf_->error() || out_->bad()) throw_write_error(path_, buf_->error(), spooled_);
 }
 
+void AtomicOutput::flush() {
+  if (!streamed_ || committed_) return;
+  out_->flush();
+  if (!buf_->flush_all() || out_->bad()) throw_write_error(path_, buf_->error(), false);
+}
+
 void AtomicOutput::commit() { finish(true); }
 
 void AtomicOutput::commit_now() { finish(false); }
@@ -335,6 +357,15 @@ void AtomicOutput::finish(bool hold) {
     const int e = buf_->error();
     discard();
     throw_write_error(path_, e, spooled_);
+  }
+  if (streamed_) {
+    out_.reset();
+    const bool ok = buf_->close();
+    const int e = buf_->error();
+    buf_.reset();
+    if (!ok) throw_write_error(path_, e, false);
+    committed_ = true;
+    return;
   }
   if (spooled_) {
     int to = STDOUT_FILENO;

@@ -9,8 +9,12 @@
 // given as /dev/fd/N (`-o >(cmd)`), and "-" (standard output) - is never
 // replaced: it is opened and written in place at commit() from a spool, a
 // temporary file without a name (in TMPDIR, or /tmp), so that it too gets all
-// or nothing. Every write, the flush and the close are checked: a failure is
-// a DataError naming the output and the system's reason.
+// or nothing - unless the output is made `live`: then such an output is
+// opened at once and written as the rows come (flush() passes them on; a
+// live feed's reader sees each row when it is complete), while a regular
+// file is still written whole or not at all. Every write, the flush and the
+// close are checked: a failure is a DataError naming the output and the
+// system's reason.
 //
 // An output made with an OutputScope (one, the plumb tool's, in main) is
 // held by it: commit() does all of that but the rename, and the renames wait
@@ -78,7 +82,9 @@ class AtomicOutput {
   /// permission, a directory given, an empty name) is a DataError.
   explicit AtomicOutput(std::string path);
   /// The same, the output held by `scope` (see above), which outlives it.
-  AtomicOutput(std::string path, OutputScope& scope);
+  /// `live`: an output that is not a regular file (standard output, a pipe,
+  /// a FIFO, a device) is written as it goes, not spooled.
+  AtomicOutput(std::string path, OutputScope& scope, bool live = false);
   AtomicOutput(const AtomicOutput&) = delete;
   AtomicOutput& operator=(const AtomicOutput&) = delete;
   ~AtomicOutput();  ///< removes the temporary file unless committed
@@ -102,9 +108,15 @@ class AtomicOutput {
   /// failed write) when a write to stream() has failed; nothing otherwise.
   /// For a writer that checks the stream as it goes.
   void check_writes() const;
+  /// True when the output is written as it goes (a live output that is
+  /// not a regular file).
+  bool streamed() const noexcept { return streamed_; }
+  /// A streamed output: what stream() holds, written out now (and checked:
+  /// DataError as check_writes()). Nothing for any other.
+  void flush();
 
  private:
-  AtomicOutput(std::string path, OutputScope* scope);
+  AtomicOutput(std::string path, OutputScope* scope, bool live);
   void discard() noexcept;
   void finish(bool hold);
   std::string path_;
@@ -115,6 +127,7 @@ class AtomicOutput {
   std::unique_ptr<FdBuffer> buf_;
   std::unique_ptr<std::ostream> out_;
   bool spooled_ = false;  ///< standard output, a device or a pipe: the spool is written there at commit()
+  bool streamed_ = false;  ///< standard output, a device or a pipe, live: written in place as it goes
   bool committed_ = false;
 };
 

@@ -316,6 +316,10 @@ void LogWriter::finish() {
   write_end();
 }
 
+void LogWriter::flush() {
+  if (closed_) write_buffered();
+}
+
 namespace {
 
 // ---------------------------------------------------------------- CSV output
@@ -361,6 +365,7 @@ class CsvLogWriter final : public LogWriter {
     w_.end_row();
   }
   void write_end() override { w_.flush(); }
+  void write_buffered() override { w_.flush(); }
 
   csv::RowWriter w_;
   const RowSource& source_;
@@ -539,6 +544,9 @@ class LasLogWriter final : public LogWriter {
   void flush_buffer() {
     out_.write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
     buf_.clear();
+  }
+  void write_buffered() override {
+    if (streaming_) flush_buffer();
   }
 
   void write_end() override {

@@ -6,6 +6,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/signalfd.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -125,6 +126,55 @@ class Child {
   pid_t pid_;
 };
 
+/// SIGINT, SIGTERM and SIGHUP (those not ignored) while a child runs: held
+/// back from this process and taken from a descriptor in the poll loop, so
+/// that the child gets the signal too (forward()) and ends before this
+/// process does: a child never outlives the program that started it (the
+/// demo's step would go on writing its files). The destructor gives the
+/// signals their mask back and raises the one taken, which then ends this
+/// process as it would have (its handlers remove its temporary files).
+class SignalForward {
+ public:
+  SignalForward() {
+    sigemptyset(&set_);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+      struct sigaction old {};
+      if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;  // nohup: stays ignored
+      sigaddset(&set_, sig);
+    }
+    ::pthread_sigmask(SIG_BLOCK, &set_, &old_);
+    fd_ = Fd(::signalfd(-1, &set_, SFD_CLOEXEC | SFD_NONBLOCK));
+  }
+  ~SignalForward() {
+    take();
+    ::pthread_sigmask(SIG_SETMASK, &old_, nullptr);
+    if (taken_) ::raise(taken_);
+  }
+  SignalForward(const SignalForward&) = delete;
+  SignalForward& operator=(const SignalForward&) = delete;
+  int fd() const { return fd_.get(); }
+  /// A signal that arrived, passed on to `child`.
+  void forward(pid_t child) {
+    if (take() && child > 0) ::kill(child, taken_);
+  }
+
+ private:
+  // Reads a pending signal (the first one is kept); true when one came now.
+  bool take() {
+    if (!fd_.open()) return false;
+    signalfd_siginfo info{};
+    bool got = false;
+    while (::read(fd_.get(), &info, sizeof info) == static_cast<ssize_t>(sizeof info)) {
+      if (!taken_) taken_ = static_cast<int>(info.ssi_signo);
+      got = true;
+    }
+    return got;
+  }
+  sigset_t set_{}, old_{};
+  Fd fd_;
+  int taken_ = 0;
+};
+
 /// The spawn attributes and file actions, destroyed on every way out.
 struct SpawnSetup {
   posix_spawn_file_actions_t actions;
@@ -147,6 +197,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, std::string_view
   if (argv.empty()) throw std::invalid_argument("run_process: no program given");
   const std::string& program = argv[0];
   Pipe in = make_pipe(program), out = make_pipe(program), err = make_pipe(program);
+  SignalForward signals;  // from before the start: a signal then is the child's too
 
   pid_t pid = 0;
   {
@@ -181,11 +232,12 @@ ProcessResult run_process(const std::vector<std::string>& argv, std::string_view
     if (input.empty()) in.write.close();
     std::vector<char> buffer(65536);  // on the heap: plumb runs in a 100 KiB stack (docs/cli.md)
     while (out.read.open() || err.read.open()) {
-      std::array<pollfd, 3> fds{};
+      std::array<pollfd, 4> fds{};
       nfds_t n = 0;
       auto add = [&](const Fd& fd, short events) {
         if (fd.open()) fds[n++] = pollfd{fd.get(), events, 0};
       };
+      if (signals.fd() >= 0) fds[n++] = pollfd{signals.fd(), POLLIN, 0};
       add(in.write, POLLOUT);
       add(out.read, POLLIN);
       add(err.read, POLLIN);
@@ -196,7 +248,9 @@ ProcessResult run_process(const std::vector<std::string>& argv, std::string_view
       }
       for (nfds_t i = 0; i < n; ++i) {
         if (fds[i].revents == 0) continue;
-        if (fds[i].fd == in.write.get()) {
+        if (fds[i].fd == signals.fd()) {
+          signals.forward(pid);  // the child ends, closes its output, and this loop ends
+        } else if (fds[i].fd == in.write.get()) {
           const ssize_t k = ::write(in.write.get(), input.data() + written, input.size() - written);
           if (k > 0) written += static_cast<std::size_t>(k);
           // EPIPE (the child closed its input) or another failure: it reads no more.
@@ -219,6 +273,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, std::string_view
     in.write.close();
   }
   const int status = child.wait();
+  signals.forward(-1);  // one that came at the very end: raised once the child is gone
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
   return result;

@@ -171,6 +171,10 @@ class LogWriter {
   /// Closes the header, writes what is held and flushes. ParameterError /
   /// DataError on failure.
   void finish();
+  /// Once the header is closed: the rows written so far passed on to the
+  /// stream (a live run's each row, as soon as it is complete), except those
+  /// of a LAS output held whole (its ~W needs the last row). Nothing before.
+  void flush();
 
  protected:
   std::vector<std::string> notes_;
@@ -179,6 +183,7 @@ class LogWriter {
   virtual void write_header() = 0;
   virtual void write_row(const std::vector<std::string>& fields, const LogValues& values) = 0;
   virtual void write_end() = 0;
+  virtual void write_buffered() = 0;
   struct Held {
     std::vector<std::string> fields;
     LogValues values;
