@@ -187,11 +187,12 @@ void BM_Throughput(benchmark::State& state, bool piped) {
     } else {
       in_fd = ::open(f.survey.c_str(), O_RDONLY | O_CLOEXEC);
     }
-    const pid_t pid = spawn({"angles", piped ? "-" : f.survey, "-o", "-"}, piped ? in_fd : ::open("/dev/null", O_RDONLY),
-                            out[1]);
+    const pid_t pid =
+        spawn({"angles", piped ? "-" : f.survey, "-o", "-"}, piped ? in_fd : ::open("/dev/null", O_RDONLY), out[1]);
     if (!piped) ::close(in_fd);
     std::thread feeder;
-    if (piped) feeder = std::thread([&] {
+    if (piped)
+      feeder = std::thread([&] {
         write_all(feed, all);
         ::close(feed);
       });

@@ -270,6 +270,7 @@ plumb_test(test_cli_outputs test_cli_outputs.cpp)
 target_compile_definitions(test_cli_outputs PRIVATE PLUMB_FIRMWARE_DIR="${PROJECT_SOURCE_DIR}/firmware")
 plumb_test(test_las_stream test_las_stream.cpp)
 plumb_test(test_cli_live test_cli_live.cpp SUITES CliLive)
+plumb_test(test_cli_las_spool test_cli_las_spool.cpp)
 # plumb correct --method linear against the NumPy script of the speed comparison
 # (bench/numpy_correct.py), run by a python3 that imports NumPy: the cache
 # variable PLUMB_PYTHON_NUMPY, else the first of python3 on PATH, /usr/bin/python3,

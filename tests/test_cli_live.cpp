@@ -69,8 +69,8 @@ TempDir* CliLive::dir_ = nullptr;
 /// captured.
 CliResult bash(const std::string& script) {
   TempDir io;
-  const std::string cmd = "PLUMB='" + plumb_executable() + "' bash -c '" + script + "' >" + io.file("out") + " 2>" +
-                          io.file("err");
+  const std::string cmd =
+      "PLUMB='" + plumb_executable() + "' bash -c '" + script + "' >" + io.file("out") + " 2>" + io.file("err");
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -261,8 +261,8 @@ TEST_F(CliLive, EveryInputGivesTheRegularFilesBytes) {
 
 TEST_F(CliLive, AFifoWithAnErrorGivesOneLineAndNoOutput) {
   TempDir d;
-  const CliResult r = bash("mkfifo " + d.file("f") + " && { printf \"gx,gy\\n1,2\\n\" > " + d.file("f") + " & } && \"$PLUMB\" angles " +
-                           d.file("f") + " -o " + d.file("out.csv"));
+  const CliResult r = bash("mkfifo " + d.file("f") + " && { printf \"gx,gy\\n1,2\\n\" > " + d.file("f") +
+                           " & } && \"$PLUMB\" angles " + d.file("f") + " -o " + d.file("out.csv"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err, "plumb: error: " + d.file("f") + ":1: missing required column 'gz'\n");
   EXPECT_FALSE(fs::exists(d.file("out.csv")));
@@ -355,8 +355,7 @@ TEST_F(CliLive, AFollowedFileEndsAtItsIdleTimeWithTheWholeOutput) {
       w << input.rows[i];
     }
   });
-  const CliResult r =
-      run_plumb({"correct", f("table.json"), "--follow", log, "--until-idle", "1", "-o", out});
+  const CliResult r = run_plumb({"correct", f("table.json"), "--follow", log, "--until-idle", "1", "-o", out});
   writer.join();
   const double took = std::chrono::duration<double>(clock_type::now() - t0).count();
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -459,11 +458,15 @@ TEST_F(CliLive, TheDemosStepEndsWithTheDemo) {
     ASSERT_FALSE(kids.empty()) << "no step started";
     for (pid_t k : std::vector<pid_t>(kids))
       for (pid_t g : children_of(k)) kids.push_back(g);  // gnuplot under a step, if one runs now
+    const auto signalled = clock_type::now();
     ASSERT_EQ(::kill(pid, sig), 0);
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
-    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig) << "status " << status << ": " << read_file(d.file("err"));
+    // The step got the signal too: the demo did not wait for it to finish its work.
+    EXPECT_LT(std::chrono::duration<double>(clock_type::now() - signalled).count(), 2.0);
+    EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == sig)
+        << "status " << status << ": " << read_file(d.file("err"));
     for (pid_t k : kids) EXPECT_FALSE(alive(k)) << "step " << k << " outlived the demo";
     const auto before = snapshot(dir);
     std::this_thread::sleep_for(std::chrono::seconds(4));

@@ -135,7 +135,8 @@ LogJob log_job(const LogOptions& o, const CalibrationTable* table, const std::st
   job.axes = axis_map(o);
   job.axes_option = o.curves.empty() ? "--axes" : "--curves";
   job.input = o.input;
-  if (o.until_idle_s && !o.follow) throw UsageError("--until-idle: only with --follow (the input a file still being written)");
+  if (o.until_idle_s && !o.follow)
+    throw UsageError("--until-idle: only with --follow (the input a file still being written)");
   if (o.until_idle_s && !(*o.until_idle_s <= 1e9)) throw UsageError("--until-idle: at most 1e9 seconds");
   job.follow = {o.follow, o.until_idle_s};
   job.input_format = format_option(o.input_format);

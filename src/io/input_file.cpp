@@ -67,8 +67,7 @@ bool FdInputBuffer::wait_for_more() {
   while (true) {
     int timeout_ms = -1;
     if (follow_.until_idle_s) {
-      const double left_s =
-          *follow_.until_idle_s - std::chrono::duration<double>(clock::now() - start).count();
+      const double left_s = *follow_.until_idle_s - std::chrono::duration<double>(clock::now() - start).count();
       if (left_s <= 0) return false;
       timeout_ms = static_cast<int>(std::ceil(std::min(left_s, 3600.0) * 1000.0));
     }

@@ -51,8 +51,7 @@ class PrefixedBuffer final : public std::streambuf {
     // passed on as it comes); the end of the input when there is none.
     if (traits_type::eq_int_type(rest_.sgetc(), traits_type::eof())) return traits_type::eof();
     const std::streamsize held = std::max<std::streamsize>(rest_.in_avail(), 1);
-    const std::streamsize n =
-        rest_.sgetn(block_.data(), std::min(held, static_cast<std::streamsize>(block_.size())));
+    const std::streamsize n = rest_.sgetn(block_.data(), std::min(held, static_cast<std::streamsize>(block_.size())));
     // (block_ is on the heap: a PrefixedBuffer is a local of the commands,
     // and plumb runs in a 100 KiB stack, docs/cli.md.)
     if (n <= 0) return traits_type::eof();

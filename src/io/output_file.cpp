@@ -94,8 +94,8 @@ std::string directory_of(const std::string& path) {
   return dir.empty() ? std::string(".") : dir.string();
 }
 
-/// The spool: a temporary file without a name in TMPDIR (or /tmp); nothing
-/// is left behind however the program ends.
+}  // namespace
+
 int make_spool(const std::string& for_path, OutputScope* scope) {
   const char* env = std::getenv("TMPDIR");
   const std::string dir = env && *env ? env : "/tmp";
@@ -116,6 +116,8 @@ int make_spool(const std::string& for_path, OutputScope* scope) {
   }
   throw DataError(for_path, 0, fmt::format("cannot make a temporary file in {}", dir));
 }
+
+namespace {
 
 /// Writes the spool `from` (from its start) to descriptor `to`; errno of the
 /// failure, 0 on success. `read_failed` tells which side failed.

@@ -126,7 +126,7 @@ class AtomicOutput {
   int slot_ = -1;                 ///< the temporary file's place in the scope's list of live temporary files
   std::unique_ptr<FdBuffer> buf_;
   std::unique_ptr<std::ostream> out_;
-  bool spooled_ = false;  ///< standard output, a device or a pipe: the spool is written there at commit()
+  bool spooled_ = false;   ///< standard output, a device or a pipe: the spool is written there at commit()
   bool streamed_ = false;  ///< standard output, a device or a pipe, live: written in place as it goes
   bool committed_ = false;
 };
@@ -197,6 +197,12 @@ class OutputScope {
   struct sigaction old_actions_[5] = {};  ///< the handlers remove_on_signals() replaced, one per signal
   bool replaced_[5] = {};
 };
+
+/// A spool: a temporary file without a name in TMPDIR (or /tmp), open for
+/// reading and writing; nothing is left behind however the program ends (a
+/// file system without O_TMPFILE: a named file, listed in `scope` if given,
+/// removed at once). DataError naming `for_path` when it cannot be made.
+int make_spool(const std::string& for_path, OutputScope* scope = nullptr);
 
 /// Standard output, checked: while it lives, std::cout writes through an
 /// FdBuffer on descriptor 1 (every write(2) checked, the reason of a failure

@@ -1,9 +1,13 @@
 #include "plumb/io/well_log.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
 #include <map>
 #include <span>
 #include <string>
@@ -15,6 +19,7 @@
 
 #include "core/ascii_text.hpp"
 #include "core/text_escape.hpp"
+#include "io/output_file.hpp"
 #include "io/well_log_detail.hpp"
 
 namespace plumb {
@@ -399,6 +404,141 @@ std::string curve_line_text(std::string_view mnemonic, std::string_view unit, st
   return fmt::format("{:<8}.{:<8} : {}", mnemonic, unit, description);
 }
 
+// The directory of the spools (TMPDIR, else /tmp), which names them in a message.
+std::string spool_directory() {
+  const char* env = std::getenv("TMPDIR");
+  return env && *env ? env : "/tmp";
+}
+
+// The rows of a LAS output that cannot go out before its last row has come
+// (its ~W STRT/STOP/STEP, a CSV column's kind and its codes depend on every
+// row): each row's field texts in a spool on disk (make_spool: a temporary
+// file without a name), read back once the header is written, so that the
+// memory does not grow with the log's length. A field is its length (4
+// bytes) and its bytes.
+class RowSpool {
+ public:
+  explicit RowSpool(std::string for_path) : name_(std::move(for_path)) {}
+  RowSpool(const RowSpool&) = delete;
+  RowSpool& operator=(const RowSpool&) = delete;
+  ~RowSpool() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  /// One field of the row being written.
+  void add(std::string_view text) {
+    const auto n = static_cast<std::uint32_t>(text.size());  // a field is within a line: at most 64 MiB
+    char length[sizeof n];
+    std::memcpy(length, &n, sizeof n);
+    out_.append(length, sizeof n);
+    out_.append(text);
+    if (out_.size() >= block) write_out();
+  }
+  /// From the first row again (what is written so far, all of it).
+  void rewind() {
+    write_out();
+    if (fd_ >= 0 && ::lseek(fd_, 0, SEEK_SET) < 0) fail(errno);
+    in_.clear();
+    pos_ = 0;
+    at_end_ = fd_ < 0;
+  }
+  /// The next row's `n` fields into `fields` (their storage reused); false
+  /// at the end.
+  bool row(std::vector<std::string>& fields, std::size_t n) {
+    fields.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      std::uint32_t length = 0;
+      if (!have(sizeof length)) {
+        if (k == 0) return false;
+        throw std::logic_error("RowSpool: a row cut short");
+      }
+      std::memcpy(&length, in_.data() + pos_, sizeof length);
+      pos_ += sizeof length;
+      if (!have(length)) throw std::logic_error("RowSpool: a field cut short");
+      fields[k].assign(in_.data() + pos_, length);
+      pos_ += length;
+    }
+    return true;
+  }
+
+ private:
+  static constexpr std::size_t block = std::size_t{1} << 20;
+  [[noreturn]] void fail(int error_number) const {
+    throw DataError(name_, 0, fmt::format("cannot write the temporary file: {}", std::strerror(error_number)));
+  }
+  void write_out() {
+    if (out_.empty()) return;
+    if (fd_ < 0) fd_ = make_spool(name_);
+    std::size_t done = 0;
+    while (done < out_.size()) {
+      const ssize_t k = ::write(fd_, out_.data() + done, out_.size() - done);
+      if (k < 0 && errno == EINTR) continue;
+      if (k < 0) fail(errno);
+      done += static_cast<std::size_t>(k);
+    }
+    out_.clear();
+  }
+  // At least `n` bytes from pos_ in in_ (reading more); false at the end.
+  bool have(std::size_t n) {
+    if (in_.size() - pos_ >= n) return true;
+    in_.erase(0, pos_);
+    pos_ = 0;
+    while (!at_end_ && in_.size() < n) {
+      const std::size_t old = in_.size();
+      in_.resize(old + std::max(block, n - old));
+      const ssize_t k = ::read(fd_, in_.data() + old, in_.size() - old);
+      if (k < 0 && errno == EINTR) {
+        in_.resize(old);
+        continue;
+      }
+      if (k < 0) {
+        const int e = errno;
+        throw DataError(name_, 0, fmt::format("cannot read the temporary file back: {}", std::strerror(e)));
+      }
+      in_.resize(old + static_cast<std::size_t>(k));
+      if (k == 0) at_end_ = true;
+    }
+    return in_.size() - pos_ >= n;
+  }
+  std::string name_;
+  int fd_ = -1;  ///< made at the first block written out
+  std::string out_, in_;
+  std::size_t pos_ = 0;
+  bool at_end_ = true;
+};
+
+// STRT, STOP and STEP of an index, from its texts one row at a time: the
+// first and last texts, and the step when every step is the first one
+// (within 1e-9 of it, relative; 0 otherwise or with fewer than 2 rows).
+class IndexRange {
+ public:
+  void add(std::string_view text) {
+    const std::optional<double> q = parse_las_number(text);
+    if (rows_ == 0) {
+      first_ = text;
+      a_ = q;
+    } else {
+      if (rows_ == 1) {
+        d_ = a_ && q ? *q - *a_ : 0.0;
+        regular_ = a_ && q && d_ != 0.0;
+      }
+      regular_ = regular_ && prev_ && q && std::abs((*q - *prev_) - d_) <= 1e-9 * std::max(std::abs(d_), 1.0);
+    }
+    last_ = text;
+    prev_ = q;
+    ++rows_;
+  }
+  const std::string& first() const noexcept { return first_; }
+  const std::string& last() const noexcept { return last_; }
+  std::string step() const { return rows_ >= 2 && regular_ ? csv::format_number(d_) : std::string("0"); }
+
+ private:
+  std::size_t rows_ = 0;
+  std::string first_, last_;
+  std::optional<double> a_, prev_;
+  double d_ = 0.0;
+  bool regular_ = false;
+};
+
 class LasLogWriter final : public LogWriter {
  public:
   LasLogWriter(std::ostream& out, const RowSource& source, std::vector<LogColumn> inserted,
@@ -406,7 +546,8 @@ class LasLogWriter final : public LogWriter {
       : out_(out),
         las_in_(dynamic_cast<const LasRows*>(&source)),
         n_input_(source.header().size()),
-        streaming_(las_in_ && same_rows) {
+        streaming_(las_in_ && same_rows),
+        spool_(spool_directory()) {
     if (las_in_) {
       const LasFile& in = las_in_->las();
       las_.file = in.file;
@@ -488,21 +629,26 @@ class LasLogWriter final : public LogWriter {
       if (buf_.size() >= (1u << 20)) flush_buffer();
       return;
     }
+    // Held in the spool until the last row: the field texts as written (a
+    // CSV column's as read: its kind is known at the end), then the computed.
+    n_fields_ = fields.size();
     for (std::size_t i = 0; i < fields.size(); ++i) {
       if (!las_in_ && i < n_input_) {
         csv_value(i, fields[i], values.line);
+        spool_.add(fields[i]);
       } else {
-        las_.curves[curve_of_field(i)].text.push_back(row_text_.input(i, fields[i], values.line));
+        const std::string_view text = row_text_.input(i, fields[i], values.line);
+        if (las_in_ && i == 0) range_.add(text);
+        spool_.add(text);
       }
     }
-    const std::size_t first = las_.curves.size() - computed_.size();
     for (std::size_t i = 0; i < computed_.size(); ++i) {
       const std::string& text = values.text[i];
       held_text_.resize(row_text_.computed_room(text.size()));
       const char* end = row_text_.put_computed(held_text_.data(), i, values.flags, LasRowText::copy_of(text));
-      las_.curves[first + i].text.push_back(std::string_view(held_text_.data() + 1, end));  // after its blank
+      spool_.add(std::string_view(held_text_.data() + 1, end));  // after its blank
     }
-    if (!las_in_ && index_kind_ == Index::generated) las_.curves[0].text.push_back(std::to_string(rows_));
+    if (!las_in_ && index_kind_ == Index::generated) range_.add(std::to_string(rows_));
   }
 
   // The output's NULL: the input's when no value plumb computes can equal it
@@ -560,9 +706,53 @@ class LasLogWriter final : public LogWriter {
     if (!las_in_) finish_csv_columns();
     if (!las_in_ || rows_ != las_in_->input_rows()) set_range();
     add_other_lines();
-    las_.row_lines.assign(rows_, 0);
-    write_las(out_, las_, {});
+    write_las(out_, las_, {});  // the header and "~A"; the rows from the spool
+    write_spooled_rows();
     out_.flush();
+  }
+
+  // The rows held in the spool, each field as its curve takes it, in curve order.
+  void write_spooled_rows() {
+    spool_.rewind();
+    const std::size_t first_computed = las_.curves.size() - computed_.size();
+    std::vector<std::string_view> by_curve(las_.curves.size());
+    std::vector<std::string> row;
+    std::string number, block;
+    for (std::size_t r = 1; spool_.row(row, n_fields_ + computed_.size()); ++r) {
+      for (std::size_t i = 0; i < n_fields_; ++i) {
+        if (las_in_) {
+          by_curve[i] = row[i];
+        } else if (i < n_input_) {
+          by_curve[csv_curve_[i]] = csv_text(i, row[i]);
+        } else {
+          by_curve[curve_of_field(i)] = row[i];
+        }
+      }
+      for (std::size_t k = 0; k < computed_.size(); ++k) by_curve[first_computed + k] = row[n_fields_ + k];
+      if (!las_in_ && index_kind_ == Index::generated) {
+        number = std::to_string(r);
+        by_curve[0] = number;
+      }
+      for (std::size_t c = 0; c < by_curve.size(); ++c) {
+        if (c) block += ' ';
+        block += by_curve[c];
+      }
+      block += '\n';
+      if (block.size() >= (std::size_t{1} << 20)) {
+        out_.write(block.data(), static_cast<std::streamsize>(block.size()));
+        block.clear();
+      }
+    }
+    out_.write(block.data(), static_cast<std::streamsize>(block.size()));
+  }
+
+  // CSV column i's value as the LAS output writes it: NULL when empty, a
+  // number as read, a text column's code.
+  std::string_view csv_text(std::size_t i, const std::string& text) {
+    if (text.empty()) return null_text_;
+    if (csv_numeric_[i]) return text;
+    code_text_[i] = std::to_string(codes_[i].find(text)->second);
+    return code_text_[i];
   }
 
   enum class Index { from_column, generated };
@@ -616,8 +806,10 @@ class LasLogWriter final : public LogWriter {
       c.lines.push_back(curve_line_text(m, "", las_.curves.back().description));
     }
     n_input_curves_ = las_.curves.size();
-    csv_texts_.resize(header.size());
     csv_numeric_.assign(header.size(), true);
+    null_clash_.resize(header.size());
+    codes_.resize(header.size());
+    code_text_.resize(header.size());
     LasSection w{'W', "~Well information", 0, {}, {}};
     // STRT/STOP/STEP are set at the end (set_range); the other items of the
     // 2.0 standard's ~W stay empty: a CSV does not say them.
@@ -638,50 +830,44 @@ class LasLogWriter final : public LogWriter {
     }
   }
 
-  // A CSV value: kept as text until finish_csv_columns() knows whether its
-  // column is all numbers.
+  // A CSV value (spooled as read): whether its column is all numbers, the
+  // first row whose value is the output's NULL, the index's range.
   void csv_value(std::size_t i, const std::string& text, std::size_t line) {
-    csv_texts_[i].push_back(text);
-    if (i == 0) csv_lines_.push_back(line);
     if (!text.empty() && csv_numeric_[i] && !parse_las_number(text)) csv_numeric_[i] = false;
+    if (!text.empty() && !null_clash_[i] && parse_las_number(text) == own_null_value)
+      null_clash_[i] = std::pair<std::size_t, std::string>{line, text};
+    if (index_kind_ == Index::from_column && i == index_column_)
+      range_.add(text.empty() ? std::string_view(null_text_) : std::string_view(text));
   }
 
   void finish_csv_columns() {
-    for (std::size_t i = 0; i < csv_texts_.size(); ++i) {
-      LasCurve& curve = las_.curves[csv_curve_[i]];
-      const LasText& texts = csv_texts_[i];
-      if (csv_numeric_[i]) {
-        for (std::size_t r = 0; r < texts.size(); ++r) {
-          if (texts[r].empty()) {
-            curve.text.push_back(null_text_);
-            continue;
-          }
-          if (parse_las_number(texts[r]) == own_null_value)
-            throw DataError(las_.file, csv_lines_[r],
-                            fmt::format("column '{}': the value {} is the NULL value of the LAS output and would read "
-                                        "back as no value",
-                                        csv_header_name(i), texts[r]));
-          curve.text.push_back(texts[r]);
-        }
-        continue;
+    for (std::size_t i = 0; i < csv_numeric_.size(); ++i)
+      if (csv_numeric_[i] && null_clash_[i])
+        throw DataError(las_.file, null_clash_[i]->first,
+                        fmt::format("column '{}': the value {} is the NULL value of the LAS output and would read "
+                                    "back as no value",
+                                    csv_header_name(i), null_clash_[i]->second));
+    if (std::all_of(csv_numeric_.begin(), csv_numeric_.end(), [](bool numeric) { return numeric; })) return;
+    // A text column (a station label): codes 1, 2, ... in order of first
+    // appearance, the table in ~O (LAS 2.0 data are numbers); the spool read
+    // once for them. (The index, `md` or `t`, is a number in every row: the
+    // frames average it.)
+    std::vector<std::vector<std::string>> order(csv_numeric_.size());
+    std::vector<std::string> row;
+    spool_.rewind();
+    while (spool_.row(row, n_fields_ + computed_.size())) {
+      for (std::size_t i = 0; i < n_input_; ++i) {
+        if (csv_numeric_[i] || row[i].empty()) continue;
+        if (codes_[i].try_emplace(row[i], codes_[i].size() + 1).second) order[i].push_back(row[i]);
       }
-      // A text column (a station label): codes 1, 2, ... in order of first
-      // appearance, the table in ~O (LAS 2.0 data are numbers).
-      std::map<std::string, std::size_t, std::less<>> codes;
-      std::vector<std::string_view> order;
-      for (std::size_t r = 0; r < texts.size(); ++r) {
-        if (texts[r].empty()) {  // no value: NULL, not a code
-          curve.text.push_back(null_text_);
-          continue;
-        }
-        auto [it, inserted] = codes.try_emplace(std::string(texts[r]), codes.size() + 1);
-        if (inserted) order.push_back(texts[r]);
-        curve.text.push_back(std::to_string(it->second));
-      }
-      notes_.push_back(fmt::format("{}: the text values of CSV column '{}' as codes (LAS 2.0 holds numbers):",
-                                   curve.mnemonic, csv_header_name(i)));
-      for (std::size_t k = 0; k < order.size(); ++k)
-        notes_.push_back(fmt::format("  {} {} = {}", curve.mnemonic, k + 1, order[k]));
+    }
+    for (std::size_t i = 0; i < csv_numeric_.size(); ++i) {
+      if (csv_numeric_[i]) continue;
+      const std::string& mnemonic = las_.curves[csv_curve_[i]].mnemonic;
+      notes_.push_back(fmt::format("{}: the text values of CSV column '{}' as codes (LAS 2.0 holds numbers):", mnemonic,
+                                   csv_header_name(i)));
+      for (std::size_t k = 0; k < order[i].size(); ++k)
+        notes_.push_back(fmt::format("  {} {} = {}", mnemonic, k + 1, order[i][k]));
     }
   }
 
@@ -693,22 +879,8 @@ class LasLogWriter final : public LogWriter {
     for (LasSection& s : las_.sections)
       if (s.kind == 'W') w = &s;
     if (!w || rows_ == 0) return;
-    const LasText& index = las_.curves[0].text;
-    std::string step = "0";
-    if (rows_ >= 2) {
-      const auto a = parse_las_number(index[0]), b = parse_las_number(index[1]), z = parse_las_number(index.back());
-      if (a && b && z) {
-        const double d = *b - *a;
-        bool regular = d != 0.0;
-        for (std::size_t r = 1; regular && r < rows_; ++r) {
-          const auto p = parse_las_number(index[r - 1]), q = parse_las_number(index[r]);
-          regular = p && q && std::abs((*q - *p) - d) <= 1e-9 * std::max(std::abs(d), 1.0);
-        }
-        if (regular) step = csv::format_number(d);
-      }
-    }
     const std::pair<const char*, std::string> values[] = {
-        {"STRT", std::string(index.front())}, {"STOP", std::string(index.back())}, {"STEP", step}};
+        {"STRT", range_.first()}, {"STOP", range_.last()}, {"STEP", range_.step()}};
     const char* descriptions[] = {"START INDEX", "STOP INDEX", "STEP"};
     for (std::size_t v = 0; v < 3; ++v) {
       bool found = false;
@@ -744,10 +916,15 @@ class LasLogWriter final : public LogWriter {
   Index index_kind_ = Index::generated;
   std::size_t index_column_ = 0;
   std::vector<std::string> csv_names_;
-  std::vector<std::size_t> csv_lines_;  ///< each row's line
   std::vector<std::size_t> csv_curve_;  ///< column -> curve
-  std::vector<LasText> csv_texts_;
   std::vector<bool> csv_numeric_;
+  std::vector<std::optional<std::pair<std::size_t, std::string>>> null_clash_;  ///< first line, text equal to NULL
+  std::vector<std::map<std::string, std::size_t, std::less<>>> codes_;          ///< a text column's codes
+  std::vector<std::string> code_text_;                                          ///< a code's text, per column
+  // rows not streamed
+  RowSpool spool_;
+  std::size_t n_fields_ = 0;  ///< fields of a row (the input's and the inserted ones)
+  IndexRange range_;
 };
 
 // The LAS writer that `writer` is (Writer: LogWriter or const LogWriter).
