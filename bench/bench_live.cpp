@@ -6,13 +6,15 @@
 //                             its output row has come back (poll(2)): the time
 //                             from a frame's last input line to its output
 //                             line, with plumb's own read, compute, write and
-//                             flush and two pipe hops. Manual time per row.
-//   BM_Throughput/<input>     the same rows (kRows of a simulated survey) into
+//                             flush and two pipe hops. Manual time per row;
+//                             counters p50_us, p99_us, max_us over the rows.
+//   BM_Throughput/<input>     the rows of the survey below into
 //                             `plumb angles -o -` from a regular file or a
 //                             pipe fed as fast as plumb reads, the output to a
 //                             pipe drained as fast as it comes: rows per second
 //                             of the whole run, start to exit (wall time).
-// The rows: `plumb simulate survey --seed 1 --md-step 0.1 --samples 1`, made
+// The rows: `plumb simulate survey --seed 1 --length 20000 --md-step 0.1
+// --samples 1` (200,001 rows, 33 MB), made
 // by the executable itself once; the table: `simulate stand --seed 1`,
 // `calibrate`. PLUMB_EXE is the built executable.
 #include <benchmark/benchmark.h>
@@ -55,7 +57,8 @@ struct Files {
     const std::string exe = PLUMB_EXE;
     const std::string cmds = exe + " simulate stand --seed 1 -o " + (dir / "stand.csv").string() + " && " + exe +
                              " calibrate " + (dir / "stand.csv").string() + " -o " + table + " && " + exe +
-                             " simulate survey --seed 1 --md-step 0.1 --samples 1 -o " + survey;
+                             " simulate survey --seed 1 --length 20000 --md-step 0.1 --samples 1 -o " + survey +
+                             " >/dev/null 2>&1";
     if (std::system(cmds.c_str()) != 0) throw std::runtime_error("cannot make the bench inputs");
     std::ifstream in(survey);
     std::string line;
@@ -152,13 +155,22 @@ void BM_LiveLatency(benchmark::State& state, bool correct) {
   }
   lines = static_cast<std::size_t>(std::count(first.begin(), first.end(), '\n'));
   std::size_t next = 1;
+  std::vector<double> times;  // each row's latency, s
   for (auto _ : state) {
     const std::string& row = f.rows[next % f.rows.size()];
     ++next;
     const auto t0 = std::chrono::steady_clock::now();
     write_all(to, row);
     wait_lines(lines + 1);
-    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(seconds);
+    times.push_back(seconds);
+  }
+  std::sort(times.begin(), times.end());
+  if (!times.empty()) {
+    state.counters["p50_us"] = 1e6 * times[times.size() / 2];
+    state.counters["p99_us"] = 1e6 * times[times.size() * 99 / 100];
+    state.counters["max_us"] = 1e6 * times.back();
   }
   ::close(to);
   while (::read(from, buf, sizeof buf) > 0) {

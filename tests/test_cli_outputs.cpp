@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -477,8 +478,8 @@ std::string write_big_csv(const TempDir& d, const std::string& name, int rows) {
 
 // A file larger than `ulimit -f`: SIGXFSZ removes the temporary file like the
 // other signals; with SIGXFSZ ignored the write fails with EFBIG, given with
-// the system's reason on the block path (CSV to CSV), the frame path (LAS)
-// and simulate alike. The limit is the kernel's (setrlimit through sh).
+// the system's reason on the block path (CSV to CSV), the frame path (LAS,
+// whose rows are spooled in TMPDIR first) and simulate alike. The limit is the kernel's (setrlimit through sh).
 TEST_F(CliOutputs, FileSizeLimitRemovesTheTemporaryFile) {
   TempDir in;
   const std::string big = write_big_csv(in, "big.csv", 200'000);
@@ -501,7 +502,13 @@ TEST_F(CliOutputs, FileSizeLimitRemovesTheTemporaryFile) {
       const ProcessResult r = run_process(argv);
       if (ignored) {
         EXPECT_EQ(r.exit_code, 1) << r.err;
-        EXPECT_EQ(r.err, "plumb: error: " + prev + ": write error: File too large\n");
+        // CSV to LAS: the rows go first into the spool in TMPDIR (its header
+        // needs the last row), which the limit stops before the output.
+        const char* tmpdir = std::getenv("TMPDIR");
+        const std::string spool_dir = tmpdir && *tmpdir ? tmpdir : "/tmp";
+        EXPECT_EQ(r.err, run[2] == "--format"
+                             ? "plumb: error: " + spool_dir + ": cannot write the temporary file: File too large\n"
+                             : "plumb: error: " + prev + ": write error: File too large\n");
       } else {
         EXPECT_EQ(r.signal, SIGXFSZ) << "exit " << r.exit_code << ": " << r.err;
       }

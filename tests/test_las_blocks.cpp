@@ -507,12 +507,13 @@ const ErrorCase error_cases[] = {
      20,
      "0"},
     {"-999.25 in the first frames", {{5, 7, 7, "-999.25"}}, "curve TEMP: the value -999.25 would read back", 5, "0"},
-    // A G of zero length is refused after the next step is read: the
-    // reader's error on that step comes first.
+    // A G of zero length is refused before the next step is read (a live
+    // feed's frame goes out without waiting for the next): its error comes
+    // before the reader's error on that step.
     {"a zero G before a step with a value too many",
      {{8000, 1, 3, "0"}, {8001, 7, 7, " 5", true}},
-     "9 values on a data line",
-     8001},
+     "gravity reading (0, 0, 0) has zero length",
+     8000},
     {"a zero G alone", {{8000, 1, 3, "0"}, {8000, 2, 2, "-0"}}, "gravity reading (0, 0, 0) has zero length", 8000},
     {"a zero G beside a NULL magnetic value",
      {{7000, 1, 3, "0"}, {7000, 5, 5, "-999.25"}},

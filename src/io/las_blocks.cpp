@@ -28,9 +28,9 @@ namespace {
 // A block of depth steps: their value texts end to end, the values of a step
 // separated by single blanks (as the LAS output writes them), where each
 // value starts and each step ends, each step's line; and what the reader
-// threw when it read the step after the last one. (The frame path reads a
-// step ahead of the frame it makes, so that error comes before the last
-// step's late checks.)
+// threw when it read the step after the last one. (The frame path reads
+// the next step once a frame is done with, so that error comes after the
+// last step's checks and its row.)
 struct StepBlock {
   BlockText text;
   std::size_t curves = 0;           // values per step
@@ -184,7 +184,7 @@ struct StepFrame {
   std::size_t index = 0;
   unsigned char block = not_computed;
   bool null_input = false;  // a triad value is NULL
-  bool late_zero = false;   // a step without NULL: its zero-length G is refused after the look-ahead
+  bool late_zero = false;   // a step without NULL: its zero-length G is refused once its sum is checked
 };
 
 // The first frames of the input, made on the calling thread before the
@@ -240,20 +240,20 @@ class StepProcessor {
   }
 
   // The checks of a step come in the frame path's order: its values as it
-  // reads them (read_step), the reader's error on the step after it, its
-  // late checks (late_checks), its row's text (write_row).
+  // reads them (read_step), its late checks (late_checks), its row's text
+  // (write_row), then the reader's error on the step after it.
   void operator()(const StepBlock& b, unsigned worker, BlockText& out, Head* head) {
     Scratch& s = scratch_[worker];
     std::exception_ptr pending;  // a bad step: the steps before it still go through the kernel first
     read_steps(b, s, pending);
     compute(s);
     for (std::size_t i = 0; i < s.frames.size(); ++i) {
-      if (i + 1 == b.size() && b.reader_error) std::rethrow_exception(b.reader_error);
       late_checks(b, s, i);
       if (head && !head->done())
         write_held(b, s, i, out, *head);
       else
         write_row(b, s, i, out);
+      if (i + 1 == b.size() && b.reader_error) std::rethrow_exception(b.reader_error);
     }
     if (pending) std::rethrow_exception(pending);
   }
@@ -345,7 +345,7 @@ class StepProcessor {
     }
   }
 
-  // What the frame path refuses once it has read the next step: a G of zero
+  // What the frame path refuses once the step's frame is made: a G of zero
   // length (of a step without NULL), a magnitude that overflows in the kernel.
   void late_checks(const StepBlock& b, const Scratch& s, std::size_t i) const {
     const StepFrame& f = s.frames[i];
