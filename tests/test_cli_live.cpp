@@ -16,6 +16,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -211,6 +212,15 @@ std::string without_input_name(const std::string& text) {
   return out;
 }
 
+/// `text` without its line that holds a table's "content_sha256".
+std::string without_content_digest(const std::string& text) {
+  std::istringstream in(text);
+  std::string out, line;
+  while (std::getline(in, line))
+    if (line.find("\"content_sha256\"") == std::string::npos) out += line + "\n";
+  return out;
+}
+
 std::size_t line_ends(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 
 // ------------------------------------------------------------- read once
@@ -256,6 +266,33 @@ TEST_F(CliLive, EveryInputGivesTheRegularFilesBytes) {
       EXPECT_EQ(without_input_name(got.out), without_input_name(want.out));
       if (run.file.ends_with(".csv")) EXPECT_EQ(got.out, want.out);
     }
+  }
+}
+
+TEST_F(CliLive, EveryCommandThatReadsALogReadsAFifo) {
+  const CliResult st = run_plumb({"simulate", "stationary", "--duration", "20", "-o", f("stationary.csv")});
+  ASSERT_EQ(st.exit_code, 0) << st.err;
+  const std::vector<std::pair<std::vector<std::string>, std::string>> runs = {
+      {{"noise", "IN", "--average", "10", "-o", "-"}, f("stationary.csv")},
+      {{"calibrate", "IN", "-o", "-"}, f("stand.csv")},
+      {{"evaluate", f("table.json"), "IN"}, f("check.csv")},
+  };
+  for (const auto& [run, file] : runs) {
+    SCOPED_TRACE(run.front());
+    TempDir d;
+    const std::string fifo = d.file("in.csv");
+    std::vector<std::string> args = run;
+    std::replace(args.begin(), args.end(), std::string("IN"), file);
+    CliResult want = run_plumb(args);
+    ASSERT_EQ(want.exit_code, 0) << want.err;
+    // The input's name, where the output gives it, is the FIFO's.
+    for (std::size_t at; (at = want.out.find(file)) != std::string::npos;) want.out.replace(at, file.size(), fifo);
+    std::string cmd = "\"$PLUMB\"";
+    for (const std::string& a : run) cmd += " " + (a == "IN" ? fifo : a);
+    const CliResult got = bash("mkfifo " + fifo + " && { cat " + file + " > " + fifo + " & } && " + cmd);
+    EXPECT_EQ(got.exit_code, 0) << got.err;
+    // (A table's content digest covers its source's name, which differs.)
+    EXPECT_EQ(without_content_digest(got.out), without_content_digest(want.out));
   }
 }
 
