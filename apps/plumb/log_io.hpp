@@ -30,12 +30,14 @@ struct LogOptions {
   double tf_switch_deg = default_tf_switch_deg;  ///< --tf-switch: tf_ref's MTF / GTF switch, deg
   std::string base;                              ///< --base BASE.json
   SiteFlags site;                                ///< --lat, --lon, --height, --date: the field at the well
+  bool follow = false;                           ///< --follow: the input is a file still being written
+  std::optional<double> until_idle_s;            ///< --until-idle: seconds without new bytes that end it
 };
 
 /// Adds input, -o, --input-format, --format, --axes, --curves, --suffix,
-/// --digits, --threads, --average, the QC options --g-total, --b-total,
-/// --dip, --g-tol, --b-tol, --dip-tol, --base and the site's --lat, --lon,
-/// --height, --date, --allow-outside-model.
+/// --digits, --threads, --average, --follow, --until-idle, the QC options
+/// --g-total, --b-total, --dip, --g-tol, --b-tol, --dip-tol, --base and the
+/// site's --lat, --lon, --height, --date, --allow-outside-model.
 void add_log_options(CLI::App& cmd, LogOptions& o);
 
 /// The job the options ask for (UsageError for a bad combination or text);
