@@ -238,7 +238,7 @@ py::dict compute(const Run& run, const py::object& g_obj, const py::object& b_ob
         }
       bad = refused_input(g, b ? &*b : nullptr, first, in);
       if (bad) break;
-      compute_frames(run.base, run.corrector, noise, run.tf_switch_deg, in, out);
+      compute_frames(run.base, run.corrector, noise, run.tf_switch_deg, std::nullopt, in, out);
       bad = refused_result(g, b ? &*b : nullptr, first, in, out);
       for (auto& [field, to] : columns) std::copy((out.*field).begin(), (out.*field).end(), to + first);
       std::copy(out.flags.begin(), out.flags.end(), flags + first);
