@@ -239,7 +239,13 @@ TEST_F(Demo, ReportReadsTheEvaluationEvaluateWrote) {
   const auto r = run_plumb({"report", file("table.json"), "--noise", file("noise.json"), "--stand", file("stand.csv"),
                             "--check", file("check.csv"), "--model", file("model.json"), "-o", here});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(test::read_file(here) == test::read_file(file("report.html")))
+  // the same report but for the command each records ("made by plumb report ...")
+  const auto without_command = [](std::string html) {
+    const auto at = html.find("made by plumb report");
+    if (at != std::string::npos) html.erase(at, html.find("</p>", at) - at);
+    return html;
+  };
+  EXPECT_TRUE(without_command(test::read_file(here)) == without_command(test::read_file(file("report.html"))))
       << "the report of the evaluation read back differs from the one evaluated here";
   const std::string json = test::read_file(file("evaluation_methods.json"));
   EXPECT_EQ(evaluation_to_json(evaluation_from_json(json, "evaluation_methods.json")), json);

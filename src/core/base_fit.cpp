@@ -828,8 +828,9 @@ BaseFitResult fit_base(const std::vector<BaseShot>& shots, const BaseFitOptions&
         score.delta = 100.0 * std::sqrt(F.cost / double(P.g.size()));
         score.held_out_direction_deg = leave_one_group_out(shots, use, P, m, source).overall;
         result.models.push_back(score);
-        // a more complex model must cut the held-out error by 2 % to be chosen
-        if (score.held_out_direction_deg && (!best || *score.held_out_direction_deg < 0.98 * *best)) {
+        // a more complex model must cut the held-out error by 10 % to be chosen: less is
+        // within the figure's own scatter (a few % between tumbles of one tool)
+        if (score.held_out_direction_deg && (!best || *score.held_out_direction_deg < 0.9 * *best)) {
           best = score.held_out_direction_deg;
           model = m;
         }
