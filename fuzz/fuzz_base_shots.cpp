@@ -3,7 +3,8 @@
 // them. The input is the shots file (CSV or LAS by its content). A fit the
 // library returns must be finite everywhere, its quality figures too, and
 // must turn a finite reading into a finite one; BASE.json written from it
-// must read back.
+// must read back. The model is linear: cross-validating every model of a
+// 4 KiB input takes longer under the sanitizers than an input may.
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -26,6 +27,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const auto shots = plumb::read_base_shots(text, "fuzz", plumb::AxisMap{}, std::nullopt);
     plumb::BaseFitOptions o;
     o.source = "fuzz";
+    o.model = plumb::BaseModel::linear;  // one model: the fit and its checks, within the fuzzer's time per input
     const plumb::BaseFitResult r = plumb::fit_base(shots, o);
     plumb::fuzz::fuzz_check(std::isfinite(r.delta) && std::isfinite(r.dip_sd_rad), "fit_base: delta or dip sd not finite");
     for (const auto& s : r.shots)

@@ -499,7 +499,7 @@ Fit levenberg_marquardt(const Problem& P, const Layout& L, Globals p, Attitudes 
   double c = cost(P, p, A);
   double lambda = 1e-3;
   int it = 0;
-  for (; it < 500; ++it) {
+  for (; it < 200; ++it) {  // 200: as Heeb's algorithm; a good start converges in 5-50
     const auto R = reduce(P, L, p, A, lambda);
     const VectorXd dg = R.S.ldlt().solve(R.rhs);
     Globals p2 = p;
