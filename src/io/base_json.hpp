@@ -52,7 +52,9 @@ void add_base_calibration_json(Json& j, const BaseCalibration& c) {
 /// Reads what add_base_calibration_json wrote (other members of `f` are not
 /// looked at): every key required, numbers finite, det(matrix) = 1 (to
 /// 1e-9), scale and magnitude > 0, the non-linear terms zero where the model
-/// has none and at most 0.5 in size, the dip in [-90, 90].
+/// has none and at most 0.2 in size, every matrix entry at most 10, the offset at
+/// most 10 scales, the magnitude within a factor 10 of the scale, the dip in
+/// [-90, 90].
 BaseCalibration base_calibration_from_json(const JsonField& f);
 
 }  // namespace plumb::detail

@@ -37,7 +37,8 @@ void write_base_json(std::ostream& out, const BaseFitResult& fit, const BaseFile
 void write_base_file(const std::string& path, const BaseFitResult& fit, const BaseFileInfo& info, OutputScope& outputs);
 /// Parses a whole document. Every calibration key is required; numbers
 /// finite; det(matrix) = 1 (to 1e-9), scale and magnitude > 0, the
-/// non-linear terms zero where the model has none, at most 0.5 in size.
+/// non-linear terms zero where the model has none, at most 0.2 in size, and
+/// the ranges of src/io/base_json.hpp (docs/formats.md).
 /// DataError names `file` and the field.
 BaseFile base_from_json(const std::string& text, const std::string& file);
 /// Reads BASE.json ("-" = standard input) by base_from_json.
