@@ -62,18 +62,6 @@ SpecItem parse_item(std::string_view item) {
   return out;
 }
 
-const char* angle_word(SpecAngle a) {
-  switch (a) {
-    case SpecAngle::inclination:
-      return "inclination";
-    case SpecAngle::toolface:
-      return "toolface";
-    case SpecAngle::azimuth:
-      return "azimuth";
-  }
-  return "";
-}
-
 }  // namespace
 
 std::vector<SpecItem> parse_spec(std::string_view text) {
@@ -98,7 +86,7 @@ std::string spec_item_text(const SpecItem& s) {
     range = fmt::format("inclination below {:g} deg", *s.to_deg);
   else
     range = fmt::format("inclination {:g} to {:g} deg", s.from_deg, *s.to_deg);
-  return fmt::format("{} within {:g} deg, {}", angle_word(s.angle), s.accuracy_deg, range);
+  return fmt::format("{} within {:g} deg, {}", spec_angle_name(s.angle), s.accuracy_deg, range);
 }
 
 std::vector<SpecResult> check_spec(const Evaluation& ev, const std::vector<SpecItem>& items) {
@@ -122,6 +110,18 @@ std::vector<SpecResult> check_spec(const Evaluation& ev, const std::vector<SpecI
     out.push_back(r);
   }
   return out;
+}
+
+const char* spec_angle_name(SpecAngle a) {
+  switch (a) {
+    case SpecAngle::inclination:
+      return "inclination";
+    case SpecAngle::toolface:
+      return "toolface";
+    case SpecAngle::azimuth:
+      return "azimuth";
+  }
+  return "";
 }
 
 }  // namespace plumb

@@ -13,18 +13,6 @@ namespace {
 
 std::string given(const std::string& v) { return v.empty() ? std::string("not given") : v; }
 
-const char* angle_name(SpecAngle a) {
-  switch (a) {
-    case SpecAngle::inclination:
-      return "inclination";
-    case SpecAngle::toolface:
-      return "toolface";
-    case SpecAngle::azimuth:
-      return "azimuth";
-  }
-  return "";
-}
-
 std::string range_text(const SpecItem& s) {
   if (s.from_deg == 0 && !s.to_deg) return "every inclination";
   if (!s.to_deg) return fmt::format("{:g} deg and up", s.from_deg);
@@ -70,7 +58,7 @@ report::Table spec_table(const std::vector<SpecResult>& spec) {
               "positions", "mean |error| (deg)", "largest |error| (deg)",
               "result"};
   for (const SpecResult& r : spec)
-    s.rows.push_back({angle_name(r.item.angle), range_text(r.item), fmt::format("{:g}", r.item.accuracy_deg),
+    s.rows.push_back({spec_angle_name(r.item.angle), range_text(r.item), fmt::format("{:g}", r.item.accuracy_deg),
                       std::to_string(r.positions), r.positions ? fmt::format("{:.3g}", r.mean_deg) : "-",
                       r.positions ? fmt::format("{:.3g}", r.max_deg) : "-",
                       r.positions == 0 ? "FAIL (no check position)"

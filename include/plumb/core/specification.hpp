@@ -15,6 +15,8 @@
 namespace plumb {
 
 enum class SpecAngle { inclination, toolface, azimuth };
+/// "inclination", "toolface", "azimuth".
+const char* spec_angle_name(SpecAngle angle);
 
 /// One line of a specification: |corrected - set| of `angle` at most
 /// `accuracy_deg` at every check position whose set inclination lies in
