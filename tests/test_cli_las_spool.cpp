@@ -120,7 +120,21 @@ TEST(CliLasSpool, CsvToLasRunsInBoundedMemory) {
   while (::wait4(pid, &status, 0, &usage) < 0 && errno == EINTR) {
   }
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file(d.file("err"));
-  EXPECT_LT(usage.ru_maxrss, 64L * 1024) << "peak resident set " << usage.ru_maxrss << " KiB";
+  // AddressSanitizer's shadow memory and quarantine add tens of MiB to any
+  // run (the sanitizer build, docs/testing.md): the bound is the plain
+  // build's there, a few times over
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr long bound_kib = 256L * 1024;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  constexpr long bound_kib = 256L * 1024;
+#else
+  constexpr long bound_kib = 64L * 1024;
+#endif
+#else
+  constexpr long bound_kib = 64L * 1024;
+#endif
+  EXPECT_LT(usage.ru_maxrss, bound_kib) << "peak resident set " << usage.ru_maxrss << " KiB";
   // Every frame is a row of the output.
   EXPECT_EQ(data_lines(read_file(d.file("big.las"))).size(), 300001u);
 }
